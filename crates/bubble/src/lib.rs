@@ -1,0 +1,1 @@
+//! ebullition-bubble (being written).

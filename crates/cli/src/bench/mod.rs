@@ -1,0 +1,110 @@
+//! The benchmarks behind `ebullition bench`.
+//!
+//! A [`Bench`] has a name prefix and a function that measures at a [`Mode`] and returns one JSON
+//! object per result. Each result's `name` is an exact id (`lbm/trt-f64`, `dem/step`, …); sizes,
+//! threads and counts are integer fields beside it, never part of the name. Figures are medians
+//! of repeated timings, so one slow repetition does not move them.
+
+mod dem;
+mod ibm;
+mod lbm;
+
+pub use crate::Mode;
+use serde_json::{Value, json};
+use std::time::Instant;
+
+/// One benchmark: its name prefix and the function that runs it.
+#[derive(Clone, Copy)]
+pub struct Bench {
+    /// The prefix of the result names it produces, e.g. `lbm/`.
+    pub id: &'static str,
+    /// Runs the benchmark and returns its results (JSON objects with a `name`).
+    pub run: fn(Mode) -> anyhow::Result<Vec<Value>>,
+}
+
+/// All benchmarks, in the order they run.
+pub fn registry() -> Vec<Bench> {
+    [lbm::benches(), ibm::benches(), dem::benches()].concat()
+}
+
+/// What the figures were measured on: CPU model, logical cores, OS.
+pub fn machine() -> Value {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown".into());
+    json!({
+        "cpu": cpu,
+        "logical_cores": std::thread::available_parallelism().map_or(1, |n| n.get()),
+        "os": std::env::consts::OS,
+        "arch": std::env::consts::ARCH,
+    })
+}
+
+/// Times `f` `reps` times (after one warm-up call) and returns the median in seconds.
+pub fn median_seconds(reps: usize, mut f: impl FnMut()) -> f64 {
+    f();
+    let mut times: Vec<f64> = (0..reps.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
+
+/// Runs `f` inside a rayon pool of `threads` threads.
+pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> anyhow::Result<T> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
+    Ok(pool.install(f))
+}
+
+/// The `bench` command: runs the selected benchmarks, prints a table (or JSON), returns the exit code.
+pub fn command(json_out: bool, mode: Mode, prefixes: &[String]) -> i32 {
+    let mut results = Vec::new();
+    let mut code = 0;
+    for b in registry().into_iter().filter(|b| {
+        prefixes.is_empty()
+            || prefixes
+                .iter()
+                .any(|p| b.id.starts_with(p.as_str()) || p.starts_with(b.id))
+    }) {
+        eprintln!("bench {} ...", b.id);
+        match (b.run)(mode) {
+            Ok(rs) => {
+                for r in rs {
+                    let keep = r["name"]
+                        .as_str()
+                        .is_some_and(|n| crate::selected(n, prefixes));
+                    if keep {
+                        if !json_out {
+                            println!("{r}");
+                        }
+                        results.push(r);
+                    }
+                }
+            }
+            Err(e) => {
+                eprintln!("bench {} failed: {e:#}", b.id);
+                code = 1;
+            }
+        }
+    }
+    if json_out {
+        let out = json!({ "machine": machine(), "results": results });
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&out).expect("bench results serialise")
+        );
+    }
+    code
+}

@@ -1,0 +1,105 @@
+//! The `ebullition` command line, as a library: every command is a function here, so that tests
+//! and scripts can call what the binary calls.
+//!
+//! - [`validate`]: the validation suite (`ebullition validate [--json] [--quick]`): each case, its
+//!   error, its tolerance, pass or fail.
+//! - [`bench`]: the benchmarks (`ebullition bench [--json] [--quick]`): cell updates per second,
+//!   particle steps per second.
+//!
+//! Both collect their cases from one registry each ([`validate::registry`], [`bench::registry`]);
+//! a new case is one entry in the module of the crate it measures.
+//!
+//! ```
+//! use ebullition::validate::{registry, Mode};
+//! let ids: Vec<&str> = registry().iter().map(|c| c.id).collect();
+//! assert!(ids.iter().all(|id| id.contains('/')));
+//! # let _ = Mode::Quick;
+//! ```
+
+pub mod bench;
+pub mod validate;
+
+use clap::{Parser, Subcommand};
+
+/// Command-line arguments of the `ebullition` binary.
+#[derive(Debug, Parser)]
+#[command(
+    name = "ebullition",
+    version,
+    about = "Gas bubbles migrating through saturated sediment: lattice Boltzmann + immersed boundary + DEM + discrete bubbles."
+)]
+pub struct Cli {
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run the validation suite: each case, its error, its tolerance, pass/fail.
+    Validate {
+        /// Print only a JSON array on stdout (progress goes to stderr).
+        #[arg(long)]
+        json: bool,
+        /// Coarser settings (same case ids), finishing within about 3 minutes.
+        #[arg(long)]
+        quick: bool,
+        /// Run only the cases whose id starts with one of these prefixes (e.g. `lbm/`).
+        #[arg(long = "case", value_name = "PREFIX")]
+        cases: Vec<String>,
+    },
+    /// Run the benchmarks: cell updates per second (MLUPS), particle steps per second.
+    Bench {
+        /// Print `{"machine": {...}, "results": [...]}` on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Fewer sizes, finishing within about 3 minutes.
+        #[arg(long)]
+        quick: bool,
+        /// Run only the benchmarks whose name starts with one of these prefixes.
+        #[arg(long = "case", value_name = "PREFIX")]
+        cases: Vec<String>,
+    },
+}
+
+/// Runs a parsed command line and returns the process exit code.
+pub fn run(cli: Cli) -> i32 {
+    match cli.command {
+        Command::Validate { json, quick, cases } => {
+            validate::command(json, Mode::from_quick(quick), &cases)
+        }
+        Command::Bench { json, quick, cases } => {
+            bench::command(json, Mode::from_quick(quick), &cases)
+        }
+    }
+}
+
+/// How thorough a validation or benchmark run is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Coarse settings, the same ids: the test suite and `--quick`.
+    Quick,
+    /// The settings the tolerances were written for.
+    Full,
+}
+
+impl Mode {
+    /// `Quick` when `quick` is set, else `Full`.
+    pub fn from_quick(quick: bool) -> Self {
+        if quick { Mode::Quick } else { Mode::Full }
+    }
+
+    /// Picks `quick` or `full` by mode.
+    pub fn pick<T>(self, quick: T, full: T) -> T {
+        match self {
+            Mode::Quick => quick,
+            Mode::Full => full,
+        }
+    }
+}
+
+/// True when `id` is selected by the prefix filter (an empty filter selects everything).
+pub(crate) fn selected(id: &str, prefixes: &[String]) -> bool {
+    prefixes.is_empty() || prefixes.iter().any(|p| id.starts_with(p.as_str()))
+}

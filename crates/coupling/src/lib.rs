@@ -1,0 +1,1 @@
+//! ebullition-coupling (being written).

@@ -1,0 +1,1 @@
+//! ebullition-dem (being written).

@@ -1,0 +1,1 @@
+//! ebullition-ibm (being written).

@@ -1,0 +1,1 @@
+//! ebullition-lbm (being written).
