@@ -1,0 +1,378 @@
+//! [`ImmersedBoundary`]: the bodies' markers, their stencils, and one forcing step.
+
+use crate::body::{BodyKinematics, HydroLoad};
+use crate::field::{FluidViewMut, Grid};
+use crate::forcing::{self, Forcing, ForcingReport};
+use crate::markers::{MarkerSpacing, Markers};
+use crate::stencil::Stencils;
+use crate::{DeltaKernel, IbmError};
+use serde::{Deserialize, Serialize};
+
+/// Settings of the immersed boundary.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct IbmConfig {
+    /// The delta kernel. Default: `Peskin4`.
+    pub kernel: DeltaKernel,
+    /// How the slip is removed. Default: `Passes { passes: 3 }`.
+    pub forcing: Forcing,
+    /// Out-of-plane thickness b of every body, lattice units (b / h). Forces, torques and the
+    /// internal-fluid moments are per body of this thickness; with b = 1 they are per unit
+    /// depth (lattice units of force per lattice unit of depth). Default: `1.0`.
+    pub thickness_lattice: f64,
+}
+
+impl Default for IbmConfig {
+    fn default() -> Self {
+        IbmConfig {
+            kernel: DeltaKernel::Peskin4,
+            forcing: Forcing::default(),
+            thickness_lattice: 1.0,
+        }
+    }
+}
+
+impl IbmConfig {
+    /// Checks every parameter; [`ImmersedBoundary::new`] calls it.
+    pub fn validate(&self) -> Result<(), IbmError> {
+        let bad = |what: String| Err(IbmError::BadConfig { what });
+        match self.forcing {
+            Forcing::Passes { passes: 0 } => {
+                return bad("forcing passes = 0; use at least 1 (3 is the default)".into());
+            }
+            Forcing::Implicit {
+                tolerance,
+                max_iterations,
+            } => {
+                if !(tolerance > 0.0 && tolerance < 1.0) {
+                    return bad(format!(
+                        "implicit tolerance {tolerance} must lie in (0, 1); 1e-4 is typical"
+                    ));
+                }
+                if max_iterations == 0 {
+                    return bad(
+                        "implicit max_iterations = 0; use at least 1 (200 is typical)".into(),
+                    );
+                }
+            }
+            Forcing::Passes { .. } => {}
+        }
+        if !(self.thickness_lattice.is_finite() && self.thickness_lattice > 0.0) {
+            return bad(format!(
+                "thickness_lattice {} must be positive (1 for per unit depth)",
+                self.thickness_lattice
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Buffers of one forcing step, reused from step to step.
+#[derive(Clone, Debug)]
+pub(crate) struct Workspace {
+    pub(crate) markers: Markers,
+    pub(crate) stencils: Stencils,
+    /// Density interpolated at the markers, held fixed over the passes.
+    pub(crate) rho_m: Vec<f64>,
+    /// Interpolated velocity at the markers.
+    pub(crate) ux_m: Vec<f64>,
+    pub(crate) uy_m: Vec<f64>,
+    /// Slip (times Δs in the passes).
+    pub(crate) sx: Vec<f64>,
+    pub(crate) sy: Vec<f64>,
+    /// Accumulated strengths g_k = Σ δU_k Δs_k.
+    pub(crate) gx: Vec<f64>,
+    pub(crate) gy: Vec<f64>,
+    /// Conjugate-gradient vectors.
+    pub(crate) rx: Vec<f64>,
+    pub(crate) ry: Vec<f64>,
+    pub(crate) px: Vec<f64>,
+    pub(crate) py: Vec<f64>,
+    pub(crate) qx: Vec<f64>,
+    pub(crate) qy: Vec<f64>,
+    /// A grid-sized scratch field, zero outside the implicit solve.
+    pub(crate) scratch_x: Vec<f64>,
+    pub(crate) scratch_y: Vec<f64>,
+}
+
+/// The immersed boundary of a set of circular bodies on one grid.
+///
+/// Add the bodies once ([`ImmersedBoundary::add_body`]); then each fluid step call
+/// [`ImmersedBoundary::step`] with the bodies' current kinematics, in the same order, and read
+/// [`ImmersedBoundary::loads`].
+#[derive(Clone, Debug)]
+pub struct ImmersedBoundary {
+    config: IbmConfig,
+    grid: Grid,
+    ws: Workspace,
+    loads: Vec<HydroLoad>,
+}
+
+impl ImmersedBoundary {
+    /// An immersed boundary without bodies. Fails on a bad configuration or a grid smaller than
+    /// the kernel's support.
+    pub fn new(config: IbmConfig, grid: Grid) -> Result<Self, IbmError> {
+        config.validate()?;
+        let s = config.kernel.support();
+        if grid.nx < s || grid.ny < s {
+            return Err(IbmError::BadView {
+                what: format!(
+                    "grid {} x {} is smaller than the {}-point kernel",
+                    grid.nx, grid.ny, s
+                ),
+            });
+        }
+        let n = grid.cells();
+        Ok(ImmersedBoundary {
+            config,
+            grid,
+            ws: Workspace {
+                markers: Markers::default(),
+                stencils: Stencils::new(grid),
+                rho_m: Vec::new(),
+                ux_m: Vec::new(),
+                uy_m: Vec::new(),
+                sx: Vec::new(),
+                sy: Vec::new(),
+                gx: Vec::new(),
+                gy: Vec::new(),
+                rx: Vec::new(),
+                ry: Vec::new(),
+                px: Vec::new(),
+                py: Vec::new(),
+                qx: Vec::new(),
+                qy: Vec::new(),
+                scratch_x: vec![0.0; n],
+                scratch_y: vec![0.0; n],
+            },
+            loads: Vec::new(),
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &IbmConfig {
+        &self.config
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The markers, as placed by the last step (or by `add_body`).
+    pub fn markers(&self) -> &Markers {
+        &self.ws.markers
+    }
+
+    /// The stencils of the last step.
+    pub fn stencils(&self) -> &Stencils {
+        &self.ws.stencils
+    }
+
+    /// The marker strengths g_k = Σ_passes δU_k Δs_k of the last step (x, y).
+    pub fn strengths(&self) -> (&[f64], &[f64]) {
+        (&self.ws.gx, &self.ws.gy)
+    }
+
+    /// The density interpolated at each marker in the last step.
+    pub fn marker_density(&self) -> &[f64] {
+        &self.ws.rho_m
+    }
+
+    /// The hydrodynamic load on each body from the last step, in the order added.
+    pub fn loads(&self) -> &[HydroLoad] {
+        &self.loads
+    }
+
+    /// The number of bodies.
+    pub fn bodies(&self) -> usize {
+        self.ws.markers.bodies()
+    }
+
+    /// Removes every body.
+    pub fn clear(&mut self) {
+        self.ws.markers.clear();
+        self.loads.clear();
+    }
+
+    /// Adds a body and returns its index. Fails (naming the body) if its radius is not
+    /// positive, its centre is outside the grid along a bounded axis, it would have fewer than
+    /// three markers, or its markers would be further apart than the kernel's support.
+    pub fn add_body(
+        &mut self,
+        body: &BodyKinematics,
+        spacing: MarkerSpacing,
+    ) -> Result<usize, IbmError> {
+        let index = self.bodies();
+        check_radius(index, body.radius)?;
+        let count = spacing.count(body.radius)?;
+        if count < 3 {
+            return Err(IbmError::TooFewMarkers { body: index, count });
+        }
+        self.check_body(index, body, count)?;
+        self.ws.markers.push_body(count);
+        self.ws.markers.place(index, body);
+        self.loads.push(HydroLoad::default());
+        Ok(index)
+    }
+
+    fn check_body(
+        &self,
+        index: usize,
+        body: &BodyKinematics,
+        count: usize,
+    ) -> Result<(), IbmError> {
+        check_radius(index, body.radius)?;
+        let c = body.centre;
+        let inside = |v: f64, n: usize, periodic: bool| {
+            v.is_finite() && (periodic || (0.0..=n as f64).contains(&v))
+        };
+        if !inside(c.x, self.grid.nx, self.grid.periodic[0])
+            || !inside(c.y, self.grid.ny, self.grid.periodic[1])
+        {
+            return Err(IbmError::BodyOutsideGrid {
+                body: index,
+                x: c.x,
+                y: c.y,
+                nx: self.grid.nx,
+                ny: self.grid.ny,
+            });
+        }
+        let spacing = std::f64::consts::TAU * body.radius / count as f64;
+        let support = 2.0 * self.config.kernel.half_width();
+        if spacing > support {
+            return Err(IbmError::SpacingAboveSupport {
+                body: index,
+                spacing,
+                kernel: self.config.kernel.name(),
+                support,
+            });
+        }
+        Ok(())
+    }
+
+    /// One forcing step. `view` holds u* (the velocity with the half-force shift of the other
+    /// body forces) and the force density to add to (usually zero on entry); on return the
+    /// velocity is u* + Σ δu and the force density has gained 2ρ Σ δu. `bodies` are the current
+    /// kinematics in the order the bodies were added. The loads on the bodies are then in
+    /// [`ImmersedBoundary::loads`].
+    pub fn step(
+        &mut self,
+        view: &mut FluidViewMut<'_>,
+        bodies: &[BodyKinematics],
+    ) -> Result<ForcingReport, IbmError> {
+        view.validate()?;
+        if view.grid != self.grid {
+            return Err(IbmError::BadView {
+                what: format!("view grid {:?} differs from {:?}", view.grid, self.grid),
+            });
+        }
+        if bodies.len() != self.bodies() {
+            return Err(IbmError::BodyCountChanged {
+                expected: self.bodies(),
+                given: bodies.len(),
+            });
+        }
+        for (b, body) in bodies.iter().enumerate() {
+            let count = self.ws.markers.ranges[b].len();
+            self.check_body(b, body, count)?;
+            self.ws.markers.place(b, body);
+        }
+        let n = self.ws.markers.len();
+        let ws = &mut self.ws;
+        for v in [
+            &mut ws.rho_m,
+            &mut ws.ux_m,
+            &mut ws.uy_m,
+            &mut ws.sx,
+            &mut ws.sy,
+            &mut ws.gx,
+            &mut ws.gy,
+            &mut ws.rx,
+            &mut ws.ry,
+            &mut ws.px,
+            &mut ws.py,
+            &mut ws.qx,
+            &mut ws.qy,
+        ] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+        ws.stencils
+            .build(self.config.kernel, &ws.markers.x, &ws.markers.y, view.fluid);
+        ws.stencils.interpolate(view.density, &mut ws.rho_m);
+        ws.stencils
+            .interpolate2(view.ux, view.uy, &mut ws.ux_m, &mut ws.uy_m);
+        let mut initial_max_slip = 0.0f64;
+        let mut max_marker_speed = 0.0f64;
+        for k in 0..n {
+            let (vx, vy) = (ws.markers.vx[k], ws.markers.vy[k]);
+            ws.sx[k] = vx - ws.ux_m[k];
+            ws.sy[k] = vy - ws.uy_m[k];
+            initial_max_slip = initial_max_slip.max(ws.sx[k].hypot(ws.sy[k]));
+            max_marker_speed = max_marker_speed.max(vx.hypot(vy));
+        }
+        let (passes, cg_iterations) = match self.config.forcing {
+            Forcing::Passes { passes } => (forcing::passes(ws, view, passes), 0),
+            Forcing::Implicit {
+                tolerance,
+                max_iterations,
+            } => {
+                let reference = initial_max_slip.max(max_marker_speed);
+                let it = forcing::implicit(ws, view, tolerance, max_iterations, reference);
+                (1, it)
+            }
+        };
+        // Final slip from a fresh interpolation.
+        ws.stencils
+            .interpolate2(view.ux, view.uy, &mut ws.ux_m, &mut ws.uy_m);
+        let mut max_slip = 0.0f64;
+        let mut sum_sq = 0.0;
+        let mut unsupported = 0;
+        for k in 0..n {
+            let s = (ws.markers.vx[k] - ws.ux_m[k]).hypot(ws.markers.vy[k] - ws.uy_m[k]);
+            if ws.stencils.stencils()[k].len == 0 {
+                unsupported += 1;
+                continue;
+            }
+            max_slip = max_slip.max(s);
+            sum_sq += s * s;
+        }
+        // Loads: the reaction of the force spread to the fluid.
+        let b = self.config.thickness_lattice;
+        for (body, (range, load)) in bodies
+            .iter()
+            .zip(ws.markers.ranges.iter().zip(self.loads.iter_mut()))
+        {
+            let mut force = glam::DVec2::ZERO;
+            let mut torque = 0.0;
+            for k in range.clone() {
+                let f = -2.0 * b * ws.rho_m[k] * glam::DVec2::new(ws.gx[k], ws.gy[k]);
+                let r = glam::DVec2::new(ws.markers.x[k], ws.markers.y[k]) - body.centre;
+                force += f;
+                torque += r.perp_dot(f);
+            }
+            *load = HydroLoad { force, torque };
+        }
+        Ok(ForcingReport {
+            passes,
+            cg_iterations,
+            initial_max_slip,
+            max_slip,
+            rms_slip: if n > unsupported {
+                (sum_sq / (n - unsupported) as f64).sqrt()
+            } else {
+                0.0
+            },
+            max_marker_speed,
+            unsupported_markers: unsupported,
+        })
+    }
+}
+
+fn check_radius(body: usize, radius: f64) -> Result<(), IbmError> {
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(IbmError::NonPositiveRadius { body, radius });
+    }
+    Ok(())
+}
