@@ -1,0 +1,41 @@
+//! BGK (single relaxation time) collision with Guo forcing:
+//! f_q ← f_q − (f_q − f_q^eq)/τ + (1 − 1/(2τ)) w_q [3 (c_q − u) + 9 (c_q·u) c_q]·F.
+
+use super::{CollisionOperator, density_velocity, dot};
+use crate::forcing::guo;
+use crate::stencil::W;
+
+/// The BGK operator with rate ω = 1/τ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bgk {
+    /// ω = 1/τ.
+    pub omega: f64,
+}
+
+impl Bgk {
+    /// BGK for relaxation time `tau` (unchecked: use [`super::Collision::relaxation`]).
+    pub fn new(tau: f64) -> Self {
+        Self { omega: 1.0 / tau }
+    }
+}
+
+impl CollisionOperator for Bgk {
+    #[inline(always)]
+    fn collide<const FORCED: bool>(&self, f: &mut [f64; 9], fx: f64, fy: f64) {
+        let (rho, ux, uy) = density_velocity(f, fx, fy);
+        let usq = 1.5 * (ux * ux + uy * uy);
+        let om = self.omega;
+        let pre = 1.0 - 0.5 * om;
+        let uf = ux * fx + uy * fy;
+        for q in 0..9 {
+            let cu = dot(q, ux, uy);
+            let feq = W[q] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - usq);
+            let mut v = f[q] - om * (f[q] - feq);
+            if FORCED {
+                let cf = dot(q, fx, fy);
+                v += pre * (guo::even_part(W[q], cu, cf, uf) + guo::odd_part(W[q], cf));
+            }
+            f[q] = v;
+        }
+    }
+}

@@ -1,0 +1,158 @@
+//! The fused collide-and-stream kernel (pull scheme, two lattices, structure of arrays
+//! `f[q * n + cell]`, layout "fzyx" in waLBerla's terms).
+//!
+//! One pass per step: for every cell, pull the nine populations from the neighbours' post-collision
+//! values, collide, write the cell's own nine post-collision values into the other buffer. Rows are
+//! processed in parallel; each task owns its destination rows, so no `unsafe` is needed. Every cell
+//! is first streamed as if the box were periodic (a branch-free loop over the row's interior that
+//! the compiler vectorises); the cells next to walls, solids and open edges are then recomputed
+//! from their link rules. Each cell's result depends only on the source buffer, so the outcome
+//! does not depend on the number of threads.
+
+use crate::boundary::rules::{Links, SOLID, wrap};
+use crate::collision::CollisionOperator;
+use crate::stencil::{CX, CY};
+use rayon::prelude::*;
+
+/// Below this many cells a step runs on the calling thread (thread dispatch would cost more).
+const SERIAL_CELLS: usize = 16 * 1024;
+
+/// Splits a population buffer into its nine direction planes.
+pub(crate) fn planes_mut(buf: &mut [f64], n: usize) -> [&mut [f64]; 9] {
+    let mut it = buf.chunks_exact_mut(n);
+    std::array::from_fn(|_| it.next().expect("a population buffer holds nine planes"))
+}
+
+/// What a step needs besides the operator and the buffers.
+#[derive(Clone, Copy)]
+pub(crate) struct StepInput<'a> {
+    pub src: &'a [f64],
+    pub links: &'a Links,
+    /// Uniform force density.
+    pub g: [f64; 2],
+    /// Per-cell force density (fx, fy), when active.
+    pub field: Option<(&'a [f64], &'a [f64])>,
+}
+
+/// One fused step from `input.src` into `dst`, dispatching to the monomorphised kernel.
+pub(crate) fn step<O: CollisionOperator>(op: O, input: StepInput<'_>, dst: &mut [f64]) {
+    let forced = input.g != [0.0, 0.0];
+    match (input.field.is_some(), forced) {
+        (true, _) => step_with::<O, true, true>(op, input, dst),
+        (false, true) => step_with::<O, true, false>(op, input, dst),
+        (false, false) => step_with::<O, false, false>(op, input, dst),
+    }
+}
+
+fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+    op: O,
+    input: StepInput<'_>,
+    dst: &mut [f64],
+) {
+    let (nx, ny) = (input.links.nx, input.links.ny);
+    let n = nx * ny;
+    let serial = n < SERIAL_CELLS;
+    let rows_per_block = if serial {
+        ny
+    } else {
+        (ny / (8 * rayon::current_num_threads())).max(1)
+    };
+    let block_len = rows_per_block * nx;
+    let mut chunks = planes_mut(dst, n).map(|p| p.chunks_mut(block_len));
+    let nblocks = ny.div_ceil(rows_per_block);
+    let blocks: Vec<[&mut [f64]; 9]> = (0..nblocks)
+        .map(|_| std::array::from_fn(|q| chunks[q].next().expect("one chunk per block")))
+        .collect();
+    let body = |(b, mut block): (usize, [&mut [f64]; 9])| {
+        let rows = block[0].len() / nx;
+        for r in 0..rows {
+            let j = b * rows_per_block + r;
+            let row = block.each_mut().map(|p| &mut p[r * nx..(r + 1) * nx]);
+            row_kernel::<O, FORCED, FIELD>(op, &input, j, row);
+        }
+    };
+    if serial {
+        blocks.into_iter().enumerate().for_each(body);
+    } else {
+        blocks.into_par_iter().enumerate().for_each(body);
+    }
+}
+
+/// Collides and streams row `j` into its nine destination rows `d` (each of length nx).
+#[inline(always)]
+fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+    op: O,
+    input: &StepInput<'_>,
+    j: usize,
+    mut d: [&mut [f64]; 9],
+) {
+    let links = input.links;
+    let (nx, ny) = (links.nx, links.ny);
+    let n = nx * ny;
+    let src = input.src;
+    let [gx, gy] = input.g;
+    // Start of the source row of each direction (periodic wrap in y).
+    let base: [usize; 9] = std::array::from_fn(|q| q * n + wrap(j, CY[q], ny) * nx);
+    let force_at = |i: usize| -> (f64, f64) {
+        match input.field {
+            Some((fx, fy)) if FIELD => (gx + fx[j * nx + i], gy + fy[j * nx + i]),
+            _ => (gx, gy),
+        }
+    };
+    if nx >= 3 {
+        // Interior x = 1..nx-1: straight slices, shifted by −c_x.
+        let m = nx - 2;
+        let s: [&[f64]; 9] = std::array::from_fn(|q| {
+            let start = (base[q] as isize + 1 - CX[q] as isize) as usize;
+            &src[start..start + m]
+        });
+        let (fxr, fyr): (&[f64], &[f64]) = match input.field {
+            Some((fx, fy)) if FIELD => (
+                &fx[j * nx + 1..j * nx + 1 + m],
+                &fy[j * nx + 1..j * nx + 1 + m],
+            ),
+            _ => (&[], &[]),
+        };
+        let dd = d.each_mut().map(|p| &mut p[1..1 + m]);
+        for x in 0..m {
+            let mut f: [f64; 9] = std::array::from_fn(|q| s[q][x]);
+            let (fx, fy) = if FIELD {
+                (gx + fxr[x], gy + fyr[x])
+            } else {
+                (gx, gy)
+            };
+            op.collide::<FORCED>(&mut f, fx, fy);
+            for q in 0..9 {
+                dd[q][x] = f[q];
+            }
+        }
+    }
+    // The two end cells, with periodic wrap in x.
+    let ends: &[usize] = if nx == 1 { &[0] } else { &[0, nx - 1] };
+    for &i in ends {
+        let mut f: [f64; 9] = std::array::from_fn(|q| src[base[q] + wrap(i, CX[q], nx)]);
+        let (fx, fy) = force_at(i);
+        op.collide::<FORCED>(&mut f, fx, fy);
+        for q in 0..9 {
+            d[q][i] = f[q];
+        }
+    }
+    // Cells next to walls, solids and open edges: recompute with their link rules.
+    let (lo, hi) = (links.row_start[j] as usize, links.row_start[j + 1] as usize);
+    for &(cell, code) in &links.fixups[lo..hi] {
+        let cell = cell as usize;
+        let i = cell - j * nx;
+        if code & SOLID != 0 {
+            for q in 0..9 {
+                d[q][i] = src[q * n + cell];
+            }
+            continue;
+        }
+        let mut f = links.pulled(src, i, j, code);
+        let (fx, fy) = force_at(i);
+        op.collide::<FORCED>(&mut f, fx, fy);
+        for q in 0..9 {
+            d[q][i] = f[q];
+        }
+    }
+}

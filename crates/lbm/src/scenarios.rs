@@ -1,0 +1,2 @@
+//! Reusable set-ups (lbmpy's `scenarios`): the validation suite, the tests and the benchmarks
+//! build their lattices here.
