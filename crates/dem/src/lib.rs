@@ -1,6 +1,67 @@
-//! Discrete element method for disks (being written; see issue 4).
+//! Discrete element method for disks: frictional contacts, strain-softening bonds, cell lists.
 //!
-//! - [`force`]: the shared force vocabulary ([`force::BodyView`], [`force::Loads`],
-//!   [`force::ForceSource`]), used by grains here and by bubbles in `ebullition-bubble`.
+//! The sediment skeleton of the ebullition model (PHYSICS.md §3): sand grains that a bubble
+//! pushes aside and bonded silt that fractures. Independent of the other crates.
+//!
+//! # Units and the out-of-plane convention
+//!
+//! SI throughout (m, s, kg, N). A particle is a **disk of thickness b** (default 1 m): mass
+//! m = ρπR²b, inertia I = ½mR², and all forces, stiffnesses and strengths are per disk of
+//! thickness b, so the paper's numbers (5 N bond strengths, k_n = 5e7 N/m) are used as printed.
+//!
+//! # Module map
+//!
+//! - [`force`]: the shared force vocabulary — [`BodyView`], [`Loads`], [`ForceSource`] and
+//!   simple sources ([`GravityBuoyancy`], [`ConstantForce`]); bubbles use it too.
+//! - [`particles`]: the disks in structure-of-arrays ([`Particles`]).
+//! - [`wall`]: straight walls and the axis-aligned box ([`Wall`]).
+//! - [`contact`]: the unbonded law, [`contact::linear_spring_dashpot`] (Cundall–Strack).
+//! - [`bond`]: the strain-softening bond, [`bond::strain_softening`].
+//! - [`neighbour`]: the cell list behind the Verlet list.
+//! - [`system`]: configuration, checks, critical step, velocity-Verlet integrator and
+//!   sub-cycling ([`Dem`]).
+//! - [`packing`]: seeded packing generation, deposition under gravity, the paper's sand and
+//!   silt skeletons and the benchmark bed.
+//! - [`scenarios`]: the validation set-ups (restitution, incline, bonds, cantilever, …) as
+//!   library functions shared by tests, benches and the CLI.
+//!
+//! # Quick start
+//!
+//! ```
+//! use ebullition_dem::{BondCreation, Dem, DemConfig, Domain, GravityBuoyancy, Particles, Wall};
+//! use glam::DVec2;
+//!
+//! // A 2 mm quartz disk dropped onto the floor of a 2 cm box in water.
+//! let (min, max) = (DVec2::ZERO, DVec2::splat(0.02));
+//! let mut disks = Particles::new(1.0);
+//! disks.push_disk(DVec2::new(0.01, 0.005), 2e-3, 2650.0);
+//! let mut config = DemConfig::new(Domain::new(min, max));
+//! config.contact.normal_stiffness_n_per_m = 1e6;
+//! let mut dem = Dem::new(config, disks, Wall::axis_aligned_box(min, max).to_vec(), BondCreation::None)?;
+//! let mut gravity = GravityBuoyancy::default();
+//! for _ in 0..20_000 {
+//!     dem.step(&mut gravity)?;
+//! }
+//! let y = dem.particles().position[0].y;
+//! assert!((y - 2e-3).abs() < 2e-5, "resting on the floor: y = {y}");
+//! # Ok::<(), ebullition_dem::DemError>(())
+//! ```
 
+pub mod bond;
+pub mod contact;
+pub mod error;
 pub mod force;
+pub mod neighbour;
+pub mod packing;
+pub mod particles;
+pub mod scenarios;
+pub mod system;
+pub mod wall;
+
+pub use bond::{Bond, BondLaw, BreakMode, Breakage, Softening};
+pub use contact::{ContactLaw, RollingResistance};
+pub use error::DemError;
+pub use force::{BodyView, ConstantForce, ForceSource, GravityBuoyancy, Loads, Volume};
+pub use particles::Particles;
+pub use system::{BondCreation, CriticalStep, Dem, DemConfig, Domain, TimeStep, critical_step};
+pub use wall::Wall;

@@ -1,0 +1,1 @@
+//! Validation set-ups (being written).

@@ -1,0 +1,1403 @@
+//! The DEM system: configuration, construction checks, the critical step and the integrator.
+//!
+//! # Integrator: velocity Verlet
+//!
+//! Velocity Verlet (kick–drift–kick) because it is second order, symplectic for the
+//! conservative part (the energy of elastic contacts does not drift) and needs one force
+//! evaluation per step; symplectic Euler is only first order. Per step Δt:
+//!
+//! 1. v½ = vⁿ + Δt/2 · aⁿ, xⁿ⁺¹ = xⁿ + Δt v½ (the same for ω and θ);
+//! 2. the velocity-dependent forces (dashpots, global damping) use the predicted velocity
+//!    v* = v½ + Δt/2 · aⁿ, which is second-order accurate at tⁿ⁺¹ (using v½ instead would make
+//!    every dashpot first order); the tangential springs grow by the exact drift v½ Δt;
+//! 3. aⁿ⁺¹ from all forces at xⁿ⁺¹, then vⁿ⁺¹ = v½ + Δt/2 · aⁿ⁺¹.
+//!
+//! The body equation is (m + m_a) a = F_contact + F_bond + F_sources + F_extra − c m v with
+//! c the global (mass-proportional) damping rate, and the same for rotation with I.
+//!
+//! # Critical step (PHYSICS.md §3)
+//!
+//! Δt_crit = 2/ω_max, ω_max² the largest of k_n/m*, 3k_t/m*, k_roll (1/I₁ + 1/I₂) over all
+//! pairs that can touch (bounded by the two lightest disks, or the lightest against a wall or
+//! fixed particle) and of K_n^b/m*, 3K_t^b/m*, k_r (1/I₁ + 1/I₂) over the bonds, with
+//! m* = m₁m₂/(m₁ + m₂) (added masses included). The step is C · Δt_crit with C = 0.1 by default.
+//! A fixed step above Δt_crit is refused ([`DemError::TimeStepAboveCritical`]);
+//! [`Dem::advance`] sub-cycles any outer step with stable sub-steps instead.
+//!
+//! # Sub-cycling
+//!
+//! [`Dem::advance`] evaluates the force sources once, holds them over ⌈Δt_outer/Δt⌉ equal
+//! sub-steps and recomputes contacts and bonds every sub-step; the held loads' impulse over the
+//! outer step is exactly F Δt_outer.
+//!
+//! # Neighbours and determinism
+//!
+//! A Verlet list of candidate pairs (i < j, centre distance below R_i + R_j + skin, plus every
+//! intact bond) is built from a [`CellList`] and rebuilt once a particle has moved more than half
+//! the skin. Pairs are stored per particle, sorted by partner index (the canonical order); pair
+//! forces are computed in parallel over particle ranges, each pair once, and each particle then
+//! sums its own pairs in partner order and the pairs where it is the partner in index order, so
+//! every force is bit-for-bit independent of the number of threads.
+
+use crate::bond::{Bond, BondLaw, BreakMode, Breakage};
+use crate::contact::ContactLaw;
+use crate::contact::linear_spring_dashpot::{self as lsd, History, PairLoad, Prepared};
+use crate::error::DemError;
+use crate::force::{BodyView, ForceSource, Loads};
+use crate::neighbour::CellList;
+use crate::particles::Particles;
+use crate::wall::Wall;
+use glam::DVec2;
+use rayon::prelude::*;
+
+/// The rectangle the particles live in, and which of its axes are periodic.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Domain {
+    /// Lower-left corner (m).
+    pub min: DVec2,
+    /// Upper-right corner (m).
+    pub max: DVec2,
+    /// Periodic along x. Default: `false`.
+    #[serde(default)]
+    pub periodic_x: bool,
+    /// Periodic along y. Default: `false`.
+    #[serde(default)]
+    pub periodic_y: bool,
+}
+
+impl Domain {
+    /// A non-periodic rectangle [min, max] (m).
+    pub fn new(min: DVec2, max: DVec2) -> Self {
+        Self {
+            min,
+            max,
+            periodic_x: false,
+            periodic_y: false,
+        }
+    }
+}
+
+/// How the DEM time step is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum TimeStep {
+    /// Δt = C · Δt_crit (the default, C = 0.1).
+    FractionOfCritical {
+        /// The safety factor C ∈ (0, 1].
+        fraction: f64,
+    },
+    /// A fixed step (s); refused if above the critical step.
+    Fixed {
+        /// The step (s).
+        dt_s: f64,
+    },
+}
+
+impl Default for TimeStep {
+    fn default() -> Self {
+        TimeStep::FractionOfCritical { fraction: 0.1 }
+    }
+}
+
+/// The system's settings (SI units).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DemConfig {
+    /// The domain. Required.
+    pub domain: Domain,
+    /// The unbonded contact law. Default: [`ContactLaw::default`].
+    #[serde(default)]
+    pub contact: ContactLaw,
+    /// The bond law, if bonds are used. Default: none.
+    #[serde(default)]
+    pub bond: Option<BondLaw>,
+    /// The time step. Default: 0.1 of the critical step.
+    #[serde(default)]
+    pub time_step: TimeStep,
+    /// Global mass-proportional damping rate c/m (1/s): a force −c m v and torque −c I ω.
+    /// Default: `0.0` (the paper's presets use none).
+    #[serde(default)]
+    pub global_damping_per_s: f64,
+    /// Verlet skin as a fraction of the largest radius. Default: `0.2`.
+    #[serde(default = "default_skin")]
+    pub skin_fraction: f64,
+    /// Largest initial overlap accepted, as a fraction of the smaller radius. Default: `0.01`.
+    #[serde(default = "default_overlap_tol")]
+    pub initial_overlap_tolerance: f64,
+}
+
+fn default_skin() -> f64 {
+    0.2
+}
+fn default_overlap_tol() -> f64 {
+    0.01
+}
+
+impl DemConfig {
+    /// Default settings in `domain`.
+    pub fn new(domain: Domain) -> Self {
+        Self {
+            domain,
+            contact: ContactLaw::default(),
+            bond: None,
+            time_step: TimeStep::default(),
+            global_damping_per_s: 0.0,
+            skin_fraction: default_skin(),
+            initial_overlap_tolerance: default_overlap_tol(),
+        }
+    }
+}
+
+/// How bonds are created when the system is built.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum BondCreation {
+    /// No bonds. The default.
+    #[default]
+    None,
+    /// Bond every pair whose surfaces are closer than `gap_m` (m) (the silt set-up).
+    GapTolerance {
+        /// The largest surface gap bonded (m, ≥ 0).
+        gap_m: f64,
+    },
+    /// Bond exactly these pairs.
+    Explicit {
+        /// Particle index pairs.
+        pairs: Vec<(usize, usize)>,
+    },
+}
+
+/// The critical time step and the mode that limits it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CriticalStep {
+    /// 2/ω_max (s); infinite when no contact or bond can form.
+    pub dt_s: f64,
+    /// ω_max (rad/s).
+    pub omega_max: f64,
+    /// The limiting mode: `normal`, `tangential`, `rolling`, `bond-normal`,
+    /// `bond-tangential` or `bond-rotation`.
+    pub mode: &'static str,
+}
+
+/// The critical step of PHYSICS.md §3 for these particles and laws.
+///
+/// `walls` says whether walls exist (a disk against a wall has m* = m).
+pub fn critical_step(
+    particles: &Particles,
+    contact: &ContactLaw,
+    walls: bool,
+    bond_law: Option<&BondLaw>,
+    bonds: &[Bond],
+) -> CriticalStep {
+    let m_eff = |i: usize| particles.mass[i] + particles.added_mass[i];
+    let i_eff = |i: usize| particles.inertia[i] + particles.added_inertia[i];
+    let mut best = (0.0f64, "normal");
+    let mut consider = |w2: f64, mode: &'static str| {
+        if w2 > best.0 {
+            best = (w2, mode);
+        }
+    };
+    // The two lightest movable disks bound m* of any pair; a wall or fixed particle gives m.
+    let mut light = [f64::INFINITY; 2];
+    let mut any_fixed = false;
+    let mut max_r2_over_i = 0.0f64;
+    for i in 0..particles.len() {
+        if particles.fixed[i] {
+            any_fixed = true;
+            continue;
+        }
+        let m = m_eff(i);
+        if m < light[0] {
+            light = [m, light[0]];
+        } else if m < light[1] {
+            light[1] = m;
+        }
+        max_r2_over_i = max_r2_over_i.max(particles.radius[i].powi(2) / i_eff(i));
+    }
+    let mut m_star = f64::INFINITY;
+    if light[1].is_finite() {
+        m_star = light[0] * light[1] / (light[0] + light[1]);
+    }
+    if (walls || any_fixed) && light[0].is_finite() {
+        m_star = m_star.min(light[0]);
+    }
+    if m_star.is_finite() {
+        consider(contact.normal_stiffness_n_per_m / m_star, "normal");
+        consider(
+            3.0 * contact.tangential_stiffness_n_per_m / m_star,
+            "tangential",
+        );
+        if contact.rolling_coefficient() > 0.0 {
+            // k_roll (1/I₁ + 1/I₂) ≤ k_t (R₁²/I₁ + R₂²/I₂) since R_eff ≤ R₁, R₂.
+            consider(
+                2.0 * contact.tangential_stiffness_n_per_m * max_r2_over_i,
+                "rolling",
+            );
+        }
+    }
+    if let Some(law) = bond_law {
+        for b in bonds.iter().filter(|b| !b.broken) {
+            let inv = |k: usize| {
+                if particles.fixed[k] {
+                    (0.0, 0.0)
+                } else {
+                    (1.0 / m_eff(k), 1.0 / i_eff(k))
+                }
+            };
+            let ((mi, ii), (mj, ij)) = (inv(b.i), inv(b.j));
+            if mi + mj == 0.0 {
+                continue;
+            }
+            let m_red = 1.0 / (mi + mj);
+            consider(law.normal_stiffness_n_per_m / m_red, "bond-normal");
+            consider(
+                3.0 * law.tangential_stiffness_n_per_m / m_red,
+                "bond-tangential",
+            );
+            let kr = law.rotational_stiffness(particles.radius[b.i], particles.radius[b.j]);
+            consider(kr * (ii + ij), "bond-rotation");
+        }
+    }
+    let omega = best.0.sqrt();
+    CriticalStep {
+        dt_s: if omega > 0.0 {
+            2.0 / omega
+        } else {
+            f64::INFINITY
+        },
+        omega_max: omega,
+        mode: best.1,
+    }
+}
+
+const NO_BOND: u32 = u32::MAX;
+/// Particles per task in the parallel loops (fixed, so work splitting is reproducible).
+const GRAIN: usize = 1024;
+
+#[derive(Clone, Copy, Debug, Default)]
+struct PairSlot {
+    j: u32,
+    bond: u32,
+    hist: History,
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct WallSlot {
+    wall: u32,
+    hist: History,
+}
+
+/// The per-particle data the pair loop reads, packed so that one neighbour costs one cache line.
+#[derive(Clone, Copy, Debug, Default)]
+struct Kin {
+    x: DVec2,
+    /// Velocity over the drift (v½).
+    vh: DVec2,
+    /// Predicted velocity at the force time (v*).
+    vp: DVec2,
+    /// Angular velocity over the drift.
+    wh: f64,
+    r: f64,
+    m: f64,
+    fixed: bool,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Periodic {
+    on: [bool; 2],
+    len: DVec2,
+}
+
+impl Periodic {
+    #[inline(always)]
+    fn image(&self, mut d: DVec2) -> DVec2 {
+        if self.on[0] {
+            d.x -= self.len.x * (d.x / self.len.x).round();
+        }
+        if self.on[1] {
+            d.y -= self.len.y * (d.y / self.len.y).round();
+        }
+        d
+    }
+}
+
+#[inline(always)]
+fn reduced_mass(a: &Kin, b: &Kin) -> f64 {
+    match (a.fixed, b.fixed) {
+        (false, true) => a.m,
+        (true, false) => b.m,
+        _ => a.m * b.m / (a.m + b.m),
+    }
+}
+
+/// A DEM system: particles, walls, bonds, contact state, and the integrator.
+///
+/// Build with [`Dem::new`] (which checks everything), then call [`Dem::step`] or
+/// [`Dem::advance`].
+#[derive(Clone, Debug)]
+pub struct Dem {
+    config: DemConfig,
+    prepared: Prepared,
+    particles: Particles,
+    walls: Vec<Wall>,
+    critical: CriticalStep,
+    dt: f64,
+    time: f64,
+    steps: u64,
+    periodic: Periodic,
+    skin: f64,
+    // Totals at the current time (used by the next kick).
+    force: Vec<DVec2>,
+    torque: Vec<f64>,
+    vel_pred: Vec<DVec2>,
+    angvel_pred: Vec<f64>,
+    kin: Vec<Kin>,
+    own_force: Vec<DVec2>,
+    own_torque: Vec<f64>,
+    // Verlet list.
+    cells: CellList,
+    x_ref: Vec<DVec2>,
+    nb_start: Vec<u32>,
+    nb: Vec<PairSlot>,
+    pair_load: Vec<PairLoad>,
+    rev_start: Vec<u32>,
+    rev: Vec<u32>,
+    wl_start: Vec<u32>,
+    wl: Vec<WallSlot>,
+    rebuilds: u64,
+    // Bonds.
+    bond_law: Option<BondLaw>,
+    bonds: Vec<Bond>,
+    bond_slot: Vec<u32>,
+    bond_kr: Vec<f64>,
+    breakages: Vec<Breakage>,
+    // External loads: scratch and the part included in `force`.
+    ext: Loads,
+    last_ext: Loads,
+    sources_primed: bool,
+}
+
+impl Dem {
+    /// Builds and checks a system: parameters, particles (positive radius, mass, inertia;
+    /// inside the domain; no initial overlap beyond the tolerance), bonds, and the time step.
+    pub fn new(
+        config: DemConfig,
+        particles: Particles,
+        walls: Vec<Wall>,
+        bonds: BondCreation,
+    ) -> Result<Self, DemError> {
+        config.contact.validate()?;
+        if let Some(b) = &config.bond {
+            b.validate()?;
+        }
+        particles.validate()?;
+        if !(config.global_damping_per_s >= 0.0 && config.global_damping_per_s.is_finite()) {
+            return Err(DemError::OutOfRange {
+                what: "global damping rate (1/s)",
+                value: config.global_damping_per_s,
+                lo: 0.0,
+                hi: f64::INFINITY,
+                fix: "use 0 for none",
+            });
+        }
+        lsd::positive("skin fraction", config.skin_fraction)?;
+        if !(config.initial_overlap_tolerance >= 0.0) {
+            return Err(DemError::OutOfRange {
+                what: "initial overlap tolerance",
+                value: config.initial_overlap_tolerance,
+                lo: 0.0,
+                hi: 1.0,
+                fix: "use a small fraction such as 0.01",
+            });
+        }
+        let d = config.domain;
+        if !(d.min.is_finite() && d.max.is_finite() && d.max.x > d.min.x && d.max.y > d.min.y) {
+            return Err(DemError::BadDomain {
+                reason: format!(
+                    "domain [{:?}, {:?}] is empty or not finite: give min < max on both axes",
+                    d.min, d.max
+                ),
+            });
+        }
+        let n = particles.len();
+        for i in 0..n {
+            let p = particles.position[i];
+            let inside_x = p.x >= d.min.x && (p.x <= d.max.x) && !(d.periodic_x && p.x >= d.max.x);
+            let inside_y = p.y >= d.min.y && (p.y <= d.max.y) && !(d.periodic_y && p.y >= d.max.y);
+            if !(inside_x && inside_y) {
+                return Err(DemError::OutsideDomain {
+                    index: i,
+                    x: p.x,
+                    y: p.y,
+                    min: d.min,
+                    max: d.max,
+                });
+            }
+        }
+        let r_max = particles.radius.iter().copied().fold(0.0, f64::max);
+        let skin = config.skin_fraction * r_max.max(f64::MIN_POSITIVE);
+        let range = 2.0 * r_max + skin;
+        let size = d.max - d.min;
+        for (axis, on, len) in [("x", d.periodic_x, size.x), ("y", d.periodic_y, size.y)] {
+            if on && len < 3.0 * range {
+                return Err(DemError::BadDomain {
+                    reason: format!(
+                        "periodic along {axis} with length {len:.3e} m, less than 3 interaction ranges ({:.3e} m): widen the domain",
+                        3.0 * range
+                    ),
+                });
+            }
+        }
+        let periodic = Periodic {
+            on: [d.periodic_x, d.periodic_y],
+            len: size,
+        };
+
+        // Bonds.
+        let mut bond_list = Vec::new();
+        let mut pairs: Vec<(usize, usize)> = match &bonds {
+            BondCreation::None => Vec::new(),
+            BondCreation::Explicit { pairs } => pairs.clone(),
+            BondCreation::GapTolerance { gap_m } => {
+                if !(*gap_m >= 0.0 && gap_m.is_finite()) {
+                    return Err(DemError::OutOfRange {
+                        what: "bond gap tolerance (m)",
+                        value: *gap_m,
+                        lo: 0.0,
+                        hi: f64::INFINITY,
+                        fix: "use a small non-negative gap",
+                    });
+                }
+                let mut cl = CellList::new(
+                    d.min,
+                    d.max,
+                    (2.0 * r_max + gap_m).max(f64::MIN_POSITIVE),
+                    periodic.on,
+                );
+                cl.build(&particles.position);
+                let mut out = Vec::new();
+                for i in 0..n {
+                    cl.for_each_near(particles.position[i], |j| {
+                        if j > i {
+                            let dist = periodic
+                                .image(particles.position[j] - particles.position[i])
+                                .length();
+                            if dist < particles.radius[i] + particles.radius[j] + gap_m {
+                                out.push((i, j));
+                            }
+                        }
+                    });
+                }
+                out
+            }
+        };
+        if !pairs.is_empty() && config.bond.is_none() {
+            return Err(DemError::NoBondLaw);
+        }
+        for p in pairs.iter_mut() {
+            if p.0 == p.1 || p.0 >= n || p.1 >= n {
+                return Err(DemError::BadBond { a: p.0, b: p.1, n });
+            }
+            if p.0 > p.1 {
+                *p = (p.1, p.0);
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        for &(i, j) in &pairs {
+            let dist = periodic
+                .image(particles.position[j] - particles.position[i])
+                .length();
+            bond_list.push(Bond::new(
+                i,
+                j,
+                dist,
+                particles.angle[j] - particles.angle[i],
+            ));
+        }
+        let bond_kr = bond_list
+            .iter()
+            .map(|b| {
+                config.bond.as_ref().map_or(0.0, |l| {
+                    l.rotational_stiffness(particles.radius[b.i], particles.radius[b.j])
+                })
+            })
+            .collect();
+
+        let critical = critical_step(
+            &particles,
+            &config.contact,
+            !walls.is_empty(),
+            config.bond.as_ref(),
+            &bond_list,
+        );
+        let dt = match config.time_step {
+            TimeStep::FractionOfCritical { fraction } => {
+                if !(fraction > 0.0 && fraction <= 1.0) {
+                    return Err(DemError::OutOfRange {
+                        what: "time-step fraction C",
+                        value: fraction,
+                        lo: 0.0,
+                        hi: 1.0,
+                        fix: "use 0 < C ≤ 1 (0.1 is safe)",
+                    });
+                }
+                if !critical.dt_s.is_finite() {
+                    return Err(DemError::NonPositive {
+                        what: "critical step stiffness (no contact or bond can form)",
+                        value: 0.0,
+                        fix: "use TimeStep::Fixed when no contact can form",
+                    });
+                }
+                fraction * critical.dt_s
+            }
+            TimeStep::Fixed { dt_s } => {
+                lsd::positive("time step (s)", dt_s)?;
+                if dt_s > critical.dt_s {
+                    return Err(DemError::TimeStepAboveCritical {
+                        dt_s,
+                        critical_s: critical.dt_s,
+                        mode: critical.mode,
+                    });
+                }
+                dt_s
+            }
+        };
+
+        let mut dem = Dem {
+            prepared: Prepared::new(&config.contact),
+            bond_law: config.bond,
+            config,
+            walls,
+            critical,
+            dt,
+            time: 0.0,
+            steps: 0,
+            periodic,
+            skin,
+            force: vec![DVec2::ZERO; n],
+            torque: vec![0.0; n],
+            vel_pred: particles.velocity.clone(),
+            angvel_pred: particles.angular_velocity.clone(),
+            kin: vec![Kin::default(); n],
+            own_force: vec![DVec2::ZERO; n],
+            own_torque: vec![0.0; n],
+            cells: CellList::new(d.min, d.max, range, periodic.on),
+            x_ref: Vec::new(),
+            nb_start: vec![0; n + 1],
+            nb: Vec::new(),
+            pair_load: Vec::new(),
+            rev_start: vec![0; n + 1],
+            rev: Vec::new(),
+            wl_start: vec![0; n + 1],
+            wl: Vec::new(),
+            rebuilds: 0,
+            bond_slot: vec![NO_BOND; bond_list.len()],
+            bonds: bond_list,
+            bond_kr,
+            breakages: Vec::new(),
+            ext: Loads::new(n),
+            last_ext: Loads::new(n),
+            sources_primed: false,
+            particles,
+        };
+        dem.fill_kin_at_rest();
+        dem.rebuild();
+        dem.check_initial_overlaps()?;
+        // Forces at t = 0 (no history increment), for the first kick.
+        dem.compute_internal(0.0);
+        dem.gather_and_kick(0.0, false);
+        Ok(dem)
+    }
+
+    fn fill_kin_at_rest(&mut self) {
+        let p = &self.particles;
+        for i in 0..p.len() {
+            self.kin[i] = Kin {
+                x: p.position[i],
+                vh: p.velocity[i],
+                vp: p.velocity[i],
+                wh: p.angular_velocity[i],
+                r: p.radius[i],
+                m: p.mass[i],
+                fixed: p.fixed[i],
+            };
+            self.vel_pred[i] = p.velocity[i];
+            self.angvel_pred[i] = p.angular_velocity[i];
+        }
+    }
+
+    fn check_initial_overlaps(&self) -> Result<(), DemError> {
+        let tol = self.config.initial_overlap_tolerance;
+        let p = &self.particles;
+        for i in 0..p.len() {
+            for k in self.nb_start[i] as usize..self.nb_start[i + 1] as usize {
+                let s = self.nb[k];
+                if s.bond != NO_BOND {
+                    continue;
+                }
+                let j = s.j as usize;
+                let dist = self.periodic.image(p.position[j] - p.position[i]).length();
+                let depth = p.radius[i] + p.radius[j] - dist;
+                let allowed = tol * p.radius[i].min(p.radius[j]);
+                if depth > allowed {
+                    return Err(DemError::Overlap {
+                        a: i,
+                        b: j,
+                        depth,
+                        tolerance: allowed,
+                    });
+                }
+            }
+            for k in self.wl_start[i] as usize..self.wl_start[i + 1] as usize {
+                let w = self.wl[k].wall as usize;
+                let dist = (self.walls[w].nearest_point(p.position[i]) - p.position[i]).length();
+                let depth = p.radius[i] - dist;
+                let allowed = tol * p.radius[i];
+                if depth > allowed {
+                    return Err(DemError::WallOverlap {
+                        particle: i,
+                        wall: w,
+                        depth,
+                        tolerance: allowed,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Rebuilds the Verlet list (candidate pairs, wall candidates, reverse index), carrying the
+    /// contact history of pairs that stay candidates.
+    fn rebuild(&mut self) {
+        let n = self.particles.len();
+        self.rebuilds += 1;
+        self.cells.build(&self.particles.position);
+        // Intact bonds per lower particle, sorted by partner (bonds are sorted by (i, j)).
+        let mut bond_start = vec![0u32; n + 1];
+        for b in self.bonds.iter().filter(|b| !b.broken) {
+            bond_start[b.i + 1] += 1;
+        }
+        for i in 0..n {
+            bond_start[i + 1] += bond_start[i];
+        }
+        let intact: Vec<u32> = (0..self.bonds.len() as u32)
+            .filter(|&b| !self.bonds[b as usize].broken)
+            .collect();
+        let skin = self.skin;
+        let (cells, p, periodic, walls) =
+            (&self.cells, &self.particles, self.periodic, &self.walls);
+        let (old_start, old_nb, old_wl_start, old_wl) =
+            (&self.nb_start, &self.nb, &self.wl_start, &self.wl);
+        let bonds = &self.bonds;
+        let chunks: Vec<(Vec<u32>, Vec<PairSlot>, Vec<u32>, Vec<WallSlot>)> = (0..n
+            .div_ceil(GRAIN))
+            .into_par_iter()
+            .map(|c| {
+                let (i0, i1) = (c * GRAIN, ((c + 1) * GRAIN).min(n));
+                let mut counts = Vec::with_capacity(i1 - i0);
+                let mut slots = Vec::new();
+                let mut wcounts = Vec::with_capacity(i1 - i0);
+                let mut wslots = Vec::new();
+                let mut cand: Vec<(u32, u32)> = Vec::new();
+                for i in i0..i1 {
+                    cand.clear();
+                    let xi = p.position[i];
+                    let ri = p.radius[i];
+                    cells.for_each_near(xi, |j| {
+                        if j > i {
+                            let cut = ri + p.radius[j] + skin;
+                            if periodic.image(p.position[j] - xi).length_squared() < cut * cut {
+                                cand.push((j as u32, NO_BOND));
+                            }
+                        }
+                    });
+                    for &b in &intact[bond_start[i] as usize..bond_start[i + 1] as usize] {
+                        cand.push((bonds[b as usize].j as u32, b));
+                    }
+                    // Canonical order: by partner; a bonded entry wins over a plain duplicate.
+                    cand.sort_unstable_by_key(|&(j, b)| (j, b != NO_BOND));
+                    cand.dedup_by(|next, prev| {
+                        if next.0 == prev.0 {
+                            prev.1 = prev.1.min(next.1);
+                            true
+                        } else {
+                            false
+                        }
+                    });
+                    // Carry the history of surviving pairs (both lists sorted by partner).
+                    let old = &old_nb[old_start[i] as usize..old_start[i + 1] as usize];
+                    let mut o = 0;
+                    for &(j, b) in &cand {
+                        while o < old.len() && old[o].j < j {
+                            o += 1;
+                        }
+                        let hist = if o < old.len()
+                            && old[o].j == j
+                            && old[o].bond == NO_BOND
+                            && b == NO_BOND
+                        {
+                            old[o].hist
+                        } else {
+                            History::default()
+                        };
+                        slots.push(PairSlot { j, bond: b, hist });
+                    }
+                    counts.push(cand.len() as u32);
+                    // Walls.
+                    let oldw = &old_wl[old_wl_start[i] as usize..old_wl_start[i + 1] as usize];
+                    let mut nw = 0;
+                    for (w, wall) in walls.iter().enumerate() {
+                        let dist2 = (wall.nearest_point(xi) - xi).length_squared();
+                        if dist2 < (ri + skin) * (ri + skin) {
+                            let hist = oldw
+                                .iter()
+                                .find(|s| s.wall as usize == w)
+                                .map_or(History::default(), |s| s.hist);
+                            wslots.push(WallSlot {
+                                wall: w as u32,
+                                hist,
+                            });
+                            nw += 1;
+                        }
+                    }
+                    wcounts.push(nw);
+                }
+                (counts, slots, wcounts, wslots)
+            })
+            .collect();
+        let mut nb = Vec::with_capacity(self.nb.len());
+        let mut wl = Vec::with_capacity(self.wl.len());
+        let mut i = 0;
+        self.nb_start[0] = 0;
+        self.wl_start[0] = 0;
+        for (counts, slots, wcounts, wslots) in chunks {
+            for (c, w) in counts.into_iter().zip(wcounts) {
+                self.nb_start[i + 1] = self.nb_start[i] + c;
+                self.wl_start[i + 1] = self.wl_start[i] + w;
+                i += 1;
+            }
+            nb.extend(slots);
+            wl.extend(wslots);
+        }
+        self.nb = nb;
+        self.wl = wl;
+        self.pair_load.clear();
+        self.pair_load.resize(self.nb.len(), PairLoad::default());
+        // Reverse index: for each particle, the pairs where it is the partner, in pair order.
+        self.rev_start.fill(0);
+        for s in &self.nb {
+            self.rev_start[s.j as usize + 1] += 1;
+        }
+        for i in 0..n {
+            self.rev_start[i + 1] += self.rev_start[i];
+        }
+        self.rev.clear();
+        self.rev.resize(self.nb.len(), 0);
+        let mut next: Vec<u32> = self.rev_start[..n].to_vec();
+        for (k, s) in self.nb.iter().enumerate() {
+            let slot = &mut next[s.j as usize];
+            self.rev[*slot as usize] = k as u32;
+            *slot += 1;
+        }
+        self.bond_slot.fill(NO_BOND);
+        for (k, s) in self.nb.iter().enumerate() {
+            if s.bond != NO_BOND {
+                self.bond_slot[s.bond as usize] = k as u32;
+            }
+        }
+        self.x_ref.clone_from(&self.particles.position);
+    }
+
+    /// Pair, wall and bond forces at the current positions into `own_force`/`own_torque`
+    /// (and `pair_load`), growing the springs by the drift over `dt`.
+    fn compute_internal(&mut self, dt: f64) {
+        let ctx = PairCtx {
+            kin: &self.kin,
+            p: self.prepared,
+            dt,
+            periodic: self.periodic,
+            walls: &self.walls,
+            nb_start: &self.nb_start,
+            wl_start: &self.wl_start,
+        };
+        let n = self.kin.len();
+        pair_range(
+            &ctx,
+            0,
+            n,
+            &mut self.nb,
+            &mut self.pair_load,
+            &mut self.own_force,
+            &mut self.own_torque,
+            &mut self.wl,
+        );
+        self.compute_bonds(dt);
+    }
+
+    fn compute_bonds(&mut self, dt: f64) {
+        let Some(law) = self.bond_law else { return };
+        for b in 0..self.bonds.len() {
+            let bond = &mut self.bonds[b];
+            if bond.broken {
+                continue;
+            }
+            let (i, j) = (bond.i, bond.j);
+            let (ki, kj) = (self.kin[i], self.kin[j]);
+            let d = self.periodic.image(kj.x - ki.x);
+            let dist = d.length();
+            let nrm = d / dist;
+            let t = nrm.perp();
+            let delta = bond.rest_distance_m - dist;
+            let li = ki.r * dist / (ki.r + kj.r);
+            let lj = dist - li;
+            let mut broke = None;
+            let mut min_overlap = bond.min_overlap_m;
+            let fn_ = law.normal_force(delta, &mut min_overlap);
+            let vt = (kj.vh - ki.vh).dot(t) - (ki.wh * li + kj.wh * lj);
+            let xi = bond.tangential_m + vt * dt;
+            let ft = law.tangential_stiffness_n_per_m * xi;
+            match fn_ {
+                None => broke = Some(BreakMode::Tension),
+                Some(f) => {
+                    if ft.abs() > law.shear_strength_n + law.friction * f.max(0.0) {
+                        broke = Some(BreakMode::Shear);
+                    }
+                }
+            }
+            if let Some(mode) = broke {
+                bond.broken = true;
+                bond.normal_force_n = 0.0;
+                bond.tangential_force_n = 0.0;
+                self.breakages.push(Breakage {
+                    time_s: self.time + dt,
+                    particles: (i, j),
+                    position: ki.x + li * nrm,
+                    mode,
+                });
+                let slot = self.bond_slot[b];
+                if slot != NO_BOND {
+                    self.nb[slot as usize].bond = NO_BOND;
+                    self.nb[slot as usize].hist = History::default();
+                }
+                continue;
+            }
+            let f = fn_.unwrap_or(0.0);
+            bond.min_overlap_m = min_overlap;
+            bond.tangential_m = xi;
+            bond.normal_force_n = f;
+            bond.tangential_force_n = ft;
+            let rot = (self.particles.angle[j] - self.particles.angle[i]) - bond.rest_rotation_rad;
+            let tr = self.bond_kr[b] * rot;
+            let force = -f * nrm + ft * t;
+            self.own_force[i] += force;
+            self.own_force[j] -= force;
+            self.own_torque[i] += li * ft + tr;
+            self.own_torque[j] += lj * ft - tr;
+        }
+    }
+
+    /// Sums each particle's loads (own pairs, reverse pairs, external, extra, damping), stores
+    /// them and, when `kick` is set, applies the closing half kick over `dt`.
+    fn gather_and_kick(&mut self, dt: f64, kick: bool) {
+        let alpha = self.config.global_damping_per_s;
+        let (rev_start, rev, pair_load) = (&self.rev_start, &self.rev, &self.pair_load);
+        let (own_f, own_t) = (&self.own_force, &self.own_torque);
+        let ext = &self.ext;
+        let p = &mut self.particles;
+        let (vp, wp) = (&self.vel_pred, &self.angvel_pred);
+        let (mass, inertia, am, ai) = (&p.mass, &p.inertia, &p.added_mass, &p.added_inertia);
+        let (xf, xt, fixed) = (&p.extra_force, &p.extra_torque, &p.fixed);
+        self.force
+            .par_chunks_mut(GRAIN)
+            .zip(self.torque.par_chunks_mut(GRAIN))
+            .zip(p.velocity.par_chunks_mut(GRAIN))
+            .zip(p.angular_velocity.par_chunks_mut(GRAIN))
+            .enumerate()
+            .for_each(|(c, (((fs, ts), vs), ws))| {
+                let base = c * GRAIN;
+                for (o, (((f_out, t_out), v), w)) in fs
+                    .iter_mut()
+                    .zip(ts.iter_mut())
+                    .zip(vs.iter_mut())
+                    .zip(ws.iter_mut())
+                    .enumerate()
+                {
+                    let i = base + o;
+                    let mut f = own_f[i];
+                    let mut t = own_t[i];
+                    for &k in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
+                        let l = &pair_load[k as usize];
+                        f -= l.force;
+                        t += l.torque_2;
+                    }
+                    f += ext.force[i] + xf[i] - alpha * mass[i] * vp[i];
+                    t += ext.torque[i] + xt[i] - alpha * inertia[i] * wp[i];
+                    *f_out = f;
+                    *t_out = t;
+                    if kick && !fixed[i] {
+                        *v += f * (0.5 * dt / (mass[i] + am[i]));
+                        *w += t * (0.5 * dt / (inertia[i] + ai[i]));
+                    }
+                }
+            });
+    }
+
+    /// First half kick and drift; fills the hot-loop mirror and the predicted velocities.
+    /// Returns the largest displacement since the last rebuild, or the first non-finite particle.
+    fn kick_drift(&mut self, dt: f64) -> Result<f64, usize> {
+        let p = &mut self.particles;
+        let (force, torque) = (&self.force, &self.torque);
+        let (mass, inertia, am, ai, radius, fixed) = (
+            &p.mass,
+            &p.inertia,
+            &p.added_mass,
+            &p.added_inertia,
+            &p.radius,
+            &p.fixed,
+        );
+        let (min, max) = (self.config.domain.min, self.config.domain.max);
+        let periodic = self.periodic;
+        let x_ref = &self.x_ref;
+        let result = p
+            .position
+            .par_chunks_mut(GRAIN)
+            .zip(p.velocity.par_chunks_mut(GRAIN))
+            .zip(p.angle.par_chunks_mut(GRAIN))
+            .zip(p.angular_velocity.par_chunks_mut(GRAIN))
+            .zip(self.vel_pred.par_chunks_mut(GRAIN))
+            .zip(self.angvel_pred.par_chunks_mut(GRAIN))
+            .zip(self.kin.par_chunks_mut(GRAIN))
+            .enumerate()
+            .map(|(c, ((((((xs, vs), ths), ws), vps), wps), ks))| {
+                let base = c * GRAIN;
+                let mut worst = 0.0f64;
+                let mut bad = usize::MAX;
+                for o in 0..xs.len() {
+                    let i = base + o;
+                    let (mut v, mut w) = (vs[o], ws[o]);
+                    let (mut vpred, mut wpred) = (v, w);
+                    if !fixed[i] {
+                        let a = force[i] / (mass[i] + am[i]);
+                        let alpha = torque[i] / (inertia[i] + ai[i]);
+                        v += 0.5 * dt * a;
+                        w += 0.5 * dt * alpha;
+                        vpred = v + 0.5 * dt * a;
+                        wpred = w + 0.5 * dt * alpha;
+                    }
+                    let mut x = xs[o] + dt * v;
+                    if periodic.on[0] {
+                        if x.x < min.x {
+                            x.x += periodic.len.x;
+                        } else if x.x >= max.x {
+                            x.x -= periodic.len.x;
+                        }
+                    }
+                    if periodic.on[1] {
+                        if x.y < min.y {
+                            x.y += periodic.len.y;
+                        } else if x.y >= max.y {
+                            x.y -= periodic.len.y;
+                        }
+                    }
+                    xs[o] = x;
+                    vs[o] = v;
+                    ws[o] = w;
+                    ths[o] += dt * w;
+                    vps[o] = vpred;
+                    wps[o] = wpred;
+                    ks[o] = Kin {
+                        x,
+                        vh: v,
+                        vp: vpred,
+                        wh: w,
+                        r: radius[i],
+                        m: mass[i],
+                        fixed: fixed[i],
+                    };
+                    let disp = periodic.image(x - x_ref[i]).length_squared();
+                    if !(disp.is_finite() && v.is_finite() && w.is_finite()) && bad == usize::MAX {
+                        bad = i;
+                    }
+                    worst = worst.max(disp);
+                }
+                (worst, bad)
+            })
+            .reduce(|| (0.0, usize::MAX), |a, b| (a.0.max(b.0), a.1.min(b.1)));
+        if result.1 != usize::MAX {
+            Err(result.1)
+        } else {
+            Ok(result.0.sqrt())
+        }
+    }
+
+    fn advance_one(
+        &mut self,
+        dt: f64,
+        sources: Option<&mut dyn FnMut(f64, &BodyView<'_>, &mut Loads)>,
+    ) -> Result<(), DemError> {
+        let disp = self.kick_drift(dt).map_err(|particle| DemError::Diverged {
+            step: self.steps + 1,
+            time_s: self.time + dt,
+            particle,
+        })?;
+        if disp > 0.5 * self.skin {
+            self.rebuild();
+        }
+        self.compute_internal(dt);
+        if let Some(f) = sources {
+            self.ext.clear();
+            let view = BodyView::new(
+                &self.particles.position,
+                &self.vel_pred,
+                &self.angvel_pred,
+                &self.particles.radius,
+                &self.particles.mass,
+            );
+            f(self.time + dt, &view, &mut self.ext);
+        }
+        self.gather_and_kick(dt, true);
+        self.time += dt;
+        self.steps += 1;
+        Ok(())
+    }
+
+    /// Replaces the external part of the stored forces by `self.ext` (what the next kick uses).
+    fn swap_in_ext(&mut self) {
+        for i in 0..self.force.len() {
+            self.force[i] += self.ext.force[i] - self.last_ext.force[i];
+            self.torque[i] += self.ext.torque[i] - self.last_ext.torque[i];
+        }
+        self.last_ext.clone_from(&self.ext);
+    }
+
+    /// One step of Δt ([`Dem::dt_s`]) with `sources` evaluated at the new positions every step.
+    ///
+    /// Fails only if the state becomes non-finite ([`DemError::Diverged`]).
+    pub fn step(&mut self, sources: &mut impl ForceSource) -> Result<(), DemError> {
+        if !self.sources_primed {
+            self.eval_sources_now(sources);
+            self.swap_in_ext();
+            self.sources_primed = true;
+        }
+        let dt = self.dt;
+        let mut f =
+            |t: f64, view: &BodyView<'_>, loads: &mut Loads| sources.accumulate(t, view, loads);
+        self.advance_one(dt, Some(&mut f))?;
+        std::mem::swap(&mut self.ext, &mut self.last_ext);
+        Ok(())
+    }
+
+    fn eval_sources_now(&mut self, sources: &mut impl ForceSource) {
+        self.ext.clear();
+        let view = BodyView::new(
+            &self.particles.position,
+            &self.particles.velocity,
+            &self.particles.angular_velocity,
+            &self.particles.radius,
+            &self.particles.mass,
+        );
+        sources.accumulate(self.time, &view, &mut self.ext);
+    }
+
+    /// Advances by an outer step `dt_outer` (s) with ⌈dt_outer/Δt⌉ equal stable sub-steps,
+    /// `sources` evaluated once at the start and held over all of them (PHYSICS.md §3: the
+    /// hydrodynamic force of one fluid step). Contacts and bonds are recomputed every sub-step.
+    /// Returns the number of sub-steps.
+    pub fn advance(
+        &mut self,
+        dt_outer: f64,
+        sources: &mut impl ForceSource,
+    ) -> Result<usize, DemError> {
+        lsd::positive("outer step (s)", dt_outer)?;
+        let n_sub = ((dt_outer / self.dt) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+        let dt = dt_outer / n_sub as f64;
+        self.eval_sources_now(sources);
+        self.swap_in_ext();
+        self.sources_primed = true;
+        for _ in 0..n_sub {
+            self.advance_one(dt, None)?;
+        }
+        Ok(n_sub)
+    }
+
+    /// The time step Δt (s).
+    pub fn dt_s(&self) -> f64 {
+        self.dt
+    }
+
+    /// The critical step and its limiting mode.
+    pub fn critical_step(&self) -> CriticalStep {
+        self.critical
+    }
+
+    /// The simulated time (s).
+    pub fn time_s(&self) -> f64 {
+        self.time
+    }
+
+    /// The number of steps (sub-steps) taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// How often the Verlet list was rebuilt.
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &DemConfig {
+        &self.config
+    }
+
+    /// The particles.
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// The particles, mutably: velocities, extra forces, added masses and fixed flags may be
+    /// changed between steps (positions too: the neighbour list notices). Do not add or remove
+    /// particles (build a new system), and do not lower masses below what the time step was
+    /// chosen for.
+    pub fn particles_mut(&mut self) -> &mut Particles {
+        &mut self.particles
+    }
+
+    /// The walls.
+    pub fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+
+    /// The bonds (broken ones included, flagged).
+    pub fn bonds(&self) -> &[Bond] {
+        &self.bonds
+    }
+
+    /// Every bond breakage so far, in order.
+    pub fn breakages(&self) -> &[Breakage] {
+        &self.breakages
+    }
+
+    /// Total force on each particle at the current time (N), all contributions included.
+    pub fn forces(&self) -> &[DVec2] {
+        &self.force
+    }
+
+    /// Total torque on each particle at the current time (N·m).
+    pub fn torques(&self) -> &[f64] {
+        &self.torque
+    }
+
+    /// The number of touching unbonded pairs (overlap ≥ 0), wall contacts excluded.
+    pub fn contact_count(&self) -> usize {
+        let p = &self.particles;
+        let mut count = 0;
+        for i in 0..p.len() {
+            for s in &self.nb[self.nb_start[i] as usize..self.nb_start[i + 1] as usize] {
+                let j = s.j as usize;
+                let dist = self.periodic.image(p.position[j] - p.position[i]).length();
+                if s.bond == NO_BOND && dist <= p.radius[i] + p.radius[j] {
+                    count += 1;
+                }
+            }
+        }
+        count
+    }
+
+    /// The largest overlap of an unbonded pair or wall contact as a fraction of the smaller
+    /// radius.
+    pub fn max_overlap_ratio(&self) -> f64 {
+        let p = &self.particles;
+        let mut worst = 0.0f64;
+        for i in 0..p.len() {
+            for s in &self.nb[self.nb_start[i] as usize..self.nb_start[i + 1] as usize] {
+                let j = s.j as usize;
+                let dist = self.periodic.image(p.position[j] - p.position[i]).length();
+                if s.bond == NO_BOND {
+                    worst = worst
+                        .max((p.radius[i] + p.radius[j] - dist) / p.radius[i].min(p.radius[j]));
+                }
+            }
+            for s in &self.wl[self.wl_start[i] as usize..self.wl_start[i + 1] as usize] {
+                let d = (self.walls[s.wall as usize].nearest_point(p.position[i]) - p.position[i])
+                    .length();
+                worst = worst.max((p.radius[i] - d) / p.radius[i]);
+            }
+        }
+        worst
+    }
+
+    /// Elastic energy stored in contacts and bonds at the current positions (J): ½k_nδ² of
+    /// touching pairs and walls, ½ξ²k_t and the rolling spring, and for bonds ½K_n^b δ² (the
+    /// secant ½Fδ once softened), ½K_t^b ξ², ½k_r Δθ².
+    pub fn elastic_energy(&self) -> f64 {
+        let p = &self.particles;
+        let pr = &self.prepared;
+        let mut e = 0.0;
+        let spring = |delta: f64, h: &History, r_eff: f64| {
+            let mut e = 0.5 * pr.kn * delta * delta + 0.5 * pr.kt * h.tangential_m.powi(2);
+            if pr.mu_roll > 0.0 {
+                e += 0.5 * pr.kt * r_eff * r_eff * h.rolling_rad.powi(2);
+            }
+            e
+        };
+        for i in 0..p.len() {
+            for s in &self.nb[self.nb_start[i] as usize..self.nb_start[i + 1] as usize] {
+                let j = s.j as usize;
+                let dist = self.periodic.image(p.position[j] - p.position[i]).length();
+                let delta = p.radius[i] + p.radius[j] - dist;
+                if s.bond == NO_BOND && delta >= 0.0 {
+                    let r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+                    e += spring(delta, &s.hist, r_eff);
+                }
+            }
+            for s in &self.wl[self.wl_start[i] as usize..self.wl_start[i + 1] as usize] {
+                let d = (self.walls[s.wall as usize].nearest_point(p.position[i]) - p.position[i])
+                    .length();
+                let delta = p.radius[i] - d;
+                if delta >= 0.0 {
+                    e += spring(delta, &s.hist, p.radius[i]);
+                }
+            }
+        }
+        if let Some(law) = &self.bond_law {
+            for (b, bond) in self.bonds.iter().enumerate().filter(|(_, b)| !b.broken) {
+                let dist = self
+                    .periodic
+                    .image(p.position[bond.j] - p.position[bond.i])
+                    .length();
+                let delta = bond.rest_distance_m - dist;
+                e += 0.5 * bond.normal_force_n * delta;
+                e += 0.5 * law.tangential_stiffness_n_per_m * bond.tangential_m.powi(2);
+                let rot = p.angle[bond.j] - p.angle[bond.i] - bond.rest_rotation_rad;
+                e += 0.5 * self.bond_kr[b] * rot * rot;
+            }
+        }
+        e
+    }
+}
+
+struct PairCtx<'a> {
+    kin: &'a [Kin],
+    p: Prepared,
+    dt: f64,
+    periodic: Periodic,
+    walls: &'a [Wall],
+    nb_start: &'a [u32],
+    wl_start: &'a [u32],
+}
+
+/// Pair and wall forces of particles `i0..i1`; the slices start at those particles' first
+/// pair, wall slot and particle. Splits in halves with `rayon::join` down to [`GRAIN`].
+#[allow(clippy::too_many_arguments)] // the disjoint output slices are split together
+fn pair_range(
+    ctx: &PairCtx<'_>,
+    i0: usize,
+    i1: usize,
+    nb: &mut [PairSlot],
+    loads: &mut [PairLoad],
+    own_f: &mut [DVec2],
+    own_t: &mut [f64],
+    wl: &mut [WallSlot],
+) {
+    if i1 - i0 > GRAIN {
+        let mid = i0 + (i1 - i0) / 2;
+        let kp = (ctx.nb_start[mid] - ctx.nb_start[i0]) as usize;
+        let kw = (ctx.wl_start[mid] - ctx.wl_start[i0]) as usize;
+        let (nb_a, nb_b) = nb.split_at_mut(kp);
+        let (ld_a, ld_b) = loads.split_at_mut(kp);
+        let (of_a, of_b) = own_f.split_at_mut(mid - i0);
+        let (ot_a, ot_b) = own_t.split_at_mut(mid - i0);
+        let (wl_a, wl_b) = wl.split_at_mut(kw);
+        rayon::join(
+            || pair_range(ctx, i0, mid, nb_a, ld_a, of_a, ot_a, wl_a),
+            || pair_range(ctx, mid, i1, nb_b, ld_b, of_b, ot_b, wl_b),
+        );
+        return;
+    }
+    let base = ctx.nb_start[i0] as usize;
+    let wbase = ctx.wl_start[i0] as usize;
+    let kin = ctx.kin;
+    let (dt, p) = (ctx.dt, &ctx.p);
+    for (o, (of, ot)) in own_f.iter_mut().zip(own_t.iter_mut()).enumerate() {
+        let i = i0 + o;
+        let a = kin[i];
+        let mut f = DVec2::ZERO;
+        let mut tq = 0.0;
+        let (s, e) = (
+            ctx.nb_start[i] as usize - base,
+            ctx.nb_start[i + 1] as usize - base,
+        );
+        for (slot, load) in nb[s..e].iter_mut().zip(loads[s..e].iter_mut()) {
+            if slot.bond != NO_BOND {
+                *load = PairLoad::default();
+                continue;
+            }
+            let b = &kin[slot.j as usize];
+            let d = ctx.periodic.image(b.x - a.x);
+            let dist2 = d.length_squared();
+            let rs = a.r + b.r;
+            if dist2 > rs * rs {
+                slot.hist = History::default();
+                *load = PairLoad::default();
+                continue;
+            }
+            let dist = dist2.sqrt();
+            let n = d / dist;
+            let delta = rs - dist;
+            let l = lsd::evaluate(
+                p,
+                &mut slot.hist,
+                n,
+                delta,
+                a.r - 0.5 * delta,
+                b.r - 0.5 * delta,
+                reduced_mass(&a, b),
+                a.r * b.r / rs,
+                dt,
+                b.vh - a.vh,
+                (a.wh, b.wh),
+                b.vp - a.vp,
+            );
+            f += l.force;
+            tq += l.torque_1;
+            *load = l;
+        }
+        let (s, e) = (
+            ctx.wl_start[i] as usize - wbase,
+            ctx.wl_start[i + 1] as usize - wbase,
+        );
+        for slot in wl[s..e].iter_mut() {
+            let q = ctx.walls[slot.wall as usize].nearest_point(a.x);
+            let d = q - a.x;
+            let dist2 = d.length_squared();
+            if dist2 > a.r * a.r {
+                slot.hist = History::default();
+                continue;
+            }
+            let dist = dist2.sqrt();
+            let n = d / dist;
+            let delta = a.r - dist;
+            let l = lsd::evaluate(
+                p,
+                &mut slot.hist,
+                n,
+                delta,
+                a.r - delta,
+                0.0,
+                a.m,
+                a.r,
+                dt,
+                -a.vh,
+                (a.wh, 0.0),
+                -a.vp,
+            );
+            f += l.force;
+            tq += l.torque_1;
+        }
+        *of = f;
+        *ot = tq;
+    }
+}
