@@ -399,18 +399,26 @@ impl Bubbles {
     }
 
     /// Mutable access to the kinematic state, for the integrator.
-    pub(crate) fn kinematics_mut(
-        &mut self,
-    ) -> (&mut [DVec2], &mut [DVec2], &mut [f64], &[f64], &[f64], &[Drive]) {
-        (
-            &mut self.position,
-            &mut self.velocity,
-            &mut self.angular_velocity,
-            &self.radius,
-            &self.mass,
-            &self.drive,
-        )
+    pub(crate) fn kinematics_mut(&mut self) -> KinematicsMut<'_> {
+        KinematicsMut {
+            position: &mut self.position,
+            velocity: &mut self.velocity,
+            angular_velocity: &mut self.angular_velocity,
+            radius: &self.radius,
+            mass: &self.mass,
+            drive: &self.drive,
+        }
     }
+}
+
+/// The integrator's borrow of a [`Bubbles`]: the kinematics to advance, the rest read-only.
+pub(crate) struct KinematicsMut<'a> {
+    pub(crate) position: &'a mut [DVec2],
+    pub(crate) velocity: &'a mut [DVec2],
+    pub(crate) angular_velocity: &'a mut [f64],
+    pub(crate) radius: &'a [f64],
+    pub(crate) mass: &'a [f64],
+    pub(crate) drive: &'a [Drive],
 }
 
 #[cfg(test)]
@@ -465,7 +473,10 @@ mod tests {
         };
         let b = Bubbles::new(Volume::default(), &water(), &[spec], &mut w).unwrap();
         assert_eq!(b.len(), 1);
-        assert!(matches!(w[..], [BubbleWarning::DenserThanFluid { index: 0, .. }]));
+        assert!(matches!(
+            w[..],
+            [BubbleWarning::DenserThanFluid { index: 0, .. }]
+        ));
         assert!(w[0].to_string().contains("sink"));
     }
 

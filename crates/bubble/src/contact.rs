@@ -302,10 +302,12 @@ impl ForceSource for OnGrains<'_> {
         let b = &self.bubbles;
         for i in 0..b.len() {
             for j in 0..grains.len() {
-                if let Some(p) =
-                    self.law
-                        .pair(b.position[i], b.radius[i], grains.position[j], grains.radius[j])
-                {
+                if let Some(p) = self.law.pair(
+                    b.position[i],
+                    b.radius[i],
+                    grains.position[j],
+                    grains.radius[j],
+                ) {
                     loads.add(j, -p.on_bubble, 0.0);
                 }
             }
@@ -427,12 +429,19 @@ mod tests {
             Volume::default(),
         )
         .unwrap();
-        let p = lap.pair(DVec2::new(0.0, 1.9e-3), 1e-3, DVec2::ZERO, 1e-3).unwrap();
-        assert!(p.on_bubble.y > 0.0 && p.on_bubble.x == 0.0);
-        let lin = GrainInteraction::new(&GrainInteractionConfig::default(), Volume::default())
+        let p = lap
+            .pair(DVec2::new(0.0, 1.9e-3), 1e-3, DVec2::ZERO, 1e-3)
             .unwrap();
-        let p = lin.pair(DVec2::new(1.9e-3, 0.0), 1e-3, DVec2::ZERO, 1e-3).unwrap();
+        assert!(p.on_bubble.y > 0.0 && p.on_bubble.x == 0.0);
+        let lin =
+            GrainInteraction::new(&GrainInteractionConfig::default(), Volume::default()).unwrap();
+        let p = lin
+            .pair(DVec2::new(1.9e-3, 0.0), 1e-3, DVec2::ZERO, 1e-3)
+            .unwrap();
         assert!((p.on_bubble.x - 0.1 * 5e7 * 1e-4).abs() < 1e-9);
-        assert!(lin.pair(DVec2::new(2.1e-3, 0.0), 1e-3, DVec2::ZERO, 1e-3).is_none());
+        assert!(
+            lin.pair(DVec2::new(2.1e-3, 0.0), 1e-3, DVec2::ZERO, 1e-3)
+                .is_none()
+        );
     }
 }

@@ -127,13 +127,7 @@ impl Integrator {
     ///
     /// # Panics
     /// If `bubbles` does not have [`Integrator::len`] bubbles (a programming error).
-    pub fn step(
-        &mut self,
-        bubbles: &mut Bubbles,
-        t: f64,
-        dt: f64,
-        sources: &mut impl ForceSource,
-    ) {
+    pub fn step(&mut self, bubbles: &mut Bubbles, t: f64, dt: f64, sources: &mut impl ForceSource) {
         assert_eq!(
             bubbles.len(),
             self.len(),
@@ -144,7 +138,15 @@ impl Integrator {
         self.loads.clear();
         sources.accumulate(t, &bubbles.view(), &mut self.loads);
         let k_inertia = inertia_factor(bubbles.volume());
-        let (x, v, w, r, m, drive) = bubbles.kinematics_mut();
+        let k = bubbles.kinematics_mut();
+        let (x, v, w, r, m, drive) = (
+            k.position,
+            k.velocity,
+            k.angular_velocity,
+            k.radius,
+            k.mass,
+            k.drive,
+        );
         for i in 0..x.len() {
             let force = self.loads.force[i] + self.extra.force[i];
             let mut a = force / (m[i] + self.added_mass[i]);

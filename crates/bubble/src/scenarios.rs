@@ -51,7 +51,12 @@ pub fn growth_along_path(
     let h = hydro.config().top_height;
     let (y_lo, y_hi) = (0.05 * h, 0.95 * h);
     let start = DVec2::new(0.5 * h, y_lo);
-    let mut bubbles = Bubbles::new(volume, &hydro, &[BubbleSpec::new(start, r0)], &mut Vec::new())?;
+    let mut bubbles = Bubbles::new(
+        volume,
+        &hydro,
+        &[BubbleSpec::new(start, r0)],
+        &mut Vec::new(),
+    )?;
     let (p0, v0) = (hydro.pressure(start.y), volume.of_radius(r0));
     let n = dimension(volume);
     let steps = steps.max(1);
@@ -132,13 +137,12 @@ pub fn capillary_curve(
         },
         volume,
     )?;
-    let d = distance_at_angle(r_grain, r_bubble, 0.5 * theta).ok_or(
-        BubbleError::InvalidParameter {
+    let d =
+        distance_at_angle(r_grain, r_bubble, 0.5 * theta).ok_or(BubbleError::InvalidParameter {
             name: "r_bubble",
             value: r_bubble,
             expected: "at least r_grain sin(θ/2), so that φ = θ/2 can be reached",
-        },
-    )?;
+        })?;
     let through_geometry = law
         .pair(DVec2::new(0.0, d), r_bubble, DVec2::ZERO, r_grain)
         .map_or(0.0, |p| -p.on_bubble.y);
@@ -264,12 +268,7 @@ impl DetachmentSetup {
             .map(|k| lo + step * k as f64)
             .max_by(|a, b| h(*a).total_cmp(&h(*b)))
             .unwrap_or(lo);
-        let d = golden_max(
-            h,
-            (best - step).max(lo),
-            (best + step).min(hi),
-            1e-14 * hi,
-        );
+        let d = golden_max(h, (best - step).max(lo), (best + step).min(hi), 1e-14 * hi);
         Ok((h(d), d))
     }
 
@@ -373,11 +372,17 @@ impl DetachmentSetup {
                 let gap = (b.positions()[0] - grain).length() - self.r_bubble - self.r_grain;
                 if gap >= 0.0 {
                     held = Some(false);
-                } else if steps % 64 == 0 {
+                } else if steps.is_multiple_of(64) {
                     let mut static_load = Loads::new(1);
-                    (law.on_bubbles(grains), &mut pull).accumulate(0.0, &b.view(), &mut static_load);
+                    (law.on_bubbles(grains), &mut pull).accumulate(
+                        0.0,
+                        &b.view(),
+                        &mut static_load,
+                    );
                     let v = b.velocities()[0].length();
-                    if static_load.force[0].length() <= residual_tol * load && v * c <= residual_tol * load {
+                    if static_load.force[0].length() <= residual_tol * load
+                        && v * c <= residual_tol * load
+                    {
                         held = Some(true);
                     }
                 }
