@@ -1,7 +1,7 @@
 //! BGK (single relaxation time) collision with Guo forcing:
 //! f_q ← f_q − (f_q − f_q^eq)/τ + (1 − 1/(2τ)) w_q [3 (c_q − u) + 9 (c_q·u) c_q]·F.
 
-use super::{CollisionOperator, density_velocity, dot};
+use super::{CollisionOperator, close_mass, density_velocity, dot};
 use crate::forcing::guo;
 use crate::stencil::W;
 
@@ -37,5 +37,6 @@ impl CollisionOperator for Bgk {
             }
             f[q] = v;
         }
+        close_mass(f, rho);
     }
 }

@@ -196,6 +196,15 @@ pub fn density_velocity(f: &[f64; 9], fx: f64, fy: f64) -> (f64, f64, f64) {
     ((rho), (jx + 0.5 * fx) * inv, (jy + 0.5 * fy) * inv)
 }
 
+/// Sets the rest population so that the cell's post-collision mass equals `rho` to the last bit
+/// of one sum: algebraically a no-op (every operator conserves mass), numerically it stops the
+/// per-step rounding of Σ f^eq from drifting the total mass (a bias that would otherwise reach
+/// ~1e-12 over 1e4 steps).
+#[inline(always)]
+pub(crate) fn close_mass(f: &mut [f64; 9], rho: f64) {
+    f[0] = rho - (((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8])));
+}
+
 /// c_q·v for D2Q9 direction q.
 #[inline(always)]
 pub(crate) fn dot(q: usize, vx: f64, vy: f64) -> f64 {

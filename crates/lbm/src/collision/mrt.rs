@@ -11,7 +11,7 @@
 //! it is TRT exactly; with all rates 1/τ it is BGK. The rate on j is immaterial: with
 //! u = (Σ f c + F/2)/ρ the momentum gains exactly F for any value.
 
-use super::{CollisionOperator, density_velocity, dot};
+use super::{CollisionOperator, close_mass, density_velocity, dot};
 use crate::stencil::W;
 
 /// The Lallemand & Luo moment matrix M (rows: ρ, e, ε, j_x, q_x, j_y, q_y, p_xx, p_xy).
@@ -89,6 +89,7 @@ impl CollisionOperator for Mrt {
             }
             f[q] += v;
         }
+        close_mass(f, rho);
     }
 }
 

@@ -7,7 +7,7 @@
 //! with S± the even/odd Guo parts ([`crate::forcing::guo`]). τ⁺ sets the viscosity; τ⁻ comes from
 //! the magic parameter Λ = (τ⁺ − ½)(τ⁻ − ½), capped (see [`super::Collision::Trt`]).
 
-use super::{CollisionOperator, density_velocity, dot};
+use super::{CollisionOperator, close_mass, density_velocity, dot};
 use crate::forcing::guo;
 use crate::stencil::W;
 
@@ -65,5 +65,6 @@ impl CollisionOperator for Trt {
             f[q] += dp + dm;
             f[o] += dp - dm;
         }
+        close_mass(f, rho);
     }
 }
