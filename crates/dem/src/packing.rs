@@ -1,1 +1,470 @@
-//! Packing generation (being written).
+//! Seeded packing generation, deposition under gravity, and the paper's skeletons.
+//!
+//! [`generate`] draws radii uniformly in a range (seeded PCG stream), scatters the centres in a
+//! rectangle and then removes every overlap by collective rearrangement: each sweep moves both
+//! disks of each overlapping pair apart by half their overlap (radii inflated by the requested
+//! gap), pushes disks out of obstacles (e.g. the bubble) and back inside the region, until no
+//! inflated overlap is left. It reaches area fractions up to about 0.8 (2D random close packing
+//! of polydisperse disks is ≈ 0.84); beyond that it reports [`DemError::Packing`].
+//!
+//! [`deposit`] lets a packing fall under gravity in a box until it is at rest.
+//!
+//! ```
+//! use ebullition_dem::packing::{generate, PackingSpec, PackingTarget};
+//! use glam::DVec2;
+//! let spec = PackingSpec {
+//!     target: PackingTarget::AreaFraction { fraction: 0.5 },
+//!     ..PackingSpec::new(DVec2::ZERO, DVec2::splat(0.02), 1e-3, 1.5e-3, 2650.0, 7)
+//! };
+//! let disks = generate(&spec)?;
+//! assert!(disks.len() > 20);
+//! # Ok::<(), ebullition_dem::DemError>(())
+//! ```
+
+use crate::contact::ContactLaw;
+use crate::error::DemError;
+use crate::force::GravityBuoyancy;
+use crate::neighbour::CellList;
+use crate::particles::Particles;
+use crate::system::{BondCreation, Dem, DemConfig, Domain, TimeStep};
+use crate::wall::Wall;
+use glam::DVec2;
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+
+/// How many disks a packing has.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum PackingTarget {
+    /// Disks are added until their area reaches this fraction of the free region.
+    AreaFraction {
+        /// Solid area / (region area − obstacle area).
+        fraction: f64,
+    },
+    /// Exactly this many disks.
+    Count {
+        /// The number of disks.
+        count: usize,
+    },
+}
+
+/// A circular region kept free of disks (a bubble), with its own gap.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Obstacle {
+    /// Centre (m).
+    pub centre: DVec2,
+    /// Radius (m), the gap included.
+    pub radius_m: f64,
+}
+
+/// What to generate.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PackingSpec {
+    /// Lower-left corner of the region (m).
+    pub region_min: DVec2,
+    /// Upper-right corner of the region (m).
+    pub region_max: DVec2,
+    /// Smallest radius (m).
+    pub radius_min_m: f64,
+    /// Largest radius (m).
+    pub radius_max_m: f64,
+    /// Grain density (kg/m³). Default in the presets: `2650.0` (quartz).
+    pub density_kg_m3: f64,
+    /// How many disks.
+    pub target: PackingTarget,
+    /// The smallest surface gap left between disks, as a fraction of the smaller radius.
+    /// Default: `1e-3`.
+    #[serde(default = "default_gap")]
+    pub gap_fraction: f64,
+    /// Regions kept free (bubbles). Default: none.
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
+    /// Out-of-plane thickness b (m). Default: `1.0`.
+    #[serde(default = "default_thickness")]
+    pub thickness_m: f64,
+    /// Seed of the PCG stream.
+    pub seed: u64,
+}
+
+fn default_gap() -> f64 {
+    1e-3
+}
+fn default_thickness() -> f64 {
+    1.0
+}
+
+impl PackingSpec {
+    /// A spec with area fraction 0.5, gap 1e-3, no obstacles, b = 1 m.
+    pub fn new(min: DVec2, max: DVec2, r_min: f64, r_max: f64, density: f64, seed: u64) -> Self {
+        Self {
+            region_min: min,
+            region_max: max,
+            radius_min_m: r_min,
+            radius_max_m: r_max,
+            density_kg_m3: density,
+            target: PackingTarget::AreaFraction { fraction: 0.5 },
+            gap_fraction: default_gap(),
+            obstacles: Vec::new(),
+            thickness_m: default_thickness(),
+            seed,
+        }
+    }
+}
+
+/// The paper's sand skeleton (§4.2a): 527 grains, R uniform in 1.5–2.5 mm, in 0.1 × 0.1 m
+/// (area fraction ≈ 0.68), quartz.
+pub fn sand_skeleton(seed: u64) -> PackingSpec {
+    PackingSpec {
+        target: PackingTarget::Count { count: 527 },
+        ..PackingSpec::new(DVec2::ZERO, DVec2::splat(0.1), 1.5e-3, 2.5e-3, 2650.0, seed)
+    }
+}
+
+/// The paper's silt skeleton (§4.2b): 823 grains, R uniform in 15–25 µm, in 1 × 2 mm
+/// (area fraction ≈ 0.53), quartz.
+pub fn silt_skeleton(seed: u64) -> PackingSpec {
+    PackingSpec {
+        target: PackingTarget::Count { count: 823 },
+        ..PackingSpec::new(
+            DVec2::ZERO,
+            DVec2::new(1e-3, 2e-3),
+            15e-6,
+            25e-6,
+            2650.0,
+            seed,
+        )
+    }
+}
+
+/// The sweep limit of the rearrangement.
+const MAX_SWEEPS: usize = 20_000;
+
+/// Generates a non-overlapping packing (see the module docs). Disks are returned at rest,
+/// ordered by cell (rows of cells from the bottom), which keeps neighbours close in memory.
+pub fn generate(spec: &PackingSpec) -> Result<Particles, DemError> {
+    let (min, max) = (spec.region_min, spec.region_max);
+    let size = max - min;
+    let (r0, r1) = (spec.radius_min_m, spec.radius_max_m);
+    if !(r0 > 0.0 && r1 >= r0 && r1.is_finite()) {
+        return Err(DemError::Packing {
+            reason: format!("radius range [{r0}, {r1}] m must satisfy 0 < min ≤ max"),
+        });
+    }
+    if !(size.x > 2.0 * r1 && size.y > 2.0 * r1) {
+        return Err(DemError::Packing {
+            reason: format!("region {size:?} m is smaller than the largest disk"),
+        });
+    }
+    crate::contact::linear_spring_dashpot::positive("density (kg/m^3)", spec.density_kg_m3)?;
+    let mut rng = Pcg64::seed_from_u64(spec.seed);
+    let free_area = size.x * size.y
+        - spec
+            .obstacles
+            .iter()
+            .map(|o| std::f64::consts::PI * o.radius_m.powi(2))
+            .sum::<f64>();
+    let mut radii = Vec::new();
+    match spec.target {
+        PackingTarget::Count { count } => {
+            radii.extend((0..count).map(|_| rng.random_range(r0..=r1)));
+        }
+        PackingTarget::AreaFraction { fraction } => {
+            if !(fraction > 0.0 && fraction < 1.0) {
+                return Err(DemError::Packing {
+                    reason: format!("area fraction {fraction} must lie in (0, 1)"),
+                });
+            }
+            let mut area = 0.0;
+            while area < fraction * free_area {
+                let r = rng.random_range(r0..=r1);
+                area += std::f64::consts::PI * r * r;
+                radii.push(r);
+            }
+        }
+    }
+    let solid: f64 = radii.iter().map(|r| std::f64::consts::PI * r * r).sum();
+    if solid > 0.86 * free_area {
+        return Err(DemError::Packing {
+            reason: format!(
+                "area fraction {:.3} is above what disks can reach without overlap",
+                solid / free_area
+            ),
+        });
+    }
+    let mut pos: Vec<DVec2> = radii
+        .iter()
+        .map(|&r| {
+            DVec2::new(
+                rng.random_range(min.x + r..=max.x - r),
+                rng.random_range(min.y + r..=max.y - r),
+            )
+        })
+        .collect();
+    relax(
+        &mut pos,
+        &radii,
+        min,
+        max,
+        spec.gap_fraction * r0,
+        &spec.obstacles,
+        [false; 2],
+    )?;
+    // Order by cell so that neighbours are close in memory.
+    let mut order: Vec<usize> = (0..pos.len()).collect();
+    let cell = 2.0 * r1;
+    let key = |p: DVec2| {
+        let cy = ((p.y - min.y) / cell) as u64;
+        let cx = ((p.x - min.x) / cell) as u64;
+        (cy, if cy % 2 == 0 { cx } else { u64::MAX - cx })
+    };
+    order.sort_by_key(|&i| key(pos[i]));
+    let mut out = Particles::new(spec.thickness_m);
+    for i in order {
+        out.push_disk(pos[i], radii[i], spec.density_kg_m3);
+    }
+    Ok(out)
+}
+
+/// Collective rearrangement: pushes overlapping disks apart until every surface gap is at least
+/// `gap` (m), keeping centres inside [min + r, max − r] on non-periodic axes.
+fn relax(
+    pos: &mut [DVec2],
+    radii: &[f64],
+    min: DVec2,
+    max: DVec2,
+    gap: f64,
+    obstacles: &[Obstacle],
+    periodic: [bool; 2],
+) -> Result<(), DemError> {
+    let n = pos.len();
+    if n == 0 {
+        return Ok(());
+    }
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    let len = max - min;
+    let image = |mut d: DVec2| {
+        if periodic[0] {
+            d.x -= len.x * (d.x / len.x).round();
+        }
+        if periodic[1] {
+            d.y -= len.y * (d.y / len.y).round();
+        }
+        d
+    };
+    let mut cells = CellList::new(min, max, 2.0 * r_max + gap, periodic);
+    let mut shift = vec![DVec2::ZERO; n];
+    // Over-push by a little so that pairs do not creep towards contact forever.
+    let target_gap = 1.5 * gap + 1e-12 * r_max;
+    for _sweep in 0..MAX_SWEEPS {
+        cells.build(pos);
+        shift.fill(DVec2::ZERO);
+        let mut worst = 0.0f64;
+        for i in 0..n {
+            let (xi, ri) = (pos[i], radii[i]);
+            cells.for_each_near(xi, |j| {
+                if j > i {
+                    let d = image(pos[j] - xi);
+                    let need = ri + radii[j] + gap;
+                    let dist2 = d.length_squared();
+                    if dist2 < need * need {
+                        let dist = dist2.sqrt();
+                        let n = if dist > 0.0 {
+                            d / dist
+                        } else {
+                            DVec2::from_angle(i as f64 * 2.399_963)
+                        };
+                        let push = 0.5 * (ri + radii[j] + target_gap - dist);
+                        worst = worst.max(need - dist);
+                        shift[i] -= push * n;
+                        shift[j] += push * n;
+                    }
+                }
+            });
+            for o in obstacles {
+                let d = xi - o.centre;
+                let need = o.radius_m + ri + gap;
+                if d.length_squared() < need * need {
+                    let dist = d.length();
+                    let nrm = if dist > 0.0 { d / dist } else { DVec2::Y };
+                    worst = worst.max(need - dist);
+                    shift[i] += (o.radius_m + ri + target_gap - dist) * nrm;
+                }
+            }
+        }
+        let mut moved_out = false;
+        for i in 0..n {
+            let mut p = pos[i] + shift[i];
+            let r = radii[i];
+            for (axis, on) in [(0usize, periodic[0]), (1, periodic[1])] {
+                let (lo, hi) = (min[axis], max[axis]);
+                if on {
+                    if p[axis] < lo {
+                        p[axis] += hi - lo;
+                    } else if p[axis] >= hi {
+                        p[axis] -= hi - lo;
+                    }
+                } else if p[axis] < lo + r {
+                    p[axis] = lo + r;
+                    moved_out = true;
+                } else if p[axis] > hi - r {
+                    p[axis] = hi - r;
+                    moved_out = true;
+                }
+            }
+            pos[i] = p;
+        }
+        let _ = moved_out;
+        if worst <= 0.0 {
+            return Ok(());
+        }
+    }
+    Err(DemError::Packing {
+        reason: format!("overlaps remain after {MAX_SWEEPS} rearrangement sweeps"),
+    })
+}
+
+/// The result of a deposition.
+#[derive(Clone, Debug)]
+pub struct Deposition {
+    /// The settled system.
+    pub dem: Dem,
+    /// Potential energy released, (m − ρ_f V) g · Δy summed (J).
+    pub potential_released_j: f64,
+    /// Kinetic energy at the end (J).
+    pub kinetic_j: f64,
+    /// Simulated time (s).
+    pub time_s: f64,
+}
+
+/// Lets `particles` fall under `gravity` inside the box [min, max] (its four walls) until the
+/// kinetic energy is below `rest_ratio` times the potential energy released (checked every
+/// 100 steps), or `max_time_s` has passed. `global_damping_per_s` helps the bed come to rest.
+pub fn deposit(
+    particles: Particles,
+    min: DVec2,
+    max: DVec2,
+    contact: ContactLaw,
+    gravity: GravityBuoyancy,
+    global_damping_per_s: f64,
+    rest_ratio: f64,
+    max_time_s: f64,
+) -> Result<Deposition, DemError> {
+    let mut config = DemConfig::new(Domain::new(min, max));
+    config.contact = contact;
+    config.global_damping_per_s = global_damping_per_s;
+    config.time_step = TimeStep::FractionOfCritical { fraction: 0.1 };
+    let walls = Wall::axis_aligned_box(min, max).to_vec();
+    let mut dem = Dem::new(config, particles, walls, BondCreation::None)?;
+    let y0: Vec<f64> = dem.particles().position.iter().map(|p| p.y).collect();
+    let (g, rho_f, volume) = (gravity.gravity, gravity.fluid_density, gravity.volume);
+    let mut gravity = gravity;
+    let released = |dem: &Dem| -> f64 {
+        let p = dem.particles();
+        (0..p.len())
+            .map(|i| {
+                let w = (p.mass[i] - rho_f * volume.of_radius(p.radius[i])) * g;
+                w.dot(p.position[i] - DVec2::new(p.position[i].x, y0[i]))
+            })
+            .sum()
+    };
+    loop {
+        for _ in 0..100 {
+            dem.step(&mut gravity)?;
+        }
+        let pe = released(&dem);
+        let ke = dem.particles().kinetic_energy();
+        if (pe > 0.0 && ke < rest_ratio * pe) || dem.time_s() >= max_time_s {
+            return Ok(Deposition {
+                time_s: dem.time_s(),
+                potential_released_j: pe,
+                kinetic_j: ke,
+                dem,
+            });
+        }
+    }
+}
+
+/// A dense bed for benchmarks: `n` disks with radii uniform in [1.5, 2.5] (m; "any unit"),
+/// about 31 mean diameters deep, in a strip periodic in x with a wall below; density 1 kg/m³,
+/// g = 1 m/s², restitution 0.5, μ = 0.5, k_n = 2e5 N/m (bottom overlaps ≈ 1e-3 R),
+/// k_t = 2/7 k_n, Δt = 1/50 of the shortest contact duration.
+///
+/// Fast geometric construction (not timed in the benchmark): a rearranged packing at area
+/// fraction 0.8, which leaves neighbours within a hair of contact, then `settle_steps` steps
+/// under gravity with global damping so that the contacts carry the bed's weight.
+pub fn bench_bed(n: usize, seed: u64, settle_steps: usize) -> Result<Dem, DemError> {
+    let mean_area = std::f64::consts::PI * (2.5f64.powi(3) - 1.5f64.powi(3)) / 3.0;
+    let depth = 31.0 * 4.0;
+    let fraction = 0.8;
+    let width = (n as f64 * mean_area / (fraction * depth)).max(40.0);
+    let (min, max) = (DVec2::ZERO, DVec2::new(width, depth * 1.5));
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let radii: Vec<f64> = (0..n).map(|_| rng.random_range(1.5..=2.5)).collect();
+    // Start from a jittered square lattice that already has the right density: few sweeps.
+    let cols = (width / (mean_area / fraction).sqrt()).floor().max(1.0) as usize;
+    let pitch = width / cols as f64;
+    let mut pos: Vec<DVec2> = (0..n)
+        .map(|k| {
+            let (c, r) = (k % cols, k / cols);
+            DVec2::new((c as f64 + 0.5) * pitch, 2.5 + r as f64 * pitch)
+                + DVec2::new(rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05))
+        })
+        .collect();
+    let top = pos.iter().map(|p| p.y).fold(0.0, f64::max) + 2.5;
+    relax(
+        &mut pos,
+        &radii,
+        min,
+        DVec2::new(width, top),
+        0.0,
+        &[],
+        [true, false],
+    )?;
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&i| ((pos[i].y / 5.0) as u64, (pos[i].x / 5.0) as u64));
+    let mut particles = Particles::new(1.0);
+    for i in order {
+        particles.push_disk(pos[i], radii[i], 1.0);
+    }
+    let contact = ContactLaw {
+        normal_stiffness_n_per_m: 2e5,
+        tangential_stiffness_n_per_m: 2e5 * 2.0 / 7.0,
+        restitution: 0.5,
+        friction: 0.5,
+        ..ContactLaw::default()
+    };
+    let m_min = std::f64::consts::PI * 1.5 * 1.5;
+    let omega0 = (contact.normal_stiffness_n_per_m / (0.5 * m_min)).sqrt();
+    let tc = crate::contact::linear_spring_dashpot::restitution_from_damping_ratio(
+        contact.damping_ratio(),
+    )
+    .overlap_duration
+        / omega0;
+    let mut config = DemConfig::new(Domain {
+        min,
+        max,
+        periodic_x: true,
+        periodic_y: false,
+    });
+    config.contact = contact;
+    config.time_step = TimeStep::Fixed { dt_s: tc / 50.0 };
+    config.global_damping_per_s = 0.0;
+    let walls = vec![Wall::Segment {
+        a: DVec2::new(min.x - 10.0, 0.0),
+        b: DVec2::new(max.x + 10.0, 0.0),
+    }];
+    let mut dem = Dem::new(config, particles, walls, BondCreation::None)?;
+    let mut gravity = GravityBuoyancy::dry(DVec2::new(0.0, -1.0));
+    if settle_steps > 0 {
+        // Settle with damping, then switch it off for the measurement.
+        // α Δt = 0.01: the start-up waves decay as e^(−0.02 k) over k steps.
+        dem.set_global_damping_per_s(0.01 / dem.dt_s())?;
+        for _ in 0..settle_steps {
+            dem.step(&mut gravity)?;
+        }
+        dem.set_global_damping_per_s(0.0)?;
+    }
+    Ok(dem)
+}

@@ -1147,6 +1147,21 @@ impl Dem {
         self.rebuilds
     }
 
+    /// Changes the global damping rate (1/s, ≥ 0), e.g. to settle a bed and then measure.
+    pub fn set_global_damping_per_s(&mut self, rate: f64) -> Result<(), DemError> {
+        if !(rate >= 0.0 && rate.is_finite()) {
+            return Err(DemError::OutOfRange {
+                what: "global damping rate (1/s)",
+                value: rate,
+                lo: 0.0,
+                hi: f64::INFINITY,
+                fix: "use 0 for none",
+            });
+        }
+        self.config.global_damping_per_s = rate;
+        Ok(())
+    }
+
     /// The configuration.
     pub fn config(&self) -> &DemConfig {
         &self.config
@@ -1188,6 +1203,22 @@ impl Dem {
     /// Total torque on each particle at the current time (N·m).
     pub fn torques(&self) -> &[f64] {
         &self.torque
+    }
+
+    /// The touching unbonded pairs (i < j, overlap ≥ 0) in canonical order.
+    pub fn touching_pairs(&self) -> Vec<(usize, usize)> {
+        let p = &self.particles;
+        let mut out = Vec::new();
+        for i in 0..p.len() {
+            for s in &self.nb[self.nb_start[i] as usize..self.nb_start[i + 1] as usize] {
+                let j = s.j as usize;
+                let dist = self.periodic.image(p.position[j] - p.position[i]).length();
+                if s.bond == NO_BOND && dist <= p.radius[i] + p.radius[j] {
+                    out.push((i, j));
+                }
+            }
+        }
+        out
     }
 
     /// The number of touching unbonded pairs (overlap ≥ 0), wall contacts excluded.
