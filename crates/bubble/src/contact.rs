@@ -383,6 +383,44 @@ impl ForceSource for Walls {
     }
 }
 
+/// Bubble–bubble contact within one set: the linear law α k_n δ between every overlapping pair
+/// (the paper's F_D also names bubble–bubble collisions; there is no coalescence), equal and
+/// opposite, central. A [`ForceSource`] on the bubbles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BubblePairs {
+    stiffness: f64,
+}
+
+impl BubblePairs {
+    /// Checks `contact` (α ≥ 0, k_n ≥ 0).
+    pub fn new(contact: &LinearContact) -> Result<Self, BubbleError> {
+        contact.validate()?;
+        Ok(Self {
+            stiffness: contact.stiffness(),
+        })
+    }
+}
+
+impl ForceSource for BubblePairs {
+    fn accumulate(&mut self, _t: f64, bubbles: &BodyView<'_>, loads: &mut Loads) {
+        let n = bubbles.len();
+        for i in 0..n {
+            for j in i + 1..n {
+                let sep = bubbles.position[j] - bubbles.position[i];
+                let reach = bubbles.radius[i] + bubbles.radius[j];
+                let d2 = sep.length_squared();
+                if d2 >= reach * reach || d2 == 0.0 {
+                    continue;
+                }
+                let d = d2.sqrt();
+                let f = self.stiffness * (reach - d) * (sep / d);
+                loads.add(i, -f, 0.0);
+                loads.add(j, f, 0.0);
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -402,6 +440,23 @@ mod tests {
         let f = w.force(DVec2::new(0.05, 1.97), 0.1);
         assert!((f.x - 5.0 * 0.05).abs() < 1e-15);
         assert!((f.y + 5.0 * 0.07).abs() < 1e-14);
+    }
+
+    #[test]
+    fn overlapping_bubbles_repel_equally() {
+        let mut pairs = BubblePairs::new(&LinearContact {
+            alpha: 1.0,
+            normal_stiffness: 2.0,
+        })
+        .unwrap();
+        let x = [DVec2::ZERO, DVec2::new(1.5, 0.0), DVec2::new(10.0, 0.0)];
+        let (v, w, r, m) = ([DVec2::ZERO; 3], [0.0; 3], [1.0; 3], [1.0; 3]);
+        let view = BodyView::new(&x, &v, &w, &r, &m);
+        let mut loads = Loads::new(3);
+        pairs.accumulate(0.0, &view, &mut loads);
+        assert_eq!(loads.force[0], DVec2::new(-1.0, 0.0));
+        assert_eq!(loads.force[1], DVec2::new(1.0, 0.0));
+        assert_eq!(loads.force[2], DVec2::ZERO);
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! Newton's second law for the bubbles (paper eq. 1), with the virtual-mass terms of the fluid
 //! coupling.
 //!
-//! One step of length Δt, semi-implicit (symplectic) Euler, as in `dem`:
+//! One step of length Δt, semi-implicit (symplectic) Euler:
 //!
 //! (m + m_a) (U^{n+1} − U^n) / Δt = F^n + F_extra,   X^{n+1} = X^n + Δt U^{n+1},
 //! (I + I_a) (ω^{n+1} − ω^n) / Δt = T^n + T_extra,
@@ -15,6 +15,13 @@
 //! Drives ([`crate::Drive`]): [`crate::Drive::ExtraAcceleration`] adds its acceleration to
 //! (F + F_extra)/(m + m_a); [`crate::Drive::VerticalVelocity`] overwrites U_y^{n+1} with the
 //! prescribed value (the horizontal motion and rotation stay free).
+//!
+//! Why not `dem`'s velocity Verlet: the bubble's forces are dominated by loads held over a
+//! fluid step (hydrodynamic, virtual-mass, buoyancy), for which this update gives exactly the
+//! impulse F Δt per step and is the form in which the virtual-mass scheme is written; it needs
+//! one force evaluation per step and no state carried between steps, so a restart needs only
+//! [`crate::BubbleState`]. It is first order in time for position-dependent forces (contacts,
+//! capillarity), which is why a bubble in contact should be stepped with the DEM's sub-step.
 //!
 //! Under a constant force the scheme is exact for the velocity, U^n = U⁰ + n Δt a, and gives
 //! X^n = X⁰ + n Δt U⁰ + a Δt² n (n + 1)/2 for the position ([`crate::scenarios::free_rise`]

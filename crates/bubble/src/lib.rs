@@ -17,7 +17,7 @@
 //! - bubble–grain contact F = α k_n δ (eq. 26), the capillary force (eqs. 3–4) while bubble
 //!   and grain overlap, or the detachment force of eqs. 24–25 as an option:
 //!   [`GrainInteraction`], with one source for each side (equal and opposite);
-//! - bubble–wall contact: [`Walls`].
+//! - bubble–wall contact: [`Walls`]; bubble–bubble contact (no coalescence): [`BubblePairs`].
 //!
 //! The [`Integrator`] (semi-implicit Euler) accepts a per-bubble added mass and extra force for
 //! the virtual-mass scheme, and applies the [`Drive`] of each bubble. [`Bubbles::grow`] updates
@@ -30,7 +30,7 @@
 //! | [`growth`] | [`Hydrostatic`] pressure, isothermal radius, growth rate |
 //! | [`capillary`] | eqs. 3–4, the contact-line angle φ from the two circles |
 //! | [`detachment`] | eqs. 24–25 (inner-pressure detachment force) |
-//! | [`contact`] | bubble–grain interaction (eq. 26 + capillary), bubble–wall contact |
+//! | [`contact`] | bubble–grain interaction (eq. 26 + capillary), bubble–wall and bubble–bubble contact |
 //! | [`integrator`] | Newton's law with added mass, extra force and drives |
 //! | [`scenarios`] | the set-ups of the validation cases, as library functions |
 //! | [`error`] | [`BubbleError`], [`BubbleWarning`] |
@@ -78,7 +78,8 @@ pub mod scenarios;
 pub use bubble::{BubbleSpec, BubbleState, Bubbles, Drive};
 pub use capillary::{Capillary, CapillaryConfig};
 pub use contact::{
-    GrainContact, GrainInteraction, GrainInteractionConfig, LinearContact, Walls, WallsConfig,
+    BubblePairs, GrainContact, GrainInteraction, GrainInteractionConfig, LinearContact, Walls,
+    WallsConfig,
 };
 pub use ebullition_dem::force::{BodyView, ForceSource, Loads, Volume};
 pub use error::{BubbleError, BubbleWarning};

@@ -4,7 +4,7 @@
 
 use ebullition_bubble::capillary::{Capillary, CapillaryConfig, contact_line_angle};
 use ebullition_bubble::{
-    BodyView, BubbleSpec, Bubbles, Drive, ForceSource, GrainContact, GrainInteraction,
+    BodyView, BubblePairs, BubbleSpec, Bubbles, Drive, ForceSource, GrainContact, GrainInteraction,
     GrainInteractionConfig, Hydrostatic, HydrostaticConfig, Integrator, LinearContact, Loads,
     Volume, Walls, WallsConfig,
 };
@@ -129,6 +129,13 @@ proptest! {
         let scale: f64 = on_b.force.iter().chain(&on_g.force).map(|f| f.length()).sum();
         prop_assert!(total.length() <= 1e-14 * scale + 1e-300);
         prop_assert!(on_b.torque.iter().chain(&on_g.torque).all(|&t| t == 0.0));
+        // Bubble–bubble contact within the set: the forces cancel too.
+        let mut pairs = BubblePairs::new(&LinearContact::default()).unwrap();
+        let mut own = Loads::new(bview.len());
+        pairs.accumulate(0.0, &bview, &mut own);
+        let total: DVec2 = own.force.iter().copied().sum();
+        let scale: f64 = own.force.iter().map(|f| f.length()).sum();
+        prop_assert!(total.length() <= 1e-14 * scale + 1e-300);
     }
 
     #[test]
