@@ -418,7 +418,9 @@ impl Lattice {
 
     /// Starts from given fields ρ, u (one value per cell): f = f^eq(ρ, u) − (3/2) w c·F
     /// (so that the half-force-shifted velocity is exactly u), plus the non-equilibrium part if
-    /// asked. Resets the step counter.
+    /// asked. Resets the step counter. Exact everywhere except in the cells on a pressure edge,
+    /// whose anti-bounce-back rule takes the wall velocity from the stored populations (there
+    /// the start is correct to O(u²)).
     pub fn initialise(
         &mut self,
         rho: &[f64],

@@ -52,7 +52,7 @@
 //! - [`scenarios`]: reusable set-ups (Couette, Poiseuille, Taylor–Green, shear layer,
 //!   hydrostatic box) that the validation suite, tests and benchmarks share;
 //! - [`units`]: SI ↔ lattice conversion with derived checks;
-//! - [`error`]: [`LbmError`].
+//! - [`error`]: the error type, [`LbmError`].
 
 pub mod boundary;
 pub mod collision;

@@ -174,7 +174,7 @@ impl Units {
             });
         }
         let mach = self.mach(u_max_si);
-        if !(mach <= mach_limit) {
+        if mach.is_nan() || mach > mach_limit {
             return Err(LbmError::UnitsOutOfRange {
                 what: "Mach",
                 value: mach,
