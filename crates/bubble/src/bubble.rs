@@ -384,7 +384,14 @@ impl Bubbles {
     /// Sets every radius from the hydrostatic pressure at the bubble's depth (isothermal:
     /// V = P_ref V_ref / P) and records Ṙ = (R_new − R_old) / `dt` (m/s), the rate at which
     /// the markers must move over the last step of length `dt` (s, > 0).
+    ///
+    /// # Panics
+    /// If `dt` is not finite and positive (a programming error).
     pub fn grow(&mut self, hydro: &Hydrostatic, dt: f64) {
+        assert!(
+            dt > 0.0 && dt.is_finite(),
+            "Bubbles::grow: dt = {dt} s must be finite and > 0"
+        );
         for i in 0..self.len() {
             let p = hydro.pressure(self.position[i].y);
             let r = radius_at_pressure(

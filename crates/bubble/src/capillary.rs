@@ -229,6 +229,31 @@ mod tests {
     }
 
     #[test]
+    fn capillarity_is_negligible_for_a_unit_thickness_disk_but_not_a_small_sphere() {
+        use crate::{BubbleSpec, HydrostaticConfig};
+        use glam::DVec2;
+        let hydro = Hydrostatic::new(&HydrostaticConfig::default()).unwrap();
+        let spec = [BubbleSpec::new(DVec2::new(0.05, 0.025), 1.5e-3)];
+        let mut w = Vec::new();
+        let disk = Bubbles::new(Volume::default(), &hydro, &spec, &mut w).unwrap();
+        let cap = Capillary::new(&CapillaryConfig::default(), Volume::default()).unwrap();
+        negligible_capillary_warnings(&disk, &cap, &hydro, 2e-3, &mut w);
+        // Sand (PHYSICS.md §4): 2 R_p T_s sin²(15°) ≈ 2e-5 N against ≈ 0.062 N of buoyancy.
+        match w[..] {
+            [BubbleWarning::CapillaryNegligible { index: 0, ratio }] => {
+                assert!(ratio > 1e-4 && ratio < 1e-3, "{ratio}")
+            }
+            _ => panic!("{w:?}"),
+        }
+        let small = [BubbleSpec::new(DVec2::new(0.05, 0.025), 1e-4)];
+        let sphere = Bubbles::new(Volume::Sphere, &hydro, &small, &mut w).unwrap();
+        let cap3 = Capillary::new(&CapillaryConfig::default(), Volume::Sphere).unwrap();
+        let before = w.len();
+        negligible_capillary_warnings(&sphere, &cap3, &hydro, 1e-4, &mut w);
+        assert_eq!(w.len(), before);
+    }
+
+    #[test]
     fn contact_angle_outside_zero_pi_is_an_error() {
         for bad in [0.0, PI, -0.1, 4.0, f64::NAN] {
             let cfg = CapillaryConfig {

@@ -133,8 +133,13 @@ impl Integrator {
     /// once per fluid step for that.
     ///
     /// # Panics
-    /// If `bubbles` does not have [`Integrator::len`] bubbles (a programming error).
+    /// If `bubbles` does not have [`Integrator::len`] bubbles, or `dt` is not finite and
+    /// positive (programming errors, not bad input).
     pub fn step(&mut self, bubbles: &mut Bubbles, t: f64, dt: f64, sources: &mut impl ForceSource) {
+        assert!(
+            dt > 0.0 && dt.is_finite(),
+            "Integrator::step: dt = {dt} s must be finite and > 0"
+        );
         assert_eq!(
             bubbles.len(),
             self.len(),

@@ -289,6 +289,13 @@ impl DetachmentSetup {
             lo = (lo - step).max(lo_limit);
             step *= 2.0;
         }
+        if self.holding_force(lo)? >= load {
+            return Err(BubbleError::InvalidParameter {
+                name: "load",
+                value: load,
+                expected: "below the holding force somewhere on the stable branch (choose radii for which the holding force falls below the load at large overlap)",
+            });
+        }
         let mut hi = d_star;
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
