@@ -347,6 +347,12 @@ impl Bubbles {
         &self.drive
     }
 
+    /// The current volume V of bubble `i` (m³; per disk of thickness b in 2D): what the
+    /// virtual-mass scheme's added mass C_V ρ_f V is made of.
+    pub fn volume_of(&self, i: usize) -> f64 {
+        self.volume.of_radius(self.radius[i])
+    }
+
     /// The current gas density ρ_b = m / V of bubble `i` (kg/m³).
     pub fn density(&self, i: usize) -> f64 {
         self.mass[i] / self.volume.of_radius(self.radius[i])

@@ -28,7 +28,7 @@
 //! checks both to round-off).
 //!
 //! ```
-//! use ebullition_bubble::{Bubbles, BubbleSpec, Hydrostatic, HydrostaticConfig, Integrator};
+//! use ebullition_bubble::{Bubbles, BubbleSpec, Hydrostatic, HydrostaticConfig, Integrator, Loads};
 //! use ebullition_dem::force::Volume;
 //! use glam::DVec2;
 //!
@@ -41,6 +41,14 @@
 //! integrator.step(&mut bubbles, 0.0, 1e-4, &mut gravity);
 //! // Without fluid drag: a = g (ρ_f/ρ_b − 1) = 9 g upwards.
 //! assert!((bubbles.velocities()[0].y - 9.0 * 9.81 * 1e-4).abs() < 1e-15);
+//!
+//! // With the fluid: the hydrodynamic force handed in by the immersed boundary is a held
+//! // `Loads` (a force source itself), and the virtual-mass terms go to the integrator.
+//! let mut hydrodynamic = Loads::new(bubbles.len());
+//! hydrodynamic.force[0] = DVec2::new(0.0, -1e-3);
+//! let added = 1.0 * water.fluid_density() * bubbles.volume_of(0); // C_V ρ_f V, C_V = 1
+//! integrator.set_added_mass(&[added])?;
+//! integrator.step(&mut bubbles, 1e-4, 1e-4, &mut (&mut gravity, &mut hydrodynamic));
 //! # Ok::<(), ebullition_bubble::BubbleError>(())
 //! ```
 
