@@ -6,8 +6,11 @@
 //! - [`bench`]: the benchmarks (`ebullition bench [--json] [--quick]`): cell updates per second,
 //!   particle steps per second.
 //!
-//! Both collect their cases from one registry each ([`validate::registry`], [`bench::registry`]);
-//! a new case is one entry in the module of the crate it measures.
+//! - [`scene`]: scene files (TOML, SI units), the built-in presets, and `check`'s verdicts
+//!   (`ebullition scenes`, `ebullition scenes show NAME`, `ebullition check SCENE [--json]`).
+//!
+//! `validate` and `bench` collect their cases from one registry each ([`validate::registry`],
+//! [`bench::registry`]); a new case is one entry in the module of the crate it measures.
 //!
 //! ```
 //! use ebullition::validate::{registry, Mode};
@@ -17,6 +20,8 @@
 //! ```
 
 pub mod bench;
+pub mod commands;
+pub mod scene;
 pub mod validate;
 
 use clap::{Parser, Subcommand};
@@ -61,6 +66,30 @@ pub enum Command {
         #[arg(long = "case", value_name = "PREFIX")]
         cases: Vec<String>,
     },
+    /// List the built-in scenes, or print one as TOML (`scenes show NAME`).
+    Scenes {
+        /// `show NAME`: print that preset as TOML to start a scene from.
+        #[command(subcommand)]
+        action: Option<ScenesAction>,
+    },
+    /// Derived lattice quantities and verdicts on a scene, before any cost is paid.
+    Check {
+        /// A preset name or the path of a scene file.
+        scene: String,
+        /// Print only JSON on stdout: `{"scene", "derived", "estimate_source", "findings"}`.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// What `ebullition scenes` does besides listing.
+#[derive(Debug, Subcommand)]
+pub enum ScenesAction {
+    /// Print a preset as TOML.
+    Show {
+        /// The preset's name.
+        name: String,
+    },
 }
 
 /// Runs a parsed command line and returns the process exit code.
@@ -72,6 +101,11 @@ pub fn run(cli: Cli) -> i32 {
         Command::Bench { json, quick, cases } => {
             bench::command(json, Mode::from_quick(quick), &cases)
         }
+        Command::Scenes { action: None } => commands::scenes_list(),
+        Command::Scenes {
+            action: Some(ScenesAction::Show { name }),
+        } => commands::scenes_show(&name),
+        Command::Check { scene, json } => commands::check(&scene, json),
     }
 }
 
