@@ -487,6 +487,8 @@ fn two_fixed_bonded(law: BondLaw) -> Result<Dem, DemError> {
     p.fixed = vec![true, true];
     let mut config = DemConfig::new(Domain::new(DVec2::splat(-0.01), DVec2::splat(0.01)));
     config.bond = Some(law);
+    // Displacement control: no dashpot, so forces are pure functions of the positions.
+    config.contact.restitution = 1.0;
     config.time_step = TimeStep::Fixed { dt_s: 1e-6 };
     Dem::new(
         config,
@@ -635,6 +637,8 @@ pub struct BondShear {
     pub contact_normal_error: f64,
     /// After re-compression: |F_t| ≤ μ F_n holds.
     pub coulomb_holds: bool,
+    /// After re-compression: samples (of 200) in which the pair touched and pushed.
+    pub contact_samples: usize,
 }
 
 /// Shears a bond (K_t^b = 1e5 N/m, F_bt = 2.5 N) by moving disk 1 sideways in
@@ -658,22 +662,29 @@ pub fn bond_shear(steps_to_break: usize) -> Result<BondShear, DemError> {
     }
     let n_break = dem.breakages().len();
     let sheared = n_break == 1 && dem.breakages()[0].mode == BreakMode::Shear;
-    // Press back into contact (overlap 1e-7 m) and slide: an ordinary frictional contact.
+    // Press back into contact (overlap 1e-7 m) and slide along the circle of contact: an
+    // ordinary frictional contact.
     let overlap = 1e-7;
     let y_end = 1.5 * steps_to_break as f64 * ds;
-    move_to(&mut dem, DVec2::new(r - overlap, y_end))?;
+    let on_circle = |y: f64| DVec2::new(((2.0 * r - overlap).powi(2) - y * y).sqrt() - r, y);
+    move_to(&mut dem, on_circle(y_end))?;
     let mut coulomb = true;
     let mut normal_err = 0.0f64;
+    let mut touching = 0;
     let contact = dem.config().contact;
     for k in 1..=200 {
-        move_to(&mut dem, DVec2::new(r - overlap, y_end - k as f64 * 1e-8))?;
+        move_to(&mut dem, on_circle(y_end - k as f64 * 1e-8))?;
         let f = dem.forces()[0];
         let x = &dem.particles().position;
         let n = (x[1] - x[0]).normalize();
         let delta = 2.0 * r - (x[1] - x[0]).length();
         let fn_ = -f.dot(n);
         let ft = f.dot(n.perp()).abs();
-        normal_err = normal_err.max((fn_ - contact.normal_stiffness_n_per_m * delta).abs() / fn_);
+        if delta > 0.0 && fn_ > 0.0 {
+            touching += 1;
+        }
+        normal_err = normal_err
+            .max((fn_ - contact.normal_stiffness_n_per_m * delta).abs() / fn_.abs().max(1e-300));
         coulomb &= ft <= contact.friction * fn_ * (1.0 + 1e-12);
     }
     Ok(BondShear {
@@ -685,6 +696,7 @@ pub fn bond_shear(steps_to_break: usize) -> Result<BondShear, DemError> {
         stays_broken: dem.bonds()[0].broken && dem.breakages().len() == n_break,
         contact_normal_error: normal_err,
         coulomb_holds: coulomb,
+        contact_samples: touching,
     })
 }
 
