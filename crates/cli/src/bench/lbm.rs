@@ -1,8 +1,49 @@
-//! Benchmarks of the `ebullition-lbm` crate.
+//! Benchmarks of the `ebullition-lbm` crate: `lbm/trt-f64`, million lattice updates per second
+//! of the fused TRT kernel (f64, fully periodic, no force field, no solid cells), the same
+//! problem as the plain C yardstick kernel.
 
-use super::Bench;
+use super::{Bench, Mode, median_seconds, with_threads};
+use ebullition_lbm::scenarios::benchmark_lattice;
+use serde_json::{Value, json};
 
 /// The `lbm/*` benchmarks.
 pub(crate) fn benches() -> Vec<Bench> {
-    vec![]
+    vec![Bench {
+        id: "lbm/",
+        run: trt_f64,
+    }]
+}
+
+fn trt_f64(mode: Mode) -> anyhow::Result<Vec<Value>> {
+    let sizes: &[(usize, usize)] = mode.pick(
+        &[(500, 500), (2000, 2000)],
+        &[(150, 300), (500, 500), (2000, 2000)],
+    );
+    let threads: &[usize] = mode.pick(&[2], &[1, 2]);
+    let reps = mode.pick(5, 7);
+    let mut out = Vec::new();
+    for &(nx, ny) in sizes {
+        for &t in threads {
+            let mlups = with_threads(t, || -> anyhow::Result<f64> {
+                let mut lattice = benchmark_lattice(nx, ny)?;
+                // Calibrate: about 0.4 s per repetition, as the C yardstick does.
+                let one = median_seconds(1, || lattice.step());
+                let steps = ((0.4 / one).ceil() as usize).max(2);
+                let secs = median_seconds(reps, || {
+                    for _ in 0..steps {
+                        lattice.step();
+                    }
+                });
+                Ok((nx * ny * steps) as f64 / secs / 1e6)
+            })??;
+            out.push(json!({
+                "name": "lbm/trt-f64",
+                "nx": nx,
+                "ny": ny,
+                "threads": t,
+                "mlups": (mlups * 10.0).round() / 10.0,
+            }));
+        }
+    }
+    Ok(out)
 }

@@ -205,6 +205,17 @@ pub(crate) fn close_mass(f: &mut [f64; 9], rho: f64) {
     f[0] = rho - (((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8])));
 }
 
+/// a·b + c, fused where the target has FMA (one rounding, and faster); plain otherwise, so a
+/// portable build does not call the slow software `fma`.
+#[inline(always)]
+pub(crate) fn fma(a: f64, b: f64, c: f64) -> f64 {
+    if cfg!(target_feature = "fma") {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
+}
+
 /// c_q·v for D2Q9 direction q.
 #[inline(always)]
 pub(crate) fn dot(q: usize, vx: f64, vy: f64) -> f64 {

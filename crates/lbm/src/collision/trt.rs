@@ -6,9 +6,11 @@
 //!
 //! with S± the even/odd Guo parts ([`crate::forcing::guo`]). τ⁺ sets the viscosity; τ⁻ comes from
 //! the magic parameter Λ = (τ⁺ − ½)(τ⁻ − ½), capped (see [`super::Collision::Trt`]).
+//!
+//! The code below is that formula rearranged for the hot loop: the pair sums and differences
+//! give both the moments and f±, and the rates are folded into the weights.
 
-use super::{CollisionOperator, close_mass, density_velocity, dot};
-use crate::forcing::guo;
+use super::{CollisionOperator, close_mass, fma};
 use crate::stencil::W;
 
 /// The TRT operator with rates ω⁺ = 1/τ⁺ and ω⁻ = 1/τ⁻.
@@ -30,41 +32,63 @@ impl Trt {
     }
 }
 
-/// The four (q, opposite) pairs of D2Q9.
-const PAIRS: [(usize, usize); 4] = [(1, 3), (2, 4), (5, 7), (6, 8)];
-
 impl CollisionOperator for Trt {
     #[inline(always)]
     fn collide<const FORCED: bool>(&self, f: &mut [f64; 9], fx: f64, fy: f64) {
-        let (rho, ux, uy) = density_velocity(f, fx, fy);
-        let usq = 1.5 * (ux * ux + uy * uy);
         let (op, om) = (self.omega_plus, self.omega_minus);
-        let (pre_p, pre_m) = (1.0 - 0.5 * op, 1.0 - 0.5 * om);
-        let uf = ux * fx + uy * fy;
-        // Rest population: purely even.
-        let feq0 = W[0] * rho * (1.0 - usq);
-        let mut v0 = f[0] - op * (f[0] - feq0);
+        // Pair sums and differences: E/W, N/S, NE/SW, NW/SE.
+        let (s1, d1) = (f[1] + f[3], f[1] - f[3]);
+        let (s2, d2) = (f[2] + f[4], f[2] - f[4]);
+        let (s5, d5) = (f[5] + f[7], f[5] - f[7]);
+        let (s6, d6) = (f[6] + f[8], f[6] - f[8]);
+        let rho = f[0] + ((s1 + s2) + (s5 + s6));
+        let mut jx = d1 + (d5 - d6);
+        let mut jy = d2 + (d5 + d6);
         if FORCED {
-            v0 += pre_p * guo::even_part(W[0], 0.0, 0.0, uf);
+            jx += 0.5 * fx;
+            jy += 0.5 * fy;
         }
-        f[0] = v0;
-        for (q, o) in PAIRS {
-            let w = W[q];
-            let cu = dot(q, ux, uy);
-            let feq_p = w * rho * (1.0 + 4.5 * cu * cu - usq);
-            let feq_m = w * rho * 3.0 * cu;
-            let fp = 0.5 * (f[q] + f[o]);
-            let fm = 0.5 * (f[q] - f[o]);
-            let mut dp = -op * (fp - feq_p);
-            let mut dm = -om * (fm - feq_m);
-            if FORCED {
-                let cf = dot(q, fx, fy);
-                dp += pre_p * guo::even_part(w, cu, cf, uf);
-                dm += pre_m * guo::odd_part(w, cf);
+        let inv = 1.0 / rho;
+        let (ux, uy) = (jx * inv, jy * inv);
+        let t = 1.0 - 1.5 * (ux * ux + uy * uy);
+        // Rate-weighted equilibrium scales: ω⁺ w ρ (even), ω⁻ 3 w ρ (odd), and ½ ω± for f±.
+        let (ep1, ep5) = (op * W[1] * rho, op * W[5] * rho);
+        let (em1, em5) = (om * 3.0 * W[1] * rho, om * 3.0 * W[5] * rho);
+        let (hp, hm) = (0.5 * op, 0.5 * om);
+        let c = [ux, uy, ux + uy, uy - ux];
+        let (wp, wm) = ([ep1, ep1, ep5, ep5], [em1, em1, em5, em5]);
+        let s = [s1, s2, s5, s6];
+        let d = [d1, d2, d5, d6];
+        let pairs = [(1usize, 3usize), (2, 4), (5, 7), (6, 8)];
+        let mut f0 = fma(1.0 - op, f[0], op * W[0] * rho * t);
+        if FORCED {
+            let uf = ux * fx + uy * fy;
+            let pre_p = 1.0 - hp;
+            let pre_m = 1.0 - hm;
+            let cf = [fx, fy, fx + fy, fy - fx];
+            f0 -= pre_p * 3.0 * W[0] * uf;
+            for k in 0..4 {
+                let w = if k < 2 { W[1] } else { W[5] };
+                let cu = c[k];
+                let mut dp = fma(wp[k], fma(4.5 * cu, cu, t), -hp * s[k]);
+                let mut dm = fma(wm[k], cu, -hm * d[k]);
+                dp += pre_p * w * (9.0 * cu * cf[k] - 3.0 * uf);
+                dm += pre_m * 3.0 * w * cf[k];
+                let (q, o) = pairs[k];
+                f[q] += dp + dm;
+                f[o] += dp - dm;
             }
-            f[q] += dp + dm;
-            f[o] += dp - dm;
+        } else {
+            for k in 0..4 {
+                let cu = c[k];
+                let dp = fma(wp[k], fma(4.5 * cu, cu, t), -hp * s[k]);
+                let dm = fma(wm[k], cu, -hm * d[k]);
+                let (q, o) = pairs[k];
+                f[q] += dp + dm;
+                f[o] += dp - dm;
+            }
         }
+        f[0] = f0;
         close_mass(f, rho);
     }
 }
