@@ -78,6 +78,39 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     }
 }
 
+/// Cells per chunk of the force-field path (two stack buffers of this many values).
+const CHUNK: usize = 64;
+
+/// Collides a span of cells: sources `s`, destinations `d` (all of one length), force
+/// `(bx, by)` per cell when `FIELD`, else the uniform `(gx, gy)`.
+#[inline(always)]
+fn span<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+    op: O,
+    s: [&[f64]; 9],
+    d: [&mut [f64]; 9],
+    bx: &[f64],
+    by: &[f64],
+    gx: f64,
+    gy: f64,
+) {
+    let m = s[0].len();
+    let s = s.map(|v| &v[..m]);
+    let d = d.map(|v| &mut v[..m]);
+    let (bx, by) = if FIELD {
+        (&bx[..m], &by[..m])
+    } else {
+        (bx, by)
+    };
+    for x in 0..m {
+        let mut f: [f64; 9] = std::array::from_fn(|q| s[q][x]);
+        let (fx, fy) = if FIELD { (bx[x], by[x]) } else { (gx, gy) };
+        op.collide::<FORCED>(&mut f, fx, fy);
+        for q in 0..9 {
+            d[q][x] = f[q];
+        }
+    }
+}
+
 /// Collides and streams row `j` into its nine destination rows `d` (each of length nx).
 #[inline(always)]
 fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
@@ -106,25 +139,31 @@ fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
             let start = (base[q] as isize + 1 - CX[q] as isize) as usize;
             &src[start..start + m]
         });
-        let (fxr, fyr): (&[f64], &[f64]) = match input.field {
-            Some((fx, fy)) if FIELD => (
-                &fx[j * nx + 1..j * nx + 1 + m],
-                &fy[j * nx + 1..j * nx + 1 + m],
-            ),
-            _ => (&[], &[]),
-        };
-        let dd = d.each_mut().map(|p| &mut p[1..1 + m]);
-        for x in 0..m {
-            let mut f: [f64; 9] = std::array::from_fn(|q| s[q][x]);
-            let (fx, fy) = if FIELD {
-                (gx + fxr[x], gy + fyr[x])
-            } else {
-                (gx, gy)
-            };
-            op.collide::<FORCED>(&mut f, fx, fy);
-            for q in 0..9 {
-                dd[q][x] = f[q];
+        let mut dd = d.each_mut().map(|p| &mut p[1..1 + m]);
+        match input.field {
+            Some((fx, fy)) if FIELD => {
+                // The field rows are copied through a stack buffer in chunks: the compiler then
+                // needs no run-time alias checks for two more streams and still vectorises.
+                let (fxr, fyr) = (
+                    &fx[j * nx + 1..j * nx + 1 + m],
+                    &fy[j * nx + 1..j * nx + 1 + m],
+                );
+                let mut bx = [0.0; CHUNK];
+                let mut by = [0.0; CHUNK];
+                let mut x0 = 0;
+                while x0 < m {
+                    let len = CHUNK.min(m - x0);
+                    for k in 0..len {
+                        bx[k] = gx + fxr[x0 + k];
+                        by[k] = gy + fyr[x0 + k];
+                    }
+                    let sc: [&[f64]; 9] = std::array::from_fn(|q| &s[q][x0..x0 + len]);
+                    let dc = dd.each_mut().map(|p| &mut p[x0..x0 + len]);
+                    span::<O, FORCED, true>(op, sc, dc, &bx[..len], &by[..len], 0.0, 0.0);
+                    x0 += len;
+                }
             }
+            _ => span::<O, FORCED, false>(op, s, dd, &[], &[], gx, gy),
         }
     }
     // The two end cells, with periodic wrap in x.
