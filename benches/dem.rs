@@ -1,6 +1,25 @@
-//! Criterion benchmarks of the dem crate (being written).
-use criterion::{Criterion, criterion_group, criterion_main};
+//! Criterion benchmarks of the dem crate: one full DEM step of the settled benchmark bed
+//! (`ebullition_dem::packing::bench_bed`) at 1e3 and 1e4 disks, reported as particle-steps
+//! (throughput elements).
 
-fn noop(_c: &mut Criterion) {}
-criterion_group!(benches, noop);
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use ebullition_dem::GravityBuoyancy;
+use ebullition_dem::packing::bench_bed;
+use glam::DVec2;
+
+fn dem_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("dem/step");
+    group.sample_size(20);
+    for n in [1_000usize, 10_000] {
+        let mut dem = bench_bed(n, 1, 500).expect("bench bed builds");
+        let mut gravity = GravityBuoyancy::dry(DVec2::new(0.0, -1.0));
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_function(format!("{n}"), |b| {
+            b.iter(|| dem.step(&mut gravity).expect("bench bed is stable"))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, dem_step);
 criterion_main!(benches);
