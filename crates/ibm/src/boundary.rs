@@ -42,8 +42,15 @@ impl IbmConfig {
             }
             Forcing::Implicit {
                 tolerance,
+                reference_speed,
                 max_iterations,
             } => {
+                if !(reference_speed.is_finite() && reference_speed > 0.0) {
+                    return bad(format!(
+                        "implicit reference_speed {reference_speed} must be positive: the \
+                         scene's velocity scale in lattice units"
+                    ));
+                }
                 if !(tolerance > 0.0 && tolerance < 1.0) {
                     return bad(format!(
                         "implicit tolerance {tolerance} must lie in (0, 1); 1e-4 is typical"
@@ -195,6 +202,25 @@ impl ImmersedBoundary {
         self.loads.clear();
     }
 
+    /// Zeroes the force density at every cell the last step's markers spread to, so that a
+    /// caller can reset the IBM share of a force field at a cost that scales with the markers
+    /// (not the lattice). Call it before the next step's moments.
+    ///
+    /// # Panics
+    /// If `fx` or `fy` does not have one entry per cell.
+    pub fn clear_spread(&self, fx: &mut [f64], fy: &mut [f64]) {
+        assert!(
+            fx.len() == self.grid.cells() && fy.len() == self.grid.cells(),
+            "clear_spread: force fields need nx * ny entries"
+        );
+        self.ws
+            .stencils
+            .for_each_band([fx, fy], |out, local, _, _, _| {
+                out[0][local] = 0.0;
+                out[1][local] = 0.0;
+            });
+    }
+
     /// Adds a body and returns its index. Fails (naming the body) if its radius is not
     /// positive, its centre is outside the grid along a bounded axis, it would have fewer than
     /// three markers, or its markers would be further apart than the kernel's support.
@@ -316,10 +342,11 @@ impl ImmersedBoundary {
             Forcing::Passes { passes } => (forcing::passes(ws, view, passes), 0),
             Forcing::Implicit {
                 tolerance,
+                reference_speed,
                 max_iterations,
             } => {
-                let reference = initial_max_slip.max(max_marker_speed);
-                let it = forcing::implicit(ws, view, tolerance, max_iterations, reference);
+                let target = (tolerance * initial_max_slip).max(1e-12 * reference_speed);
+                let it = forcing::implicit(ws, view, target, max_iterations);
                 (1, it)
             }
         };

@@ -40,7 +40,7 @@
 //!
 //! let grid = Grid::new(48, 48, [true, true]);
 //! let config = IbmConfig {
-//!     forcing: Forcing::Implicit { tolerance: 1e-6, max_iterations: 500 },
+//!     forcing: Forcing::Implicit { tolerance: 1e-6, reference_speed: 0.01, max_iterations: 500 },
 //!     ..IbmConfig::default()
 //! };
 //! let mut ibm = ImmersedBoundary::new(config, grid)?;
@@ -59,7 +59,7 @@
 //!     grid, density: &rho, ux: &mut ux, uy: &mut uy, fx: &mut fx, fy: &mut fy, fluid: None,
 //! };
 //! let report = ibm.step(&mut view, &[disk])?;
-//! assert!(report.max_slip < 1e-6 * 0.01 * 1.0001);
+//! assert!(report.max_slip <= 1.0001e-6 * 0.01);
 //! let on_fluid: f64 = fx.iter().sum();
 //! assert!((ibm.loads()[0].force.x + on_fluid).abs() < 1e-12 * on_fluid.abs());
 //! # Ok::<(), IbmError>(())

@@ -163,3 +163,35 @@ pub fn momentum_balance(
         report,
     })
 }
+
+/// A scene like the paper's sand (§4.2a): `count` grains with contact radii uniform in
+/// [7.5, 12.5] cells (1.5–2.5 mm at h = 0.2 mm) on a jittered square arrangement filling an
+/// `n × n` grid, each seen by the fluid at κR, moving slowly in varied directions. The positions
+/// come from a fixed 64-bit linear congruential stream (Knuth's MMIX constants), so the scene is
+/// the same on every machine.
+pub fn sand_like_bodies(n: usize, count: usize, kappa: f64) -> Vec<BodyKinematics> {
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut uniform = || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let per_row = (count as f64).sqrt().ceil() as usize;
+    let pitch = n as f64 / per_row as f64;
+    (0..count)
+        .map(|b| {
+            let (i, j) = (b % per_row, b / per_row);
+            let jitter = DVec2::new(uniform() - 0.5, uniform() - 0.5) * 0.3 * pitch;
+            let radius = 7.5 + 5.0 * uniform();
+            let angle = std::f64::consts::TAU * uniform();
+            BodyKinematics {
+                centre: DVec2::new((i as f64 + 0.5) * pitch, (j as f64 + 0.5) * pitch) + jitter,
+                radius: kappa * radius,
+                velocity: 1e-3 * DVec2::new(angle.cos(), angle.sin()),
+                angular_velocity: 1e-4 * (uniform() - 0.5),
+                growth_rate: 0.0,
+            }
+        })
+        .collect()
+}

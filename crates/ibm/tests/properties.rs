@@ -88,7 +88,7 @@ proptest! {
     ) {
         let grid = Grid::new(40, 40, [true, true]);
         let forcing = if implicit {
-            Forcing::Implicit { tolerance: 1e-6, max_iterations: 100 }
+            Forcing::Implicit { tolerance: 1e-6, reference_speed: 0.01, max_iterations: 100 }
         } else {
             Forcing::Passes { passes: 3 }
         };
@@ -114,6 +114,7 @@ fn momentum_balance_to_round_off_for_every_kernel_and_scheme() {
             Forcing::Passes { passes: 3 },
             Forcing::Implicit {
                 tolerance: 1e-8,
+                reference_speed: 0.02,
                 max_iterations: 300,
             },
         ] {
@@ -156,6 +157,7 @@ fn implicit_correction_reaches_its_tolerance_and_passes_contract() {
         IbmConfig {
             forcing: Forcing::Implicit {
                 tolerance: tol,
+                reference_speed: 0.02,
                 max_iterations: 1000,
             },
             ..IbmConfig::default()
@@ -165,7 +167,7 @@ fn implicit_correction_reaches_its_tolerance_and_passes_contract() {
     .unwrap();
     ibm.add_body(&body, MarkerSpacing::default()).unwrap();
     let r = ibm.step(&mut f.view(), &[body]).unwrap();
-    let reference = r.initial_max_slip.max(r.max_marker_speed);
+    let reference = r.initial_max_slip;
     // The fresh interpolation may differ from the CG residual by round-off only.
     assert!(r.max_slip <= tol * reference * 1.001 + 1e-16, "{r:?}");
     assert!(r.cg_iterations > 0 && r.cg_iterations < 1000);

@@ -40,17 +40,16 @@ fn apply_m(ws: &mut Workspace) {
     });
 }
 
-/// Solves for the strengths and applies them; returns the iterations used. The initial slip
+/// Solves for the strengths until the largest slip is at most `target`, applies them, and
+/// returns the iterations used. The initial slip
 /// is in `ws.sx`, `ws.sy` (not multiplied by Δs).
 pub(crate) fn implicit(
     ws: &mut Workspace,
     view: &mut FluidViewMut<'_>,
-    tolerance: f64,
+    target: f64,
     max_iterations: usize,
-    reference_speed: f64,
 ) -> usize {
     let n = ws.sx.len();
-    let target = tolerance * reference_speed;
     // r = s − M g with g = 0.
     ws.rx.copy_from_slice(&ws.sx);
     ws.ry.copy_from_slice(&ws.sy);

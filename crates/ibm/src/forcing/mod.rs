@@ -35,11 +35,14 @@ pub enum Forcing {
         passes: usize,
     },
     /// Conjugate gradients on M = interpolation ∘ spreading until the largest marker slip is
-    /// at most `tolerance` times the reference speed (the larger of the fastest marker and the
-    /// largest initial slip).
+    /// at most `tolerance` times the largest slip before the correction (the slip the last
+    /// fluid step produced), or below round-off of `reference_speed`.
     Implicit {
-        /// Relative slip tolerance, in (0, 1). Suggested: `1e-4`.
+        /// Relative slip reduction per step, in (0, 1). Suggested: `1e-4`.
         tolerance: f64,
+        /// The scene's velocity scale (lattice units, > 0): a slip below 1e-12 of it needs no
+        /// iteration.
+        reference_speed: f64,
         /// Iteration cap, ≥ 1. Suggested: `200`.
         max_iterations: usize,
     },

@@ -1,0 +1,165 @@
+//! Schäfer & Turek (1996) benchmark 2D-1: steady flow past a cylinder in a channel at Re = 20.
+//! Schäfer, M., Turek, S., "Benchmark computations of laminar flow around a cylinder", Notes on
+//! Numerical Fluid Mechanics 52 (1996) 547–566. Reference values (their table 4 bounds, and
+//! the precise values of John & Matthies 2001): c_D = 5.5795, c_L = 0.010618, bounds
+//! c_D ∈ [5.57, 5.59], c_L ∈ [0.0104, 0.0110].
+//!
+//! Channel 2.2 × 0.41, cylinder D = 0.1 centred at (0.2, 0.2), parabolic inflow with mean 0.2
+//! (centre 0.3), ν = 1e-3, pressure outlet, walls above and below. In lattice units the
+//! diameter is `diameter_cells`, the mean inflow 0.05, so ν_lb = 0.05 D / 20.
+
+use crate::{CouplingError, ImmersedStep, InternalFluidTerm, Motion, RigidDisk, RigidDisks};
+use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig};
+use ebullition_lbm::{
+    Collision, EdgeKind, Edges, InflowProfile, Lattice, LatticeConfig, NonEquilibrium,
+};
+use glam::DVec2;
+
+/// The reference drag coefficient (John & Matthies 2001; Schäfer & Turek bounds 5.57–5.59).
+pub const DRAG_REFERENCE: f64 = 5.5795;
+/// The reference lift coefficient (bounds 0.0104–0.0110).
+pub const LIFT_REFERENCE: f64 = 0.010618;
+/// Mean inflow speed in lattice units.
+pub const MEAN_INFLOW_LATTICE: f64 = 0.05;
+
+/// Settings of [`schafer_turek_2d1`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SchaferTurek {
+    /// Cylinder diameter in cells (the channel is 22 D × 4.1 D; D must be a multiple of 10).
+    pub diameter_cells: usize,
+    /// Kernel.
+    pub kernel: DeltaKernel,
+    /// Forcing.
+    pub forcing: Forcing,
+    /// The marker circle's radius minus D/2, cells (0 for the nominal diameter; used to measure
+    /// the drag's sensitivity to the diameter).
+    pub marker_radius_shift: f64,
+    /// Convective times D/U the run may take at most.
+    pub max_convective_times: f64,
+    /// Stop when the mean c_D over one acoustic round trip changes by less than this.
+    pub steady_tolerance: f64,
+}
+
+/// The outcome of [`schafer_turek_2d1`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SchaferTurekResult {
+    /// Drag coefficient 2 F_x / (ρ U² D), averaged over the last window.
+    pub drag: f64,
+    /// Lift coefficient 2 F_y / (ρ U² D), averaged likewise.
+    pub lift: f64,
+    /// Steps run.
+    pub steps: u64,
+    /// Change of the window mean of c_D over the last window.
+    pub last_change: f64,
+    /// c_D averaged over each window (an acoustic round trip, 2 L √3 steps).
+    pub history: Vec<f64>,
+    /// Relaxation time used.
+    pub tau: f64,
+}
+
+/// Runs benchmark 2D-1 to a steady state.
+pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, CouplingError> {
+    let d = s.diameter_cells;
+    if d == 0 || !d.is_multiple_of(10) {
+        return Err(CouplingError::BadSetup {
+            what: format!("diameter {d} cells: use a positive multiple of 10 so 4.1 D is whole"),
+        });
+    }
+    let (nx, ny) = (22 * d, 41 * d / 10);
+    let u_mean = MEAN_INFLOW_LATTICE;
+    let nu = u_mean * d as f64 / 20.0;
+    let tau = 0.5 + 3.0 * nu;
+    let u_max = 1.5 * u_mean;
+    let edges = Edges {
+        left: EdgeKind::Velocity {
+            profile: InflowProfile::Parabolic { u_max },
+        },
+        right: EdgeKind::Pressure { rho: 1.0 },
+        bottom: EdgeKind::Wall,
+        top: EdgeKind::Wall,
+    };
+    let mut lattice = Lattice::new(
+        LatticeConfig::new(nx, ny, tau)
+            .with_collision(Collision::trt())
+            .with_edges(edges),
+    )?;
+    // Start from the Poiseuille flow of the empty channel: only the cylinder's disturbance has
+    // to develop.
+    let n = nx * ny;
+    let mut ux = vec![0.0; n];
+    for j in 0..ny {
+        let y = j as f64 + 0.5;
+        let u = 4.0 * u_max * y * (ny as f64 - y) / (ny * ny) as f64;
+        ux[j * nx..(j + 1) * nx].fill(u);
+    }
+    lattice.initialise(
+        &vec![1.0; n],
+        &ux,
+        &vec![0.0; n],
+        NonEquilibrium::FromVelocityGradient,
+    )?;
+    let radius = 0.5 * d as f64;
+    let mut disk = RigidDisk::new(DVec2::new(2.0 * d as f64, 2.0 * d as f64), radius, 1.0)
+        .with_motion(Motion::Prescribed {
+            velocity: DVec2::ZERO,
+            angular_velocity: 0.0,
+        });
+    disk.kappa = (radius + s.marker_radius_shift) / radius;
+    let mut bodies = RigidDisks::new(vec![disk]);
+    let config = IbmConfig {
+        kernel: s.kernel,
+        forcing: s.forcing,
+        thickness_lattice: 1.0,
+    };
+    let mut coupled =
+        ImmersedStep::new(config, InternalFluidTerm::Included, 1.0, &lattice, &bodies)?;
+    // Averaging window: the acoustic round trip 2 L / c_s between the velocity inlet and the
+    // pressure outlet, both of which reflect sound. The start-up pulse rings with this period and
+    // decays only slowly; its mean over one period is nearly zero.
+    let period = (2.0 * nx as f64 * 3f64.sqrt()).round() as u64;
+    let convective = d as f64 / u_mean;
+    let max_steps = (s.max_convective_times * convective) as u64;
+    let coefficient = |f: DVec2| 2.0 * f / (u_mean * u_mean * d as f64);
+    let mut previous = f64::NAN;
+    let mut steps = 0;
+    let mut last_change = f64::INFINITY;
+    let mut history = Vec::new();
+    let mut final_coefficients = DVec2::ZERO;
+    while steps < max_steps {
+        let mut mean = DVec2::ZERO;
+        for _ in 0..period {
+            coupled.step(&mut lattice, &mut bodies)?;
+            mean += coefficient(bodies.disks[0].hydro_force());
+        }
+        mean /= period as f64;
+        steps += period;
+        lattice.check_stability(0.5)?;
+        let cd = mean.x;
+        final_coefficients = mean;
+        history.push(cd);
+        last_change = (cd - previous).abs();
+        previous = cd;
+        if last_change < s.steady_tolerance {
+            break;
+        }
+    }
+    let c = final_coefficients;
+    Ok(SchaferTurekResult {
+        drag: c.x,
+        lift: c.y,
+        steps,
+        last_change,
+        history,
+        tau,
+    })
+}
+
+/// The effective-diameter offset (cells) that the drag implies: with c_D measured with the
+/// markers at D/2 (`nominal`) and at D/2 + `shift` (`shifted`), the marker radius at which c_D
+/// would equal [`DRAG_REFERENCE`] is found by linear interpolation; the hydrodynamic diameter
+/// then exceeds the marker diameter by twice the distance from it to D/2.
+pub fn effective_diameter_offset(nominal: f64, shifted: f64, shift: f64) -> f64 {
+    let slope = (shifted - nominal) / shift;
+    // The marker radius shift r* with c_D(r*) = reference; the offset is −2 r*.
+    -2.0 * (DRAG_REFERENCE - nominal) / slope
+}

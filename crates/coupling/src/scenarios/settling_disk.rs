@@ -1,0 +1,108 @@
+//! A disk settling under gravity in a closed channel (Glowinski et al. 2001; Wan & Turek 2006):
+//! channel 2 × 6 cm, disk d = 0.25 cm starting at rest at (1, 4) cm, ρ_s = 1.25 and
+//! ρ_f = 1 g/cm³, ν = 0.1 cm²/s, g = 981 cm/s². The disk reaches a terminal Reynolds number
+//! U d/ν of about 17.3 (published values 17.15–17.45).
+//!
+//! Lattice units: d = `diameter_cells`, h = d / cells; the time step follows from the lattice
+//! speed `terminal_speed_lattice` chosen for the expected terminal speed (Mach ≈ 0.07–0.1).
+
+use crate::{CouplingError, ImmersedStep, InternalFluidTerm, RigidDisk, RigidDisks};
+use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig, VirtualMass};
+use ebullition_lbm::{Collision, Edges, Lattice, LatticeConfig};
+use glam::DVec2;
+
+/// The expected terminal Reynolds number (Glowinski et al. 2001: 17.27; Wan & Turek 2006:
+/// 17.15–17.45).
+pub const TERMINAL_REYNOLDS_REFERENCE: f64 = 17.3;
+
+/// Settings of [`settling_disk`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SettlingDisk {
+    /// Disk diameter in cells (the channel is 8 d × 24 d).
+    pub diameter_cells: usize,
+    /// The lattice speed that the expected terminal speed (17.3 ν/d) maps to.
+    pub terminal_speed_lattice: f64,
+    /// Kernel.
+    pub kernel: DeltaKernel,
+    /// Forcing.
+    pub forcing: Forcing,
+    /// How far inside the contact radius the markers sit, cells (see
+    /// [`super::light_body::LightBody::marker_retraction`]).
+    pub marker_retraction: f64,
+    /// Physical time to simulate, seconds (the disk is stopped earlier if it comes within
+    /// one diameter of the bottom).
+    pub duration_s: f64,
+}
+
+/// The outcome of [`settling_disk`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SettlingResult {
+    /// The largest Reynolds number |U_y| d/ν reached.
+    pub terminal_reynolds: f64,
+    /// The time it was reached, seconds.
+    pub time_of_max_s: f64,
+    /// Steps run.
+    pub steps: u64,
+    /// Relaxation time.
+    pub tau: f64,
+    /// (time s, Re) samples every 1 % of the run.
+    pub history: Vec<(f64, f64)>,
+}
+
+/// Runs the settling disk.
+pub fn settling_disk(s: &SettlingDisk) -> Result<SettlingResult, CouplingError> {
+    let (d_cm, nu_cm2s, g_cms2) = (0.25, 0.1, 981.0);
+    let d = s.diameter_cells as f64;
+    let h = d_cm / d;
+    let u_ref = TERMINAL_REYNOLDS_REFERENCE * nu_cm2s / d_cm;
+    let dt = s.terminal_speed_lattice * h / u_ref;
+    let nu = nu_cm2s * dt / (h * h);
+    let tau = 0.5 + 3.0 * nu;
+    let g = g_cms2 * dt * dt / h;
+    let (nx, ny) = (8 * s.diameter_cells, 24 * s.diameter_cells);
+    let mut lattice = Lattice::new(
+        LatticeConfig::new(nx, ny, tau)
+            .with_collision(Collision::trt())
+            .with_edges(Edges::closed()),
+    )?;
+    let mut disk = RigidDisk::new(DVec2::new(1.0 / h, 4.0 / h), 0.5 * d, 1.25);
+    disk.kappa = 1.0 - s.marker_retraction / (0.5 * d);
+    let mut bodies = RigidDisks::new(vec![disk]);
+    bodies.gravity = DVec2::new(0.0, -g);
+    bodies.virtual_mass = VirtualMass::default();
+    let config = IbmConfig {
+        kernel: s.kernel,
+        forcing: s.forcing,
+        thickness_lattice: 1.0,
+    };
+    let mut coupled =
+        ImmersedStep::new(config, InternalFluidTerm::Included, 1.0, &lattice, &bodies)?
+            .with_internal_radius_offset(s.marker_retraction);
+    let steps = (s.duration_s / dt).ceil() as u64;
+    let sample = (steps / 100).max(1);
+    let mut out = SettlingResult {
+        terminal_reynolds: 0.0,
+        time_of_max_s: 0.0,
+        steps: 0,
+        tau,
+        history: Vec::new(),
+    };
+    for n in 1..=steps {
+        coupled.step(&mut lattice, &mut bodies)?;
+        let disk = &bodies.disks[0];
+        let re = disk.velocity.y.abs() * d / nu;
+        if re > out.terminal_reynolds {
+            out.terminal_reynolds = re;
+            out.time_of_max_s = n as f64 * dt;
+        }
+        if n % sample == 0 {
+            out.history.push((n as f64 * dt, re));
+            lattice.check_stability(0.5)?;
+        }
+        out.steps = n;
+        if disk.centre.y < 1.5 * d {
+            break;
+        }
+    }
+    Ok(out)
+}
