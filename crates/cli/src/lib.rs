@@ -8,6 +8,8 @@
 //!
 //! - [`scene`]: scene files (TOML, SI units), the built-in presets, and `check`'s verdicts
 //!   (`ebullition scenes`, `ebullition scenes show NAME`, `ebullition check SCENE [--json]`).
+//! - [`output`]: the files `ebullition run` writes (CSV series, PNG snapshots and plots, VTK),
+//!   as pure writers over plain data.
 //!
 //! `validate` and `bench` collect their cases from one registry each ([`validate::registry`],
 //! [`bench::registry`]); a new case is one entry in the module of the crate it measures.
@@ -21,6 +23,7 @@
 
 pub mod bench;
 pub mod commands;
+pub mod output;
 pub mod scene;
 pub mod validate;
 

@@ -107,7 +107,7 @@ pub fn command(json_out: bool, mode: Mode, prefixes: &[String]) -> i32 {
     if prefixes.is_empty() && mode == Mode::Full {
         // The whole bench: keep it for `check`'s wall-time estimate.
         if let Some(path) = cache_path() {
-            match write_atomically(&path, text.as_bytes()) {
+            match crate::output::write_atomically(&path, text.as_bytes()) {
                 Ok(()) => eprintln!("bench results saved to {}", path.display()),
                 Err(e) => eprintln!("could not save bench results to {}: {e}", path.display()),
             }
@@ -124,18 +124,4 @@ pub fn cache_path() -> Option<std::path::PathBuf> {
         .map(std::path::PathBuf::from)
         .or_else(|| std::env::var_os("HOME").map(|h| std::path::Path::new(&h).join(".cache")))?;
     Some(base.join("ebullition").join("bench.json"))
-}
-
-/// Writes a file so that a crash leaves either the old or the new content: write a temporary
-/// file beside it, flush it to disk, then rename it over the target.
-pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
-    use std::io::Write;
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)?;
-    }
-    let tmp = path.with_extension(format!("tmp.{}", std::process::id()));
-    let mut f = std::fs::File::create(&tmp)?;
-    f.write_all(bytes)?;
-    f.sync_all()?;
-    std::fs::rename(&tmp, path)
 }
