@@ -25,6 +25,35 @@
 //! - [`scenarios`]: the validation set-ups (restitution, incline, bonds, cantilever, …) as
 //!   library functions shared by tests, benches and the CLI.
 //!
+//! # Choices made here (where the paper is silent)
+//!
+//! - **Integrator:** velocity Verlet, with the dashpots fed a second-order predicted velocity
+//!   (see [`system`]): second order, symplectic for elastic contacts.
+//! - **End of contact:** the normal force returns to zero, F_n = max(0, k_nδ + c_nδ̇); the
+//!   damping ratio comes from the exact restitution of that law
+//!   ([`contact::linear_spring_dashpot`]).
+//! - **Bond overlap** is measured from the distance at bonding, so a bond made across a gap
+//!   starts unloaded; the rotational stiffness is k_r = K_n^b w²/12 with w = 2 min(R₁, R₂)
+//!   ([`bond::strain_softening`]).
+//!
+//! # Equivalent bending stiffness of a bonded chain (the `dem/cantilever` case)
+//!
+//! A straight chain of N disks of radius R, disk 0 clamped, n = N − 1 bonds, tip load P
+//! transverse to the chain at the centre of the last disk. Small deflections; the bond's
+//! normal springs act on the centre line and carry no moment. Cut the chain at bond c (its
+//! contact point at x_c = (2c − 1)R from the clamped centre): the free part carries the
+//! shear P through the tangential spring and the moment M_c = P d_c, d_c = x_tip − x_c =
+//! R(2n − 2c + 1), through the rotational spring, so the disks on either side turn by
+//! Δθ_c = P d_c / k_r relative to each other, and the tangential spring slips by P/K_t^b.
+//! A relative rotation at bond c moves the tip by Δθ_c d_c, so
+//!
+//! w_tip = (P/k_r) Σ_{c=1}^{n} R²(2c − 1)² + n P/K_t^b = P R² n(4n² − 1)/(3 k_r) + n P/K_t^b.
+//!
+//! With L = 2Rn (clamped centre to tip centre) this is P L³/(3 EI)·(1 − 1/(4n²)) + P L/(GA)
+//! with **EI = 2R k_r** (each rotational spring stands for a beam segment of length 2R centred
+//! on its contact) and **GA = 2R K_t^b** (Timoshenko shear). The validation compares with
+//! P L³/(3 EI) + P L/(GA); the discrete chain is stiffer by 1/(4n²) (0.13 % for 15 disks).
+//!
 //! # Quick start
 //!
 //! ```

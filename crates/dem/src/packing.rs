@@ -217,7 +217,14 @@ pub fn generate(spec: &PackingSpec) -> Result<Particles, DemError> {
     let key = |p: DVec2| {
         let cy = ((p.y - min.y) / cell) as u64;
         let cx = ((p.x - min.x) / cell) as u64;
-        (cy, if cy % 2 == 0 { cx } else { u64::MAX - cx })
+        (
+            cy,
+            if cy.is_multiple_of(2) {
+                cx
+            } else {
+                u64::MAX - cx
+            },
+        )
     };
     order.sort_by_key(|&i| key(pos[i]));
     let mut out = Particles::new(spec.thickness_m);

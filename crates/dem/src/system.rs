@@ -272,6 +272,9 @@ pub fn critical_step(
 }
 
 const NO_BOND: u32 = u32::MAX;
+
+/// One chunk of a rebuild: pair counts and slots, wall counts and slots.
+type RebuildChunk = (Vec<u32>, Vec<PairSlot>, Vec<u32>, Vec<WallSlot>);
 /// Particles per task in the parallel loops (fixed, so work splitting is reproducible).
 const GRAIN: usize = 1024;
 
@@ -279,12 +282,15 @@ const GRAIN: usize = 1024;
 struct PairSlot {
     j: u32,
     bond: u32,
+    /// Dashpot coefficient c_n = 2ζ√(m* k_n) (N·s/m), fixed between rebuilds.
+    damp: f64,
     hist: History,
 }
 
 #[derive(Clone, Copy, Debug, Default)]
 struct WallSlot {
     wall: u32,
+    damp: f64,
     hist: History,
 }
 
@@ -299,8 +305,6 @@ struct Kin {
     /// Angular velocity over the drift.
     wh: f64,
     r: f64,
-    m: f64,
-    fixed: bool,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -322,12 +326,13 @@ impl Periodic {
     }
 }
 
-#[inline(always)]
-fn reduced_mass(a: &Kin, b: &Kin) -> f64 {
-    match (a.fixed, b.fixed) {
-        (false, true) => a.m,
-        (true, false) => b.m,
-        _ => a.m * b.m / (a.m + b.m),
+/// m* of a pair: m₁m₂/(m₁+m₂), or the free one's mass against a fixed particle.
+#[inline]
+fn reduced_mass(m1: f64, f1: bool, m2: f64, f2: bool) -> f64 {
+    match (f1, f2) {
+        (false, true) => m1,
+        (true, false) => m2,
+        _ => m1 * m2 / (m1 + m2),
     }
 }
 
@@ -353,6 +358,12 @@ pub struct Dem {
     vel_pred: Vec<DVec2>,
     angvel_pred: Vec<f64>,
     kin: Vec<Kin>,
+    /// 1/(m + m_a), 0 for fixed particles.
+    inv_mass: Vec<f64>,
+    /// 1/(I + I_a), 0 for fixed particles.
+    inv_inertia: Vec<f64>,
+    /// Set by `particles_mut`: derived arrays and the neighbour list are refreshed next step.
+    dirty: bool,
     own_force: Vec<DVec2>,
     own_torque: Vec<f64>,
     // Verlet list.
@@ -402,7 +413,7 @@ impl Dem {
             });
         }
         lsd::positive("skin fraction", config.skin_fraction)?;
-        if !(config.initial_overlap_tolerance >= 0.0) {
+        if config.initial_overlap_tolerance.is_nan() || config.initial_overlap_tolerance < 0.0 {
             return Err(DemError::OutOfRange {
                 what: "initial overlap tolerance",
                 value: config.initial_overlap_tolerance,
@@ -581,6 +592,9 @@ impl Dem {
             vel_pred: particles.velocity.clone(),
             angvel_pred: particles.angular_velocity.clone(),
             kin: vec![Kin::default(); n],
+            inv_mass: vec![0.0; n],
+            inv_inertia: vec![0.0; n],
+            dirty: false,
             own_force: vec![DVec2::ZERO; n],
             own_torque: vec![0.0; n],
             cells: CellList::new(d.min, d.max, range, periodic.on),
@@ -603,6 +617,7 @@ impl Dem {
             particles,
         };
         dem.fill_kin_at_rest();
+        dem.refresh_inverse_masses();
         dem.rebuild();
         dem.check_initial_overlaps()?;
         // Forces at t = 0 (no history increment), for the first kick.
@@ -620,11 +635,26 @@ impl Dem {
                 vp: p.velocity[i],
                 wh: p.angular_velocity[i],
                 r: p.radius[i],
-                m: p.mass[i],
-                fixed: p.fixed[i],
             };
             self.vel_pred[i] = p.velocity[i];
             self.angvel_pred[i] = p.angular_velocity[i];
+        }
+    }
+
+    fn refresh_inverse_masses(&mut self) {
+        let p = &self.particles;
+        for i in 0..p.len() {
+            let free = !p.fixed[i];
+            self.inv_mass[i] = if free {
+                1.0 / (p.mass[i] + p.added_mass[i])
+            } else {
+                0.0
+            };
+            self.inv_inertia[i] = if free {
+                1.0 / (p.inertia[i] + p.added_inertia[i])
+            } else {
+                0.0
+            };
         }
     }
 
@@ -691,8 +721,9 @@ impl Dem {
         let (old_start, old_nb, old_wl_start, old_wl) =
             (&self.nb_start, &self.nb, &self.wl_start, &self.wl);
         let bonds = &self.bonds;
-        let chunks: Vec<(Vec<u32>, Vec<PairSlot>, Vec<u32>, Vec<WallSlot>)> = (0..n
-            .div_ceil(GRAIN))
+        let zeta = self.prepared.zeta;
+        let kn = self.prepared.kn;
+        let chunks: Vec<RebuildChunk> = (0..n.div_ceil(GRAIN))
             .into_par_iter()
             .map(|c| {
                 let (i0, i1) = (c * GRAIN, ((c + 1) * GRAIN).min(n));
@@ -742,7 +773,14 @@ impl Dem {
                         } else {
                             History::default()
                         };
-                        slots.push(PairSlot { j, bond: b, hist });
+                        let ju = j as usize;
+                        let m_red = reduced_mass(p.mass[i], p.fixed[i], p.mass[ju], p.fixed[ju]);
+                        slots.push(PairSlot {
+                            j,
+                            bond: b,
+                            damp: lsd::dashpot(zeta, m_red, kn),
+                            hist,
+                        });
                     }
                     counts.push(cand.len() as u32);
                     // Walls.
@@ -757,6 +795,7 @@ impl Dem {
                                 .map_or(History::default(), |s| s.hist);
                             wslots.push(WallSlot {
                                 wall: w as u32,
+                                damp: lsd::dashpot(zeta, p.mass[i], kn),
                                 hist,
                             });
                             nw += 1;
@@ -907,8 +946,10 @@ impl Dem {
         let ext = &self.ext;
         let p = &mut self.particles;
         let (vp, wp) = (&self.vel_pred, &self.angvel_pred);
-        let (mass, inertia, am, ai) = (&p.mass, &p.inertia, &p.added_mass, &p.added_inertia);
-        let (xf, xt, fixed) = (&p.extra_force, &p.extra_torque, &p.fixed);
+        let (mass, inertia) = (&p.mass, &p.inertia);
+        let (xf, xt) = (&p.extra_force, &p.extra_torque);
+        let (inv_m, inv_i) = (&self.inv_mass, &self.inv_inertia);
+        let h = if kick { 0.5 * dt } else { 0.0 };
         self.force
             .par_chunks_mut(GRAIN)
             .zip(self.torque.par_chunks_mut(GRAIN))
@@ -917,29 +958,45 @@ impl Dem {
             .enumerate()
             .for_each(|(c, (((fs, ts), vs), ws))| {
                 let base = c * GRAIN;
-                for (o, (((f_out, t_out), v), w)) in fs
+                let end = base + fs.len();
+                let lin = own_f[base..end]
+                    .iter()
+                    .zip(&ext.force[base..end])
+                    .zip(&xf[base..end])
+                    .zip(&mass[base..end])
+                    .zip(&vp[base..end])
+                    .zip(&inv_m[base..end]);
+                let ang = own_t[base..end]
+                    .iter()
+                    .zip(&ext.torque[base..end])
+                    .zip(&xt[base..end])
+                    .zip(&inertia[base..end])
+                    .zip(&wp[base..end])
+                    .zip(&inv_i[base..end]);
+                let starts = rev_start[base..=end].windows(2);
+                let outs = fs
                     .iter_mut()
                     .zip(ts.iter_mut())
                     .zip(vs.iter_mut())
-                    .zip(ws.iter_mut())
-                    .enumerate()
+                    .zip(ws.iter_mut());
+                for (
+                    (((((((of, ef), xfi), m), vpi), im), (((((ot, et), xti), ii_), wpi), ii)), se),
+                    (((f_out, t_out), v), w),
+                ) in lin.zip(ang).zip(starts).zip(outs)
                 {
-                    let i = base + o;
-                    let mut f = own_f[i];
-                    let mut t = own_t[i];
-                    for &k in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
+                    let mut f = *of;
+                    let mut t = *ot;
+                    for &k in &rev[se[0] as usize..se[1] as usize] {
                         let l = &pair_load[k as usize];
                         f -= l.force;
                         t += l.torque_2;
                     }
-                    f += ext.force[i] + xf[i] - alpha * mass[i] * vp[i];
-                    t += ext.torque[i] + xt[i] - alpha * inertia[i] * wp[i];
+                    f += *ef + *xfi - alpha * *m * *vpi;
+                    t += *et + *xti - alpha * *ii_ * *wpi;
                     *f_out = f;
                     *t_out = t;
-                    if kick && !fixed[i] {
-                        *v += f * (0.5 * dt / (mass[i] + am[i]));
-                        *w += t * (0.5 * dt / (inertia[i] + ai[i]));
-                    }
+                    *v += f * (h * *im);
+                    *w += t * (h * *ii);
                 }
             });
     }
@@ -949,17 +1006,11 @@ impl Dem {
     fn kick_drift(&mut self, dt: f64) -> Result<f64, usize> {
         let p = &mut self.particles;
         let (force, torque) = (&self.force, &self.torque);
-        let (mass, inertia, am, ai, radius, fixed) = (
-            &p.mass,
-            &p.inertia,
-            &p.added_mass,
-            &p.added_inertia,
-            &p.radius,
-            &p.fixed,
-        );
+        let (inv_m, inv_i, radius) = (&self.inv_mass, &self.inv_inertia, &p.radius);
         let (min, max) = (self.config.domain.min, self.config.domain.max);
         let periodic = self.periodic;
         let x_ref = &self.x_ref;
+        let h = 0.5 * dt;
         let result = p
             .position
             .par_chunks_mut(GRAIN)
@@ -972,53 +1023,63 @@ impl Dem {
             .enumerate()
             .map(|(c, ((((((xs, vs), ths), ws), vps), wps), ks))| {
                 let base = c * GRAIN;
+                let end = base + xs.len();
                 let mut worst = 0.0f64;
                 let mut bad = usize::MAX;
-                for o in 0..xs.len() {
-                    let i = base + o;
-                    let (mut v, mut w) = (vs[o], ws[o]);
-                    let (mut vpred, mut wpred) = (v, w);
-                    if !fixed[i] {
-                        let a = force[i] / (mass[i] + am[i]);
-                        let alpha = torque[i] / (inertia[i] + ai[i]);
-                        v += 0.5 * dt * a;
-                        w += 0.5 * dt * alpha;
-                        vpred = v + 0.5 * dt * a;
-                        wpred = w + 0.5 * dt * alpha;
-                    }
-                    let mut x = xs[o] + dt * v;
+                let inputs = force[base..end]
+                    .iter()
+                    .zip(&torque[base..end])
+                    .zip(&inv_m[base..end])
+                    .zip(&inv_i[base..end])
+                    .zip(&radius[base..end])
+                    .zip(&x_ref[base..end]);
+                let outputs = xs
+                    .iter_mut()
+                    .zip(vs.iter_mut())
+                    .zip(ths.iter_mut())
+                    .zip(ws.iter_mut())
+                    .zip(vps.iter_mut())
+                    .zip(wps.iter_mut())
+                    .zip(ks.iter_mut());
+                for (o, ((((((f, t), im), ii), r), xr), ((((((x, v), th), w), vp), wp), k))) in
+                    inputs.zip(outputs).enumerate()
+                {
+                    // Fixed particles have zero inverse mass: their velocity stays prescribed.
+                    let a = *f * *im;
+                    let alpha = *t * *ii;
+                    let vh = *v + h * a;
+                    let wh = *w + h * alpha;
+                    let mut xn = *x + dt * vh;
                     if periodic.on[0] {
-                        if x.x < min.x {
-                            x.x += periodic.len.x;
-                        } else if x.x >= max.x {
-                            x.x -= periodic.len.x;
+                        if xn.x < min.x {
+                            xn.x += periodic.len.x;
+                        } else if xn.x >= max.x {
+                            xn.x -= periodic.len.x;
                         }
                     }
                     if periodic.on[1] {
-                        if x.y < min.y {
-                            x.y += periodic.len.y;
-                        } else if x.y >= max.y {
-                            x.y -= periodic.len.y;
+                        if xn.y < min.y {
+                            xn.y += periodic.len.y;
+                        } else if xn.y >= max.y {
+                            xn.y -= periodic.len.y;
                         }
                     }
-                    xs[o] = x;
-                    vs[o] = v;
-                    ws[o] = w;
-                    ths[o] += dt * w;
-                    vps[o] = vpred;
-                    wps[o] = wpred;
-                    ks[o] = Kin {
-                        x,
-                        vh: v,
-                        vp: vpred,
-                        wh: w,
-                        r: radius[i],
-                        m: mass[i],
-                        fixed: fixed[i],
+                    *x = xn;
+                    *v = vh;
+                    *w = wh;
+                    *th += dt * wh;
+                    *vp = vh + h * a;
+                    *wp = wh + h * alpha;
+                    *k = Kin {
+                        x: xn,
+                        vh,
+                        vp: *vp,
+                        wh,
+                        r: *r,
                     };
-                    let disp = periodic.image(x - x_ref[i]).length_squared();
-                    if !(disp.is_finite() && v.is_finite() && w.is_finite()) && bad == usize::MAX {
-                        bad = i;
+                    let disp = periodic.image(xn - *xr).length_squared();
+                    if !(disp.is_finite() && wh.is_finite()) && bad == usize::MAX {
+                        bad = base + o;
                     }
                     worst = worst.max(disp);
                 }
@@ -1032,11 +1093,16 @@ impl Dem {
         }
     }
 
-    fn advance_one(
+    fn advance_one<S: ForceSource + ?Sized>(
         &mut self,
         dt: f64,
-        sources: Option<&mut dyn FnMut(f64, &BodyView<'_>, &mut Loads)>,
+        sources: Option<&mut S>,
     ) -> Result<(), DemError> {
+        if self.dirty {
+            self.dirty = false;
+            self.refresh_inverse_masses();
+            self.rebuild();
+        }
         let disp = self.kick_drift(dt).map_err(|particle| DemError::Diverged {
             step: self.steps + 1,
             time_s: self.time + dt,
@@ -1055,7 +1121,7 @@ impl Dem {
                 &self.particles.radius,
                 &self.particles.mass,
             );
-            f(self.time + dt, &view, &mut self.ext);
+            f.accumulate(self.time + dt, &view, &mut self.ext);
         }
         self.gather_and_kick(dt, true);
         self.time += dt;
@@ -1082,9 +1148,7 @@ impl Dem {
             self.sources_primed = true;
         }
         let dt = self.dt;
-        let mut f =
-            |t: f64, view: &BodyView<'_>, loads: &mut Loads| sources.accumulate(t, view, loads);
-        self.advance_one(dt, Some(&mut f))?;
+        self.advance_one(dt, Some(sources))?;
         std::mem::swap(&mut self.ext, &mut self.last_ext);
         Ok(())
     }
@@ -1117,7 +1181,7 @@ impl Dem {
         self.swap_in_ext();
         self.sources_primed = true;
         for _ in 0..n_sub {
-            self.advance_one(dt, None)?;
+            self.advance_one::<()>(dt, None)?;
         }
         Ok(n_sub)
     }
@@ -1177,6 +1241,7 @@ impl Dem {
     /// particles (build a new system), and do not lower masses below what the time step was
     /// chosen for.
     pub fn particles_mut(&mut self) -> &mut Particles {
+        self.dirty = true;
         &mut self.particles
     }
 
@@ -1376,7 +1441,7 @@ fn pair_range(
                 continue;
             }
             let dist = dist2.sqrt();
-            let n = d / dist;
+            let n = d * dist.recip();
             let delta = rs - dist;
             let l = lsd::evaluate(
                 p,
@@ -1385,7 +1450,7 @@ fn pair_range(
                 delta,
                 a.r - 0.5 * delta,
                 b.r - 0.5 * delta,
-                reduced_mass(&a, b),
+                slot.damp,
                 a.r * b.r / rs,
                 dt,
                 b.vh - a.vh,
@@ -1409,7 +1474,7 @@ fn pair_range(
                 continue;
             }
             let dist = dist2.sqrt();
-            let n = d / dist;
+            let n = d * dist.recip();
             let delta = a.r - dist;
             let l = lsd::evaluate(
                 p,
@@ -1418,7 +1483,7 @@ fn pair_range(
                 delta,
                 a.r - delta,
                 0.0,
-                a.m,
+                slot.damp,
                 a.r,
                 dt,
                 -a.vh,

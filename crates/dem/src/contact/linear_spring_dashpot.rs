@@ -277,7 +277,8 @@ pub struct PairLoad {
 /// Evaluates the law for one touching pair and updates its history.
 ///
 /// `n`: unit normal from 1 to 2; `delta`: overlap (m, ≥ 0); `r1`, `r2`: lever arms from the
-/// centres to the contact (m; `r2` = 0 for a wall); `m_red`: reduced mass (kg);
+/// centres to the contact (m; `r2` = 0 for a wall); `damp`: the dashpot c_n = 2ζ√(m* k_n)
+/// (N·s/m);
 /// `vrel_drift`: relative velocity of 2 w.r.t. 1 over the step (the displacement increment over
 /// `dt`) and `w_drift` the angular velocities over the step; `vrel_now`: the predicted
 /// relative velocity at the force's time (for the dashpot); `r_eff`: rolling radius (m).
@@ -289,7 +290,7 @@ pub(crate) fn evaluate(
     delta: f64,
     r1: f64,
     r2: f64,
-    m_red: f64,
+    damp: f64,
     r_eff: f64,
     dt: f64,
     vrel_drift: glam::DVec2,
@@ -298,8 +299,7 @@ pub(crate) fn evaluate(
 ) -> PairLoad {
     let t = n.perp();
     // Normal: F_n = max(0, k δ + c δ̇), δ̇ = −v_rel·n.
-    let c = dashpot(p.zeta, m_red, p.kn);
-    let fn_ = (p.kn * delta - c * vrel_now.dot(n)).max(0.0);
+    let fn_ = (p.kn * delta - damp * vrel_now.dot(n)).max(0.0);
     // Tangential: slip of the contact point of 2 relative to that of 1.
     let vt = vrel_drift.dot(t) - (w_drift.0 * r1 + w_drift.1 * r2);
     let mut xi = h.tangential_m + vt * dt;
