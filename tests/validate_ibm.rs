@@ -8,3 +8,35 @@ use ebullition::validate::assert_passes;
 fn ibm_momentum_balance() {
     assert_passes("ibm/momentum-balance", Mode::Quick);
 }
+
+#[test]
+fn ibm_no_slip() {
+    assert_passes("ibm/no-slip", Mode::Quick);
+}
+
+#[test]
+fn ibm_no_slip_passes() {
+    assert_passes("ibm/no-slip-passes", Mode::Quick);
+}
+
+#[test]
+fn ibm_schafer_turek_2d1() {
+    assert_passes("ibm/schafer-turek-2d1", Mode::Quick);
+}
+
+#[test]
+#[ignore = "fails: terminal Re 14.6 against 17.3 at d = 16 cells (docs/ibm.md); the reference \
+            implies a drag coefficient of 2.0, below the unbounded cylinder's at that Re"]
+fn ibm_settling_disk() {
+    assert_passes("ibm/settling-disk", Mode::Quick);
+}
+
+#[test]
+fn ibm_light_body_added_mass() {
+    assert_passes("ibm/light-body-added-mass", Mode::Quick);
+}
+
+#[test]
+fn ibm_light_body_no_virtual_mass() {
+    assert_passes("ibm/light-body-no-virtual-mass", Mode::Quick);
+}

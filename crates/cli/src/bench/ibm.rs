@@ -1,8 +1,96 @@
 //! Benchmarks of the `ebullition-ibm` crate.
+//!
+//! - `ibm/markers`: the cost of one forcing pass (interpolate, correct, spread) per marker, on a
+//!   sand-like scene of synthetic fields.
+//! - `ibm/sand-share`: the IBM time of a coupled step (clearing its share of the force field,
+//!   stencils, N_s = 3 capped passes, loads) as a fraction of one fluid-only step
+//!   (`Lattice::step`, the fused collide-and-stream) on the same 500 × 500 grid.
 
-use super::Bench;
+use super::{Bench, median_seconds, with_threads};
+use ebullition_ibm::scenarios::{SyntheticFluid, sand_like_bodies};
+use ebullition_ibm::{DeltaKernel, Forcing, Grid, IbmConfig, ImmersedBoundary, MarkerSpacing};
+use ebullition_lbm::{Edges, Lattice, LatticeConfig};
+use serde_json::{Value, json};
 
 /// The `ibm/*` benchmarks.
 pub(crate) fn benches() -> Vec<Bench> {
-    vec![]
+    vec![Bench {
+        id: "ibm/",
+        run: run_benches,
+    }]
+}
+
+/// The sand preset's settings: Roma 3-point kernel, κ = 0.65, 3 capped passes; 527 grains on
+/// 500 × 500 cells, markers every 0.7 cells on the κR circles (≈ 30 000 markers, the issue's
+/// scene).
+const N: usize = 500;
+const GRAINS: usize = 527;
+const KAPPA: f64 = 0.65;
+const SPACING: f64 = 0.7;
+const PASSES: usize = 3;
+
+fn setup() -> anyhow::Result<(ImmersedBoundary, Vec<ebullition_ibm::BodyKinematics>)> {
+    let grid = Grid::new(N, N, [false, false]);
+    let config = IbmConfig {
+        kernel: DeltaKernel::Roma3,
+        forcing: Forcing::Passes { passes: PASSES },
+        thickness_lattice: 1.0,
+    };
+    let mut ibm = ImmersedBoundary::new(config, grid)?;
+    let bodies = sand_like_bodies(N, GRAINS, KAPPA);
+    for b in &bodies {
+        ibm.add_body(b, MarkerSpacing::Target { spacing: SPACING })?;
+    }
+    Ok((ibm, bodies))
+}
+
+fn run_benches(mode: super::Mode) -> anyhow::Result<Vec<Value>> {
+    let threads = 2;
+    let reps = mode.pick(5, 20);
+    with_threads(threads, || -> anyhow::Result<Vec<Value>> {
+        let (mut ibm, bodies) = setup()?;
+        let markers = ibm.markers().len();
+        let grid = *ibm.grid();
+        let mut fluid = SyntheticFluid::new(grid, 0.01, false);
+        let ibm_step = median_seconds(reps, || {
+            let (fx, fy) = (&mut fluid.fx, &mut fluid.fy);
+            ibm.clear_spread(fx, fy);
+            let mut view = fluid.view();
+            ibm.step(&mut view, &bodies).expect("bench scene is valid");
+        });
+        let mut lattice =
+            Lattice::new(LatticeConfig::new(N, N, 0.505).with_edges(Edges::closed()))?;
+        lattice.force_field_mut();
+        let fluid_step = median_seconds(reps, || lattice.step());
+        let (mut rho, mut ux, mut uy) = (vec![0.0; N * N], vec![0.0; N * N], vec![0.0; N * N]);
+        let moments = median_seconds(reps, || lattice.macroscopic(&mut rho, &mut ux, &mut uy));
+        Ok(vec![
+            json!({
+                "name": "ibm/markers",
+                "markers": markers,
+                "threads": threads,
+                "ns_per_marker_iteration": ibm_step * 1e9 / (markers * PASSES) as f64,
+                "bodies": GRAINS,
+                "kernel": "roma3",
+                "passes": PASSES,
+                "note": "one IBM step (stencils, 3 passes, final slip, loads) per marker per pass",
+            }),
+            json!({
+                "name": "ibm/sand-share",
+                "markers": markers,
+                "threads": threads,
+                "fraction": ibm_step / fluid_step,
+                "bodies": GRAINS,
+                "cells": N * N,
+                "kernel": "roma3",
+                "kappa": KAPPA,
+                "passes": PASSES,
+                "ibm_step_ms": ibm_step * 1e3,
+                "fluid_step_ms": fluid_step * 1e3,
+                "moments_ms": moments * 1e3,
+                "moments_fraction": moments / fluid_step,
+                "note": "fraction = IBM step / fused collide-and-stream; the moments pass the coupled step also needs is reported apart",
+            }),
+        ])
+    })?
 }

@@ -1,17 +1,60 @@
-//! Validation cases of the `ebullition-ibm` crate (and the fluid-coupled ones of the first
-//! slice of `ebullition-coupling`).
+//! Validation cases of the `ebullition-ibm` crate, and the fluid-coupled ones that live in the
+//! first slice of `ebullition-coupling`. The physics is in the library set-ups
+//! (`ebullition_ibm::scenarios`, `ebullition_coupling::scenarios`); this file turns their
+//! results into checks.
 
 use super::{Case, Check, ErrorKind, Mode};
+use ebullition_coupling::InternalFluidTerm;
+use ebullition_coupling::scenarios::light_body::{LightBody, light_body};
+use ebullition_coupling::scenarios::moving_cylinder::{MovingCylinder, moving_cylinder};
+use ebullition_coupling::scenarios::schafer_turek::{
+    DRAG_REFERENCE, SchaferTurek, effective_diameter_offset, schafer_turek_2d1,
+};
+use ebullition_coupling::scenarios::settling_disk::{
+    SettlingDisk, TERMINAL_REYNOLDS_REFERENCE, settling_disk,
+};
 use ebullition_ibm::scenarios::momentum_balance;
-use ebullition_ibm::{DeltaKernel, Forcing};
+use ebullition_ibm::{DeltaKernel, Forcing, VirtualMass};
 
 /// The `ibm/*` cases.
 pub(crate) fn cases() -> Vec<Case> {
-    vec![Case {
-        id: "ibm/momentum-balance",
-        summary: "the force spread to the fluid equals minus the force on the markers",
-        run: momentum_balance_case,
-    }]
+    vec![
+        Case {
+            id: "ibm/momentum-balance",
+            summary: "the force spread to the fluid equals minus the force on the markers",
+            run: momentum_balance_case,
+        },
+        Case {
+            id: "ibm/no-slip",
+            summary: "implicit correction: marker slip below 1e-3 of the speed of a moving cylinder",
+            run: no_slip,
+        },
+        Case {
+            id: "ibm/no-slip-passes",
+            summary: "report: the slip left after N_s = 3 unrelaxed passes, per kernel",
+            run: no_slip_passes,
+        },
+        Case {
+            id: "ibm/schafer-turek-2d1",
+            summary: "cylinder in a channel at Re = 20: drag within 3 % of 5.58 at D = 40, lift in range",
+            run: schafer_turek_case,
+        },
+        Case {
+            id: "ibm/settling-disk",
+            summary: "disk settling in a channel: terminal Reynolds number within 3 % of 17.3",
+            run: settling_case,
+        },
+        Case {
+            id: "ibm/light-body-added-mass",
+            summary: "released disk, density ratio 1.5 to 0.001: early acceleration against a0",
+            run: light_body_added_mass,
+        },
+        Case {
+            id: "ibm/light-body-no-virtual-mass",
+            summary: "report: the same sweep with C_V = 0, showing where it fails",
+            run: light_body_no_virtual_mass,
+        },
+    ]
 }
 
 fn momentum_balance_case(_mode: Mode) -> anyhow::Result<Vec<Check>> {
@@ -23,6 +66,7 @@ fn momentum_balance_case(_mode: Mode) -> anyhow::Result<Vec<Check>> {
                 "implicit",
                 Forcing::Implicit {
                     tolerance: 1e-8,
+                    reference_speed: 0.02,
                     max_iterations: 300,
                 },
             ),
@@ -44,11 +88,276 @@ fn momentum_balance_case(_mode: Mode) -> anyhow::Result<Vec<Check>> {
             // Report only: the fluid feels each marker force at the ρ-weighted kernel centroid,
             // which departs from the marker where ρ varies (2 % here) or the kernel is clipped.
             checks.push(
-                Check::report("torque_balance_relative_error", mb.relative_torque_error, None)
-                    .param("kernel", kernel.name())
-                    .param("forcing", name),
+                Check::report(
+                    "torque_balance_relative_error",
+                    mb.relative_torque_error,
+                    None,
+                )
+                .param("kernel", kernel.name())
+                .param("forcing", name),
             );
         }
+    }
+    Ok(checks)
+}
+
+fn cylinder(mode: Mode, kernel: DeltaKernel, forcing: Forcing) -> MovingCylinder {
+    MovingCylinder {
+        box_cells: mode.pick(64, 128),
+        radius: mode.pick(8.0, 16.0),
+        speed: 0.02,
+        tau: 0.8,
+        steps: mode.pick(200, 1000),
+        kernel,
+        forcing,
+    }
+}
+
+fn no_slip(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let mut checks = Vec::new();
+    for kernel in DeltaKernel::ALL {
+        // CG runs to 1e-4 of the speed: a tenth of the target, so the fresh interpolation that
+        // measures the slip passes with margin; the bound is the 1e-3 of the speed.
+        let forcing = Forcing::Implicit {
+            tolerance: 1e-4,
+            reference_speed: 0.02,
+            max_iterations: 500,
+        };
+        let s = cylinder(mode, kernel, forcing);
+        let r = moving_cylinder(&s)?;
+        checks.push(
+            Check::at_most(
+                "max_slip_over_speed",
+                r.max_slip_relative,
+                1e-3,
+                ErrorKind::Relative,
+            )
+            .param("kernel", kernel.name())
+            .param("radius_cells", s.radius)
+            .param("steps", s.steps)
+            .param("mean_cg_iterations", r.mean_cg_iterations)
+            .param("initial_slip_over_speed", r.initial_slip_relative),
+        );
+    }
+    Ok(checks)
+}
+
+fn no_slip_passes(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let mut checks = Vec::new();
+    for kernel in DeltaKernel::ALL {
+        let s = cylinder(mode, kernel, Forcing::Passes { passes: 3 });
+        let r = moving_cylinder(&s)?;
+        checks.push(
+            Check::report("max_slip_over_speed", r.max_slip_relative, None)
+                .param("kernel", kernel.name())
+                .param("passes", 3)
+                .param("rms_slip_over_speed", r.rms_slip_relative)
+                .param("initial_slip_over_speed", r.initial_slip_relative),
+        );
+    }
+    Ok(checks)
+}
+
+/// The kernel of the fluid-coupled cases: the sand preset's Roma 3-point kernel.
+const KERNEL: DeltaKernel = DeltaKernel::Roma3;
+
+fn schafer_turek(
+    d: usize,
+    shift: f64,
+    steady_tolerance: f64,
+) -> anyhow::Result<(SchaferTurek, f64, f64, u64)> {
+    let s = SchaferTurek {
+        diameter_cells: d,
+        kernel: KERNEL,
+        forcing: Forcing::Implicit {
+            tolerance: 1e-4,
+            reference_speed: 0.05,
+            max_iterations: 300,
+        },
+        marker_radius_shift: shift,
+        max_convective_times: 60.0,
+        steady_tolerance,
+    };
+    let r = schafer_turek_2d1(&s)?;
+    Ok((s, r.drag, r.lift, r.steps))
+}
+
+/// The marker shift (cells) used to measure dc_D/dR.
+const SHIFT: f64 = -0.5;
+
+fn schafer_turek_case(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let mut checks = Vec::new();
+    // Steady when the window mean of c_D ≈ 5.6 moves by less than 1e-3 (2e-4 relative, quick)
+    // or 1e-4 (2e-5, full): far below the 6 % and 3 % tolerances.
+    let tol = mode.pick(1e-3, 1e-4);
+    let (_, cd20, cl20, steps20) = schafer_turek(20, 0.0, tol)?;
+    let kernel = KERNEL.name();
+    if mode == Mode::Quick {
+        // Quick: D = 20 only. A diffuse boundary widens the body by about one kernel half-width
+        // (an effective-diameter offset δ of order 1–2 cells), and the drag error scales with
+        // δ/D: a few percent at D = 20, hence 6 %.
+        checks.push(
+            Check::relative("drag_coefficient", cd20, DRAG_REFERENCE, 0.06)
+                .param("diameter_cells", 20)
+                .param("kernel", kernel)
+                .param("steps", steps20),
+        );
+        checks.push(Check::report("lift_coefficient", cl20, None).param("diameter_cells", 20));
+        return Ok(checks);
+    }
+    let (_, cd20s, _, _) = schafer_turek(20, SHIFT, tol)?;
+    let offset20 = effective_diameter_offset(cd20, cd20s, SHIFT);
+    let (_, cd40, cl40, steps40) = schafer_turek(40, 0.0, tol)?;
+    let e20 = (cd20 - DRAG_REFERENCE).abs();
+    let e40 = (cd40 - DRAG_REFERENCE).abs();
+    // 3 % at D = 40: the first-order δ/D error of the diffuse boundary, halved from D = 20.
+    checks.push(
+        Check::relative("drag_coefficient", cd40, DRAG_REFERENCE, 0.03)
+            .param("diameter_cells", 40)
+            .param("kernel", kernel)
+            .param("steps", steps40),
+    );
+    checks.push(
+        Check::holds("drag_closer_at_40_than_at_20", e40 < e20)
+            .param("drag_20", cd20)
+            .param("drag_40", cd40),
+    );
+    // The lift window around the reference 0.0106 (bounds 0.0104–0.0110 in the
+    // benchmark), widened for the diffuse boundary's effect on the asymmetric pressure.
+    checks.push(Check::within("lift_coefficient", cl40, 0.008, 0.013).param("diameter_cells", 40));
+    checks.push(Check::report("lift_coefficient_d20", cl20, None).param("diameter_cells", 20));
+    checks.push(
+        Check::report("effective_diameter_offset_cells", offset20, None)
+            .param("diameter_cells", 20)
+            .param("marker_shift_cells", SHIFT)
+            .param("drag_shifted", cd20s),
+    );
+    Ok(checks)
+}
+
+fn settling_case(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let d = mode.pick(16, 32);
+    let s = SettlingDisk {
+        diameter_cells: d,
+        terminal_speed_lattice: mode.pick(0.05, 0.04),
+        kernel: KERNEL,
+        forcing: Forcing::Passes { passes: 3 },
+        marker_retraction: RETRACTION,
+        duration_s: 0.5,
+    };
+    let r = settling_disk(&s)?;
+    // 3 % at d = 32 cells: the published values spread over 17.15–17.45 (±0.9 %) and the
+    // diffuse boundary adds its δ/d error; the quick form (d = 16) doubles that error, 6 %.
+    Ok(vec![
+        Check::relative(
+            "terminal_reynolds",
+            r.terminal_reynolds,
+            TERMINAL_REYNOLDS_REFERENCE,
+            mode.pick(0.06, 0.03),
+        )
+        .param("diameter_cells", d)
+        .param("kernel", KERNEL.name())
+        .param("tau", r.tau)
+        .param("steps", r.steps)
+        .param("time_of_max_s", r.time_of_max_s),
+    ])
+}
+
+const RATIOS: [f64; 6] = [1.5, 1.0, 0.5, 0.1, 0.01, 0.001];
+
+fn light_setup(mode: Mode, ratio: f64, virtual_mass: VirtualMass) -> LightBody {
+    let r = mode.pick(8.0, 16.0);
+    let nu = 1e-5;
+    let t1 = 1.2e-4 * r * r / nu;
+    LightBody {
+        radius_cells: r,
+        width_diameters: 10,
+        height_diameters: 10,
+        density_ratio: ratio,
+        nu_lattice: nu,
+        // Speeds up to about 0.02 (Mach 0.035) at the end of the window.
+        gravity_lattice: 0.02 / t1,
+        virtual_mass,
+        internal_term: InternalFluidTerm::Included,
+        kernel: KERNEL,
+        forcing: Forcing::Passes { passes: 3 },
+        travel_diameters: mode.pick(0.0, 10.0),
+        marker_retraction: RETRACTION,
+    }
+}
+
+/// How far inside R the markers of the free bodies (settling disk, light bodies) sit, cells:
+/// Breugem's (2012) retraction. A calibration, stated as one: with it the marker force on a disk
+/// accelerating from rest at R = 8 cells is (C_A + 1) ρ_f V a to 1 % (2.01 measured, 2.55 with
+/// the markers at R; docs/ibm.md). The steady drag of `ibm/schafer-turek-2d1` implies a smaller
+/// offset (its report: about 0.4 cells in radius at D = 20): the diffuse boundary's effective
+/// radius is larger for the added mass than for the drag.
+const RETRACTION: f64 = 1.0;
+
+fn light_body_added_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let vm = VirtualMass {
+        coefficient: 2.0,
+        extrapolation: ebullition_ibm::Extrapolation::Constant,
+    };
+    let mut checks = Vec::new();
+    for ratio in RATIOS {
+        let s = light_setup(mode, ratio, vm);
+        let r = light_body(&s)?;
+        let g = s.gravity_lattice;
+        let scale = r.expected.abs().max(0.1 * g);
+        // The criterion: |a − a0| < 0.05 max(|a0|, 0.1 g). It separates the correct
+        // added mass from the one without the internal-fluid term, (ρ_b + 2ρ_f), which is 2x
+        // off for the lightest bodies.
+        checks.push(
+            Check::at_most(
+                "acceleration_error_over_scale",
+                (r.acceleration - r.expected).abs() / scale,
+                0.05,
+                ErrorKind::Relative,
+            )
+            .param("density_ratio", ratio)
+            .param("acceleration", r.acceleration)
+            .param("expected", r.expected)
+            .param(
+                "expected_without_internal_term",
+                r.expected_without_internal,
+            )
+            .param("added_mass_coefficient", r.added_mass_coefficient)
+            .param("radius_cells", s.radius_cells)
+            .param("window_steps", format!("{}..{}", r.window.0, r.window.1))
+            .param("virtual_mass", vm.coefficient),
+        );
+        let catches =
+            (r.acceleration - r.expected_without_internal).abs() / scale > 0.05 || ratio == 1.0;
+        checks.push(
+            Check::holds("distinct_from_no_internal_term", catches).param("density_ratio", ratio),
+        );
+        checks.push(
+            Check::holds("bounded", r.bounded)
+                .param("density_ratio", ratio)
+                .param("travel_diameters", r.travel_diameters)
+                .param("max_speed", r.max_speed)
+                .param("failure", r.failure.clone().unwrap_or_default()),
+        );
+    }
+    Ok(checks)
+}
+
+fn light_body_no_virtual_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let mut checks = Vec::new();
+    for ratio in RATIOS {
+        let mut s = light_setup(mode, ratio, VirtualMass::off());
+        s.travel_diameters = 0.0;
+        let r = light_body(&s)?;
+        let scale = r.expected.abs().max(0.1 * s.gravity_lattice);
+        let err = (r.acceleration - r.expected).abs() / scale;
+        checks.push(
+            Check::report("acceleration_error_over_scale", err, None)
+                .with_pass(true)
+                .param("density_ratio", ratio)
+                .param("bounded", r.bounded)
+                .param("failure", r.failure.clone().unwrap_or_default()),
+        );
     }
     Ok(checks)
 }

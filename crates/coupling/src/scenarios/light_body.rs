@@ -146,9 +146,6 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
         let disk = &bodies.disks[0];
         max_speed = max_speed.max(disk.velocity.length());
         travelled = (disk.centre.y - start_y).abs() / d;
-        if n >= t1 && travelled >= s.travel_diameters {
-            break;
-        }
         if n > t0 && n <= t1 {
             f_markers += disk.last_load.hydro.force.y;
             f_internal += disk.last_load.internal_force.y;
@@ -158,6 +155,9 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
         }
         if n == t1 {
             u1 = disk.velocity.y;
+        }
+        if n >= t1 && travelled >= s.travel_diameters {
+            break;
         }
         if n % 500 == 0
             && let Err(e) = lattice.check_stability(0.5)
