@@ -10,9 +10,13 @@
 //! S = diag(0, s_e, s_ε, 1, s_q, 1, s_q, s_ν, s_ν). With s_e = s_ε = s_ν = 1/τ⁺ and s_q = 1/τ⁻
 //! it is TRT exactly; with all rates 1/τ it is BGK. The rate on j is immaterial: with
 //! u = (Σ f c + F/2)/ρ the momentum gains exactly F for any value.
+//!
+//! The kernel writes M f, m^eq (e^eq = −2ρ + 3ρu², ε^eq = ρ − 3ρu², q^eq = −ρu,
+//! p_xx^eq = ρ(u_x² − u_y²), p_xy^eq = ρ u_x u_y), the Guo moments
+//! (0, 6 u·F, −6 u·F, F_x, −F_x, F_y, −F_y, 2(u_x F_x − u_y F_y), u_x F_y + u_y F_x) and M⁻¹ out by
+//! hand; a unit test checks it against the matrix form above.
 
-use super::{CollisionOperator, close_mass, density_velocity, dot};
-use crate::stencil::W;
+use super::{CollisionOperator, close_mass};
 
 /// The Lallemand & Luo moment matrix M (rows: ρ, e, ε, j_x, q_x, j_y, q_y, p_xx, p_xy).
 pub const M: [[f64; 9]; 9] = [
@@ -51,44 +55,70 @@ impl Mrt {
 impl CollisionOperator for Mrt {
     #[inline(always)]
     fn collide<const FORCED: bool>(&self, f: &mut [f64; 9], fx: f64, fy: f64) {
-        let (rho, ux, uy) = density_velocity(f, fx, fy);
-        let usq = 1.5 * (ux * ux + uy * uy);
-        let uf = ux * fx + uy * fy;
-        let mut d = [0.0; 9];
-        let mut s = [0.0; 9];
-        for q in 0..9 {
-            let cu = dot(q, ux, uy);
-            d[q] = f[q] - W[q] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - usq);
-            if FORCED {
-                let cf = dot(q, fx, fy);
-                s[q] = W[q] * (9.0 * cu * cf - 3.0 * uf + 3.0 * cf);
-            }
+        // Moments m = M f, written out (rows of [`M`]).
+        let axes = (f[1] + f[2]) + (f[3] + f[4]);
+        let diags = (f[5] + f[6]) + (f[7] + f[8]);
+        let rho = f[0] + axes + diags;
+        let e = 2.0 * diags - axes - 4.0 * f[0];
+        let eps = 4.0 * f[0] - 2.0 * axes + diags;
+        let (d13, d24) = (f[1] - f[3], f[2] - f[4]);
+        let (d57, d68) = (f[5] - f[7], f[6] - f[8]);
+        let jx = d13 + (d57 - d68);
+        let jy = d24 + (d57 + d68);
+        let qx = (d57 - d68) - 2.0 * d13;
+        let qy = (d57 + d68) - 2.0 * d24;
+        let pxx = (f[1] + f[3]) - (f[2] + f[4]);
+        let pxy = (f[5] + f[7]) - (f[6] + f[8]);
+        // Velocity with the half-force shift, and the equilibrium moments of the same
+        // second-order f^eq as BGK/TRT.
+        let (hx, hy) = if FORCED {
+            (0.5 * fx, 0.5 * fy)
+        } else {
+            (0.0, 0.0)
+        };
+        let inv = 1.0 / rho;
+        let (ux, uy) = ((jx + hx) * inv, (jy + hy) * inv);
+        let ru2 = rho * (ux * ux + uy * uy);
+        let r = &self.rates;
+        // Δm = −S (m − m^eq) + (I − S/2) M S_q; the j rate is 1, so Δj = F exactly.
+        let mut de = -r[1] * (e - (3.0 * ru2 - 2.0 * rho));
+        let mut deps = -r[2] * (eps - (rho - 3.0 * ru2));
+        let mut dqx = -r[4] * (qx + rho * ux);
+        let mut dqy = -r[6] * (qy + rho * uy);
+        let mut dpxx = -r[7] * (pxx - rho * (ux * ux - uy * uy));
+        let mut dpxy = -r[8] * (pxy - rho * ux * uy);
+        let (mut djx, mut djy) = (0.0, 0.0);
+        if FORCED {
+            // Guo's source in moment space (Lallemand & Luo basis).
+            let uf = ux * fx + uy * fy;
+            de += (1.0 - 0.5 * r[1]) * 6.0 * uf;
+            deps -= (1.0 - 0.5 * r[2]) * 6.0 * uf;
+            dqx -= (1.0 - 0.5 * r[4]) * fx;
+            dqy -= (1.0 - 0.5 * r[6]) * fy;
+            dpxx += (1.0 - 0.5 * r[7]) * 2.0 * (ux * fx - uy * fy);
+            dpxy += (1.0 - 0.5 * r[8]) * (ux * fy + uy * fx);
+            djx = fx;
+            djy = fy;
         }
-        // Moment-space update, divided by the row norms (M⁻¹ = Mᵀ diag(1/|row|²)).
-        let mut c = [0.0; 9];
-        for k in 1..9 {
-            let mut md = 0.0;
-            let mut ms = 0.0;
-            for q in 0..9 {
-                md += M[k][q] * d[q];
-                if FORCED {
-                    ms += M[k][q] * s[q];
-                }
-            }
-            let sk = self.rates[k];
-            let mut v = -sk * md;
-            if FORCED {
-                v += (1.0 - 0.5 * sk) * ms;
-            }
-            c[k] = v / ROW_NORM2[k];
-        }
-        for q in 0..9 {
-            let mut v = 0.0;
-            for k in 1..9 {
-                v += M[k][q] * c[k];
-            }
-            f[q] += v;
-        }
+        // f += M⁻¹ Δm, M⁻¹ = Mᵀ diag(1/|row|²).
+        let b = de * (1.0 / 36.0);
+        let c = deps * (1.0 / 36.0);
+        let (d, h) = (djx * (1.0 / 6.0), djy * (1.0 / 6.0));
+        let (g, k) = (dqx * (1.0 / 12.0), dqy * (1.0 / 12.0));
+        let (l, p) = (0.25 * dpxx, 0.25 * dpxy);
+        let axis = -b - 2.0 * c;
+        let diag = 2.0 * b + c;
+        let (xa, ya) = (d - 2.0 * g, h - 2.0 * k);
+        let (xd, yd) = (d + g, h + k);
+        f[0] += 4.0 * (c - b);
+        f[1] += axis + xa + l;
+        f[2] += axis + ya - l;
+        f[3] += axis - xa + l;
+        f[4] += axis - ya - l;
+        f[5] += diag + xd + yd + p;
+        f[6] += diag - xd + yd - p;
+        f[7] += diag - xd - yd + p;
+        f[8] += diag + xd - yd - p;
         close_mass(f, rho);
     }
 }
@@ -106,6 +136,40 @@ mod tests {
                 let expect = if a == b { ROW_NORM2[a] } else { 0.0 };
                 assert_eq!(p, expect);
             }
+        }
+    }
+
+    /// The operator as its definition states it, through the full matrices.
+    fn by_matrices(rates: [f64; 9], f: &mut [f64; 9], fx: f64, fy: f64) {
+        use crate::stencil::{CX, CY, W};
+        let rho: f64 = f.iter().sum();
+        let jx: f64 = (0..9).map(|q| f[q] * f64::from(CX[q])).sum::<f64>() + 0.5 * fx;
+        let jy: f64 = (0..9).map(|q| f[q] * f64::from(CY[q])).sum::<f64>() + 0.5 * fy;
+        let (ux, uy) = (jx / rho, jy / rho);
+        let feq = crate::stencil::equilibrium_d2q9(rho, ux, uy);
+        let src = crate::forcing::guo::source_d2q9(ux, uy, fx, fy, 0.0, 0.0);
+        let mut dm = [0.0; 9];
+        for k in 0..9 {
+            let md: f64 = (0..9).map(|q| M[k][q] * (f[q] - feq[q])).sum();
+            let ms: f64 = (0..9).map(|q| M[k][q] * src[q]).sum();
+            dm[k] = (-rates[k] * md + (1.0 - 0.5 * rates[k]) * ms) / ROW_NORM2[k];
+        }
+        let _ = W;
+        for q in 0..9 {
+            f[q] += (0..9).map(|k| M[k][q] * dm[k]).sum::<f64>();
+        }
+    }
+
+    #[test]
+    fn explicit_form_matches_the_matrices() {
+        let f0 = [0.41, 0.12, 0.1, 0.105, 0.11, 0.03, 0.026, 0.028, 0.029];
+        let op = Mrt::new(0.53, 4.0, 1.3, 0.7);
+        let mut a = f0;
+        let mut b = f0;
+        op.collide::<true>(&mut a, 2e-3, -1e-3);
+        by_matrices(op.rates, &mut b, 2e-3, -1e-3);
+        for q in 0..9 {
+            assert!((a[q] - b[q]).abs() < 1e-15, "q {q}: {} vs {}", a[q], b[q]);
         }
     }
 
