@@ -3,11 +3,14 @@
 use crate::boundary::Workspace;
 use crate::field::FluidViewMut;
 
-/// Runs `count` passes; the strengths g_k = Σ δU_k Δs_k accumulate in `ws.gx`, `ws.gy`.
+/// Runs `count` passes; the strengths g_k = Σ δU_k Δs_k accumulate in `ws.gx`, `ws.gy`. On
+/// entry `ws.ux_m`, `ws.uy_m` hold u interpolated from `view` (the first pass reuses them).
 pub(crate) fn passes(ws: &mut Workspace, view: &mut FluidViewMut<'_>, count: usize) -> usize {
-    for _ in 0..count {
-        ws.stencils
-            .interpolate2(view.ux, view.uy, &mut ws.ux_m, &mut ws.uy_m);
+    for pass in 0..count {
+        if pass > 0 {
+            ws.stencils
+                .interpolate2(view.ux, view.uy, &mut ws.ux_m, &mut ws.uy_m);
+        }
         for k in 0..ws.ux_m.len() {
             let ds = ws.markers.ds[k];
             let sx = (ws.markers.vx[k] - ws.ux_m[k]) * ds;
