@@ -294,8 +294,10 @@ fn divergence_guard_names_step_cell_and_quantity() {
 
 #[test]
 fn parabolic_inflow_pressure_outflow_channel() {
-    // Walls at y = 0, 16; the developed profile mid-channel is the inflow parabola, up to the
-    // weak compressibility of the pressure drop (Δρ/ρ ≈ 0.5 % here) and O(h²) at the corners.
+    // Walls at y = 0, 16. At steady state the mass flux through every column equals the
+    // inflow's (the velocity rule injects ρ₀ u_w per cell, corners included): exact up to
+    // round-off. The developed profile mid-channel is the inflow parabola scaled by ρ₀/ρ: the
+    // pressure drop (12 ν ū/H² per cell) leaves ρ ≈ 1.006 there, so u is 0.6 % low; 1 % bounds it.
     let r = scenarios::inflow_outflow_channel(64, 16, 0.8, Collision::trt(), 0.02, 20_000).unwrap();
     let err = r
         .measured
@@ -304,9 +306,9 @@ fn parabolic_inflow_pressure_outflow_channel() {
         .map(|(m, e)| (m - e).abs())
         .fold(0.0, f64::max)
         / r.u_max;
-    assert!(err < 0.02, "profile error {err}");
+    assert!(err < 0.01, "profile error {err}");
     assert!(
-        (r.flux_ratio - 1.0).abs() < 0.01,
+        (r.flux_ratio - 1.0).abs() < 1e-9,
         "flux ratio {}",
         r.flux_ratio
     );

@@ -20,7 +20,9 @@
 //! These play the role of Zou–He velocity/pressure conditions with the half-way geometry of this
 //! crate (Zou–He puts the boundary on a node instead).
 //!
-//! Where a corner link crosses two edges, the stronger condition wins: wall > velocity > pressure.
+//! Where a corner link crosses two edges: velocity > wall > pressure. A velocity edge wins so
+//! that every inflow cell injects exactly its prescribed mass flux ρ₀ u_w (with the wall winning,
+//! the two corner cells of a parabolic inflow would lose 0.4 % of the flux of a 16-cell channel).
 
 pub mod rules;
 
@@ -104,8 +106,8 @@ impl EdgeKind {
         match self {
             EdgeKind::Periodic => 0,
             EdgeKind::Pressure { .. } => 1,
-            EdgeKind::Velocity { .. } => 2,
-            EdgeKind::Wall | EdgeKind::MovingWall { .. } => 3,
+            EdgeKind::Wall | EdgeKind::MovingWall { .. } => 2,
+            EdgeKind::Velocity { .. } => 3,
         }
     }
 
