@@ -232,8 +232,11 @@ impl Lattice {
         &self.solid
     }
 
-    /// Replaces the solid-cell mask. Newly solid cells get f^eq(ρ₀, 0); cells that turn fluid
-    /// start from f^eq(ρ₀, 0) too (a moving obstacle needs more care than this).
+    /// Replaces the solid-cell mask. Fluid cells keep their populations (the stored values
+    /// their new bounce-back links read are already theirs); newly solid cells get f^eq(ρ₀, 0),
+    /// from which they start if they turn fluid again (a moving obstacle needs more care than
+    /// this: no momentum is exchanged for the covered or uncovered fluid). The step counter is
+    /// kept.
     pub fn set_solid_mask(&mut self, mask: &[bool]) -> Result<(), LbmError> {
         let n = self.len();
         if mask.len() != n {
@@ -243,8 +246,15 @@ impl Lattice {
                 expected: n,
             });
         }
-        let (rho, ux, uy) = self.fields();
-        self.solid.copy_from_slice(mask);
+        let rest = equilibrium_d2q9(self.config.rho0, 0.0, 0.0);
+        for (cell, (&now, was)) in mask.iter().zip(self.solid.iter_mut()).enumerate() {
+            if now && !*was {
+                for q in 0..9 {
+                    self.f[q * n + cell] = rest[q];
+                }
+            }
+            *was = now;
+        }
         self.links = Links::new(
             self.nx(),
             self.ny(),
@@ -252,12 +262,6 @@ impl Lattice {
             &self.solid,
             self.config.rho0,
         );
-        let rho: Vec<f64> = rho
-            .iter()
-            .zip(mask)
-            .map(|(r, s)| if *s { self.config.rho0 } else { *r })
-            .collect();
-        self.initialise_unchecked(&rho, &ux, &uy, NonEquilibrium::None);
         Ok(())
     }
 

@@ -313,3 +313,34 @@ fn parabolic_inflow_pressure_outflow_channel() {
         r.flux_ratio
     );
 }
+
+#[test]
+fn solid_rows_act_like_walls() {
+    // A channel bounded by solid rows in a periodic box is the same lattice problem as one
+    // bounded by wall edges: half-way bounce-back either way, so the profiles agree to round-off.
+    let (n, g) = (8, 1e-6);
+    let walls = scenarios::poiseuille(
+        n,
+        0.7,
+        Collision::trt(),
+        g,
+        scenarios::SteadyMethod::FromRest,
+    )
+    .unwrap();
+    let mut l = Lattice::new(LatticeConfig::new(1, n + 2, 0.7).with_force([g, 0.0])).unwrap();
+    let mut mask = vec![false; n + 2];
+    mask[0] = true;
+    mask[n + 1] = true;
+    l.set_solid_mask(&mask).unwrap();
+    l.advance(walls.steps, Guard::default()).unwrap();
+    let (_, ux, _) = l.fields();
+    for j in 0..n {
+        assert!(
+            (ux[j + 1] - walls.measured[j]).abs() < 1e-12 * walls.scale,
+            "row {j}: {} vs {}",
+            ux[j + 1],
+            walls.measured[j]
+        );
+    }
+    assert_eq!(ux[0], 0.0);
+}
