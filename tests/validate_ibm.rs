@@ -40,3 +40,8 @@ fn ibm_light_body_added_mass() {
 fn ibm_light_body_no_virtual_mass() {
     assert_passes("ibm/light-body-no-virtual-mass", Mode::Quick);
 }
+
+#[test]
+fn ibm_light_body_convergence() {
+    assert_passes("ibm/light-body-convergence", Mode::Quick);
+}

@@ -50,6 +50,11 @@ pub(crate) fn cases() -> Vec<Case> {
             run: light_body_added_mass,
         },
         Case {
+            id: "ibm/light-body-convergence",
+            summary: "bubble-like disk (0.1): rise velocity at 3 D/U_g within 2 % between the two finest grids",
+            run: light_body_convergence,
+        },
+        Case {
             id: "ibm/light-body-no-virtual-mass",
             summary: "report: the same sweep with C_V = 0, showing where it fails",
             run: light_body_no_virtual_mass,
@@ -283,6 +288,7 @@ fn light_setup(mode: Mode, ratio: f64, virtual_mass: VirtualMass) -> LightBody {
         forcing: Forcing::Passes { passes: 3 },
         travel_diameters: mode.pick(0.0, 10.0),
         marker_retraction: RETRACTION,
+        probe_step: 0,
     }
 }
 
@@ -359,5 +365,68 @@ fn light_body_no_virtual_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
                 .param("failure", r.failure.clone().unwrap_or_default()),
         );
     }
+    Ok(checks)
+}
+
+fn light_body_convergence(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    // ρ_b/ρ_f = 0.1 with a Galileo number Ga = U_g D/ν = 40, U_g = √((1 − ρ_b/ρ_f) g D): a
+    // terminal Reynolds number of about 30 (checked below, ≤ 50), steady, no shedding. The
+    // velocity scale U_g is 0.03 in lattice units at every resolution (the same Mach number), so
+    // the time 3 D/U_g, taken in place of 3 D/U_T (U_T is what is being computed), is 3 D/0.03
+    // steps.
+    let ratio = 0.1;
+    let galileo = 40.0;
+    let u_g = 0.03;
+    let radii: [f64; 3] = mode.pick([6.0, 8.0, 12.0], [8.0, 12.0, 16.0]);
+    let mut velocities = Vec::new();
+    let mut reynolds = Vec::new();
+    for r in radii {
+        let d = 2.0 * r;
+        let nu = u_g * d / galileo;
+        let mut s = light_setup(
+            mode,
+            ratio,
+            VirtualMass {
+                coefficient: 2.0,
+                extrapolation: ebullition_ibm::Extrapolation::Constant,
+            },
+        );
+        s.radius_cells = r;
+        s.nu_lattice = nu;
+        s.gravity_lattice = u_g * u_g / ((1.0 - ratio) * d);
+        s.travel_diameters = 0.0;
+        s.probe_step = (3.0 * d / u_g).round() as u64;
+        let res = light_body(&s)?;
+        if let Some(f) = res.failure {
+            anyhow::bail!("R = {r} cells: {f}");
+        }
+        velocities.push(res.probe_velocity / u_g);
+        reynolds.push(res.probe_velocity * d / nu);
+    }
+    let change = (velocities[2] - velocities[1]).abs() / velocities[2].abs();
+    let mut checks = vec![
+        // The criterion: under 2 % between the two finest of three resolutions (full:
+        // R = 8, 12, 16). The quick triple (6, 8, 12) is coarser: with the first-order error of
+        // the diffuse boundary, E/R, the change from 8 to 12 is twice that from 12 to 16, so the
+        // quick bound is 4 %.
+        Check::at_most(
+            "rise_velocity_change_finest",
+            change,
+            mode.pick(0.04, 0.02),
+            ErrorKind::Relative,
+        )
+        .param("radii_cells", format!("{radii:?}"))
+        .param("velocities_over_u_g", format!("{velocities:?}"))
+        .param(
+            "coarse_to_middle_change",
+            (velocities[1] - velocities[0]).abs() / velocities[1].abs(),
+        ),
+        Check::at_most("reynolds_at_probe", reynolds[2], 50.0, ErrorKind::Absolute),
+    ];
+    checks.push(Check::report(
+        "rise_velocity_over_u_g_finest",
+        velocities[2],
+        None,
+    ));
     Ok(checks)
 }

@@ -46,6 +46,8 @@ pub struct LightBody {
     /// rigidly out to about `retraction` beyond the markers, so the body's hydrodynamic radius
     /// is then R.
     pub marker_retraction: f64,
+    /// Also run to this step and report the body's velocity there (0: not needed).
+    pub probe_step: u64,
 }
 
 /// The outcome of [`light_body`].
@@ -71,6 +73,8 @@ pub struct LightBodyResult {
     pub steps: u64,
     /// The error, if the run stopped on one.
     pub failure: Option<String>,
+    /// The velocity (y) at `probe_step`, lattice units (NaN if not reached).
+    pub probe_velocity: f64,
     /// Mean marker force over the window, over ρ_f V a (the added mass it implies, C_A + 1
     /// in potential flow).
     pub marker_force_over_rho_v_a: f64,
@@ -133,7 +137,9 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
         21 * t1
     } else {
         t1
-    };
+    }
+    .max(s.probe_step);
+    let mut probe_velocity = f64::NAN;
     let mut steps = 0;
     let mut travelled = 0.0;
     let (mut f_markers, mut f_internal) = (0.0, 0.0);
@@ -156,7 +162,10 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
         if n == t1 {
             u1 = disk.velocity.y;
         }
-        if n >= t1 && travelled >= s.travel_diameters {
+        if n == s.probe_step {
+            probe_velocity = disk.velocity.y;
+        }
+        if n >= t1 && n >= s.probe_step && travelled >= s.travel_diameters {
             break;
         }
         if n % 500 == 0
@@ -166,13 +175,14 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
             break;
         }
     }
-    let acceleration = if steps >= t1 {
-        (u1 - u0) / (t1 - t0) as f64
+    let acceleration = if steps >= t1 && t1 > t0 {
+        (u1 - u0) / t1.saturating_sub(t0) as f64
     } else {
         f64::NAN
     };
-    let rho_v_a = rho_f * volume * acceleration * (t1 - t0) as f64;
+    let rho_v_a = rho_f * volume * acceleration * t1.saturating_sub(t0) as f64;
     Ok(LightBodyResult {
+        probe_velocity,
         marker_force_over_rho_v_a: -f_markers / rho_v_a,
         internal_force_over_rho_v_a: f_internal / rho_v_a,
         acceleration,
