@@ -38,6 +38,10 @@
 
 use glam::DVec2;
 
+/// Sets at least this large are processed in parallel (elementwise, so the result does not
+/// depend on the thread count).
+const PARALLEL_MIN: usize = 4096;
+
 /// A read-only kinematic view of a set of bodies (grains or bubbles), in SI units.
 ///
 /// All slices have the same length, one entry per body; [`BodyView::new`] checks that.
@@ -129,10 +133,21 @@ impl Loads {
         self.force.is_empty()
     }
 
-    /// Sets every force and torque to zero (keeps the length).
+    /// Sets every force and torque to zero (keeps the length). Large sets are cleared in
+    /// parallel.
     pub fn clear(&mut self) {
-        self.force.fill(DVec2::ZERO);
-        self.torque.fill(0.0);
+        if self.force.len() >= PARALLEL_MIN {
+            use rayon::prelude::*;
+            self.force
+                .par_chunks_mut(PARALLEL_MIN)
+                .for_each(|c| c.fill(DVec2::ZERO));
+            self.torque
+                .par_chunks_mut(PARALLEL_MIN)
+                .for_each(|c| c.fill(0.0));
+        } else {
+            self.force.fill(DVec2::ZERO);
+            self.torque.fill(0.0);
+        }
     }
 
     /// Changes the number of bodies to `n` and zeroes everything.
@@ -337,9 +352,23 @@ impl Default for GravityBuoyancy {
 
 impl ForceSource for GravityBuoyancy {
     fn accumulate(&mut self, _t: f64, bodies: &BodyView<'_>, loads: &mut Loads) {
-        for ((f, &m), &r) in loads.force.iter_mut().zip(bodies.mass).zip(bodies.radius) {
-            let displaced = self.fluid_density * self.volume.of_radius(r);
-            *f += (m - displaced) * self.gravity;
+        let (g, rho, volume) = (self.gravity, self.fluid_density, self.volume);
+        let add = |(f, (&m, &r)): (&mut DVec2, (&f64, &f64))| {
+            *f += (m - rho * volume.of_radius(r)) * g;
+        };
+        if loads.force.len() >= PARALLEL_MIN {
+            use rayon::prelude::*;
+            loads
+                .force
+                .par_iter_mut()
+                .zip(bodies.mass.par_iter().zip(bodies.radius.par_iter()))
+                .for_each(add);
+        } else {
+            loads
+                .force
+                .iter_mut()
+                .zip(bodies.mass.iter().zip(bodies.radius.iter()))
+                .for_each(add);
         }
     }
 }
