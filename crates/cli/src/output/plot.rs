@@ -131,20 +131,60 @@ fn trim_zeros(s: String) -> String {
     }
 }
 
-/// Tick labels for ticks `step` apart: as many decimals as the step needs, or scientific
-/// notation for very small or large values, the same for every tick.
-fn tick_label(v: f64, step: f64, largest: f64) -> String {
-    if v == 0.0 {
-        return "0".to_string();
+/// How the tick labels of one axis are written: with `decimals` decimals, after taking the
+/// power of ten `exponent` out of all of them (shown once, beside the axis label).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct TickFormat {
+    decimals: usize,
+    exponent: i32,
+}
+
+impl TickFormat {
+    /// The format for ticks `step` apart, the largest of magnitude `largest`: plain decimals
+    /// when the step is at least 10⁻³ and the values below 10⁵, else a common power of ten.
+    fn new(step: f64, largest: f64) -> Self {
+        let step_exp = step.log10().floor() as i32;
+        if step >= 1e-3 && largest < 1e5 {
+            TickFormat {
+                decimals: (-step_exp).max(0) as usize,
+                exponent: 0,
+            }
+        } else {
+            let exponent = if largest > 0.0 {
+                largest.log10().floor() as i32
+            } else {
+                step_exp
+            };
+            TickFormat {
+                decimals: (exponent - step_exp).max(0) as usize,
+                exponent,
+            }
+        }
     }
-    let step_exp = step.log10().floor() as i32;
-    if step >= 1e-3 && largest < 1e5 {
-        let decimals = (-step_exp).max(0) as usize;
-        format!("{v:.decimals$}")
-    } else {
-        let v_exp = v.abs().log10().floor() as i32;
-        let precision = (v_exp - step_exp).max(0) as usize;
-        format!("{v:.precision$e}")
+
+    /// The label of tick value `v`.
+    fn label(self, v: f64) -> String {
+        let m = v / 10f64.powi(self.exponent);
+        let decimals = self.decimals;
+        let s = format!("{m:.decimals$}");
+        // Rounding can leave "-0.0" for a value that is zero at this precision.
+        if s.trim_start_matches('-')
+            .bytes()
+            .all(|b| b == b'0' || b == b'.')
+        {
+            s.trim_start_matches('-').to_string()
+        } else {
+            s
+        }
+    }
+
+    /// The axis label with the common power of ten, if any: `Fy hydro (N)  x 1e-6`.
+    fn axis_label(self, label: &str) -> String {
+        if self.exponent == 0 {
+            label.to_string()
+        } else {
+            format!("{label}  x 1e{}", self.exponent)
+        }
     }
 }
 
@@ -184,11 +224,9 @@ impl Plot {
         let (x_step, y_step) = (nice_step(x_hi - x_lo, 6), nice_step(y_hi - y_lo, 5));
         let (x_ticks, y_ticks) = (ticks(x_lo, x_hi, x_step), ticks(y_lo, y_hi, y_step));
         let largest = |t: &[f64]| t.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let (x_big, y_big) = (largest(&x_ticks), largest(&y_ticks));
-        let y_labels: Vec<String> = y_ticks
-            .iter()
-            .map(|&v| tick_label(v, y_step, y_big))
-            .collect();
+        let x_format = TickFormat::new(x_step, largest(&x_ticks));
+        let y_format = TickFormat::new(y_step, largest(&y_ticks));
+        let y_labels: Vec<String> = y_ticks.iter().map(|&v| y_format.label(v)).collect();
         let y_label_w = y_labels
             .iter()
             .map(|l| font::text_width(l, TS))
@@ -216,7 +254,7 @@ impl Plot {
             let x = px(v).round() as i64;
             c.fill_rect(x, top, 1, ph, GRID);
             c.fill_rect(x, bottom, 1, 5, BLACK);
-            let label = tick_label(v, x_step, x_big);
+            let label = x_format.label(v);
             let lw = font::text_width(&label, TS) as i64;
             c.text(x - lw / 2, bottom + 8, &label, TS, BLACK);
         }
@@ -244,15 +282,12 @@ impl Plot {
         c.rect(left, top, pw + 1, ph + 1, BLACK);
 
         // Labels and title.
-        let x_label_w = font::text_width(&self.x_label, TS) as i64;
-        c.text(
-            left + (pw - x_label_w) / 2,
-            bottom + 8 + line + 4,
-            &self.x_label,
-            TS,
-            BLACK,
-        );
-        c.text(pad, pad + line + 2, &self.y_label, TS, BLACK);
+        let x_label = x_format.axis_label(&self.x_label);
+        let x_label_w = font::text_width(&x_label, TS) as i64;
+        let x_label_y = bottom + 8 + line + 4;
+        c.text(left + (pw - x_label_w) / 2, x_label_y, &x_label, TS, BLACK);
+        let y_label = y_format.axis_label(&self.y_label);
+        c.text(pad, pad + line + 2, &y_label, TS, BLACK);
         let title_w = font::text_width(&self.title, TS) as i64;
         c.text((w - title_w) / 2, pad, &self.title, TS, BLACK);
 
@@ -293,23 +328,60 @@ pub fn bubble_plots(rows: &[BubbleRow]) -> Vec<(&'static str, Plot)> {
     let mut ids: Vec<u64> = rows.iter().map(|r| r.id).collect();
     ids.sort_unstable();
     ids.dedup();
-    let quantities: [(&str, &str, &str, fn(&BubbleRow) -> f64); 5] = [
-        ("bubble_x.png", "Bubble position x", "x (m)", |r| r.x),
-        ("bubble_y.png", "Bubble position y", "y (m)", |r| r.y),
-        ("bubble_vx.png", "Bubble velocity x", "vx (m/s)", |r| r.vx),
-        ("bubble_radius.png", "Bubble radius", "radius (m)", |r| {
-            r.radius
-        }),
-        (
-            "bubble_fy_hydro.png",
-            "Vertical hydrodynamic force",
-            "Fy hydro (N)",
-            |r| r.fy_hydro,
-        ),
-    ];
+    quantities_over_time(rows, &ids, &BUBBLE_QUANTITIES)
+}
+
+/// One quantity of `bubbles.csv` to plot: file name, title, axis label, and the column.
+struct Quantity {
+    file: &'static str,
+    title: &'static str,
+    y_label: &'static str,
+    value: fn(&BubbleRow) -> f64,
+}
+
+/// The bubble plots of issue 7 (paper Figs. 4–7, 9–12, 14–17).
+const BUBBLE_QUANTITIES: [Quantity; 5] = [
+    Quantity {
+        file: "bubble_x.png",
+        title: "Bubble position x",
+        y_label: "x (m)",
+        value: |r| r.x,
+    },
+    Quantity {
+        file: "bubble_y.png",
+        title: "Bubble position y",
+        y_label: "y (m)",
+        value: |r| r.y,
+    },
+    Quantity {
+        file: "bubble_vx.png",
+        title: "Bubble velocity x",
+        y_label: "vx (m/s)",
+        value: |r| r.vx,
+    },
+    Quantity {
+        file: "bubble_radius.png",
+        title: "Bubble radius",
+        y_label: "radius (m)",
+        value: |r| r.radius,
+    },
+    Quantity {
+        file: "bubble_fy_hydro.png",
+        title: "Vertical hydrodynamic force",
+        y_label: "Fy hydro (N)",
+        value: |r| r.fy_hydro,
+    },
+];
+
+/// One plot per quantity, one series per id.
+fn quantities_over_time(
+    rows: &[BubbleRow],
+    ids: &[u64],
+    quantities: &[Quantity],
+) -> Vec<(&'static str, Plot)> {
     quantities
         .iter()
-        .map(|&(file, title, y_label, value)| {
+        .map(|q| {
             let series = ids
                 .iter()
                 .map(|&id| Series {
@@ -317,17 +389,17 @@ pub fn bubble_plots(rows: &[BubbleRow]) -> Vec<(&'static str, Plot)> {
                     points: rows
                         .iter()
                         .filter(|r| r.id == id)
-                        .map(|r| (r.t, value(r)))
+                        .map(|r| (r.t, (q.value)(r)))
                         .collect(),
                 })
                 .collect();
             let plot = Plot {
-                title: title.to_string(),
+                title: q.title.to_string(),
                 x_label: "t (s)".to_string(),
-                y_label: y_label.to_string(),
+                y_label: q.y_label.to_string(),
                 series,
             };
-            (file, plot)
+            (q.file, plot)
         })
         .collect()
 }
@@ -372,10 +444,23 @@ mod tests {
         assert_eq!(format_sig(1.5e-6, 3), "1.5e-6");
         assert_eq!(format_sig(-250000.0, 2), "-2.5e5");
         assert_eq!(format_sig(0.5, 3), "0.5");
-        assert_eq!(tick_label(0.4, 0.2, 0.4), "0.4");
-        assert_eq!(tick_label(0.005, 0.005, 0.03), "0.005");
-        assert_eq!(tick_label(1.5e-6, 5e-7, 2e-6), "1.5e-6");
-        assert_eq!(tick_label(20.0, 10.0, 20.0), "20");
+        let plain = TickFormat::new(0.2, 0.4);
+        assert_eq!(
+            (plain.label(0.4), plain.label(3.0 * 0.2)),
+            ("0.4".into(), "0.6".into())
+        );
+        assert_eq!(plain.axis_label("y (m)"), "y (m)");
+        assert_eq!(TickFormat::new(0.005, 0.03).label(0.005), "0.005");
+        assert_eq!(TickFormat::new(10.0, 20.0).label(20.0), "20");
+        // Small values share one power of ten, shown beside the axis label.
+        let small = TickFormat::new(5e-7, 2e-6);
+        let labels: Vec<String> = [0.0, -5e-7, -1.5e-6]
+            .iter()
+            .map(|&v| small.label(v))
+            .collect();
+        assert_eq!(labels, ["0.0", "-0.5", "-1.5"]);
+        assert_eq!(small.axis_label("Fy hydro (N)"), "Fy hydro (N)  x 1e-6");
+        assert_eq!(TickFormat::new(1e-4, 0.0).label(-1e-20), "0");
     }
 
     #[test]

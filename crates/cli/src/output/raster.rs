@@ -34,6 +34,8 @@ pub struct Canvas {
     height: usize,
     /// Row-major from the top, 3 bytes per pixel.
     pixels: Vec<u8>,
+    /// Drawing is limited to x0 ≤ x < x1, y0 ≤ y < y1: [x0, y0, x1, y1].
+    clip: [i64; 4],
 }
 
 impl Canvas {
@@ -43,7 +45,25 @@ impl Canvas {
             width,
             height,
             pixels: background.repeat(width * height),
+            clip: [0, 0, width as i64, height as i64],
         }
+    }
+
+    /// Limits all drawing to the pixels `x0 ≤ x < x0 + w`, `y0 ≤ y < y0 + h` (within the
+    /// canvas), e.g. bodies to the domain of a snapshot.
+    pub fn set_clip(&mut self, x0: i64, y0: i64, w: i64, h: i64) {
+        let (cw, ch) = (self.width as i64, self.height as i64);
+        self.clip = [
+            x0.clamp(0, cw),
+            y0.clamp(0, ch),
+            (x0 + w).clamp(0, cw),
+            (y0 + h).clamp(0, ch),
+        ];
+    }
+
+    /// Lets drawing reach the whole canvas again.
+    pub fn reset_clip(&mut self) {
+        self.clip = [0, 0, self.width as i64, self.height as i64];
     }
 
     /// Width in pixels.
@@ -71,15 +91,16 @@ impl Canvas {
         [self.pixels[k], self.pixels[k + 1], self.pixels[k + 2]]
     }
 
-    /// Sets pixel (`x`, `y`) if it is on the canvas.
+    /// Sets pixel (`x`, `y`) if it is on the canvas (and inside the clip rectangle).
     pub fn set(&mut self, x: i64, y: i64, colour: Rgb) {
         self.blend(x, y, colour, 1.0);
     }
 
     /// Mixes `colour` into pixel (`x`, `y`) with weight `alpha` in [0, 1] (1: replace), if the
-    /// pixel is on the canvas.
+    /// pixel is on the canvas (and inside the clip rectangle).
     pub fn blend(&mut self, x: i64, y: i64, colour: Rgb, alpha: f64) {
-        if x < 0 || y < 0 || x as usize >= self.width || y as usize >= self.height {
+        let [x0, y0, x1, y1] = self.clip;
+        if x < x0 || y < y0 || x >= x1 || y >= y1 {
             return;
         }
         let k = 3 * (y as usize * self.width + x as usize);
@@ -89,7 +110,7 @@ impl Canvas {
         }
     }
 
-    /// Fills the whole canvas.
+    /// Fills the whole canvas (ignoring the clip rectangle).
     pub fn fill(&mut self, colour: Rgb) {
         for p in self.pixels.chunks_exact_mut(3) {
             p.copy_from_slice(&colour);
@@ -98,10 +119,9 @@ impl Canvas {
 
     /// Fills the rectangle of pixels `x0 ≤ x < x0 + w`, `y0 ≤ y < y0 + h`.
     pub fn fill_rect(&mut self, x0: i64, y0: i64, w: i64, h: i64, colour: Rgb) {
-        let xa = x0.clamp(0, self.width as i64);
-        let xb = (x0 + w).clamp(0, self.width as i64);
-        let ya = y0.clamp(0, self.height as i64);
-        let yb = (y0 + h).clamp(0, self.height as i64);
+        let [cx0, cy0, cx1, cy1] = self.clip;
+        let (xa, xb) = (x0.clamp(cx0, cx1), (x0 + w).clamp(cx0, cx1));
+        let (ya, yb) = (y0.clamp(cy0, cy1), (y0 + h).clamp(cy0, cy1));
         for y in ya..yb {
             let row = 3 * y as usize * self.width;
             for x in xa..xb {
@@ -318,6 +338,17 @@ mod tests {
         c.line(-10.0, 30.0, 30.0, -10.0, 1.0, BLACK);
         c.fill_circle(19.0, 19.0, 50.0, BLACK, Edge::Smooth);
         c.set(-1, 0, WHITE);
+        // Clipped drawing stays inside its rectangle.
+        let mut c = Canvas::new(20, 20, WHITE);
+        c.set_clip(5, 5, 10, 10);
+        c.fill_circle(10.0, 10.0, 30.0, BLACK, Edge::Crisp);
+        c.fill_rect(0, 0, 20, 20, BLACK);
+        assert_eq!(c.pixel(4, 10), WHITE);
+        assert_eq!(c.pixel(15, 10), WHITE);
+        assert_eq!(c.pixel(5, 14), BLACK);
+        c.reset_clip();
+        c.set(0, 0, BLACK);
+        assert_eq!(c.pixel(0, 0), BLACK);
         let mut c = Canvas::new(20, 20, WHITE);
         let w = c.text(2, 2, "A", 2, BLACK);
         assert_eq!(w, 10);

@@ -82,7 +82,9 @@ pub fn render(snap: &Snapshot<'_>) -> Canvas {
 
     // The colour bar's range and labels, when there is a fluid.
     let range = snap.speed.map(|speed| {
+        // A speed is not negative: the bar starts at 0 unless the data say otherwise.
         let (lo, hi) = finite_range(speed);
+        let lo = lo.min(0.0);
         let labels = [
             super::plot::format_sig(hi, 3),
             super::plot::format_sig(lo, 3),
@@ -129,6 +131,7 @@ pub fn render(snap: &Snapshot<'_>) -> Canvas {
     let ppm = s / snap.h;
     let to_px = |x: f64, y: f64| (left as f64 + x * ppm, (top + dh) as f64 - y * ppm);
     let outline = |r_px: f64| if r_px >= 3.0 { 1.0 } else { 0.0 };
+    canvas.set_clip(left, top, dw, dh);
 
     for g in snap.grains {
         let (cx, cy) = to_px(g.x, g.y);
@@ -152,6 +155,8 @@ pub fn render(snap: &Snapshot<'_>) -> Canvas {
         canvas.fill_circle(cx, cy, r, BUBBLE, Edge::Smooth);
         canvas.ring(cx, cy, r, outline(r), BLACK, Edge::Smooth);
     }
+
+    canvas.reset_clip();
 
     // Frame, time label, colour bar.
     canvas.rect(left - 1, top - 1, dw + 2, dh + 2, BLACK);
@@ -284,7 +289,8 @@ mod tests {
         // The bond's midpoint is red.
         assert_eq!(pixel_at(&c, &snap, 0.035, 0.025), BOND);
         // The fluid, clear of the bodies: slowest in the first column, fastest in the last.
-        assert_eq!(pixel_at(&c, &snap, 0.0001, 0.05), viridis(0.0));
+        assert_eq!(pixel_at(&c, &snap, 0.0001, 0.05), viridis(0.0)); // speed 0
+        assert_eq!(pixel_at(&c, &snap, 0.0004, 0.05), viridis(1.0 / 149.0));
         assert_eq!(pixel_at(&c, &snap, 0.0499, 0.05), viridis(1.0));
         // Not blank, and the PNG decodes to the same size.
         let png = c.encode_png().unwrap();
@@ -296,7 +302,14 @@ mod tests {
 
     #[test]
     fn dem_only_snapshot_has_a_white_background_and_no_colour_bar() {
-        let (_, grains, bonds, bubbles) = column();
+        let (_, mut grains, bonds, bubbles) = column();
+        // A grain across the top edge is cut at the frame, not drawn over the time label.
+        grains.push(Grain {
+            x: 0.025,
+            y: 0.1,
+            radius: 0.01,
+            region: Region::Upper,
+        });
         let snap = Snapshot {
             nx: 150,
             ny: 300,
@@ -309,6 +322,8 @@ mod tests {
         };
         let c = render(&snap);
         assert_eq!(pixel_at(&c, &snap, 0.01, 0.05), WHITE);
+        assert_eq!(pixel_at(&c, &snap, 0.025, 0.099), UPPER_GRAIN);
+        assert_eq!(pixel_at(&c, &snap, 0.025, 0.104), WHITE);
         assert_eq!(pixel_at(&c, &snap, 0.025, 0.07), UPPER_GRAIN);
         assert_eq!(pixel_at(&c, &snap, 0.02, 0.085), BUBBLE);
         // Narrower than with a colour bar, and some ink (outlines, text) besides the bodies.
