@@ -307,7 +307,8 @@ fn light_body_added_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
     };
     let mut checks = Vec::new();
     for ratio in RATIOS {
-        let s = light_setup(mode, ratio, vm);
+        let mut s = light_setup(mode, ratio, vm);
+        s.travel_diameters = 0.0;
         let r = light_body(&s)?;
         let g = s.gravity_lattice;
         let scale = r.expected.abs().max(0.1 * g);
@@ -331,20 +332,37 @@ fn light_body_added_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
             .param("added_mass_coefficient", r.added_mass_coefficient)
             .param("radius_cells", s.radius_cells)
             .param("window_steps", format!("{}..{}", r.window.0, r.window.1))
-            .param("virtual_mass", vm.coefficient),
+            .param("virtual_mass", vm.coefficient)
+            .param("marker_force_over_rho_v_a", r.marker_force_over_rho_v_a),
         );
         let catches =
             (r.acceleration - r.expected_without_internal).abs() / scale > 0.05 || ratio == 1.0;
         checks.push(
             Check::holds("distinct_from_no_internal_term", catches).param("density_ratio", ratio),
         );
+        // Boundedness: over the window (quick); over 10 diameters of travel (full), at R = 8
+        // cells so that the run stays affordable. A neutrally buoyant body does not travel.
+        let travel = if mode == Mode::Full && ratio != 1.0 {
+            let mut t = light_setup(Mode::Quick, ratio, vm);
+            t.travel_diameters = 10.0;
+            light_body(&t)?
+        } else {
+            r
+        };
         checks.push(
-            Check::holds("bounded", r.bounded)
+            Check::holds("bounded", travel.bounded)
                 .param("density_ratio", ratio)
-                .param("travel_diameters", r.travel_diameters)
-                .param("max_speed", r.max_speed)
-                .param("failure", r.failure.clone().unwrap_or_default()),
+                .param("travel_diameters", travel.travel_diameters)
+                .param("max_speed", travel.max_speed)
+                .param("steps", travel.steps)
+                .param("failure", travel.failure.clone().unwrap_or_default()),
         );
+        if mode == Mode::Full && ratio != 1.0 {
+            checks.push(
+                Check::holds("travelled_10_diameters", travel.travel_diameters >= 10.0)
+                    .param("density_ratio", ratio),
+            );
+        }
     }
     Ok(checks)
 }
