@@ -326,9 +326,12 @@ impl ImmersedBoundary {
         }
         ws.stencils
             .build(self.config.kernel, &ws.markers.x, &ws.markers.y, view.fluid);
-        ws.stencils.interpolate(view.density, &mut ws.rho_m);
-        ws.stencils
-            .interpolate2(view.ux, view.uy, &mut ws.ux_m, &mut ws.uy_m);
+        ws.stencils.interpolate3(
+            [view.density, view.ux, view.uy],
+            &mut ws.rho_m,
+            &mut ws.ux_m,
+            &mut ws.uy_m,
+        );
         let mut initial_max_slip = 0.0f64;
         let mut max_marker_speed = 0.0f64;
         for k in 0..n {
@@ -358,7 +361,7 @@ impl ImmersedBoundary {
         let mut unsupported = 0;
         for k in 0..n {
             let s = (ws.markers.vx[k] - ws.ux_m[k]).hypot(ws.markers.vy[k] - ws.uy_m[k]);
-            if ws.stencils.stencils()[k].len == 0 {
+            if ws.stencils.nodes(k) == 0 {
                 unsupported += 1;
                 continue;
             }

@@ -112,10 +112,16 @@ impl Stencil {
 }
 
 /// The stencils of a set of markers, with the band lists that make spreading parallel.
+///
+/// Stored flat, `support²` entries per marker (9 for the Roma kernel, 16 for Peskin's), so that
+/// the passes stream through as few bytes as the kernel needs.
 #[derive(Clone, Debug)]
 pub struct Stencils {
     grid: Grid,
-    stencils: Vec<Stencil>,
+    stride: usize,
+    cells: Vec<u32>,
+    weights: Vec<f64>,
+    lens: Vec<u8>,
     /// For each band of rows, the markers whose stencil reaches into it, in marker order.
     bands: Vec<Vec<u32>>,
 }
@@ -125,7 +131,10 @@ impl Stencils {
     pub fn new(grid: Grid) -> Self {
         Stencils {
             grid,
-            stencils: Vec::new(),
+            stride: MAX_NODES,
+            cells: Vec::new(),
+            weights: Vec::new(),
+            lens: Vec::new(),
             bands: vec![Vec::new(); grid.ny.div_ceil(BAND_ROWS)],
         }
     }
@@ -135,40 +144,65 @@ impl Stencils {
         &self.grid
     }
 
-    /// The stencil of each marker.
-    pub fn stencils(&self) -> &[Stencil] {
-        &self.stencils
-    }
-
     /// The number of markers.
     pub fn len(&self) -> usize {
-        self.stencils.len()
+        self.lens.len()
     }
 
     /// True when there are no markers.
     pub fn is_empty(&self) -> bool {
-        self.stencils.is_empty()
+        self.lens.is_empty()
+    }
+
+    /// How many nodes marker `k` touches (0 when it sees no fluid node).
+    pub fn nodes(&self, k: usize) -> usize {
+        self.lens[k] as usize
+    }
+
+    /// The `(cell, weight)` pairs of marker `k`.
+    #[inline]
+    pub fn entries(&self, k: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let start = k * self.stride;
+        let end = start + self.lens[k] as usize;
+        self.cells[start..end]
+            .iter()
+            .zip(&self.weights[start..end])
+            .map(|(&c, &w)| (c as usize, w))
     }
 
     /// Rebuilds the stencils for markers at `(xs[k], ys[k])`. Reuses its buffers: no allocation
     /// once the marker count and band lists have reached their size.
     pub fn build(&mut self, kernel: DeltaKernel, xs: &[f64], ys: &[f64], fluid: Option<&[bool]>) {
         let grid = self.grid;
-        self.stencils.resize(xs.len(), Stencil::default());
-        self.stencils
-            .par_iter_mut()
+        let stride = kernel.support() * kernel.support();
+        let n = xs.len();
+        self.stride = stride;
+        self.cells.resize(n * stride, 0);
+        self.weights.resize(n * stride, 0.0);
+        self.lens.resize(n, 0);
+        self.cells
+            .par_chunks_mut(stride)
+            .zip(self.weights.par_chunks_mut(stride))
+            .zip(self.lens.par_iter_mut())
             .zip(xs.par_iter().zip(ys.par_iter()))
             .with_min_len(256)
-            .for_each(|(s, (&x, &y))| *s = Stencil::at(kernel, &grid, x, y, fluid));
+            .for_each(|(((cells, weights), len), (&x, &y))| {
+                let s = Stencil::at(kernel, &grid, x, y, fluid);
+                let l = s.len as usize;
+                cells[..l].copy_from_slice(&s.cells[..l]);
+                weights[..l].copy_from_slice(&s.weights[..l]);
+                *len = s.len;
+            });
         for b in &mut self.bands {
             b.clear();
         }
         let chunk = grid.nx * BAND_ROWS;
-        for (k, s) in self.stencils.iter().enumerate() {
+        for k in 0..n {
             let mut seen = [usize::MAX; 4];
             let mut n_seen = 0;
-            for (c, _) in s.entries() {
-                let band = c / chunk;
+            let start = k * stride;
+            for &c in &self.cells[start..start + self.lens[k] as usize] {
+                let band = c as usize / chunk;
                 if !seen[..n_seen].contains(&band) {
                     if n_seen < seen.len() {
                         seen[n_seen] = band;
@@ -180,28 +214,75 @@ impl Stencils {
         }
     }
 
+    #[inline]
+    fn chunks(&self) -> impl IndexedParallelIterator<Item = (&[u32], &[f64], &u8)> {
+        self.cells
+            .par_chunks(self.stride)
+            .zip(self.weights.par_chunks(self.stride))
+            .zip(self.lens.par_iter())
+            .map(|((c, w), l)| (c, w, l))
+    }
+
     /// Interpolates `field` at every marker into `out` (parallel over markers).
     pub fn interpolate(&self, field: &[f64], out: &mut [f64]) {
         out.par_iter_mut()
-            .zip(self.stencils.par_iter())
+            .zip(self.chunks())
             .with_min_len(256)
-            .for_each(|(o, s)| *o = s.interpolate(field));
+            .for_each(|(o, (cells, weights, &len))| {
+                let len = len as usize;
+                *o = cells[..len]
+                    .iter()
+                    .zip(&weights[..len])
+                    .map(|(&c, &w)| w * field[c as usize])
+                    .sum();
+            });
     }
 
     /// Interpolates a vector field (two components) at every marker.
     pub fn interpolate2(&self, fx: &[f64], fy: &[f64], outx: &mut [f64], outy: &mut [f64]) {
         outx.par_iter_mut()
             .zip(outy.par_iter_mut())
-            .zip(self.stencils.par_iter())
+            .zip(self.chunks())
             .with_min_len(256)
-            .for_each(|((ox, oy), s)| {
+            .for_each(|((ox, oy), (cells, weights, &len))| {
+                let len = len as usize;
                 let (mut a, mut b) = (0.0, 0.0);
-                for (c, w) in s.entries() {
+                for (&c, &w) in cells[..len].iter().zip(&weights[..len]) {
+                    let c = c as usize;
                     a += w * fx[c];
                     b += w * fy[c];
                 }
                 *ox = a;
                 *oy = b;
+            });
+    }
+
+    /// Interpolates a scalar and a vector field together (one pass over the stencils).
+    pub fn interpolate3(
+        &self,
+        fields: [&[f64]; 3],
+        out0: &mut [f64],
+        out1: &mut [f64],
+        out2: &mut [f64],
+    ) {
+        let [f0, f1, f2] = fields;
+        out0.par_iter_mut()
+            .zip(out1.par_iter_mut())
+            .zip(out2.par_iter_mut())
+            .zip(self.chunks())
+            .with_min_len(256)
+            .for_each(|(((o0, o1), o2), (cells, weights, &len))| {
+                let len = len as usize;
+                let (mut a, mut b, mut c2) = (0.0, 0.0, 0.0);
+                for (&c, &w) in cells[..len].iter().zip(&weights[..len]) {
+                    let c = c as usize;
+                    a += w * f0[c];
+                    b += w * f1[c];
+                    c2 += w * f2[c];
+                }
+                *o0 = a;
+                *o1 = b;
+                *o2 = c2;
             });
     }
 
@@ -238,8 +319,7 @@ impl Stencils {
                 let lo = b * chunk;
                 let hi = lo + slices[0].len();
                 for &k in list {
-                    let s = &self.stencils[k as usize];
-                    for (c, w) in s.entries() {
+                    for (c, w) in self.entries(k as usize) {
                         if c >= lo && c < hi {
                             f(&mut slices, c - lo, k as usize, w, c);
                         }
