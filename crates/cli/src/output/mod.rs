@@ -7,10 +7,13 @@
 //! |---|---|---|
 //! | `bubbles.csv` | [`csv::CsvWriter`]`<`[`csv::BubbleRow`]`>` | one row per bubble per output step: `t,step,id,x,y,vx,vy,radius,fx_hydro,fy_hydro` |
 //! | `bonds_broken.csv` | [`csv::CsvWriter`]`<`[`csv::BrokenBondRow`]`>` | one row per bond that broke: `t,step,i,j,x,y,mode` |
-//! | `snapshot_<step>.png` | [`snapshot::write_snapshot`] | fluid speed, grains, bonds, bubbles, colour bar, time (paper Figs. 3, 8, 13) |
+//! | `snapshot_STEP.png` | [`snapshot::write_snapshot`] | fluid speed, grains, bonds, bubbles, colour bar, time (paper Figs. 3, 8, 13) |
 //! | `bubble_x.png`, `bubble_y.png`, `bubble_vx.png`, `bubble_radius.png`, `bubble_fy_hydro.png` | [`plot::write_bubble_plots`] | bubble quantities against time (paper Figs. 4–7) |
-//! | `fluid_<step>.vti`, `grains_<step>.vtp`, `bonds_<step>.vtp`, `bubbles_<step>.vtp` | [`vtk`] | ParaView frames |
+//! | `fluid_STEP.vti`, `grains_STEP.vtp`, `bonds_STEP.vtp`, `bubbles_STEP.vtp` | [`vtk`] | ParaView frames |
 //! | `fluid.pvd`, `grains.pvd`, `bonds.pvd`, `bubbles.pvd` | [`vtk::PvdSeries`] | ParaView time series (timestep → frame file) |
+//!
+//! `STEP` is the absolute time step, zero-padded by [`frame_file_name`] so the names sort in
+//! time order.
 //!
 //! The CSV files are appended one output step at a time and flushed, so a killed run leaves at
 //! most one torn last line, which [`csv::CsvWriter::resume`] drops. Files that are rewritten
@@ -132,6 +135,13 @@ impl OutputError {
     }
 }
 
+/// The file name of one frame of a series: `STEM_STEP.EXT` with the step zero-padded to eight
+/// digits, so that names sort in time order (`frame_file_name("fluid", 1200, "vti")` is
+/// `fluid_00001200.vti`).
+pub fn frame_file_name(stem: &str, step: u64, ext: &str) -> String {
+    format!("{stem}_{step:08}.{ext}")
+}
+
 /// Writes a file so that a crash leaves either the old or the new content: write a temporary
 /// file beside it (`.NAME.tmp.PID`, in the same folder so the rename stays on one file
 /// system), flush it to disk, then rename it over the target. Creates the parent folders.
@@ -187,6 +197,18 @@ mod tests {
             .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("a.pvd")]);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn frame_names_sort_in_step_order() {
+        assert_eq!(frame_file_name("fluid", 1200, "vti"), "fluid_00001200.vti");
+        let mut names: Vec<String> = [100_000_000, 9, 10]
+            .iter()
+            .map(|&s| frame_file_name("grains", s, "vtp"))
+            .collect();
+        names.sort();
+        assert_eq!(names[0], "grains_00000009.vtp");
+        assert_eq!(names[2], "grains_100000000.vtp");
     }
 
     #[test]

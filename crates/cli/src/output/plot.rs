@@ -291,24 +291,37 @@ impl Plot {
         let title_w = font::text_width(&self.title, TS) as i64;
         c.text((w - title_w) / 2, pad, &self.title, TS, BLACK);
 
-        // Legend, top right inside the axes.
+        // Legend, top right inside the axes; as many entries as fit, then "+ N more".
         if self.series.len() > 1 {
-            let label_w = self
-                .series
-                .iter()
-                .map(|s| font::text_width(&s.label, TS))
+            let fit = ((ph - 26) / line).max(1) as usize;
+            let shown = if self.series.len() <= fit {
+                self.series.len()
+            } else {
+                fit - 1
+            };
+            let more = (self.series.len() > shown)
+                .then(|| format!("+ {} more", self.series.len() - shown));
+            let labels = self.series[..shown].iter().map(|s| s.label.as_str());
+            let label_w = labels
+                .clone()
+                .chain(more.as_deref())
+                .map(|l| font::text_width(l, TS))
                 .max()
                 .unwrap_or(0) as i64;
-            let (lw, lh) = (label_w + 46, self.series.len() as i64 * line + 10);
+            let rows = (shown + usize::from(more.is_some())) as i64;
+            let (lw, lh) = (label_w + 46, rows * line + 10);
             let (lx, ly) = (right - lw - 8, top + 8);
             c.fill_rect(lx, ly, lw, lh, WHITE);
             c.rect(lx, ly, lw, lh, BLACK);
-            for (k, s) in self.series.iter().enumerate() {
+            for (k, label) in labels.enumerate() {
                 let y = ly + 6 + k as i64 * line;
                 let colour = PALETTE[k % PALETTE.len()];
                 let mid = (y + glyph_h / 2) as f64;
                 c.line(lx as f64 + 8.0, mid, lx as f64 + 32.0, mid, 3.0, colour);
-                c.text(lx + 38, y, &s.label, TS, BLACK);
+                c.text(lx + 38, y, label, TS, BLACK);
+            }
+            if let Some(more) = &more {
+                c.text(lx + 38, ly + 6 + shown as i64 * line, more, TS, BLACK);
             }
         }
         c
@@ -485,6 +498,25 @@ mod tests {
         }
         assert!(!has(&c, PALETTE[3]));
         assert!(has(&c, BLACK));
+        // Many bubbles: the legend is cut short ("+ N more") and stays inside the axes, so no
+        // black (legend text or frame) reaches the row just above the axes' bottom line.
+        let mut many = plot.clone();
+        many.series = (0..40)
+            .map(|b| Series {
+                label: format!("bubble {b}"),
+                points: vec![(0.0, b as f64), (1.0, b as f64 + 1.0)],
+            })
+            .collect();
+        let c = many.render();
+        let axes_bottom = (0..PLOT_HEIGHT)
+            .rev()
+            .find(|&y| (500..700).all(|x| c.pixel(x, y) == BLACK))
+            .unwrap();
+        assert!((500..760).all(|x| c.pixel(x, axes_bottom - 3) != BLACK));
+        let legend_ink = (500..760)
+            .filter(|&x| c.pixel(x, axes_bottom - 40) == BLACK)
+            .count();
+        assert!(legend_ink > 0, "the legend reaches down the axes");
         let png = c.encode_png().unwrap();
         let reader = png::Decoder::new(std::io::Cursor::new(png))
             .read_info()
