@@ -3,9 +3,10 @@
 //! [`generate`] draws radii uniformly in a range (seeded PCG stream), scatters the centres in a
 //! rectangle and then removes every overlap by collective rearrangement: each sweep moves both
 //! disks of each overlapping pair apart by half their overlap (radii inflated by the requested
-//! gap), pushes disks out of obstacles (e.g. the bubble) and back inside the region, until no
-//! inflated overlap is left. It reaches area fractions up to about 0.8 (2D random close packing
-//! of polydisperse disks is ≈ 0.84); beyond that it reports [`DemError::Packing`].
+//! gap, applied at once: Gauss–Seidel), pushes disks out of obstacles (e.g. the bubble) and back
+//! inside the region, until no inflated overlap is left. It reaches area fractions up to about
+//! 0.8 (2D random close packing of polydisperse disks is ≈ 0.84); beyond that it reports
+//! [`DemError::Packing`].
 //!
 //! [`deposit`] lets a packing fall under gravity in a box until it is at rest.
 //!
@@ -261,74 +262,77 @@ fn relax(
         d
     };
     let mut cells = CellList::new(min, max, 2.0 * r_max + gap, periodic);
-    let mut shift = vec![DVec2::ZERO; n];
+    let mut shift_idx: Vec<usize> = Vec::new();
     // Over-push by a little so that pairs do not creep towards contact forever.
     let target_gap = 1.5 * gap + 1e-12 * r_max;
     for _sweep in 0..MAX_SWEEPS {
         cells.build(pos);
-        shift.fill(DVec2::ZERO);
         let mut worst = 0.0f64;
-        for i in 0..n {
-            let (xi, ri) = (pos[i], radii[i]);
-            cells.for_each_near(xi, |j| {
-                if j > i {
-                    let d = image(pos[j] - xi);
-                    let need = ri + radii[j] + gap;
-                    let dist2 = d.length_squared();
-                    if dist2 < need * need {
-                        let dist = dist2.sqrt();
-                        let n = if dist > 0.0 {
-                            d / dist
-                        } else {
-                            DVec2::from_angle(i as f64 * 2.399_963)
-                        };
-                        let push = 0.5 * (ri + radii[j] + target_gap - dist);
-                        worst = worst.max(need - dist);
-                        shift[i] -= push * n;
-                        shift[j] += push * n;
-                    }
-                }
-            });
-            for o in obstacles {
-                let d = xi - o.centre;
-                let need = o.radius_m + ri + gap;
-                if d.length_squared() < need * need {
-                    let dist = d.length();
-                    let nrm = if dist > 0.0 { d / dist } else { DVec2::Y };
-                    worst = worst.max(need - dist);
-                    shift[i] += (o.radius_m + ri + target_gap - dist) * nrm;
-                }
-            }
-        }
-        let mut moved_out = false;
-        for i in 0..n {
-            let mut p = pos[i] + shift[i];
-            let r = radii[i];
-            for (axis, on) in [(0usize, periodic[0]), (1, periodic[1])] {
+        // Gauss–Seidel: each push is applied at once (converges where Jacobi sweeps oscillate
+        // against the region's edges).
+        let clamp = |p: &mut DVec2, r: f64| {
+            for axis in 0..2 {
                 let (lo, hi) = (min[axis], max[axis]);
-                if on {
+                if periodic[axis] {
                     if p[axis] < lo {
                         p[axis] += hi - lo;
                     } else if p[axis] >= hi {
                         p[axis] -= hi - lo;
                     }
-                } else if p[axis] < lo + r {
-                    p[axis] = lo + r;
-                    moved_out = true;
-                } else if p[axis] > hi - r {
-                    p[axis] = hi - r;
-                    moved_out = true;
+                } else {
+                    p[axis] = p[axis].clamp(lo + r, hi - r);
                 }
             }
-            pos[i] = p;
+        };
+        for i in 0..n {
+            let ri = radii[i];
+            let mut neighbours = std::mem::take(&mut shift_idx);
+            neighbours.clear();
+            cells.for_each_near(pos[i], |j| {
+                if j != i {
+                    neighbours.push(j);
+                }
+            });
+            for &j in &neighbours {
+                let d = image(pos[j] - pos[i]);
+                let need = ri + radii[j] + gap;
+                let dist2 = d.length_squared();
+                if dist2 < need * need {
+                    let dist = dist2.sqrt();
+                    let nrm = if dist > 0.0 {
+                        d / dist
+                    } else {
+                        DVec2::from_angle(i as f64 * 2.399_963)
+                    };
+                    let push = 0.5 * (ri + radii[j] + target_gap - dist);
+                    worst = worst.max(need - dist);
+                    pos[i] -= push * nrm;
+                    pos[j] += push * nrm;
+                    clamp(&mut pos[i], ri);
+                    clamp(&mut pos[j], radii[j]);
+                }
+            }
+            shift_idx = neighbours;
+            for o in obstacles {
+                let d = pos[i] - o.centre;
+                let need = o.radius_m + ri + gap;
+                if d.length_squared() < need * need {
+                    let dist = d.length();
+                    let nrm = if dist > 0.0 { d / dist } else { DVec2::Y };
+                    worst = worst.max(need - dist);
+                    pos[i] += (o.radius_m + ri + target_gap - dist) * nrm;
+                    clamp(&mut pos[i], ri);
+                }
+            }
         }
-        let _ = moved_out;
         if worst <= 0.0 {
             return Ok(());
         }
     }
     Err(DemError::Packing {
-        reason: format!("overlaps remain after {MAX_SWEEPS} rearrangement sweeps"),
+        reason: format!(
+            "overlaps remain after {MAX_SWEEPS} rearrangement sweeps (the region is too tight for these disks)"
+        ),
     })
 }
 

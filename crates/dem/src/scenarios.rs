@@ -366,7 +366,7 @@ pub fn momentum_sweep(
 /// the configuration of the momentum sweep and the proptests.
 pub fn random_cluster(seed: u64, n: usize) -> Result<Dem, DemError> {
     let mut rng = Pcg64::seed_from_u64(seed);
-    let side = (n as f64 * PI * 1e-6 / 0.6).sqrt();
+    let side = (n as f64 * PI * 1e-6 / 0.5).sqrt();
     let (min, max) = (DVec2::ZERO, DVec2::splat(side));
     let mut p = generate(&PackingSpec {
         target: PackingTarget::Count { count: n },

@@ -364,6 +364,8 @@ pub struct Dem {
     inv_inertia: Vec<f64>,
     /// Set by `particles_mut`: derived arrays and the neighbour list are refreshed next step.
     dirty: bool,
+    /// Whether any extra force or torque is non-zero (refreshed with the inverse masses).
+    has_extra: bool,
     own_force: Vec<DVec2>,
     own_torque: Vec<f64>,
     // Verlet list.
@@ -595,6 +597,7 @@ impl Dem {
             inv_mass: vec![0.0; n],
             inv_inertia: vec![0.0; n],
             dirty: false,
+            has_extra: false,
             own_force: vec![DVec2::ZERO; n],
             own_torque: vec![0.0; n],
             cells: CellList::new(d.min, d.max, range, periodic.on),
@@ -641,6 +644,19 @@ impl Dem {
         }
     }
 
+    /// After `particles_mut`: derived arrays, the neighbour list and the stored forces (with the
+    /// same external part as before) are brought up to date with the edited particles.
+    fn refresh_after_edit(&mut self) {
+        self.dirty = false;
+        self.refresh_inverse_masses();
+        self.fill_kin_at_rest();
+        self.rebuild();
+        std::mem::swap(&mut self.ext, &mut self.last_ext);
+        self.compute_internal(0.0);
+        self.gather_and_kick(0.0, false);
+        std::mem::swap(&mut self.ext, &mut self.last_ext);
+    }
+
     fn refresh_inverse_masses(&mut self) {
         let p = &self.particles;
         for i in 0..p.len() {
@@ -656,6 +672,8 @@ impl Dem {
                 0.0
             };
         }
+        self.has_extra = p.extra_force.iter().any(|f| *f != DVec2::ZERO)
+            || p.extra_torque.iter().any(|t| *t != 0.0);
     }
 
     fn check_initial_overlaps(&self) -> Result<(), DemError> {
@@ -950,6 +968,7 @@ impl Dem {
         let (xf, xt) = (&p.extra_force, &p.extra_torque);
         let (inv_m, inv_i) = (&self.inv_mass, &self.inv_inertia);
         let h = if kick { 0.5 * dt } else { 0.0 };
+        let has_extra = self.has_extra;
         self.force
             .par_chunks_mut(GRAIN)
             .zip(self.torque.par_chunks_mut(GRAIN))
@@ -991,8 +1010,17 @@ impl Dem {
                         f -= l.force;
                         t += l.torque_2;
                     }
-                    f += *ef + *xfi - alpha * *m * *vpi;
-                    t += *et + *xti - alpha * *ii_ * *wpi;
+                    f += *ef;
+                    t += *et;
+                    // Only read what is in use: the zipped references cost nothing untouched.
+                    if has_extra {
+                        f += *xfi;
+                        t += *xti;
+                    }
+                    if alpha > 0.0 {
+                        f -= alpha * *m * *vpi;
+                        t -= alpha * *ii_ * *wpi;
+                    }
                     *f_out = f;
                     *t_out = t;
                     *v += f * (h * *im);
@@ -1099,9 +1127,7 @@ impl Dem {
         sources: Option<&mut S>,
     ) -> Result<(), DemError> {
         if self.dirty {
-            self.dirty = false;
-            self.refresh_inverse_masses();
-            self.rebuild();
+            self.refresh_after_edit();
         }
         let disp = self.kick_drift(dt).map_err(|particle| DemError::Diverged {
             step: self.steps + 1,
@@ -1436,7 +1462,9 @@ fn pair_range(
             let dist2 = d.length_squared();
             let rs = a.r + b.r;
             if dist2 > rs * rs {
-                slot.hist = History::default();
+                if slot.hist != History::default() {
+                    slot.hist = History::default();
+                }
                 *load = PairLoad::default();
                 continue;
             }

@@ -253,3 +253,31 @@ fn config_rejects_unknown_fields() {
     let err = parse("frictoin").unwrap_err().to_string();
     assert!(err.contains("unknown field"), "{err}");
 }
+
+#[test]
+fn added_mass_and_extra_force_enter_the_body_equation() {
+    let mut p = Particles::new(1.0);
+    p.push_disk(DVec2::ZERO, 1e-3, 2650.0);
+    let mut config = DemConfig::new(Domain::new(DVec2::splat(-1.0), DVec2::splat(1.0)));
+    config.time_step = TimeStep::Fixed { dt_s: 1e-4 };
+    let mut dem = Dem::new(config, p, Vec::new(), BondCreation::None).unwrap();
+    let m = dem.particles().mass[0];
+    // Set after construction: the system picks the change up at the next step.
+    dem.particles_mut().added_mass[0] = 0.5 * m;
+    dem.particles_mut().extra_force[0] = DVec2::new(3e-3, 0.0);
+    dem.particles_mut().extra_torque[0] = 1e-9;
+    for _ in 0..100 {
+        dem.step(&mut ()).unwrap();
+    }
+    let t = dem.time_s();
+    // Constant force: velocity Verlet is exact, v = F t / (m + m_a).
+    let v = dem.particles().velocity[0].x;
+    let expected = 3e-3 * t / (1.5 * m);
+    assert!((v - expected).abs() < 1e-12 * expected, "{v} vs {expected}");
+    let w = dem.particles().angular_velocity[0];
+    let w_expected = 1e-9 * t / dem.particles().inertia[0];
+    assert!(
+        (w - w_expected).abs() < 1e-12 * w_expected,
+        "{w} vs {w_expected}"
+    );
+}
