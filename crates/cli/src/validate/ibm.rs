@@ -289,6 +289,8 @@ fn light_setup(mode: Mode, ratio: f64, virtual_mass: VirtualMass) -> LightBody {
         travel_diameters: mode.pick(0.0, 10.0),
         marker_retraction: RETRACTION,
         probe_step: 0,
+        // Travel runs: 10 diameters take about 6000 steps at R = 8 for the lightest bodies.
+        max_steps: 20_000,
     }
 }
 

@@ -39,8 +39,10 @@ pub struct LightBody {
     /// Forcing.
     pub forcing: Forcing,
     /// Keep running after the window until the body has travelled this many diameters (the
-    /// boundedness check), or for at most 20 times the window; 0 for none.
+    /// boundedness check), or for at most `max_steps`; 0 for none.
     pub travel_diameters: f64,
+    /// The step cap of the travel run.
+    pub max_steps: u64,
     /// How far inside the contact radius the markers sit, cells (Breugem 2012's retraction;
     /// the markers are at κR with κ = 1 − retraction/R). The diffuse boundary moves the fluid
     /// rigidly out to about `retraction` beyond the markers, so the body's hydrodynamic radius
@@ -134,7 +136,7 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
     let mut max_speed = 0.0f64;
     let mut failure = None;
     let total = if s.travel_diameters > 0.0 {
-        21 * t1
+        s.max_steps.max(t1)
     } else {
         t1
     }
