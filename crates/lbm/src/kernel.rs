@@ -195,3 +195,80 @@ fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
         }
     }
 }
+
+/// Fills one row of ρ, u_x, u_y (each of length nx) from the pulled populations, with the
+/// half-force shift u = (Σ f c + F/2)/ρ; solid cells get (ρ₀, 0, 0). Same structure as the step:
+/// a vectorised periodic pass over the interior, then the end cells and the link-rule cells.
+pub(crate) fn macroscopic_row(
+    input: &StepInput<'_>,
+    j: usize,
+    r: &mut [f64],
+    a: &mut [f64],
+    b: &mut [f64],
+) {
+    let links = input.links;
+    let (nx, ny) = (links.nx, links.ny);
+    let n = nx * ny;
+    let src = input.src;
+    let [gx, gy] = input.g;
+    let base: [usize; 9] = std::array::from_fn(|q| q * n + wrap(j, CY[q], ny) * nx);
+    // Pass 1: ρ and Σ f c of every cell as if the box were periodic.
+    if nx >= 3 {
+        let m = nx - 2;
+        let s: [&[f64]; 9] = std::array::from_fn(|q| {
+            let start = (base[q] as isize + 1 - CX[q] as isize) as usize;
+            &src[start..start + m]
+        });
+        let (rr, aa, bb) = (&mut r[1..1 + m], &mut a[1..1 + m], &mut b[1..1 + m]);
+        for x in 0..m {
+            let f: [f64; 9] = std::array::from_fn(|q| s[q][x]);
+            rr[x] = f[0] + ((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8]));
+            aa[x] = (f[1] - f[3]) + ((f[5] - f[7]) - (f[6] - f[8]));
+            bb[x] = (f[2] - f[4]) + ((f[5] - f[7]) + (f[6] - f[8]));
+        }
+    }
+    let ends: &[usize] = if nx == 1 { &[0] } else { &[0, nx - 1] };
+    let moments = |f: &[f64; 9]| -> (f64, f64, f64) {
+        (
+            f[0] + ((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8])),
+            (f[1] - f[3]) + ((f[5] - f[7]) - (f[6] - f[8])),
+            (f[2] - f[4]) + ((f[5] - f[7]) + (f[6] - f[8])),
+        )
+    };
+    for &i in ends {
+        let f: [f64; 9] = std::array::from_fn(|q| src[base[q] + wrap(i, CX[q], nx)]);
+        (r[i], a[i], b[i]) = moments(&f);
+    }
+    let (lo, hi) = (links.row_start[j] as usize, links.row_start[j + 1] as usize);
+    let fixups = &links.fixups[lo..hi];
+    for &(cell, code) in fixups {
+        let i = cell as usize - j * nx;
+        if code & SOLID == 0 {
+            (r[i], a[i], b[i]) = moments(&links.pulled(src, i, j, code));
+        }
+    }
+    // Pass 2: u = (Σ f c + F/2)/ρ.
+    match input.field {
+        Some((fx, fy)) => {
+            let (fxr, fyr) = (&fx[j * nx..(j + 1) * nx], &fy[j * nx..(j + 1) * nx]);
+            for i in 0..nx {
+                let inv = 1.0 / r[i];
+                a[i] = (a[i] + 0.5 * (gx + fxr[i])) * inv;
+                b[i] = (b[i] + 0.5 * (gy + fyr[i])) * inv;
+            }
+        }
+        None => {
+            for i in 0..nx {
+                let inv = 1.0 / r[i];
+                a[i] = (a[i] + 0.5 * gx) * inv;
+                b[i] = (b[i] + 0.5 * gy) * inv;
+            }
+        }
+    }
+    for &(cell, code) in fixups {
+        if code & SOLID != 0 {
+            let i = cell as usize - j * nx;
+            (r[i], a[i], b[i]) = (links.rho0, 0.0, 0.0);
+        }
+    }
+}

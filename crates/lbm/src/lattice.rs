@@ -2,7 +2,7 @@
 
 use crate::boundary::rules::{Links, SOLID};
 use crate::boundary::{Edge, EdgeKind, Edges};
-use crate::collision::{Bgk, Collision, Mrt, Relaxation, Trt, density_velocity};
+use crate::collision::{Bgk, Collision, Mrt, Relaxation, Trt};
 use crate::error::{LbmError, Quantity, finite};
 use crate::kernel::{self, StepInput};
 use crate::stencil::{CX, CY, W, equilibrium_d2q9};
@@ -344,24 +344,13 @@ impl Lattice {
             "macroscopic: each output needs nx * ny = {n} values"
         );
         let nx = self.nx();
-        let rho0 = self.config.rho0;
-        rho.par_chunks_mut(nx)
+        let input = self.step_input();
+        let rows = rho
+            .par_chunks_mut(nx)
             .zip(ux.par_chunks_mut(nx))
             .zip(uy.par_chunks_mut(nx))
-            .enumerate()
-            .for_each(|(j, ((r, a), b))| {
-                for i in 0..nx {
-                    let cell = i + nx * j;
-                    let code = self.links.codes[cell];
-                    if code & SOLID != 0 {
-                        (r[i], a[i], b[i]) = (rho0, 0.0, 0.0);
-                        continue;
-                    }
-                    let f = self.links.pulled(&self.f, i, j, code);
-                    let (fx, fy) = self.force_at(cell);
-                    (r[i], a[i], b[i]) = density_velocity(&f, fx, fy);
-                }
-            });
+            .enumerate();
+        rows.for_each(|(j, ((r, a), b))| kernel::macroscopic_row(&input, j, r, a, b));
     }
 
     /// ρ, u_x, u_y as new vectors (see [`Lattice::macroscopic`]).
@@ -376,22 +365,18 @@ impl Lattice {
     /// order, so the result does not depend on the thread count.
     fn totals(&self) -> [f64; 3] {
         let nx = self.nx();
+        let (rho, ux, uy) = self.fields();
         let rows: Vec<[f64; 3]> = (0..self.ny())
             .into_par_iter()
             .map(|j| {
                 let mut t = [0.0; 3];
-                for i in 0..nx {
-                    let cell = i + nx * j;
-                    let code = self.links.codes[cell];
-                    if code & SOLID != 0 {
+                for cell in j * nx..(j + 1) * nx {
+                    if self.solid[cell] {
                         continue;
                     }
-                    let f = self.links.pulled(&self.f, i, j, code);
-                    let (fx, fy) = self.force_at(cell);
-                    let (rho, ux, uy) = density_velocity(&f, fx, fy);
-                    t[0] += rho;
-                    t[1] += rho * ux;
-                    t[2] += rho * uy;
+                    t[0] += rho[cell];
+                    t[1] += rho[cell] * ux[cell];
+                    t[2] += rho[cell] * uy[cell];
                 }
                 t
             })
@@ -570,16 +555,27 @@ impl Lattice {
         Ok(())
     }
 
+    /// What the kernels read: populations, link rules, forces.
+    fn step_input(&self) -> StepInput<'_> {
+        StepInput {
+            src: &self.f,
+            links: &self.links,
+            g: self.config.force,
+            field: self
+                .force_field_active
+                .then_some((&self.force_x[..], &self.force_y[..])),
+        }
+    }
+
     /// One fused collide-and-stream step, with F = uniform force + force field.
     pub fn step(&mut self) {
-        let field = self
-            .force_field_active
-            .then_some((&self.force_x[..], &self.force_y[..]));
         let input = StepInput {
             src: &self.f,
             links: &self.links,
             g: self.config.force,
-            field,
+            field: self
+                .force_field_active
+                .then_some((&self.force_x[..], &self.force_y[..])),
         };
         match self.op {
             Operator::Bgk(op) => kernel::step(op, input, &mut self.f_next),
@@ -596,25 +592,22 @@ impl Lattice {
     pub fn check_stability(&self, mach_limit: f64) -> Result<(), LbmError> {
         let nx = self.nx();
         let cs = (1.0f64 / 3.0).sqrt();
+        let (rho, ux, uy) = self.fields();
         let bad: Option<(usize, Quantity)> = (0..self.ny())
             .into_par_iter()
             .map(|j| {
-                for i in 0..nx {
-                    let cell = i + nx * j;
-                    let code = self.links.codes[cell];
-                    if code & SOLID != 0 {
+                for cell in j * nx..(j + 1) * nx {
+                    if self.solid[cell] {
                         continue;
                     }
-                    let f = self.links.pulled(&self.f, i, j, code);
-                    let (fx, fy) = self.force_at(cell);
-                    let (rho, ux, uy) = density_velocity(&f, fx, fy);
-                    if !(rho.is_finite() && ux.is_finite() && uy.is_finite()) {
+                    let (r, a, b) = (rho[cell], ux[cell], uy[cell]);
+                    if !(r.is_finite() && a.is_finite() && b.is_finite()) {
                         return Some((cell, Quantity::NotFinite));
                     }
-                    if rho <= 0.0 {
-                        return Some((cell, Quantity::NonPositiveDensity { rho }));
+                    if r <= 0.0 {
+                        return Some((cell, Quantity::NonPositiveDensity { rho: r }));
                     }
-                    let mach = (ux * ux + uy * uy).sqrt() / cs;
+                    let mach = (a * a + b * b).sqrt() / cs;
                     if mach > mach_limit {
                         return Some((
                             cell,
