@@ -64,21 +64,78 @@ pub fn time_label(t: f64) -> String {
     }
 }
 
+/// Where the domain sits on the canvas: the scale and the domain's box in pixels.
+#[derive(Clone, Copy, Debug)]
+struct Layout {
+    /// Pixels per lattice cell.
+    s: f64,
+    /// Text scale.
+    ts: usize,
+    /// Margin (px).
+    pad: i64,
+    /// The domain's left and top edges (px).
+    left: i64,
+    top: i64,
+    /// The domain's width and height (px).
+    dw: i64,
+    dh: i64,
+}
+
+impl Layout {
+    fn of(nx: usize, ny: usize) -> Self {
+        let (nx, ny) = (nx.max(1), ny.max(1));
+        let s = pixels_per_cell(nx, ny);
+        let (dw, dh) = (
+            (nx as f64 * s).round() as i64,
+            (ny as f64 * s).round() as i64,
+        );
+        let ts: usize = if dh >= 300 { 2 } else { 1 };
+        let pad = 8 * ts as i64;
+        let top = 2 * pad + (font::LINE_HEIGHT * ts) as i64;
+        Layout {
+            s,
+            ts,
+            pad,
+            left: pad,
+            top,
+            dw,
+            dh,
+        }
+    }
+
+    /// World point (x, y) in metres, y up, to canvas pixels, y down.
+    fn to_px(&self, h: f64, x: f64, y: f64) -> (f64, f64) {
+        let ppm = self.s / h;
+        (
+            self.left as f64 + x * ppm,
+            (self.top + self.dh) as f64 - y * ppm,
+        )
+    }
+}
+
+/// Where the world point (`x`, `y`) (m, from the domain's lower-left corner, y up) lands on
+/// the canvas that [`render`] draws for `snap` (pixels from the top-left corner, y down).
+pub fn world_to_pixel(snap: &Snapshot<'_>, x: f64, y: f64) -> (f64, f64) {
+    Layout::of(snap.nx, snap.ny).to_px(snap.h, x, y)
+}
+
 /// Draws the snapshot. Panics when `speed` does not hold `nx * ny` values.
 pub fn render(snap: &Snapshot<'_>) -> Canvas {
-    let (nx, ny) = (snap.nx.max(1), snap.ny.max(1));
     if let Some(speed) = snap.speed {
         assert_eq!(speed.len(), snap.nx * snap.ny, "speed field is not nx * ny");
     }
-    let s = pixels_per_cell(nx, ny);
-    let (dw, dh) = (
-        (nx as f64 * s).round() as i64,
-        (ny as f64 * s).round() as i64,
-    );
-    let ts: usize = if dh >= 300 { 2 } else { 1 };
+    let (nx, ny) = (snap.nx, snap.ny);
+    let layout = Layout::of(nx, ny);
+    let Layout {
+        s,
+        ts,
+        pad,
+        left,
+        top,
+        dw,
+        dh,
+    } = layout;
     let line = (font::LINE_HEIGHT * ts) as i64;
-    let pad = 8 * ts as i64;
-    let (left, top) = (pad, 2 * pad + line);
 
     // The colour bar's range and labels, when there is a fluid.
     let range = snap.speed.map(|speed| {
@@ -110,7 +167,7 @@ pub fn render(snap: &Snapshot<'_>) -> Canvas {
     let mut canvas = Canvas::new(width as usize, height as usize, WHITE);
 
     // The fluid, one cell per s × s block (nearest cell for each pixel).
-    if let (Some(speed), Some((lo, hi, _))) = (snap.speed, &range) {
+    if let (Some(speed), Some((lo, hi, _))) = (snap.speed.filter(|v| !v.is_empty()), &range) {
         let scale = if hi > lo { 1.0 / (hi - lo) } else { 0.0 };
         for py in 0..dh {
             let j = ny - 1 - (((py as f64 + 0.5) / s) as usize).min(ny - 1);
@@ -129,7 +186,7 @@ pub fn render(snap: &Snapshot<'_>) -> Canvas {
 
     // World (m) to canvas pixels, y up.
     let ppm = s / snap.h;
-    let to_px = |x: f64, y: f64| (left as f64 + x * ppm, (top + dh) as f64 - y * ppm);
+    let to_px = |x: f64, y: f64| layout.to_px(snap.h, x, y);
     let outline = |r_px: f64| if r_px >= 3.0 { 1.0 } else { 0.0 };
     canvas.set_clip(left, top, dw, dh);
 
@@ -239,19 +296,9 @@ mod tests {
         (speed, grains, bonds, bubbles)
     }
 
-    /// The canvas pixel at world point (x, y) for a snapshot of this module's layout.
+    /// The canvas pixel at world point (x, y).
     fn pixel_at(c: &Canvas, snap: &Snapshot<'_>, x: f64, y: f64) -> Rgb {
-        let s = pixels_per_cell(snap.nx, snap.ny);
-        let ts = if (snap.ny as f64 * s).round() >= 300.0 {
-            2
-        } else {
-            1
-        };
-        let pad = 8 * ts;
-        let (left, top) = (pad, 2 * pad + font::LINE_HEIGHT * ts);
-        let dh = (snap.ny as f64 * s).round();
-        let px = left as f64 + x * s / snap.h;
-        let py = top as f64 + dh - y * s / snap.h;
+        let (px, py) = world_to_pixel(snap, x, y);
         c.pixel(px as usize, py as usize)
     }
 
@@ -350,5 +397,17 @@ mod tests {
             let c = render(&snap);
             assert_eq!(pixel_at(&c, &snap, 0.15, 0.05), viridis(0.0));
         }
+        // An empty lattice draws an empty frame.
+        let empty = Snapshot {
+            nx: 0,
+            ny: 5,
+            h: 0.01,
+            speed: Some(&[]),
+            grains: &[],
+            bonds: &[],
+            bubbles: &[],
+            t: 0.0,
+        };
+        assert!(render(&empty).width() > 0);
     }
 }
