@@ -334,7 +334,7 @@ fn kept_length<R: CsvRow>(
     let mut line_no = 1;
     while let Some(len) = text[keep..].iter().position(|&b| b == b'\n') {
         line_no += 1;
-        let bad = |message: String| OutputError::CsvRow {
+        let bad = |message: String| OutputError::BadLine {
             path: path.to_path_buf(),
             line: line_no,
             message,
@@ -532,7 +532,7 @@ mod tests {
         let corrupt = format!("{BONDS_BROKEN_HEADER}\n0,1,2,3,0,0,tension\n0,x,2,3,0,0,shear\n");
         std::fs::write(&path, &corrupt).unwrap();
         let err = CsvWriter::<BrokenBondRow>::resume(&path, 5).unwrap_err();
-        assert!(matches!(err, OutputError::CsvRow { line: 3, .. }), "{err}");
+        assert!(matches!(err, OutputError::BadLine { line: 3, .. }), "{err}");
         assert_eq!(std::fs::read_to_string(&path).unwrap(), corrupt);
         // A missing file is created with its header.
         let fresh = dir.join("new.csv");

@@ -112,10 +112,10 @@ pub enum OutputError {
         /// The first line of the file.
         found: String,
     },
-    /// A complete line of a CSV file does not parse. Fix: the file was edited or corrupted;
-    /// remove it (or the line) and resume again.
+    /// A complete line of a CSV or `.pvd` file being resumed does not parse. Fix: the file
+    /// was edited or corrupted; remove it (or the line) and resume again.
     #[error("{}:{line}: {message}", path.display())]
-    CsvRow {
+    BadLine {
         /// The file concerned.
         path: PathBuf,
         /// The 1-based line number.

@@ -271,7 +271,7 @@ impl PvdSeries {
             if !line.trim_start().starts_with("<DataSet") {
                 continue;
             }
-            let bad = |message: &str| OutputError::CsvRow {
+            let bad = |message: &str| OutputError::BadLine {
                 path: path.to_path_buf(),
                 line: k + 1,
                 message: message.to_string(),
