@@ -4,7 +4,9 @@
 //!   parameter Λ = 3/16 half-way bounce-back is exact for Poiseuille flow; τ⁻ is capped at
 //!   `tau_minus_max` (default 10) so that it stays accurate as τ⁺ → ½ (PHYSICS.md §1).
 //! - [`Collision::Mrt`]: Lallemand & Luo (2000) moments; the bulk (energy) rate is free, and
-//!   s_bulk ≈ 1 damps the start-up acoustics that TRT leaves undamped at τ → ½.
+//!   s_bulk ≈ 1 damps the start-up acoustics that TRT leaves undamped at τ → ½. With its defaults
+//!   (s_bulk = s_ε = 1, τ⁻ ≤ 1) it is the only operator here that keeps the under-resolved
+//!   shear layer bounded at τ = 0.50001; it costs about twice TRT.
 //! - [`Collision::Bgk`]: single relaxation time, the paper's operator; fine for τ well above ½,
 //!   its wall slip depends on τ, and it becomes unstable as τ → ½ at finite grid Reynolds number.
 //!
@@ -30,8 +32,15 @@ use serde::{Deserialize, Serialize};
 /// Poiseuille flow.
 pub const MAGIC_POISEUILLE: f64 = 3.0 / 16.0;
 
-/// Default cap on τ⁻ (PHYSICS.md §1).
+/// Default cap on τ⁻ of TRT (PHYSICS.md §1).
 pub const TAU_MINUS_MAX_DEFAULT: f64 = 10.0;
+
+/// Default cap on τ⁻ of MRT (the q-moment rate s_q = 1/τ⁻ ≥ 1). With the e and ε moments relaxed
+/// at 1, a larger τ⁻ destabilises under-resolved shear: the Minion–Brown shear layer (N = 128)
+/// diverges within 600 steps at τ = 0.50001–0.501 with τ⁻ = 10, and stays bounded for a turnover
+/// at τ = 0.50001 with τ⁻ = 1 (measured with this crate; the Taylor–Green rate error at grid
+/// Reynolds 30 is then 2e-4).
+pub const MRT_TAU_MINUS_MAX_DEFAULT: f64 = 1.0;
 
 /// The collision operator of a lattice (a configuration choice; see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -57,7 +66,7 @@ pub enum Collision {
         s_epsilon: f64,
         /// Magic parameter Λ that sets the q-moment rate s_q = 1/τ⁻. Default 3/16.
         magic: f64,
-        /// Upper bound on τ⁻ (> ½). Default 10.
+        /// Upper bound on τ⁻ (> ½). Default 1 ([`MRT_TAU_MINUS_MAX_DEFAULT`]).
         tau_minus_max: f64,
     },
 }
@@ -77,13 +86,13 @@ impl Collision {
         }
     }
 
-    /// MRT with s_bulk = s_ε = 1, Λ = 3/16 and τ⁻ ≤ 10.
+    /// MRT with s_bulk = s_ε = 1, Λ = 3/16 and τ⁻ ≤ 1.
     pub fn mrt() -> Self {
         Collision::Mrt {
             s_bulk: 1.0,
             s_epsilon: 1.0,
             magic: MAGIC_POISEUILLE,
-            tau_minus_max: TAU_MINUS_MAX_DEFAULT,
+            tau_minus_max: MRT_TAU_MINUS_MAX_DEFAULT,
         }
     }
 
