@@ -95,7 +95,11 @@ pub fn restitution(e: f64, steps_per_contact: f64) -> Result<Restitution, DemErr
 pub struct SingleContact {
     /// Largest |δ − δ_eq| over the run (m).
     pub max_deviation_m: f64,
-    /// The bound velocity Verlet guarantees while stable, A / √(1 − (ω₀Δt/2)²) (m).
+    /// The initial amplitude A (m): started at rest at a turning point, the Verlet orbit
+    /// x_n = A cos(nφ), cos φ = 1 − (ω₀Δt)²/2, never exceeds it while ω₀Δt < 2.
+    pub amplitude_m: f64,
+    /// The bound velocity Verlet guarantees for any start while stable,
+    /// A / √(1 − (ω₀Δt/2)²) (m).
     pub verlet_bound_m: f64,
     /// 2/ω₀ (s) from the closed form.
     pub two_over_omega_s: f64,
@@ -142,11 +146,50 @@ pub fn single_contact(fraction: f64, steps: u64) -> Result<SingleContact, DemErr
     let h = omega0 * dt;
     Ok(SingleContact {
         max_deviation_m: worst,
+        amplitude_m: a,
         verlet_bound_m: a / (1.0 - 0.25 * h * h).sqrt(),
         two_over_omega_s: 2.0 / omega0,
         critical_s: dem.critical_step().dt_s,
         steps,
     })
+}
+
+/// The same contact advanced with outer steps of `fraction` · 2/ω₀ through [`Dem::advance`]
+/// (sub-cycled at the default 0.1 Δt_crit, the pressing forces held): returns the largest
+/// |δ − δ_eq| relative to the initial amplitude and the number of sub-steps per outer step.
+pub fn single_contact_subcycled(
+    fraction: f64,
+    outer_steps: usize,
+) -> Result<(f64, usize), DemError> {
+    let r = 1e-3;
+    let k = 1e6;
+    let push = 1e-2;
+    let mut p = Particles::new(1.0);
+    let d_eq = push / k;
+    let a = 0.1 * d_eq;
+    p.push_disk(DVec2::new(-r + 0.5 * (d_eq - a), 0.0), r, QUARTZ);
+    p.push_disk(DVec2::new(r - 0.5 * (d_eq - a), 0.0), r, QUARTZ);
+    let omega0 = (k / (0.5 * p.mass[0])).sqrt();
+    let mut config = DemConfig::new(Domain::new(DVec2::splat(-0.01), DVec2::splat(0.01)));
+    config.contact = ContactLaw {
+        normal_stiffness_n_per_m: k,
+        tangential_stiffness_n_per_m: 0.1 * k,
+        restitution: 1.0,
+        friction: 0.0,
+        ..ContactLaw::default()
+    };
+    let mut dem = Dem::new(config, p, Vec::new(), BondCreation::None)?;
+    let mut held = Loads::new(2);
+    held.add(0, DVec2::new(push, 0.0), 0.0);
+    held.add(1, DVec2::new(-push, 0.0), 0.0);
+    let mut worst = 0.0f64;
+    let mut n_sub = 0;
+    for _ in 0..outer_steps {
+        n_sub = dem.advance(fraction * 2.0 / omega0, &mut held)?;
+        let x = &dem.particles().position;
+        worst = worst.max((2.0 * r - (x[1] - x[0]).length() - d_eq).abs());
+    }
+    Ok((worst / a, n_sub))
 }
 
 /// A disk on an incline.

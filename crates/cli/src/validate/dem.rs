@@ -150,22 +150,36 @@ fn critical_step(mode: Mode) -> anyhow::Result<Vec<Check>> {
             stable.two_over_omega_s,
             1e-12,
         ),
-        // While stable, velocity Verlet keeps |δ − δ_eq| below A/√(1 − (ω₀Δt/2)²) (its discrete
-        // invariant); 1e-6 relative slack for round-off over 1e5 steps.
+        // Started at rest at a turning point, the Verlet orbit is x_n = A cos(nφ) with
+        // cos φ = 1 − (ω₀Δt)²/2: bounded by A exactly while ω₀Δt < 2 (1e-6 for round-off of
+        // δ from positions over 1e5 steps).
         Check::at_most(
-            "max_deviation_over_verlet_bound",
-            stable.max_deviation_m / stable.verlet_bound_m,
+            "max_deviation_over_amplitude",
+            stable.max_deviation_m / stable.amplitude_m,
             1.0 + 1e-6,
             ErrorKind::Relative,
         )
         .param("steps", stable.steps)
-        .param("dt_over_2_over_omega0", 0.95),
+        .param("dt_over_2_over_omega0", 0.95)
+        .param("verlet_bound_any_start_m", stable.verlet_bound_m),
     ];
     let refused = matches!(
         scenarios::single_contact(1.05, 10),
         Err(DemError::TimeStepAboveCritical { .. })
     );
     checks.push(Check::holds("refused_at_1.05", refused).param("error", "TimeStepAboveCritical"));
+    // The same outer step through Dem::advance sub-cycles at 0.1 Δt_crit: the oscillation keeps
+    // its amplitude (Verlet at ω₀Δt = 0.2 inflates it by 1/√(1 − 0.01) ≈ 1.005 at most).
+    let (amplitude, n_sub) = scenarios::single_contact_subcycled(1.05, 10_000)?;
+    checks.push(
+        Check::at_most(
+            "subcycled_amplitude_ratio_at_1.05",
+            amplitude,
+            1.01,
+            ErrorKind::Relative,
+        )
+        .param("sub_steps", n_sub),
+    );
     let _ = mode;
     Ok(checks)
 }
