@@ -4,12 +4,12 @@
 //! file, bad TOML, unknown or missing key, a value outside its domain).
 
 use crate::scene::check::{self, BUILT_IN_THROUGHPUT, Severity, Throughput};
-use crate::scene::{Scene, presets};
+use crate::scene::{self, presets};
 
 /// `ebullition scenes`: one line per preset.
 pub fn scenes_list() -> i32 {
     for p in presets::PRESETS {
-        let description = Scene::from_toml_str(p.toml, p.name)
+        let description = scene::parse(p.toml, p.name)
             .map(|s| s.description)
             .unwrap_or_default();
         println!("{:<10} {description}", p.name);
@@ -34,7 +34,7 @@ pub fn scenes_show(name: &str) -> i32 {
 
 /// `ebullition check SCENE [--json]`.
 pub fn check(scene: &str, json: bool) -> i32 {
-    let scene = match Scene::load(scene) {
+    let scene = match scene::load(scene) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");

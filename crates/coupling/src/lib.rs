@@ -19,6 +19,7 @@
 //! - [`adapter`]: lbm fields → ibm views.
 //! - [`stepper`]: [`ImmersedStep`], the coupled step.
 //! - [`bodies`]: the [`BodySet`] seam, [`RigidDisks`] with the virtual mass.
+//! - [`scene`]: the scene description (SI units, serde), as read by the CLI from TOML.
 //! - [`scenarios`]: the fluid-coupled validation set-ups (moving cylinder, Schäfer–Turek 2D-1,
 //!   settling disk, light bodies).
 //!
@@ -55,6 +56,7 @@ pub mod adapter;
 pub mod bodies;
 mod error;
 pub mod scenarios;
+pub mod scene;
 pub mod stepper;
 
 pub use bodies::{BodySet, FluidLoad, LoadFilter, Motion, RigidDisk, RigidDisks};

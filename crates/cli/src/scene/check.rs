@@ -506,12 +506,12 @@ fn grain_radius_range(s: &Scene) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::presets;
+    use crate::scene::{self, presets};
 
     fn report(name: &str) -> Report {
         let p = presets::find(name).unwrap();
         check(
-            &Scene::from_toml_str(p.toml, p.name).unwrap(),
+            &scene::parse(p.toml, p.name).unwrap(),
             BUILT_IN_THROUGHPUT,
             "built-in",
         )

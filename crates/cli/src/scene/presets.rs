@@ -49,12 +49,12 @@ pub fn find(name: &str) -> Option<&'static Preset> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Scene;
+    use crate::scene;
 
     #[test]
     fn every_preset_parses_and_is_named_after_itself() {
         for p in PRESETS {
-            let scene = Scene::from_toml_str(p.toml, p.name).unwrap_or_else(|e| panic!("{e}"));
+            let scene = scene::parse(p.toml, p.name).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(scene.name, p.name);
         }
     }
@@ -62,8 +62,8 @@ mod tests {
     #[test]
     fn every_preset_survives_a_round_trip() {
         for p in PRESETS {
-            let scene = Scene::from_toml_str(p.toml, p.name).unwrap();
-            let again = Scene::from_toml_str(&scene.to_toml(), p.name).unwrap();
+            let scene = scene::parse(p.toml, p.name).unwrap();
+            let again = scene::parse(&scene::to_toml(&scene), p.name).unwrap();
             assert_eq!(scene, again, "{}", p.name);
         }
     }
