@@ -104,7 +104,7 @@ impl Layout {
     }
 
     /// World point (x, y) in metres, y up, to canvas pixels, y down.
-    fn to_px(&self, h: f64, x: f64, y: f64) -> (f64, f64) {
+    fn to_px(self, h: f64, x: f64, y: f64) -> (f64, f64) {
         let ppm = self.s / h;
         (
             self.left as f64 + x * ppm,
