@@ -24,7 +24,7 @@
 //! that every inflow cell injects exactly its prescribed mass flux ρ₀ u_w (with the wall winning,
 //! the two corner cells of a parabolic inflow would lose 0.4 % of the flux of a 16-cell channel).
 
-pub mod rules;
+pub(crate) mod rules;
 
 use crate::error::{LbmError, finite};
 use serde::{Deserialize, Serialize};

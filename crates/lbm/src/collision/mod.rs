@@ -57,7 +57,8 @@ pub enum Collision {
     },
     /// Multiple relaxation times in the Lallemand & Luo (2000) basis
     /// (ρ, e, ε, j_x, q_x, j_y, q_y, p_xx, p_xy). The shear moments relax with 1/τ, the energy-flux
-    /// moments q with 1/τ⁻ (τ⁻ from Λ as for TRT, so that bounce-back walls sit where TRT puts them).
+    /// moments q with 1/τ⁻, τ⁻ from Λ as for TRT but capped (by default at 1); the wall slip then
+    /// follows the effective Λ that [`crate::Lattice::effective_magic`] reports.
     Mrt {
         /// Relaxation rate s_e of the energy moment e, which sets the bulk viscosity
         /// ν_bulk = (1/s_e − ½)/3 (0 < s_e < 2). Default 1: damps acoustic waves in one step.
