@@ -306,14 +306,13 @@ impl ImmersedBoundary {
         }
         let n = self.ws.markers.len();
         let ws = &mut self.ws;
+        // Every buffer but the strengths is overwritten before it is read.
         for v in [
             &mut ws.rho_m,
             &mut ws.ux_m,
             &mut ws.uy_m,
             &mut ws.sx,
             &mut ws.sy,
-            &mut ws.gx,
-            &mut ws.gy,
             &mut ws.rx,
             &mut ws.ry,
             &mut ws.px,
@@ -321,6 +320,9 @@ impl ImmersedBoundary {
             &mut ws.qx,
             &mut ws.qy,
         ] {
+            v.resize(n, 0.0);
+        }
+        for v in [&mut ws.gx, &mut ws.gy] {
             v.clear();
             v.resize(n, 0.0);
         }
@@ -338,8 +340,9 @@ impl ImmersedBoundary {
             let (vx, vy) = (ws.markers.vx[k], ws.markers.vy[k]);
             ws.sx[k] = vx - ws.ux_m[k];
             ws.sy[k] = vy - ws.uy_m[k];
-            initial_max_slip = initial_max_slip.max(ws.sx[k].hypot(ws.sy[k]));
-            max_marker_speed = max_marker_speed.max(vx.hypot(vy));
+            initial_max_slip =
+                initial_max_slip.max((ws.sx[k] * ws.sx[k] + ws.sy[k] * ws.sy[k]).sqrt());
+            max_marker_speed = max_marker_speed.max((vx * vx + vy * vy).sqrt());
         }
         let (passes, cg_iterations) = match self.config.forcing {
             Forcing::Passes { passes } => (forcing::passes(ws, view, passes), 0),
@@ -360,7 +363,8 @@ impl ImmersedBoundary {
         let mut sum_sq = 0.0;
         let mut unsupported = 0;
         for k in 0..n {
-            let s = (ws.markers.vx[k] - ws.ux_m[k]).hypot(ws.markers.vy[k] - ws.uy_m[k]);
+            let (dx, dy) = (ws.markers.vx[k] - ws.ux_m[k], ws.markers.vy[k] - ws.uy_m[k]);
+            let s = (dx * dx + dy * dy).sqrt();
             if ws.stencils.nodes(k) == 0 {
                 unsupported += 1;
                 continue;

@@ -61,6 +61,10 @@ pub struct Markers {
     pub vy: Vec<f64>,
     /// Arc length Δs (lattice units).
     pub ds: Vec<f64>,
+    /// Outward unit normal x, cos θ_k (fixed per marker).
+    pub normal_x: Vec<f64>,
+    /// Outward unit normal y, sin θ_k.
+    pub normal_y: Vec<f64>,
     /// For each body, the range of its markers.
     pub ranges: Vec<std::ops::Range<usize>>,
 }
@@ -94,6 +98,13 @@ impl Markers {
         ] {
             v.resize(end, 0.0);
         }
+        self.normal_x.resize(end, 0.0);
+        self.normal_y.resize(end, 0.0);
+        for m in 0..count {
+            let (sin, cos) = (TAU * m as f64 / count as f64).sin_cos();
+            self.normal_x[start + m] = cos;
+            self.normal_y[start + m] = sin;
+        }
         self.ranges.push(start..end);
     }
 
@@ -108,6 +119,8 @@ impl Markers {
         ] {
             v.clear();
         }
+        self.normal_x.clear();
+        self.normal_y.clear();
         self.ranges.clear();
     }
 
@@ -117,9 +130,8 @@ impl Markers {
         let n = range.len();
         let r = body.radius;
         let ds = TAU * r / n as f64;
-        for (m, k) in range.enumerate() {
-            let theta = TAU * m as f64 / n as f64;
-            let (s, c) = theta.sin_cos();
+        for k in range {
+            let (c, s) = (self.normal_x[k], self.normal_y[k]);
             let (rx, ry) = (r * c, r * s);
             self.x[k] = body.centre.x + rx;
             self.y[k] = body.centre.y + ry;
