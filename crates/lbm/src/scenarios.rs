@@ -81,6 +81,8 @@ pub fn couette(
 pub enum SteadyMethod {
     /// Step from rest until the slowest mode has decayed by e^{−40}.
     FromRest,
+    /// Step from rest for this many steps.
+    Steps(u64),
     /// Solve the stationary lattice equations f* = Φ(f*) directly (Newton, with the total mass
     /// fixed), Φ being one step of this crate's kernel. For τ → ½, where stepping from rest
     /// would take ~1e7 steps.
@@ -119,8 +121,11 @@ pub fn poiseuille(
     let mut lattice = Lattice::new(config)?;
     let nu = lattice.nu_lattice();
     let steps = match method {
-        SteadyMethod::FromRest => {
-            let s = steady_steps(n, nu);
+        SteadyMethod::FromRest | SteadyMethod::Steps(_) => {
+            let s = match method {
+                SteadyMethod::Steps(s) => s,
+                _ => steady_steps(n, nu),
+            };
             lattice.advance(s, Guard::default())?;
             s
         }

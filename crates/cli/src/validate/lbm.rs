@@ -139,7 +139,7 @@ fn poiseuille_bgk(_mode: Mode) -> anyhow::Result<Vec<Check>> {
     Ok(checks)
 }
 
-fn poiseuille_trt(_mode: Mode) -> anyhow::Result<Vec<Check>> {
+fn poiseuille_trt(mode: Mode) -> anyhow::Result<Vec<Check>> {
     let (n, g) = (8, 1e-6);
     let mut checks = Vec::new();
     for tau in [0.52, 0.6, 1.0, 2.0] {
@@ -178,6 +178,23 @@ fn poiseuille_trt(_mode: Mode) -> anyhow::Result<Vec<Check>> {
     checks.push(
         Check::relative("effective_magic", r.magic, 1e-5 * 9.5, 1e-9).param("tau_minus_max", 10.0),
     );
+    if mode == Mode::Full {
+        // The same, stepped from rest for 2e7 steps (the slowest mode decays by ~2e-6 per step:
+        // e^{−41} by then); the 2e7 steps' round-off stays well inside 1e-8 of the centre speed.
+        let steps = 20_000_000;
+        let r = scenarios::poiseuille(n, tau, Collision::trt(), 1e-8, SteadyMethod::Steps(steps))?;
+        checks.push(
+            Check::at_most(
+                "capped_from_rest_max_error_over_centre_speed",
+                r.max_relative_error(),
+                1e-8,
+                ErrorKind::Relative,
+            )
+            .param("tau_plus", tau)
+            .param("n", n)
+            .param("steps", steps),
+        );
+    }
     Ok(checks)
 }
 
