@@ -3,9 +3,8 @@
 //!
 //! - [`validate`]: the validation suite (`ebullition validate [--json] [--quick]`): each case, its
 //!   error, its tolerance, pass or fail.
-//! - [`bench`]: the benchmarks (`ebullition bench [--json] [--quick]`): cell updates per second,
+//! - [`bench`](mod@bench): the benchmarks (`ebullition bench [--json] [--quick]`): cell updates per second,
 //!   particle steps per second.
-//!
 //! - [`scene`]: scene files (TOML, SI units), the built-in presets, and `check`'s verdicts
 //!   (`ebullition scenes`, `ebullition scenes show NAME`, `ebullition check SCENE [--json]`).
 //! - [`output`]: the files `ebullition run` writes (CSV series, PNG snapshots and plots, VTK),

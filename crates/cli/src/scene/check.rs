@@ -104,7 +104,7 @@ pub fn check(scene: &Scene, throughput: Throughput, estimate_source: &str) -> Re
     };
     c.run(throughput);
     let mut findings = c.findings;
-    findings.sort_by(|a, b| b.severity.cmp(&a.severity));
+    findings.sort_by_key(|f| std::cmp::Reverse(f.severity));
     Report {
         scene: scene.name.clone(),
         derived: c.derived,
@@ -545,7 +545,9 @@ mod tests {
         // PHYSICS.md §5: ν = 1.0e-6, 2.38 M steps × 45 k cells = 1.1e11 cell updates, 1.57 h markers.
         assert!((d["nu_implied_m2_s"].as_f64().unwrap() / 1e-6 - 1.0).abs() < 1e-3);
         assert!((d["cell_updates"].as_f64().unwrap() / 1.07e11 - 1.0).abs() < 0.01);
-        assert!((d["marker_spacing_h"].as_f64().unwrap() - 1.5708).abs() < 1e-3);
+        // 20 markers on R = 5 h: 2π·5/20 = π/2 lattice spacings apart.
+        let spacing = d["marker_spacing_h"].as_f64().unwrap();
+        assert!((spacing - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
         assert!(!r.has_errors(), "{:#?}", r.findings);
     }
 
