@@ -275,8 +275,15 @@ const NO_BOND: u32 = u32::MAX;
 
 /// One chunk of a rebuild: pair counts and slots, wall counts and slots.
 type RebuildChunk = (Vec<u32>, Vec<PairSlot>, Vec<u32>, Vec<WallSlot>);
-/// Particles per task in the parallel loops (fixed, so work splitting is reproducible).
+/// Particles per task when rebuilding the neighbour list.
 const GRAIN: usize = 1024;
+
+/// Particles per task in the per-step loops: about four tasks per thread, between 256 and
+/// 4096. Every per-particle and per-pair result is computed independently of the split, so
+/// the split may follow the thread count without changing any result.
+fn step_grain(n: usize) -> usize {
+    (n / (4 * rayon::current_num_threads()).max(1)).clamp(256, 4096)
+}
 
 #[derive(Clone, Copy, Debug, Default)]
 struct PairSlot {
@@ -294,7 +301,7 @@ struct WallSlot {
     hist: History,
 }
 
-/// The per-particle data the pair loop reads, packed so that one neighbour costs one cache line.
+/// The per-particle data the pair loop reads (gathered from the arrays of one particle).
 #[derive(Clone, Copy, Debug, Default)]
 struct Kin {
     x: DVec2,
@@ -357,7 +364,6 @@ pub struct Dem {
     torque: Vec<f64>,
     vel_pred: Vec<DVec2>,
     angvel_pred: Vec<f64>,
-    kin: Vec<Kin>,
     /// 1/(m + m_a), 0 for fixed particles.
     inv_mass: Vec<f64>,
     /// 1/(I + I_a), 0 for fixed particles.
@@ -593,7 +599,6 @@ impl Dem {
             torque: vec![0.0; n],
             vel_pred: particles.velocity.clone(),
             angvel_pred: particles.angular_velocity.clone(),
-            kin: vec![Kin::default(); n],
             inv_mass: vec![0.0; n],
             inv_inertia: vec![0.0; n],
             dirty: false,
@@ -631,17 +636,8 @@ impl Dem {
 
     fn fill_kin_at_rest(&mut self) {
         let p = &self.particles;
-        for i in 0..p.len() {
-            self.kin[i] = Kin {
-                x: p.position[i],
-                vh: p.velocity[i],
-                vp: p.velocity[i],
-                wh: p.angular_velocity[i],
-                r: p.radius[i],
-            };
-            self.vel_pred[i] = p.velocity[i];
-            self.angvel_pred[i] = p.angular_velocity[i];
-        }
+        self.vel_pred.clone_from(&p.velocity);
+        self.angvel_pred.clone_from(&p.angular_velocity);
     }
 
     /// After `particles_mut`: derived arrays, the neighbour list and the stored forces (with the
@@ -871,7 +867,12 @@ impl Dem {
     /// (and `pair_load`), growing the springs by the drift over `dt`.
     fn compute_internal(&mut self, dt: f64) {
         let ctx = PairCtx {
-            kin: &self.kin,
+            grain: step_grain(self.particles.len()),
+            x: &self.particles.position,
+            vh: &self.particles.velocity,
+            vp: &self.vel_pred,
+            wh: &self.particles.angular_velocity,
+            r: &self.particles.radius,
             p: self.prepared,
             dt,
             periodic: self.periodic,
@@ -879,7 +880,7 @@ impl Dem {
             nb_start: &self.nb_start,
             wl_start: &self.wl_start,
         };
-        let n = self.kin.len();
+        let n = self.particles.len();
         pair_range(
             &ctx,
             0,
@@ -901,7 +902,15 @@ impl Dem {
                 continue;
             }
             let (i, j) = (bond.i, bond.j);
-            let (ki, kj) = (self.kin[i], self.kin[j]);
+            let p = &self.particles;
+            let kin = |k: usize| Kin {
+                x: p.position[k],
+                vh: p.velocity[k],
+                vp: self.vel_pred[k],
+                wh: p.angular_velocity[k],
+                r: p.radius[k],
+            };
+            let (ki, kj) = (kin(i), kin(j));
             let d = self.periodic.image(kj.x - ki.x);
             let dist = d.length();
             let nrm = d / dist;
@@ -959,6 +968,7 @@ impl Dem {
     /// them and, when `kick` is set, applies the closing half kick over `dt`.
     fn gather_and_kick(&mut self, dt: f64, kick: bool) {
         let alpha = self.config.global_damping_per_s;
+        let grain = step_grain(self.force.len());
         let (rev_start, rev, pair_load) = (&self.rev_start, &self.rev, &self.pair_load);
         let (own_f, own_t) = (&self.own_force, &self.own_torque);
         let ext = &self.ext;
@@ -970,13 +980,13 @@ impl Dem {
         let h = if kick { 0.5 * dt } else { 0.0 };
         let has_extra = self.has_extra;
         self.force
-            .par_chunks_mut(GRAIN)
-            .zip(self.torque.par_chunks_mut(GRAIN))
-            .zip(p.velocity.par_chunks_mut(GRAIN))
-            .zip(p.angular_velocity.par_chunks_mut(GRAIN))
+            .par_chunks_mut(grain)
+            .zip(self.torque.par_chunks_mut(grain))
+            .zip(p.velocity.par_chunks_mut(grain))
+            .zip(p.angular_velocity.par_chunks_mut(grain))
             .enumerate()
             .for_each(|(c, (((fs, ts), vs), ws))| {
-                let base = c * GRAIN;
+                let base = c * grain;
                 let end = base + fs.len();
                 let lin = own_f[base..end]
                     .iter()
@@ -1032,25 +1042,25 @@ impl Dem {
     /// First half kick and drift; fills the hot-loop mirror and the predicted velocities.
     /// Returns the largest displacement since the last rebuild, or the first non-finite particle.
     fn kick_drift(&mut self, dt: f64) -> Result<f64, usize> {
+        let grain = step_grain(self.force.len());
         let p = &mut self.particles;
         let (force, torque) = (&self.force, &self.torque);
-        let (inv_m, inv_i, radius) = (&self.inv_mass, &self.inv_inertia, &p.radius);
+        let (inv_m, inv_i) = (&self.inv_mass, &self.inv_inertia);
         let (min, max) = (self.config.domain.min, self.config.domain.max);
         let periodic = self.periodic;
         let x_ref = &self.x_ref;
         let h = 0.5 * dt;
         let result = p
             .position
-            .par_chunks_mut(GRAIN)
-            .zip(p.velocity.par_chunks_mut(GRAIN))
-            .zip(p.angle.par_chunks_mut(GRAIN))
-            .zip(p.angular_velocity.par_chunks_mut(GRAIN))
-            .zip(self.vel_pred.par_chunks_mut(GRAIN))
-            .zip(self.angvel_pred.par_chunks_mut(GRAIN))
-            .zip(self.kin.par_chunks_mut(GRAIN))
+            .par_chunks_mut(grain)
+            .zip(p.velocity.par_chunks_mut(grain))
+            .zip(p.angle.par_chunks_mut(grain))
+            .zip(p.angular_velocity.par_chunks_mut(grain))
+            .zip(self.vel_pred.par_chunks_mut(grain))
+            .zip(self.angvel_pred.par_chunks_mut(grain))
             .enumerate()
-            .map(|(c, ((((((xs, vs), ths), ws), vps), wps), ks))| {
-                let base = c * GRAIN;
+            .map(|(c, (((((xs, vs), ths), ws), vps), wps))| {
+                let base = c * grain;
                 let end = base + xs.len();
                 let mut worst = 0.0f64;
                 let mut bad = usize::MAX;
@@ -1059,7 +1069,6 @@ impl Dem {
                     .zip(&torque[base..end])
                     .zip(&inv_m[base..end])
                     .zip(&inv_i[base..end])
-                    .zip(&radius[base..end])
                     .zip(&x_ref[base..end]);
                 let outputs = xs
                     .iter_mut()
@@ -1067,9 +1076,8 @@ impl Dem {
                     .zip(ths.iter_mut())
                     .zip(ws.iter_mut())
                     .zip(vps.iter_mut())
-                    .zip(wps.iter_mut())
-                    .zip(ks.iter_mut());
-                for (o, ((((((f, t), im), ii), r), xr), ((((((x, v), th), w), vp), wp), k))) in
+                    .zip(wps.iter_mut());
+                for (o, (((((f, t), im), ii), xr), (((((x, v), th), w), vp), wp))) in
                     inputs.zip(outputs).enumerate()
                 {
                     // Fixed particles have zero inverse mass: their velocity stays prescribed.
@@ -1098,13 +1106,6 @@ impl Dem {
                     *th += dt * wh;
                     *vp = vh + h * a;
                     *wp = wh + h * alpha;
-                    *k = Kin {
-                        x: xn,
-                        vh,
-                        vp: *vp,
-                        wh,
-                        r: *r,
-                    };
                     let disp = periodic.image(xn - *xr).length_squared();
                     if !(disp.is_finite() && wh.is_finite()) && bad == usize::MAX {
                         bad = base + o;
@@ -1402,7 +1403,12 @@ impl Dem {
 }
 
 struct PairCtx<'a> {
-    kin: &'a [Kin],
+    grain: usize,
+    x: &'a [DVec2],
+    vh: &'a [DVec2],
+    vp: &'a [DVec2],
+    wh: &'a [f64],
+    r: &'a [f64],
     p: Prepared,
     dt: f64,
     periodic: Periodic,
@@ -1412,7 +1418,7 @@ struct PairCtx<'a> {
 }
 
 /// Pair and wall forces of particles `i0..i1`; the slices start at those particles' first
-/// pair, wall slot and particle. Splits in halves with `rayon::join` down to [`GRAIN`].
+/// pair, wall slot and particle. Splits in halves with `rayon::join` down to `ctx.grain`.
 #[allow(clippy::too_many_arguments)] // the disjoint output slices are split together
 fn pair_range(
     ctx: &PairCtx<'_>,
@@ -1424,7 +1430,7 @@ fn pair_range(
     own_t: &mut [f64],
     wl: &mut [WallSlot],
 ) {
-    if i1 - i0 > GRAIN {
+    if i1 - i0 > ctx.grain {
         let mid = i0 + (i1 - i0) / 2;
         let kp = (ctx.nb_start[mid] - ctx.nb_start[i0]) as usize;
         let kw = (ctx.wl_start[mid] - ctx.wl_start[i0]) as usize;
@@ -1441,11 +1447,17 @@ fn pair_range(
     }
     let base = ctx.nb_start[i0] as usize;
     let wbase = ctx.wl_start[i0] as usize;
-    let kin = ctx.kin;
+    let kin = |k: usize| Kin {
+        x: ctx.x[k],
+        vh: ctx.vh[k],
+        vp: ctx.vp[k],
+        wh: ctx.wh[k],
+        r: ctx.r[k],
+    };
     let (dt, p) = (ctx.dt, &ctx.p);
     for (o, (of, ot)) in own_f.iter_mut().zip(own_t.iter_mut()).enumerate() {
         let i = i0 + o;
-        let a = kin[i];
+        let a = kin(i);
         let mut f = DVec2::ZERO;
         let mut tq = 0.0;
         let (s, e) = (
@@ -1457,7 +1469,7 @@ fn pair_range(
                 *load = PairLoad::default();
                 continue;
             }
-            let b = &kin[slot.j as usize];
+            let b = &kin(slot.j as usize);
             let d = ctx.periodic.image(b.x - a.x);
             let dist2 = d.length_squared();
             let rs = a.r + b.r;
