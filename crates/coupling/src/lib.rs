@@ -54,11 +54,20 @@
 
 pub mod adapter;
 pub mod bodies;
+pub mod divergence;
 mod error;
+pub mod phases;
+pub mod readout;
 pub mod scenarios;
 pub mod scene;
+pub mod simulation;
 pub mod stepper;
+pub mod units;
 
 pub use bodies::{BodySet, FluidLoad, LoadFilter, Motion, RigidDisk, RigidDisks};
+pub use divergence::{Place, SimulationError};
 pub use error::CouplingError;
+pub use readout::{BreakageRecord, BubbleRecord, FluidFields, GrainRecord, Half};
+pub use simulation::Simulation;
 pub use stepper::{ImmersedStep, InternalFluidTerm};
+pub use units::SceneUnits;

@@ -1,0 +1,278 @@
+//! The fluid phase: the lattice, the moment buffers, and the immersed boundary of every body.
+//!
+//! Stages 1–3 of a coupled step (DESIGN.md): clear the IBM's share of the force field (only
+//! the cells the last step's stencils wrote), read the moments ρ, u*, correct them with the
+//! immersed boundary (markers of the grains at κR, then of the bubbles at R with Ṙ n̂), take
+//! each body's reaction and internal-fluid term, collide and stream.
+
+use crate::InternalFluidTerm;
+use crate::adapter::FluidBuffers;
+use crate::divergence::{Place, SimulationError, fluid_cause};
+use crate::scene::{EdgePair, IbmMethod, KernelChoice, Operator, Scene};
+use crate::units::{CS_LATTICE, SceneUnits};
+use ebullition_ibm::{
+    BodyKinematics, DeltaKernel, Forcing, ForcingReport, IbmConfig, ImmersedBoundary,
+    InternalMoments, MarkerSpacing, internal_moments,
+};
+use ebullition_lbm::{Collision, EdgeKind, Edges, Lattice, LatticeConfig};
+use glam::DVec2;
+
+/// The loads of one body from one fluid step, in lattice units (per lattice depth).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LatticeLoad {
+    /// The markers' reaction force.
+    pub force: DVec2,
+    /// The markers' reaction torque.
+    pub torque: f64,
+    /// ρ_f d/dt Σ α u h² (internal-fluid force).
+    pub internal_force: DVec2,
+    /// ρ_f d/dt Σ α r × u h² (internal-fluid torque).
+    pub internal_torque: f64,
+}
+
+/// The immersed boundary of all bodies of a scene (grains first, then bubbles).
+#[derive(Clone, Debug)]
+pub struct Immersed {
+    /// The markers, stencils and forcing.
+    pub ibm: ImmersedBoundary,
+    /// The kinematics of this step, lattice units, in the IBM's body order.
+    pub kinematics: Vec<BodyKinematics>,
+    /// The internal moments of the last step per body (`None` before the first step).
+    pub internal_previous: Vec<Option<InternalMoments>>,
+    /// The loads of the last step per body.
+    pub loads: Vec<LatticeLoad>,
+    /// The forcing report of the last step.
+    pub report: ForcingReport,
+    /// Whether the bodies get the internal-fluid term (default: included, PHYSICS.md §2).
+    pub internal_term: InternalFluidTerm,
+}
+
+/// The fluid: lattice, buffers and (when the scene has bodies) the immersed boundary.
+#[derive(Clone, Debug)]
+pub struct FluidPhase {
+    /// The D2Q9 lattice (populations, force field, step counter).
+    pub lattice: Lattice,
+    /// ρ and u of the last step (u corrected by the IBM: the velocity the collision used).
+    pub buffers: FluidBuffers,
+    /// The immersed boundary; `None` without bodies.
+    pub immersed: Option<Immersed>,
+    /// The divergence guard's Mach limit.
+    pub mach_limit: f64,
+}
+
+/// The lattice configuration of a scene (edges, operator, relaxation; gravity in the fluid
+/// only in the scene's `gravity_in_fluid` mode).
+pub fn lattice_config(scene: &Scene, units: &SceneUnits) -> Option<LatticeConfig> {
+    let l = scene.lattice.as_ref()?;
+    let (nx, ny) = scene.lattice_size()?;
+    let collision = match l.collision {
+        Operator::Bgk => Collision::Bgk,
+        Operator::Trt => Collision::Trt {
+            magic: l.trt_magic,
+            tau_minus_max: l.tau_minus_max,
+        },
+        Operator::Mrt => Collision::Mrt {
+            s_bulk: l.mrt_bulk_rate,
+            s_epsilon: 1.0,
+            magic: l.trt_magic,
+            tau_minus_max: l.tau_minus_max,
+        },
+    };
+    let pair = |p: EdgePair| match p {
+        EdgePair::Wall => EdgeKind::Wall,
+        EdgePair::Periodic => EdgeKind::Periodic,
+    };
+    let (x, y) = (pair(scene.domain.x_edges), pair(scene.domain.y_edges));
+    let edges = Edges {
+        left: x,
+        right: x,
+        bottom: y,
+        top: y,
+    };
+    let force = if l.gravity_in_fluid {
+        [0.0, -units.acceleration_lattice(scene.environment.gravity)]
+    } else {
+        [0.0, 0.0]
+    };
+    Some(
+        LatticeConfig::new(nx, ny, l.tau)
+            .with_collision(collision)
+            .with_edges(edges)
+            .with_force(force),
+    )
+}
+
+/// The IBM configuration of a scene: kernel, method, per lattice depth (b is applied in
+/// [`SceneUnits::force_si`]).
+pub fn ibm_config(scene: &Scene) -> IbmConfig {
+    let kernel = match scene.ibm.kernel {
+        KernelChoice::Peskin4 => DeltaKernel::Peskin4,
+        KernelChoice::Roma3 => DeltaKernel::Roma3,
+        KernelChoice::Hat2 => DeltaKernel::Hat2,
+    };
+    let forcing = match scene.ibm.method {
+        IbmMethod::Passes => Forcing::Passes {
+            passes: scene.ibm.passes as usize,
+        },
+        // The reference speed only decides when a slip is round-off: 1e-2 lattice units is
+        // well below any speed a scene runs at (Mach 0.02), so 1e-12 of it is round-off.
+        IbmMethod::Cg => Forcing::Implicit {
+            tolerance: scene.ibm.tolerance.min(0.5),
+            reference_speed: 1e-2,
+            max_iterations: scene.ibm.passes as usize,
+        },
+    };
+    IbmConfig {
+        kernel,
+        forcing,
+        thickness_lattice: 1.0,
+    }
+}
+
+/// The marker count rule of a scene.
+pub fn marker_spacing(scene: &Scene) -> MarkerSpacing {
+    match scene.ibm.markers {
+        Some(count) => MarkerSpacing::Count {
+            count: count as usize,
+        },
+        None => MarkerSpacing::Target {
+            spacing: scene.ibm.marker_spacing,
+        },
+    }
+}
+
+impl FluidPhase {
+    /// Builds the lattice of `scene` at rest (in the exact discrete hydrostatic state when
+    /// gravity acts in the fluid) and, when `bodies` is not empty, the immersed boundary.
+    pub fn new(
+        scene: &Scene,
+        units: &SceneUnits,
+        bodies: &[BodyKinematics],
+    ) -> Result<Option<Self>, SimulationError> {
+        let Some(config) = lattice_config(scene, units) else {
+            return Ok(None);
+        };
+        let gravity = config.force;
+        let mut lattice = Lattice::new(config)?;
+        if scene.lattice.as_ref().is_some_and(|l| l.gravity_in_fluid) {
+            lattice.initialise_hydrostatic(gravity)?;
+        }
+        let buffers = FluidBuffers::new(&lattice);
+        let immersed = if bodies.is_empty() {
+            None
+        } else {
+            let mut ibm = ImmersedBoundary::new(ibm_config(scene), buffers.grid)?;
+            let spacing = marker_spacing(scene);
+            for b in bodies {
+                ibm.add_body(b, spacing)?;
+            }
+            Some(Immersed {
+                ibm,
+                kinematics: bodies.to_vec(),
+                internal_previous: vec![None; bodies.len()],
+                loads: vec![LatticeLoad::default(); bodies.len()],
+                report: ForcingReport::default(),
+                internal_term: InternalFluidTerm::Included,
+            })
+        };
+        let mach_limit = scene.lattice.as_ref().map_or(0.3, |l| l.mach_limit);
+        Ok(Some(FluidPhase {
+            lattice,
+            buffers,
+            immersed,
+            mach_limit,
+        }))
+    }
+
+    /// Stages 1–3 with the bodies' current kinematics (lattice units, in the IBM's order):
+    /// clear the IBM's cells of the force field, moments, forcing, loads, collide and stream.
+    /// `kinematics` is ignored without an immersed boundary.
+    pub fn step(&mut self, kinematics: &[BodyKinematics]) -> Result<(), SimulationError> {
+        if let Some(im) = &mut self.immersed {
+            {
+                let (fx, fy) = self.lattice.force_field_mut();
+                im.ibm.clear_spread(fx, fy);
+            }
+            self.buffers.read_moments(&self.lattice);
+            im.kinematics.clear();
+            im.kinematics.extend_from_slice(kinematics);
+            im.report = {
+                let (fx, fy) = self.lattice.force_field_mut();
+                let mut view = self.buffers.view_mut(fx, fy);
+                im.ibm.step(&mut view, &im.kinematics)?
+            };
+            let view = self.buffers.view();
+            let rho_f = 1.0; // the lattice's reference density is the fluid's
+            for (b, k) in im.kinematics.iter().enumerate() {
+                let now = internal_moments(&view, k, 1.0);
+                let (lin, ang) = match (im.internal_term, im.internal_previous[b]) {
+                    (InternalFluidTerm::Included, Some(p)) => {
+                        (now.linear - p.linear, now.angular - p.angular)
+                    }
+                    _ => (DVec2::ZERO, 0.0),
+                };
+                im.internal_previous[b] = Some(now);
+                let h = im.ibm.loads()[b];
+                im.loads[b] = LatticeLoad {
+                    force: h.force,
+                    torque: h.torque,
+                    internal_force: rho_f * lin,
+                    internal_torque: rho_f * ang,
+                };
+            }
+        }
+        self.lattice.step();
+        Ok(())
+    }
+
+    /// The divergence check on ρ and u. With bodies it reads the buffers of this step (what
+    /// the collision used, no extra pass); without, it reads the moments afresh when
+    /// `fresh` is true and does nothing otherwise.
+    pub(crate) fn check(
+        &mut self,
+        fresh: bool,
+        units: &SceneUnits,
+        step: u64,
+        time_s: f64,
+    ) -> Result<(), SimulationError> {
+        if self.immersed.is_none() {
+            if !fresh {
+                return Ok(());
+            }
+            self.buffers.read_moments(&self.lattice);
+        }
+        let limit = self.mach_limit * CS_LATTICE;
+        let limit2 = limit * limit;
+        let b = &self.buffers;
+        let mask = b.fluid.as_deref();
+        let bad =
+            b.rho
+                .iter()
+                .zip(b.ux.iter().zip(&b.uy))
+                .enumerate()
+                .find(|&(cell, (&r, (&x, &y)))| {
+                    let u2 = x * x + y * y;
+                    // NaN fails every comparison, so `!(… <= …)` catches it.
+                    mask.is_none_or(|m| m[cell]) && !(r > 0.0 && u2 <= limit2)
+                });
+        if let Some((cell, (&r, (&x, &y)))) = bad {
+            let nx = self.lattice.nx();
+            let (i, j) = (cell % nx, cell / nx);
+            let c = units.cell_centre_si(i, j);
+            let (quantity, cause) = fluid_cause(r, (x * x + y * y).sqrt(), self.mach_limit);
+            return Err(SimulationError::Diverged {
+                step,
+                time_s,
+                place: Place::Cell {
+                    i,
+                    j,
+                    x: c.x,
+                    y: c.y,
+                },
+                quantity,
+                cause,
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,289 @@
+//! The grain phase: the DEM skeleton built from a scene (explicit grains and a seeded packing,
+//! bonds between initially close grains, contact walls at the domain's wall edges), and what
+//! the coupling holds for it over a fluid step.
+
+use crate::divergence::SimulationError;
+use crate::scene::{BondLaw as SceneBondLaw, EdgePair, Scene};
+use ebullition_dem::packing::{Obstacle, PackingSpec, PackingTarget, generate};
+use ebullition_dem::{
+    Bond, BondCreation, BondLaw, ContactLaw, Dem, DemConfig, Domain, GravityBuoyancy, Loads,
+    Particles, RollingResistance, Softening, TimeStep, Volume, Wall, critical_step,
+};
+use ebullition_ibm::AccelerationHistory;
+use glam::DVec2;
+
+/// Bodies lighter than this many times the fluid get the virtual mass (PHYSICS.md §2: explicit
+/// coupling fails below about 1.2).
+pub const LIGHT_BODY_RATIO: f64 = 1.2;
+
+/// The grains and their coupling state (SI units).
+#[derive(Clone, Debug)]
+pub struct GrainPhase {
+    /// The DEM system (particles, contacts with history, bonds, breakages).
+    pub dem: Dem,
+    /// (ρ_s − ρ_f) V g on every grain, evaluated every sub-step.
+    pub gravity: GravityBuoyancy,
+    /// The fluid load held over the sub-steps of this fluid step (N, N·m): the filtered marker
+    /// reaction plus the internal-fluid term.
+    pub held: Loads,
+    /// The filtered marker reaction alone (N, N·m): the part the fluid gave.
+    pub marker: Loads,
+    /// The unfiltered marker reaction and internal term of the previous step (for the
+    /// two-step mean); `None` before the first step.
+    pub previous: Option<(Loads, Loads)>,
+    /// Grains that get the virtual mass (ρ_s/ρ_f < [`LIGHT_BODY_RATIO`] and C_V > 0).
+    pub light: bool,
+    /// Acceleration history per grain (for the virtual mass).
+    pub history: Vec<AccelerationHistory>,
+    /// Whether each grain started in the lower half of the domain.
+    pub initial_lower: Vec<bool>,
+    /// The fluid step of each DEM breakage (parallel to `dem.breakages()`).
+    pub breakage_steps: Vec<u64>,
+    /// Hydraulic radius factor κ (the markers sit at κR).
+    pub kappa: f64,
+    /// Velocities and angular velocities at the start of the fluid step (scratch for the
+    /// acceleration history of light grains).
+    pub start_velocity: Vec<(DVec2, f64)>,
+}
+
+/// The grains of a scene: the explicit ones first, then the packing (which keeps the explicit
+/// grains and every bubble, with the packing's gap, free).
+pub fn grain_particles(scene: &Scene) -> Result<Particles, SimulationError> {
+    let dem = scene.dem.as_ref().ok_or_else(|| SimulationError::Scene {
+        key: "dem".into(),
+        message: "is required when the scene has grains".into(),
+    })?;
+    let b = scene.domain.thickness;
+    let mut particles = Particles::new(b);
+    for g in &scene.grain {
+        particles.push_disk(DVec2::new(g.x, g.y), g.radius, dem.density);
+    }
+    if let Some(p) = scene.packing.as_ref().filter(|p| p.count > 0) {
+        let [x0, y0, x1, y1] =
+            p.region
+                .unwrap_or([0.0, 0.0, scene.domain.width, scene.domain.height]);
+        let mut obstacles: Vec<Obstacle> = scene
+            .bubble
+            .iter()
+            .map(|bb| Obstacle {
+                centre: DVec2::new(bb.x, bb.y),
+                radius_m: bb.radius * (1.0 + p.gap),
+            })
+            .collect();
+        obstacles.extend(scene.grain.iter().map(|g| Obstacle {
+            centre: DVec2::new(g.x, g.y),
+            radius_m: g.radius * (1.0 + p.gap),
+        }));
+        let spec = PackingSpec {
+            target: PackingTarget::Count {
+                count: p.count as usize,
+            },
+            gap_fraction: p.gap,
+            obstacles,
+            thickness_m: b,
+            ..PackingSpec::new(
+                DVec2::new(x0, y0),
+                DVec2::new(x1, y1),
+                p.radius_min,
+                p.radius_max,
+                dem.density,
+                p.seed,
+            )
+        };
+        let packed = generate(&spec)?;
+        for k in 0..packed.len() {
+            particles.push_disk(packed.position[k], packed.radius[k], dem.density);
+        }
+    }
+    Ok(particles)
+}
+
+/// The bonded pairs: surfaces closer than `gap_tolerance` × the smaller radius, in canonical
+/// order (i < j, sorted). O(N²) once at build time (823 silt grains: 0.3 M pair tests).
+pub fn bond_pairs(particles: &Particles, gap_tolerance: f64) -> Vec<(usize, usize)> {
+    let n = particles.len();
+    let mut pairs = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            let (ri, rj) = (particles.radius[i], particles.radius[j]);
+            let d = (particles.position[j] - particles.position[i]).length();
+            if d - ri - rj < gap_tolerance * ri.min(rj) {
+                pairs.push((i, j));
+            }
+        }
+    }
+    pairs
+}
+
+/// The contact walls of the domain's wall edges (bottom, right, top, left of the box, those of
+/// periodic pairs left out).
+pub fn domain_walls(scene: &Scene) -> Vec<Wall> {
+    let d = &scene.domain;
+    let all = Wall::axis_aligned_box(DVec2::ZERO, DVec2::new(d.width, d.height));
+    let y_walls = d.y_edges == EdgePair::Wall;
+    let x_walls = d.x_edges == EdgePair::Wall;
+    [
+        (all[0], y_walls),
+        (all[1], x_walls),
+        (all[2], y_walls),
+        (all[3], x_walls),
+    ]
+    .into_iter()
+    .filter_map(|(w, keep)| keep.then_some(w))
+    .collect()
+}
+
+/// The DEM configuration of a scene, without its time step.
+pub fn dem_config(scene: &Scene) -> Option<DemConfig> {
+    let d = scene.dem.as_ref()?;
+    let mut config = DemConfig::new(Domain {
+        min: DVec2::ZERO,
+        max: DVec2::new(scene.domain.width, scene.domain.height),
+        periodic_x: scene.domain.x_edges == EdgePair::Periodic,
+        periodic_y: scene.domain.y_edges == EdgePair::Periodic,
+    });
+    config.contact = ContactLaw {
+        normal_stiffness_n_per_m: d.normal_stiffness,
+        tangential_stiffness_n_per_m: d.tangential_stiffness,
+        restitution: d.restitution,
+        friction: d.friction,
+        rolling: RollingResistance::None,
+    };
+    config.bond = scene.bonds.as_ref().map(|b| BondLaw {
+        normal_stiffness_n_per_m: b.normal_stiffness,
+        tangential_stiffness_n_per_m: b.tangential_stiffness,
+        tensile_strength_n: b.tensile_strength,
+        shear_strength_n: b.shear_strength,
+        softening: match b.law {
+            SceneBondLaw::Brittle => Softening::Brittle,
+            SceneBondLaw::Softening => Softening::Linear {
+                stiffness_n_per_m: b.softening_stiffness.unwrap_or(b.normal_stiffness),
+            },
+        },
+        friction: d.friction,
+        width_factor: 1.0,
+    });
+    config.global_damping_per_s = d.global_damping;
+    Some(config)
+}
+
+/// What the grain phase needs before the sub-step is known: particles (with virtual mass on
+/// light grains), bonds, walls, the configuration, and the grains' own critical step (s).
+pub struct GrainDraft {
+    /// The particles.
+    pub particles: Particles,
+    /// The bonded pairs.
+    pub bonds: Vec<(usize, usize)>,
+    /// The walls.
+    pub walls: Vec<Wall>,
+    /// The configuration (time step still to be set).
+    pub config: DemConfig,
+    /// Whether the grains carry the virtual mass.
+    pub light: bool,
+    /// 2/ω_max of grain–grain, grain–wall contacts and bonds (s).
+    pub critical_s: f64,
+}
+
+impl GrainDraft {
+    /// Draws the grains of `scene`; `None` without grains.
+    pub fn new(scene: &Scene) -> Result<Option<Self>, SimulationError> {
+        if !scene.has_grains() {
+            return Ok(None);
+        }
+        let mut particles = grain_particles(scene)?;
+        let config = dem_config(scene).ok_or_else(|| SimulationError::Scene {
+            key: "dem".into(),
+            message: "is required when the scene has grains".into(),
+        })?;
+        let rho_f = scene.fluid.density;
+        let rho_s = scene.dem.as_ref().map_or(0.0, |d| d.density);
+        let c_v = scene.ibm.virtual_mass;
+        let light = scene.lattice.is_some() && rho_s / rho_f < LIGHT_BODY_RATIO && c_v > 0.0;
+        if light {
+            for i in 0..particles.len() {
+                let r = particles.radius[i];
+                let v = std::f64::consts::PI * r * r * particles.thickness_m;
+                particles.added_mass[i] = c_v * rho_f * v;
+                particles.added_inertia[i] = 0.5 * c_v * rho_f * v * r * r;
+            }
+        }
+        let bonds = scene
+            .bonds
+            .as_ref()
+            .map(|b| bond_pairs(&particles, b.gap_tolerance))
+            .unwrap_or_default();
+        let walls = domain_walls(scene);
+        let bond_list: Vec<Bond> = bonds
+            .iter()
+            .map(|&(i, j)| {
+                let d = (particles.position[j] - particles.position[i]).length();
+                Bond::new(i, j, d, 0.0)
+            })
+            .collect();
+        let critical_s = critical_step(
+            &particles,
+            &config.contact,
+            !walls.is_empty(),
+            config.bond.as_ref(),
+            &bond_list,
+        )
+        .dt_s;
+        Ok(Some(GrainDraft {
+            particles,
+            bonds,
+            walls,
+            config,
+            light,
+            critical_s,
+        }))
+    }
+
+    /// The lightest grain's effective mass (kg, added mass included).
+    pub fn lightest_mass(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len())
+            .map(|i| p.mass[i] + p.added_mass[i])
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Builds the phase with DEM sub-step `dt_sub` (s).
+    pub fn build(self, scene: &Scene, dt_sub: f64) -> Result<GrainPhase, SimulationError> {
+        let GrainDraft {
+            particles,
+            bonds,
+            walls,
+            mut config,
+            light,
+            ..
+        } = self;
+        config.time_step = TimeStep::Fixed { dt_s: dt_sub };
+        let n = particles.len();
+        let half = 0.5 * scene.domain.height;
+        let initial_lower = particles.position.iter().map(|p| p.y < half).collect();
+        let creation = if bonds.is_empty() {
+            BondCreation::None
+        } else {
+            BondCreation::Explicit { pairs: bonds }
+        };
+        let dem = Dem::new(config, particles, walls, creation)?;
+        Ok(GrainPhase {
+            dem,
+            gravity: GravityBuoyancy::new(
+                DVec2::new(0.0, -scene.environment.gravity),
+                scene.fluid.density,
+                Volume::Disk {
+                    thickness_m: scene.domain.thickness,
+                },
+            ),
+            held: Loads::new(n),
+            marker: Loads::new(n),
+            previous: None,
+            light,
+            history: vec![AccelerationHistory::new(); n],
+            initial_lower,
+            breakage_steps: Vec::new(),
+            kappa: scene.ibm.hydraulic_radius_factor,
+            start_velocity: Vec::with_capacity(n),
+        })
+    }
+}

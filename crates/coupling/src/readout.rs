@@ -1,0 +1,333 @@
+//! Read-outs of a [`Simulation`] for the outputs, in SI units, and a hash of the whole state
+//! for determinism tests.
+
+use crate::simulation::Simulation;
+use ebullition_dem::BreakMode;
+use glam::DVec2;
+
+/// One bubble at the current step (SI).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BubbleRecord {
+    /// Index in the scene's bubble list.
+    pub id: usize,
+    /// Centre x (m).
+    pub x: f64,
+    /// Centre y (m).
+    pub y: f64,
+    /// Velocity x (m/s).
+    pub vx: f64,
+    /// Velocity y (m/s).
+    pub vy: f64,
+    /// Radius (m).
+    pub radius: f64,
+    /// Hydrodynamic force x held over the last fluid step (N per thickness b): markers'
+    /// reaction plus internal-fluid term.
+    pub fx_hydro: f64,
+    /// Hydrodynamic force y (N).
+    pub fy_hydro: f64,
+}
+
+/// Which half of the domain a grain started in (the paper's white and black regions).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Half {
+    /// y < H/2 at the start.
+    Lower,
+    /// y ≥ H/2 at the start.
+    Upper,
+}
+
+/// One grain at the current step (SI).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GrainRecord {
+    /// Centre x (m).
+    pub x: f64,
+    /// Centre y (m).
+    pub y: f64,
+    /// Contact radius R (m).
+    pub radius: f64,
+    /// The half it started in.
+    pub region: Half,
+}
+
+/// One bond breakage.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BreakageRecord {
+    /// Time of breakage (s, the DEM sub-step's).
+    pub time_s: f64,
+    /// The fluid step during which it broke.
+    pub step: u64,
+    /// Lower grain index.
+    pub i: usize,
+    /// Higher grain index.
+    pub j: usize,
+    /// The bond's contact point x (m).
+    pub x: f64,
+    /// The bond's contact point y (m).
+    pub y: f64,
+    /// Tension or shear.
+    pub mode: BreakMode,
+}
+
+/// The fluid fields on the lattice (SI), index `i + nx * j`, cell centres ((i + ½) h, (j + ½) h).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FluidFields {
+    /// Cells in x.
+    pub nx: usize,
+    /// Cells in y.
+    pub ny: usize,
+    /// Lattice spacing h (m).
+    pub spacing: f64,
+    /// Density (kg/m³).
+    pub density: Vec<f64>,
+    /// Velocity x (m/s).
+    pub ux: Vec<f64>,
+    /// Velocity y (m/s).
+    pub uy: Vec<f64>,
+}
+
+impl FluidFields {
+    /// Speed |u| per cell (m/s).
+    pub fn speed(&self) -> Vec<f64> {
+        self.ux
+            .iter()
+            .zip(&self.uy)
+            .map(|(a, b)| (a * a + b * b).sqrt())
+            .collect()
+    }
+}
+
+impl Simulation {
+    /// Every bubble, in scene order.
+    pub fn bubble_records(&self) -> Vec<BubbleRecord> {
+        let Some(b) = self.bubbles() else {
+            return Vec::new();
+        };
+        let bb = &b.bubbles;
+        (0..bb.len())
+            .map(|i| {
+                let (x, v, f) = (bb.positions()[i], bb.velocities()[i], b.held.force[i]);
+                BubbleRecord {
+                    id: i,
+                    x: x.x,
+                    y: x.y,
+                    vx: v.x,
+                    vy: v.y,
+                    radius: bb.radii()[i],
+                    fx_hydro: f.x,
+                    fy_hydro: f.y,
+                }
+            })
+            .collect()
+    }
+
+    /// Every grain, in DEM order (explicit grains first, then the packing).
+    pub fn grain_records(&self) -> Vec<GrainRecord> {
+        let Some(g) = self.grains() else {
+            return Vec::new();
+        };
+        let p = g.dem.particles();
+        (0..p.len())
+            .map(|i| GrainRecord {
+                x: p.position[i].x,
+                y: p.position[i].y,
+                radius: p.radius[i],
+                region: if g.initial_lower[i] {
+                    Half::Lower
+                } else {
+                    Half::Upper
+                },
+            })
+            .collect()
+    }
+
+    /// The intact bonds as grain index pairs (lower first), in canonical order.
+    pub fn intact_bonds(&self) -> Vec<(usize, usize)> {
+        self.grains().map_or_else(Vec::new, |g| {
+            g.dem
+                .bonds()
+                .iter()
+                .filter(|b| !b.broken)
+                .map(|b| (b.i, b.j))
+                .collect()
+        })
+    }
+
+    /// Every bond breakage since the start, in order.
+    pub fn breakages(&self) -> Vec<BreakageRecord> {
+        self.grains().map_or_else(Vec::new, |g| {
+            g.dem
+                .breakages()
+                .iter()
+                .zip(&g.breakage_steps)
+                .map(|(b, &step)| BreakageRecord {
+                    time_s: b.time_s,
+                    step,
+                    i: b.particles.0,
+                    j: b.particles.1,
+                    x: b.position.x,
+                    y: b.position.y,
+                    mode: b.mode,
+                })
+                .collect()
+        })
+    }
+
+    /// The fluid's density and velocity (with the half-force shift) on the lattice, in SI;
+    /// `None` without a fluid. Costs one moments pass.
+    pub fn fluid_fields(&self) -> Option<FluidFields> {
+        let f = self.fluid()?;
+        let u = self.units();
+        let (rho, ux, uy) = f.lattice.fields();
+        let scale = u.h_si / u.dt_si;
+        Some(FluidFields {
+            nx: f.lattice.nx(),
+            ny: f.lattice.ny(),
+            spacing: u.h_si,
+            density: rho.iter().map(|&r| u.density_si(r)).collect(),
+            ux: ux.iter().map(|&v| v * scale).collect(),
+            uy: uy.iter().map(|&v| v * scale).collect(),
+        })
+    }
+
+    /// The total momentum of the lattice fluid Σ_q f_q c_q over fluid cells (without the
+    /// half-force shift), in SI (kg·m/s per thickness b); `None` without a fluid. With periodic
+    /// edges it changes over a step by exactly the force field's sum (Guo forcing).
+    pub fn fluid_momentum_si(&self) -> Option<DVec2> {
+        let f = self.fluid()?;
+        let l = &f.lattice;
+        let solid = l.solid_mask();
+        let mut rows = Vec::with_capacity(l.ny());
+        for j in 0..l.ny() {
+            let mut p = DVec2::ZERO;
+            for i in 0..l.nx() {
+                if solid[l.cell(i, j)] {
+                    continue;
+                }
+                let fq = l.populations(i, j);
+                p.x += fq[1] - fq[3] + fq[5] - fq[6] - fq[7] + fq[8];
+                p.y += fq[2] - fq[4] + fq[5] + fq[6] - fq[7] - fq[8];
+            }
+            rows.push(p);
+        }
+        Some(self.units().momentum_si(rows.iter().sum()))
+    }
+
+    /// A 64-bit FNV-1a hash of the complete state: clock, fluid populations and force field,
+    /// the immersed boundary's history, grains (kinematics, forces, bonds, breakages, held
+    /// loads, acceleration history) and bubbles (full states, integrator terms, held loads,
+    /// history). Equal hashes mean bit-identical runs (determinism tests).
+    pub fn state_hash(&self) -> u64 {
+        let mut h = Fnv::default();
+        h.u64(self.step_count());
+        if let Some(f) = self.fluid() {
+            let l = &f.lattice;
+            for j in 0..l.ny() {
+                for i in 0..l.nx() {
+                    for v in l.populations(i, j) {
+                        h.f64(v);
+                    }
+                }
+            }
+            let (fx, fy) = l.force_field();
+            fx.iter().chain(fy).for_each(|&v| h.f64(v));
+            if let Some(im) = &f.immersed {
+                for m in im.internal_previous.iter().flatten() {
+                    h.vec(m.linear);
+                    h.f64(m.angular);
+                    h.f64(m.volume);
+                }
+            }
+        }
+        if let Some(g) = self.grains() {
+            let p = g.dem.particles();
+            for i in 0..p.len() {
+                h.vec(p.position[i]);
+                h.vec(p.velocity[i]);
+                h.f64(p.angle[i]);
+                h.f64(p.angular_velocity[i]);
+                h.vec(p.extra_force[i]);
+                h.f64(p.extra_torque[i]);
+                h.vec(g.dem.forces()[i]);
+                h.f64(g.dem.torques()[i]);
+                hash_history(&mut h, &g.history[i]);
+            }
+            for b in g.dem.bonds() {
+                h.u64(b.i as u64);
+                h.u64(b.j as u64);
+                h.f64(b.min_overlap_m);
+                h.f64(b.tangential_m);
+                h.f64(b.normal_force_n);
+                h.f64(b.tangential_force_n);
+                h.u64(b.broken as u64);
+            }
+            for b in g.dem.breakages() {
+                h.f64(b.time_s);
+                h.vec(b.position);
+            }
+            hash_loads(&mut h, &g.held);
+            if let Some((m, i)) = &g.previous {
+                hash_loads(&mut h, m);
+                hash_loads(&mut h, i);
+            }
+        }
+        if let Some(b) = self.bubbles() {
+            for s in b.bubbles.states() {
+                h.vec(s.position);
+                h.vec(s.velocity);
+                h.f64(s.angular_velocity);
+                h.f64(s.radius);
+                h.f64(s.mass);
+                h.f64(s.radius_rate);
+            }
+            for hist in &b.history {
+                hash_history(&mut h, hist);
+            }
+            hash_loads(&mut h, &b.held);
+            hash_loads(&mut h, &b.contact);
+            if let Some((m, i)) = &b.previous {
+                hash_loads(&mut h, m);
+                hash_loads(&mut h, i);
+            }
+        }
+        h.0
+    }
+}
+
+fn hash_loads(h: &mut Fnv, l: &ebullition_dem::Loads) {
+    l.force.iter().for_each(|&f| h.vec(f));
+    l.torque.iter().for_each(|&t| h.f64(t));
+}
+
+fn hash_history(h: &mut Fnv, hist: &ebullition_ibm::AccelerationHistory) {
+    use ebullition_ibm::Extrapolation;
+    for order in [Extrapolation::Constant, Extrapolation::Linear] {
+        let (a, alpha) = hist.extrapolated(order);
+        h.vec(a);
+        h.f64(alpha);
+    }
+}
+
+/// FNV-1a, 64 bit: stable across platforms and Rust versions (unlike `DefaultHasher`).
+struct Fnv(u64);
+
+impl Default for Fnv {
+    fn default() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv {
+    fn u64(&mut self, v: u64) {
+        for byte in v.to_le_bytes() {
+            self.0 ^= byte as u64;
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    fn f64(&mut self, v: f64) {
+        self.u64(v.to_bits());
+    }
+    fn vec(&mut self, v: DVec2) {
+        self.f64(v.x);
+        self.f64(v.y);
+    }
+}

@@ -1,0 +1,617 @@
+//! [`Simulation`]: the three-phase model built from a [`Scene`], one coupled step at a time.
+//!
+//! A bundle of phases, each `Option`al and built only when the scene has it
+//! ([`FluidPhase`], [`GrainPhase`], [`BubblePhase`]), plus the unit scales and the clock. One
+//! [`Simulation::step`] is one fluid step Δt, in the order of DESIGN.md:
+//!
+//! 1. fluid moments ρ, u* (only cells the IBM needs are touched beyond the moments pass);
+//! 2. immersed boundary, iterated, for every body (grains at κR, then bubbles at R with the
+//!    growth term Ṙ n̂); each body gets the markers' reaction plus the internal-fluid term;
+//! 3. fused collide-and-stream with the force field;
+//! 4. grains and bubbles sub-cycled together over n_sub = ⌈Δt/Δt_DEM⌉ sub-steps (Δt_DEM = C ×
+//!    the critical step of grain–grain, grain–wall, bond, bubble–grain, bubble–wall and
+//!    bubble–bubble contacts, virtual masses included): the fluid loads are held, gravity with
+//!    buoyancy (ρ − ρ_f) V g, contacts, bonds and the bubble–grain forces (equal and opposite,
+//!    from one evaluation) are recomputed every sub-step; light bodies carry the virtual mass
+//!    C_V ρ_f V with the extrapolated acceleration;
+//! 5. bubble radii from the hydrostatic pressure (the markers follow next step);
+//! 6. the divergence check ([`SimulationError::Diverged`] names step, time, place and cause).
+//!
+//! The fluid load on a body is the mean of this and the previous fluid step's load
+//! ([`LoadFilter::TwoStepMean`], as for the coupling's rigid disks): the direct forcing leaves a
+//! mode that alternates in sign from step to step, which a free light body would answer. The
+//! impulse given to the bodies then equals that given to the fluid up to half of one step's
+//! load at the ends of the run (no drift); [`Simulation::set_load_filter`] switches it off.
+
+use crate::bodies::LoadFilter;
+use crate::divergence::{FLUID_CHECK_INTERVAL, OVERLAP_LIMIT, Place, SimulationError};
+use crate::phases::fluid::LatticeLoad;
+use crate::phases::grains::LIGHT_BODY_RATIO;
+use crate::phases::{BubblePhase, FluidPhase, GrainDraft, GrainPhase};
+use crate::scene::Scene;
+use crate::units::{CS_LATTICE, SceneUnits};
+use ebullition_bubble::GrainInteraction;
+use ebullition_dem::{BodyView, DemError, ForceSource, GravityBuoyancy, Loads};
+use ebullition_ibm::BodyKinematics;
+use glam::DVec2;
+
+/// The three-phase model of one scene (see the module docs).
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    units: SceneUnits,
+    dt_s: f64,
+    step: u64,
+    substeps: usize,
+    dt_sub_s: f64,
+    height: f64,
+    width: f64,
+    walls: [bool; 2],
+    load_filter: LoadFilter,
+    fluid: Option<FluidPhase>,
+    grains: Option<GrainPhase>,
+    bubbles: Option<BubblePhase>,
+    kinematics: Vec<BodyKinematics>,
+}
+
+/// The grains' force sources over one sub-step: the held fluid load, gravity with buoyancy,
+/// and the bubble–grain forces (whose bubble side is kept for the bubbles' half of the
+/// sub-step, so both come from one evaluation).
+struct GrainSources<'a> {
+    held: &'a Loads,
+    gravity: GravityBuoyancy,
+    bubbles: Option<(&'a GrainInteraction, BodyView<'a>, &'a mut Loads)>,
+}
+
+impl ForceSource for GrainSources<'_> {
+    fn accumulate(&mut self, t: f64, grains: &BodyView<'_>, loads: &mut Loads) {
+        loads.add_all(self.held);
+        self.gravity.accumulate(t, grains, loads);
+        if let Some((law, bubbles, on_bubbles)) = &mut self.bubbles {
+            on_bubbles.clear();
+            law.accumulate_both(bubbles, grains, on_bubbles, loads);
+        }
+    }
+}
+
+/// The bubbles' force sources over one sub-step.
+struct BubbleSources<'a> {
+    held: &'a Loads,
+    contact: Option<&'a Loads>,
+    phase_gravity: GravityBuoyancy,
+    walls: ebullition_bubble::Walls,
+    pairs: ebullition_bubble::BubblePairs,
+}
+
+impl ForceSource for BubbleSources<'_> {
+    fn accumulate(&mut self, t: f64, bubbles: &BodyView<'_>, loads: &mut Loads) {
+        loads.add_all(self.held);
+        if let Some(c) = self.contact {
+            loads.add_all(c);
+        }
+        self.phase_gravity.accumulate(t, bubbles, loads);
+        self.walls.accumulate(t, bubbles, loads);
+        self.pairs.accumulate(t, bubbles, loads);
+    }
+}
+
+impl Simulation {
+    /// Builds what `scene` enables: a lattice only with a `[lattice]` section, a DEM only with
+    /// grains, bubbles only with `[[bubble]]`s, the immersed boundary only with a lattice and
+    /// bodies. Fails with the scene key, or with what the crates rejected.
+    pub fn from_scene(scene: &Scene) -> Result<Self, SimulationError> {
+        scene
+            .validate()
+            .map_err(|(key, message)| SimulationError::Scene { key, message })?;
+        let dt_s = scene.dt();
+        let units = SceneUnits {
+            h_si: scene.lattice.as_ref().map_or(1.0, |l| l.spacing),
+            dt_si: dt_s,
+            rho_si: scene.fluid.density,
+            thickness_si: scene.domain.thickness,
+        };
+        let draft = GrainDraft::new(scene)?;
+        let bubbles = BubblePhase::new(scene)?;
+
+        // The sub-step: C × the smallest critical step of every contact that can form.
+        let safety = scene.dem.as_ref().map_or(0.1, |d| d.safety_factor);
+        let substepping = scene.dem.as_ref().is_none_or(|d| d.substepping);
+        let mut critical = draft.as_ref().map_or(f64::INFINITY, |g| g.critical_s);
+        if let Some(b) = &bubbles {
+            let k = crate::phases::bubbles::contact_law(scene).stiffness();
+            let m_b = b.lightest_mass();
+            let mut omega2 = 0.0f64;
+            if k > 0.0 {
+                omega2 = omega2.max(k / m_b); // a wall
+                if b.bubbles.len() > 1 {
+                    omega2 = omega2.max(2.0 * k / m_b);
+                }
+                if let Some(g) = &draft {
+                    let m_g = g.lightest_mass();
+                    omega2 = omega2.max(k * (m_b + m_g) / (m_b * m_g));
+                }
+            }
+            if omega2 > 0.0 {
+                critical = critical.min(2.0 / omega2.sqrt());
+            }
+        }
+        let has_bodies = draft.is_some() || bubbles.is_some();
+        let substeps = if !has_bodies {
+            0
+        } else if !critical.is_finite() {
+            1
+        } else if substepping {
+            ((dt_s / (safety * critical)) * (1.0 - 1e-12))
+                .ceil()
+                .max(1.0) as usize
+        } else if dt_s > critical {
+            return Err(SimulationError::Setup {
+                what: format!(
+                    "dem-unstable: the fluid step {dt_s:.3e} s exceeds the contacts' critical \
+                     step {critical:.3e} s with sub-cycling off; set dem.substepping = true or \
+                     lower the step"
+                ),
+            });
+        } else {
+            1
+        };
+        let dt_sub_s = if substeps > 0 {
+            dt_s / substeps as f64
+        } else {
+            0.0
+        };
+        let grains = match draft {
+            Some(d) => Some(d.build(scene, dt_sub_s)?),
+            None => None,
+        };
+        let mut kinematics = Vec::new();
+        gather(&units, grains.as_ref(), bubbles.as_ref(), &mut kinematics);
+        let fluid = FluidPhase::new(scene, &units, &kinematics)?;
+        Ok(Simulation {
+            units,
+            dt_s,
+            step: 0,
+            substeps,
+            dt_sub_s,
+            height: scene.domain.height,
+            width: scene.domain.width,
+            walls: [
+                scene.domain.x_edges == crate::scene::EdgePair::Wall,
+                scene.domain.y_edges == crate::scene::EdgePair::Wall,
+            ],
+            load_filter: LoadFilter::TwoStepMean,
+            fluid,
+            grains,
+            bubbles,
+            kinematics,
+        })
+    }
+
+    /// Chooses how fluid loads of successive steps are combined (default
+    /// [`LoadFilter::TwoStepMean`]; see the module docs).
+    pub fn set_load_filter(&mut self, filter: LoadFilter) {
+        self.load_filter = filter;
+    }
+
+    /// The unit scales.
+    pub fn units(&self) -> &SceneUnits {
+        &self.units
+    }
+
+    /// The fluid step Δt (s).
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// Fluid steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    /// Simulated time (s): steps × Δt.
+    pub fn time_s(&self) -> f64 {
+        self.step as f64 * self.dt_s
+    }
+
+    /// DEM sub-steps per fluid step (0 without bodies).
+    pub fn substeps(&self) -> usize {
+        self.substeps
+    }
+
+    /// The DEM sub-step (s; 0 without bodies).
+    pub fn dt_sub_s(&self) -> f64 {
+        self.dt_sub_s
+    }
+
+    /// The fluid phase, if the scene has a lattice.
+    pub fn fluid(&self) -> Option<&FluidPhase> {
+        self.fluid.as_ref()
+    }
+
+    /// The fluid phase, mutably (e.g. to impose an initial flow).
+    pub fn fluid_mut(&mut self) -> Option<&mut FluidPhase> {
+        self.fluid.as_mut()
+    }
+
+    /// The grain phase, if the scene has grains.
+    pub fn grains(&self) -> Option<&GrainPhase> {
+        self.grains.as_ref()
+    }
+
+    /// The grain phase, mutably.
+    pub fn grains_mut(&mut self) -> Option<&mut GrainPhase> {
+        self.grains.as_mut()
+    }
+
+    /// The bubble phase, if the scene has bubbles.
+    pub fn bubbles(&self) -> Option<&BubblePhase> {
+        self.bubbles.as_ref()
+    }
+
+    /// The bubble phase, mutably.
+    pub fn bubbles_mut(&mut self) -> Option<&mut BubblePhase> {
+        self.bubbles.as_mut()
+    }
+
+    /// One coupled fluid step (see the module docs). On error the state is that of the failed
+    /// step: do not step further.
+    pub fn step(&mut self) -> Result<(), SimulationError> {
+        let step = self.step + 1;
+        let time_s = self.time_s();
+        if let Some(fluid) = &mut self.fluid {
+            gather(
+                &self.units,
+                self.grains.as_ref(),
+                self.bubbles.as_ref(),
+                &mut self.kinematics,
+            );
+            fluid.step(&self.kinematics)?;
+            if let Some(im) = &fluid.immersed {
+                let n_g = self.grains.as_ref().map_or(0, |g| g.dem.particles().len());
+                let (on_grains, on_bubbles) = im.loads.split_at(n_g);
+                if let Some(g) = &mut self.grains {
+                    hold(
+                        on_grains,
+                        &self.units,
+                        self.load_filter,
+                        &mut g.previous,
+                        &mut g.marker,
+                        &mut g.held,
+                    );
+                }
+                if let Some(b) = &mut self.bubbles {
+                    hold(
+                        on_bubbles,
+                        &self.units,
+                        self.load_filter,
+                        &mut b.previous,
+                        &mut b.marker,
+                        &mut b.held,
+                    );
+                }
+            }
+        }
+        if self.substeps > 0 {
+            self.advance_bodies(step, time_s)?;
+        }
+        if let Some(fluid) = &mut self.fluid {
+            fluid.check(step.is_multiple_of(FLUID_CHECK_INTERVAL), &self.units, step, time_s)?;
+        }
+        self.step = step;
+        self.check_bodies(step)?;
+        Ok(())
+    }
+
+    /// Stage 4 and 5: the sub-cycle of grains and bubbles, virtual mass, growth.
+    fn advance_bodies(&mut self, step: u64, t0: f64) -> Result<(), SimulationError> {
+        let dt_f = self.dt_s;
+        if let Some(b) = &mut self.bubbles {
+            b.prepare_virtual_mass()?;
+        }
+        if let Some(g) = &mut self.grains {
+            g.start_velocity.clear();
+            let p = g.dem.particles();
+            g.start_velocity.extend(
+                p.velocity
+                    .iter()
+                    .copied()
+                    .zip(p.angular_velocity.iter().copied()),
+            );
+        }
+        let starts: Vec<(DVec2, f64)> = self.bubbles.as_ref().map_or_else(Vec::new, |b| {
+            b.bubbles
+                .velocities()
+                .iter()
+                .copied()
+                .zip(b.bubbles.angular_velocities().iter().copied())
+                .collect()
+        });
+        let dt = self.dt_sub_s;
+        for s in 0..self.substeps {
+            let t = t0 + s as f64 * dt;
+            if let Some(g) = &mut self.grains {
+                let result = match &mut self.bubbles {
+                    Some(b) => {
+                        let mut src = GrainSources {
+                            held: &g.held,
+                            gravity: g.gravity,
+                            bubbles: Some((&b.interaction, b.bubbles.view(), &mut b.contact)),
+                        };
+                        g.dem.step(&mut src)
+                    }
+                    None => {
+                        let mut src = GrainSources {
+                            held: &g.held,
+                            gravity: g.gravity,
+                            bubbles: None,
+                        };
+                        g.dem.step(&mut src)
+                    }
+                };
+                result.map_err(|e| grain_error(e, step, t0, g))?;
+            }
+            if let Some(b) = &mut self.bubbles {
+                let mut src = BubbleSources {
+                    held: &b.held,
+                    contact: self.grains.is_some().then_some(&b.contact),
+                    phase_gravity: b.gravity,
+                    walls: b.walls,
+                    pairs: b.pairs,
+                };
+                b.integrator.step(&mut b.bubbles, t, dt, &mut src);
+            }
+        }
+        if let Some(g) = &mut self.grains {
+            let n_before = g.breakage_steps.len();
+            let n_now = g.dem.breakages().len();
+            g.breakage_steps
+                .extend(std::iter::repeat_n(step, n_now - n_before));
+            if g.light {
+                let rho_f = self.units.rho_si;
+                let b = self.units.thickness_si;
+                let p = g.dem.particles();
+                let mut extra = Vec::with_capacity(p.len());
+                for (i, (u0, w0)) in g.start_velocity.iter().enumerate() {
+                    let a = (p.velocity[i] - *u0) / dt_f;
+                    let alpha = (p.angular_velocity[i] - w0) / dt_f;
+                    g.history[i].record(a, alpha);
+                    let r = p.radius[i];
+                    let v = std::f64::consts::PI * r * r * b;
+                    let c_v = p.added_mass[i] / (rho_f * v);
+                    let vm = ebullition_ibm::VirtualMass {
+                        coefficient: c_v,
+                        extrapolation: ebullition_ibm::Extrapolation::Linear,
+                    };
+                    extra.push(vm.explicit_load(&g.history[i], rho_f, v, r));
+                }
+                let p = g.dem.particles_mut();
+                for (i, (f, t)) in extra.into_iter().enumerate() {
+                    p.extra_force[i] = f;
+                    p.extra_torque[i] = t;
+                }
+            }
+        }
+        if let Some(b) = &mut self.bubbles {
+            for (i, (u0, w0)) in starts.iter().enumerate() {
+                let a = (b.bubbles.velocities()[i] - *u0) / dt_f;
+                let alpha = (b.bubbles.angular_velocities()[i] - w0) / dt_f;
+                b.history[i].record(a, alpha);
+            }
+            b.bubbles.grow(&b.hydrostatic, dt_f);
+        }
+        Ok(())
+    }
+
+    /// The bodies' part of the divergence check.
+    fn check_bodies(&self, step: u64) -> Result<(), SimulationError> {
+        let time_s = self.time_s();
+        let u_max = self
+            .fluid
+            .as_ref()
+            .map(|f| f.mach_limit * CS_LATTICE * self.units.h_si / self.dt_s);
+        if let Some(g) = &self.grains {
+            let p = g.dem.particles();
+            for i in 0..p.len() {
+                let (x, v) = (p.position[i], p.velocity[i]);
+                let place = Place::Grain {
+                    index: i,
+                    x: x.x,
+                    y: x.y,
+                };
+                if !(x.is_finite() && v.is_finite()) {
+                    return Err(diverged(
+                        step,
+                        time_s,
+                        place,
+                        format!("grain state not finite (velocity {v:?})"),
+                        "DEM step too large: lower dem.safety_factor".into(),
+                    ));
+                }
+                if let Some(u) = u_max
+                    && v.length() > u
+                {
+                    return Err(diverged(
+                        step,
+                        time_s,
+                        place,
+                        format!("grain speed {:.3e} m/s above the Mach limit", v.length()),
+                        "grain faster than the fluid can follow: lower lattice.dt, or the \
+                         contacts blew up (lower dem.safety_factor)"
+                            .into(),
+                    ));
+                }
+            }
+            let overlap = g.dem.max_overlap_ratio();
+            if overlap.is_nan() || overlap > OVERLAP_LIMIT {
+                return Err(diverged(
+                    step,
+                    time_s,
+                    Place::Skeleton,
+                    format!("largest overlap {overlap:.3} of the smaller radius > {OVERLAP_LIMIT}"),
+                    "grain overlap blew up: DEM step too large (lower dem.safety_factor) or a \
+                     drive pushes harder than the contacts hold"
+                        .into(),
+                ));
+            }
+        }
+        if let Some(b) = &self.bubbles {
+            let bb = &b.bubbles;
+            for i in 0..bb.len() {
+                let (x, v) = (bb.positions()[i], bb.velocities()[i]);
+                let place = Place::Bubble {
+                    index: i,
+                    x: x.x,
+                    y: x.y,
+                };
+                let light = bb.density(i) / b.rho_fluid < LIGHT_BODY_RATIO;
+                if !(x.is_finite() && v.is_finite() && bb.radii()[i].is_finite()) {
+                    let cause =
+                        if light && b.virtual_mass.coefficient == 0.0 && self.fluid.is_some() {
+                            "NaN in the bubble velocity: virtual mass off with a light bubble (set \
+                         ibm.virtual_mass = 1)"
+                        } else {
+                            "NaN in the bubble velocity: contact or fluid load too stiff for the \
+                         step (lower lattice.dt or dem.safety_factor)"
+                        };
+                    return Err(diverged(
+                        step,
+                        time_s,
+                        place,
+                        format!("bubble state not finite (velocity {v:?})"),
+                        cause.into(),
+                    ));
+                }
+                if let Some(u) = u_max
+                    && v.length() > u
+                {
+                    return Err(diverged(
+                        step,
+                        time_s,
+                        place,
+                        format!("bubble speed {:.3e} m/s above the Mach limit", v.length()),
+                        "bubble faster than the Mach limit allows: lower lattice.dt or the \
+                         drive velocity"
+                            .into(),
+                    ));
+                }
+                if !(0.0..=self.width).contains(&x.x) && self.walls[0]
+                    || !(0.0..=self.height).contains(&x.y) && self.walls[1]
+                {
+                    return Err(diverged(
+                        step,
+                        time_s,
+                        place,
+                        "bubble left the domain".into(),
+                        "the wall contact α k_n is too soft for the drive (raise \
+                         capillary.contact_reduction) or the step too large"
+                            .into(),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn diverged(
+    step: u64,
+    time_s: f64,
+    place: Place,
+    quantity: String,
+    cause: String,
+) -> SimulationError {
+    SimulationError::Diverged {
+        step,
+        time_s,
+        place,
+        quantity,
+        cause,
+    }
+}
+
+/// A DEM failure inside the sub-cycle, named with the fluid step and the grain.
+fn grain_error(e: DemError, step: u64, time_s: f64, g: &GrainPhase) -> SimulationError {
+    match e {
+        DemError::Diverged { particle, .. } => {
+            let x = g.dem.particles().position[particle];
+            diverged(
+                step,
+                time_s,
+                Place::Grain {
+                    index: particle,
+                    x: x.x,
+                    y: x.y,
+                },
+                "grain state not finite".into(),
+                "DEM step too large (lower dem.safety_factor) or contacts too stiff".into(),
+            )
+        }
+        other => SimulationError::Dem(other),
+    }
+}
+
+/// The bodies' kinematics in lattice units, grains (at κR) first, then bubbles (at R, with Ṙ).
+fn gather(
+    units: &SceneUnits,
+    grains: Option<&GrainPhase>,
+    bubbles: Option<&BubblePhase>,
+    out: &mut Vec<BodyKinematics>,
+) {
+    out.clear();
+    if let Some(g) = grains {
+        let p = g.dem.particles();
+        for i in 0..p.len() {
+            out.push(BodyKinematics {
+                centre: units.position_lattice(p.position[i]),
+                radius: units.length_lattice(g.kappa * p.radius[i]),
+                velocity: units.velocity_lattice(p.velocity[i]),
+                angular_velocity: units.rate_lattice(p.angular_velocity[i]),
+                growth_rate: 0.0,
+            });
+        }
+    }
+    if let Some(b) = bubbles {
+        let bb = &b.bubbles;
+        for i in 0..bb.len() {
+            out.push(BodyKinematics {
+                centre: units.position_lattice(bb.positions()[i]),
+                radius: units.length_lattice(bb.radii()[i]),
+                velocity: units.velocity_lattice(bb.velocities()[i]),
+                angular_velocity: units.rate_lattice(bb.angular_velocities()[i]),
+                growth_rate: bb.radius_rates()[i] * units.dt_si / units.h_si,
+            });
+        }
+    }
+}
+
+/// Converts this step's lattice loads to SI and sets the held load (filtered marker reaction
+/// plus internal term) and the filtered marker reaction.
+fn hold(
+    loads: &[LatticeLoad],
+    units: &SceneUnits,
+    filter: LoadFilter,
+    previous: &mut Option<(Loads, Loads)>,
+    marker: &mut Loads,
+    held: &mut Loads,
+) {
+    let n = loads.len();
+    let mut raw_m = Loads::new(n);
+    let mut raw_i = Loads::new(n);
+    for (k, l) in loads.iter().enumerate() {
+        raw_m.force[k] = units.force_si(l.force);
+        raw_m.torque[k] = units.torque_si(l.torque);
+        raw_i.force[k] = units.force_si(l.internal_force);
+        raw_i.torque[k] = units.torque_si(l.internal_torque);
+    }
+    marker.clone_from(&raw_m);
+    held.clone_from(&raw_m);
+    held.add_all(&raw_i);
+    if let (LoadFilter::TwoStepMean, Some((pm, pi))) = (filter, previous.as_ref()) {
+        for k in 0..n {
+            marker.force[k] = 0.5 * (raw_m.force[k] + pm.force[k]);
+            marker.torque[k] = 0.5 * (raw_m.torque[k] + pm.torque[k]);
+            held.force[k] = marker.force[k] + 0.5 * (raw_i.force[k] + pi.force[k]);
+            held.torque[k] = marker.torque[k] + 0.5 * (raw_i.torque[k] + pi.torque[k]);
+        }
+    }
+    *previous = Some((raw_m, raw_i));
+}

@@ -1,0 +1,233 @@
+//! The three-phase [`Simulation`]: composition, invariants, presets, determinism.
+
+mod common;
+
+use common::*;
+use ebullition_coupling::scene::*;
+use ebullition_coupling::*;
+use glam::DVec2;
+
+/// The DEM-only scene has no lattice: `run.dt` is its outer step.
+#[test]
+fn dem_only_scene_allocates_no_lattice() {
+    let mut s = empty("dem", 0.02, 0.02);
+    s.dem = Some(sand_dem());
+    s.grain = vec![
+        Grain {
+            x: 0.01,
+            y: 0.005,
+            radius: 2e-3,
+        },
+        Grain {
+            x: 0.0149,
+            y: 0.005,
+            radius: 2e-3,
+        },
+    ];
+    s.run.dt = Some(1e-4);
+    let mut sim = Simulation::from_scene(&s).unwrap();
+    assert!(sim.fluid().is_none());
+    assert!(sim.bubbles().is_none());
+    assert!(
+        sim.substeps() > 1,
+        "5e7 N/m on a 2 mm grain needs sub-cycling at 1e-4 s"
+    );
+    for _ in 0..20 {
+        sim.step().unwrap();
+    }
+    // Both sink under (ρ_s − ρ_f) V g.
+    let g = sim.grain_records();
+    assert!(g.iter().all(|g| g.y < 0.005));
+    assert!((sim.time_s() - 20.0 * 1e-4).abs() < 1e-15);
+}
+
+/// The fluid-only scene has no DEM, no bubbles, no immersed boundary and no sub-steps.
+#[test]
+fn fluid_only_scene_has_no_bodies() {
+    let mut s = empty("fluid", 0.004, 0.004);
+    s.lattice = Some(lattice(2e-4, 6.6667e-5, 0.505));
+    let mut sim = Simulation::from_scene(&s).unwrap();
+    assert!(sim.grains().is_none() && sim.bubbles().is_none());
+    assert!(sim.fluid().unwrap().immersed.is_none());
+    assert_eq!(sim.substeps(), 0);
+    for _ in 0..60 {
+        sim.step().unwrap();
+    }
+    // At rest without gravity in the fluid; round-off only.
+    let f = sim.fluid_fields().unwrap();
+    assert!(f.speed().iter().all(|&u| u < 1e-14));
+}
+
+/// Gravity acts on the bodies as (ρ − ρ_f) V g, not on the fluid: a closed box with a neutrally
+/// buoyant grain starts at rest and stays at rest.
+#[test]
+fn closed_box_with_a_neutral_grain_stays_at_rest() {
+    let mut s = empty("neutral", 0.004, 0.004);
+    s.lattice = Some(lattice(1e-4, 1e-3, 0.53));
+    s.dem = Some(Dem {
+        density: 1000.0,
+        ..sand_dem()
+    });
+    s.grain = vec![Grain {
+        x: 0.002,
+        y: 0.002,
+        radius: 5e-4,
+    }];
+    let mut sim = Simulation::from_scene(&s).unwrap();
+    assert!(
+        sim.grains().unwrap().light,
+        "ρ_s/ρ_f = 1 gets the virtual mass"
+    );
+    for _ in 0..100 {
+        sim.step().unwrap();
+    }
+    let f = sim.fluid_fields().unwrap();
+    let u_max = f.speed().into_iter().fold(0.0, f64::max);
+    let v = sim.grains().unwrap().dem.particles().velocity[0];
+    // Everything starts exactly at rest and no force is unbalanced: the only motion is
+    // round-off (1e-16 of the lattice unit h/Δt = 0.1 m/s), far below 1e-12 m/s.
+    assert!(u_max < 1e-12, "fluid speed {u_max:e} m/s");
+    assert!(v.length() < 1e-12, "grain speed {:e} m/s", v.length());
+}
+
+/// Over one coupled step the impulse the fluid load gives the bubbles equals minus the change
+/// of the fluid's momentum (periodic box: no walls take a share). On the first step the held
+/// marker load is this step's load (nothing to average with yet).
+#[test]
+fn impulse_to_the_bodies_is_minus_the_impulse_to_the_fluid() {
+    let mut s = tube_fast(0.2); // 30 × 60 cells
+    s.domain.x_edges = EdgePair::Periodic;
+    s.domain.y_edges = EdgePair::Periodic;
+    s.bubble.truncate(1);
+    let mut sim = Simulation::from_scene(&s).unwrap();
+    let mut p_prev = sim.fluid_momentum_si().unwrap();
+    let mut total_fluid = DVec2::ZERO;
+    let mut total_bodies = DVec2::ZERO;
+    let mut raw_first = DVec2::ZERO;
+    let mut raw_last = DVec2::ZERO;
+    let units = *sim.units();
+    for n in 0..30 {
+        sim.step().unwrap();
+        let p = sim.fluid_momentum_si().unwrap();
+        let dp_fluid = p - p_prev;
+        p_prev = p;
+        let b = sim.bubbles().unwrap();
+        let applied = b.marker.force[0] * sim.dt_s();
+        let raw = b.previous.as_ref().unwrap().0.force[0] * sim.dt_s();
+        // Step by step, the unfiltered reaction is exactly minus the fluid's gain. The
+        // momentum is a sum over 1800 cells of O(1e-6) terms: 1e-10 relative is round-off.
+        let scale = units.momentum_si(DVec2::splat(1e-6)).length();
+        assert!(
+            (dp_fluid + raw).length() < 1e-9 * scale.max(raw.length()),
+            "step {n}: fluid {dp_fluid:?} vs body {raw:?}"
+        );
+        if n == 0 {
+            raw_first = raw;
+            assert_eq!(applied, raw, "first step: nothing to average");
+        }
+        raw_last = raw;
+        total_fluid += dp_fluid;
+        total_bodies += applied;
+    }
+    // Over the run the two-step mean gives the bodies Σ raw + ½ (raw_0 − raw_N).
+    let expected = -total_fluid + 0.5 * (raw_first - raw_last);
+    assert!(
+        (total_bodies - expected).length() < 1e-9 * total_fluid.length().max(1e-30),
+        "bodies {total_bodies:?} vs {expected:?}"
+    );
+    assert!(total_fluid.y > 0.0, "the rising bubble drags the fluid up");
+}
+
+/// The tube: two free bubbles start to rise and the fluid holds them back. Only the first 30
+/// steps: the light-body coupling develops a growing oscillation after about 50 steps and
+/// diverges after about 200 (docs/coupling.md, "Known limits").
+#[test]
+fn tube_bubbles_rise() {
+    let mut sim = Simulation::from_scene(&tube_fast(0.4)).unwrap(); // 60 × 120 cells
+    for _ in 0..30 {
+        sim.step().unwrap();
+    }
+    let b = sim.bubble_records();
+    assert_eq!(b.len(), 2);
+    for r in &b {
+        assert!(r.vy > 0.0 && r.y > 0.003, "{r:?}");
+        // The fluid holds it back: the hydrodynamic force points down.
+        assert!(r.fy_hydro < 0.0, "{r:?}");
+        // It grows on the way up (P falls), by ΔR/R ≈ ρ g Δy / (2 P) ≈ 5e-7 per mm.
+        assert!(r.radius > 0.001, "{r:?}");
+    }
+}
+
+/// The three presets' small forms build and step.
+#[test]
+fn small_presets_build_and_step() {
+    for (scene, steps) in [
+        (tube_fast(0.2), 20),
+        (sand_fast(100.0, 12), 5),
+        (silt_fast(30.0, 40), 5),
+    ] {
+        let mut sim =
+            Simulation::from_scene(&scene).unwrap_or_else(|e| panic!("{}: {e}", scene.name));
+        for _ in 0..steps {
+            sim.step().unwrap_or_else(|e| panic!("{}: {e}", scene.name));
+        }
+        assert_eq!(sim.step_count(), steps);
+        if scene.has_grains() {
+            let g = sim.grain_records();
+            assert!(!g.is_empty());
+            assert!(sim.substeps() >= 1);
+        }
+    }
+}
+
+/// A value outside its domain is refused with its dotted key.
+#[test]
+fn bad_scene_values_name_their_key() {
+    let mut s = tube_fast(0.2);
+    s.lattice.as_mut().unwrap().tau = 0.5;
+    match Simulation::from_scene(&s) {
+        Err(SimulationError::Scene { key, .. }) => assert_eq!(key, "lattice.tau"),
+        other => panic!("expected a scene error, got {other:?}"),
+    }
+}
+
+/// A Mach number above the limit stops the run with the step, the cell and the cure.
+#[test]
+fn mach_above_the_limit_names_step_cell_and_cause() {
+    let mut s = tube_fast(0.2);
+    s.lattice.as_mut().unwrap().mach_limit = 1e-4;
+    let mut sim = Simulation::from_scene(&s).unwrap();
+    let err = (0..200).find_map(|_| sim.step().err()).expect("must stop");
+    match &err {
+        SimulationError::Diverged { place, cause, .. } => {
+            // The first to exceed the limit is the bubble (its speed is checked against the
+            // same Mach limit) or a fluid cell near it.
+            assert!(
+                matches!(place, Place::Cell { .. } | Place::Bubble { .. }),
+                "{err}"
+            );
+            assert!(cause.contains("lower lattice.dt"), "{err}");
+        }
+        other => panic!("{other}"),
+    }
+}
+
+/// The same three-phase scene on 1 and 2 threads gives bit-identical states.
+#[test]
+fn one_and_two_threads_are_bit_identical() {
+    let scene = sand_fast(80.0, 10);
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                let mut sim = Simulation::from_scene(&scene).unwrap();
+                for _ in 0..8 {
+                    sim.step().unwrap();
+                }
+                sim.state_hash()
+            })
+    };
+    assert_eq!(run(1), run(2));
+}
