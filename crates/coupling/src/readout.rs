@@ -284,6 +284,7 @@ impl Simulation {
             }
             hash_loads(&mut h, &b.held);
             hash_loads(&mut h, &b.contact);
+            hash_loads(&mut h, &b.contact_before);
             if let Some((m, i)) = &b.previous {
                 hash_loads(&mut h, m);
                 hash_loads(&mut h, i);

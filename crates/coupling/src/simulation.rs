@@ -54,29 +54,41 @@ pub struct Simulation {
 }
 
 /// The grains' force sources over one sub-step: the held fluid load, gravity with buoyancy,
-/// and the bubble–grain forces (whose bubble side is kept for the bubbles' half of the
-/// sub-step, so both come from one evaluation).
+/// and the bubble–grain forces. The bubble side of each evaluation is kept, and the one before
+/// it: velocity Verlet gives a grain ½ (F_{k−1} + F_k) Δt over sub-step k, and the bubble gets
+/// exactly that too, so the pair's impulses are equal and opposite sub-step by sub-step.
 struct GrainSources<'a> {
     held: &'a Loads,
     gravity: GravityBuoyancy,
-    bubbles: Option<(&'a GrainInteraction, BodyView<'a>, &'a mut Loads)>,
+    bubbles: Option<BubbleSide<'a>>,
+}
+
+/// The bubbles as the grains' contact partners: the law, their state, the bubble side of the
+/// last two evaluations.
+struct BubbleSide<'a> {
+    law: &'a GrainInteraction,
+    view: BodyView<'a>,
+    now: &'a mut Loads,
+    before: &'a mut Loads,
 }
 
 impl ForceSource for GrainSources<'_> {
     fn accumulate(&mut self, t: f64, grains: &BodyView<'_>, loads: &mut Loads) {
         loads.add_all(self.held);
         self.gravity.accumulate(t, grains, loads);
-        if let Some((law, bubbles, on_bubbles)) = &mut self.bubbles {
-            on_bubbles.clear();
-            law.accumulate_both(bubbles, grains, on_bubbles, loads);
+        if let Some(b) = &mut self.bubbles {
+            std::mem::swap(b.now, b.before);
+            b.now.clear();
+            b.law.accumulate_both(&b.view, grains, b.now, loads);
         }
     }
 }
 
-/// The bubbles' force sources over one sub-step.
+/// The bubbles' force sources over one sub-step: held fluid load, the mean of the last two
+/// bubble–grain evaluations (see [`GrainSources`]), gravity with buoyancy, walls, each other.
 struct BubbleSources<'a> {
     held: &'a Loads,
-    contact: Option<&'a Loads>,
+    contact: Option<(&'a Loads, &'a Loads)>,
     phase_gravity: GravityBuoyancy,
     walls: ebullition_bubble::Walls,
     pairs: ebullition_bubble::BubblePairs,
@@ -85,8 +97,10 @@ struct BubbleSources<'a> {
 impl ForceSource for BubbleSources<'_> {
     fn accumulate(&mut self, t: f64, bubbles: &BodyView<'_>, loads: &mut Loads) {
         loads.add_all(self.held);
-        if let Some(c) = self.contact {
-            loads.add_all(c);
+        if let Some((now, before)) = self.contact {
+            for i in 0..loads.len() {
+                loads.force[i] += 0.5 * (now.force[i] + before.force[i]);
+            }
         }
         self.phase_gravity.accumulate(t, bubbles, loads);
         self.walls.accumulate(t, bubbles, loads);
@@ -294,7 +308,12 @@ impl Simulation {
             self.advance_bodies(step, time_s)?;
         }
         if let Some(fluid) = &mut self.fluid {
-            fluid.check(step.is_multiple_of(FLUID_CHECK_INTERVAL), &self.units, step, time_s)?;
+            fluid.check(
+                step.is_multiple_of(FLUID_CHECK_INTERVAL),
+                &self.units,
+                step,
+                time_s,
+            )?;
         }
         self.step = step;
         self.check_bodies(step)?;
@@ -334,7 +353,12 @@ impl Simulation {
                         let mut src = GrainSources {
                             held: &g.held,
                             gravity: g.gravity,
-                            bubbles: Some((&b.interaction, b.bubbles.view(), &mut b.contact)),
+                            bubbles: Some(BubbleSide {
+                                law: &b.interaction,
+                                view: b.bubbles.view(),
+                                now: &mut b.contact,
+                                before: &mut b.contact_before,
+                            }),
                         };
                         g.dem.step(&mut src)
                     }
@@ -352,7 +376,10 @@ impl Simulation {
             if let Some(b) = &mut self.bubbles {
                 let mut src = BubbleSources {
                     held: &b.held,
-                    contact: self.grains.is_some().then_some(&b.contact),
+                    contact: self
+                        .grains
+                        .is_some()
+                        .then_some((&b.contact, &b.contact_before)),
                     phase_gravity: b.gravity,
                     walls: b.walls,
                     pairs: b.pairs,

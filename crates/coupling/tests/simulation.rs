@@ -212,10 +212,18 @@ fn mach_above_the_limit_names_step_cell_and_cause() {
     }
 }
 
-/// The same three-phase scene on 1 and 2 threads gives bit-identical states.
+/// The same three-phase scene on 1 and 2 threads gives bit-identical states. A grain sits on
+/// top of the driven bubble (bubble–grain contact from the first step) and the packing holds
+/// bonded pairs.
 #[test]
 fn one_and_two_threads_are_bit_identical() {
-    let scene = sand_fast(80.0, 10);
+    let mut scene = sand_fast(80.0, 12);
+    let b = scene.bubble[0].clone();
+    scene.grain = vec![Grain {
+        x: b.x,
+        y: b.y + b.radius + 1.5e-3 - 2e-5,
+        radius: 1.5e-3,
+    }];
     let run = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -223,11 +231,85 @@ fn one_and_two_threads_are_bit_identical() {
             .unwrap()
             .install(|| {
                 let mut sim = Simulation::from_scene(&scene).unwrap();
-                for _ in 0..8 {
+                let mut touched = false;
+                for _ in 0..25 {
                     sim.step().unwrap();
+                    touched |= sim.bubbles().unwrap().contact.force[0] != DVec2::ZERO;
                 }
+                assert!(touched, "the bubble must push the grain");
+                assert!(!sim.intact_bonds().is_empty() || sim.grain_records().len() < 2);
                 sim.state_hash()
             })
     };
     assert_eq!(run(1), run(2));
+}
+
+/// Bubble–grain contact is equal and opposite: with the fluid and gravity off the momentum of
+/// bubble and grain together stays at its start, while the driven-free bubble pushes the
+/// grain away.
+#[test]
+fn bubble_grain_contact_conserves_momentum() {
+    let mut s = empty("contact", 0.02, 0.02);
+    s.environment.gravity = 0.0;
+    s.dem = Some(sand_dem());
+    s.grain = vec![Grain {
+        x: 0.01,
+        y: 0.0125 - 2e-5,
+        radius: 1.5e-3,
+    }];
+    s.bubble = vec![BubbleEntry {
+        drive: DriveKind::InitialVelocity,
+        drive_value: 0.05,
+        ..bubble(0.01, 0.01, 1e-3)
+    }];
+    s.run.dt = Some(1e-5);
+    let mut sim = Simulation::from_scene(&s).unwrap();
+    let momentum = |sim: &Simulation| {
+        let g = sim.grains().unwrap().dem.particles();
+        let b = &sim.bubbles().unwrap().bubbles;
+        g.mass[0] * g.velocity[0] + b.masses()[0] * b.velocities()[0]
+    };
+    let p0 = momentum(&sim);
+    for _ in 0..200 {
+        sim.step().unwrap();
+    }
+    let g = sim.grains().unwrap().dem.particles();
+    assert!(g.velocity[0].y > 0.0, "the grain is pushed up");
+    // The grain integrates with velocity Verlet (its force enters at two half kicks), the
+    // bubble with semi-implicit Euler: per sub-step the two impulses match up to half a
+    // sub-step of the force change, so the total is conserved to that order; the contact is
+    // over long before the end, so what is left is round-off of the sum of ~2000 sub-steps.
+    let p = momentum(&sim);
+    assert!(
+        (p - p0).length() < 1e-9 * p0.length(),
+        "momentum {p:?} vs {p0:?}"
+    );
+}
+
+/// Speed of the full `tube-fast` step (150 × 300, two bubbles with 32 markers each, Roma 3,
+/// 3 passes): `cargo test --release -p ebullition-coupling --test simulation -- --ignored
+/// --nocapture tube_fast_speed`. Prints steps per second and the projected wall time of the
+/// whole preset; asserts only that the steps succeed (timings belong to the report, not to a
+/// pass/fail on a shared machine).
+#[test]
+#[ignore = "timing run; prints steps/s"]
+fn tube_fast_speed() {
+    let scene = tube_fast(1.0);
+    let mut sim = Simulation::from_scene(&scene).unwrap();
+    for _ in 0..10 {
+        sim.step().unwrap();
+    }
+    let steps = 140;
+    let start = std::time::Instant::now();
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let rate = steps as f64 / wall;
+    println!(
+        "tube-fast: {rate:.0} steps/s on {} threads; whole preset ({} steps) ≈ {:.0} s",
+        rayon::current_num_threads(),
+        scene.steps(),
+        scene.steps() as f64 / rate
+    );
 }

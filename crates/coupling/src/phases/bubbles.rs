@@ -32,6 +32,9 @@ pub struct BubblePhase {
     pub interaction: GrainInteraction,
     /// The bubble side of the bubble–grain forces of the current sub-step (N).
     pub contact: Loads,
+    /// The same of the evaluation before (the bubble gets the mean of the two, as velocity
+    /// Verlet gives the grain).
+    pub contact_before: Loads,
     /// The fluid load held over the sub-steps (N, N·m): filtered marker reaction plus
     /// internal-fluid term.
     pub held: Loads,
@@ -146,6 +149,7 @@ impl BubblePhase {
             pairs: BubblePairs::new(&law)?,
             interaction,
             contact: Loads::new(n),
+            contact_before: Loads::new(n),
             held: Loads::new(n),
             marker: Loads::new(n),
             previous: None,
