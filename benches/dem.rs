@@ -5,14 +5,16 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use ebullition_dem::GravityBuoyancy;
 use ebullition_dem::packing::bench_bed;
-use glam::DVec2;
 
 fn dem_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("dem/step");
     group.sample_size(20);
     for n in [1_000usize, 10_000] {
         let mut dem = bench_bed(n, 1, 500).expect("bench bed builds");
-        let mut gravity = GravityBuoyancy::dry(DVec2::new(0.0, -1.0));
+        // The bed's gravity: 1 m/s² downwards, no surrounding fluid.
+        let mut gravity = GravityBuoyancy::default();
+        gravity.gravity.y = -1.0;
+        gravity.fluid_density = 0.0;
         group.throughput(Throughput::Elements(n as u64));
         group.bench_function(format!("{n}"), |b| {
             b.iter(|| dem.step(&mut gravity).expect("bench bed is stable"))
