@@ -2,6 +2,9 @@
 //! (`ebullition_dem::packing::bench_bed`) at 1e3 and 1e4 disks, reported as particle-steps
 //! (throughput elements).
 
+// `criterion_group!` generates a public function that cannot carry a doc comment.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use ebullition_dem::GravityBuoyancy;
 use ebullition_dem::packing::bench_bed;
