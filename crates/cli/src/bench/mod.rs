@@ -5,6 +5,7 @@
 //! threads and counts are integer fields beside it, never part of the name. Figures are medians
 //! of repeated timings, so one slow repetition does not move them.
 
+mod coupled;
 mod dem;
 mod ibm;
 mod lbm;
@@ -24,7 +25,7 @@ pub struct Bench {
 
 /// All benchmarks, in the order they run.
 pub fn registry() -> Vec<Bench> {
-    [lbm::benches(), ibm::benches(), dem::benches()].concat()
+    [lbm::benches(), ibm::benches(), dem::benches(), coupled::benches()].concat()
 }
 
 /// What the figures were measured on: CPU model, logical cores, OS.
