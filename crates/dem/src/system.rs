@@ -1039,7 +1039,7 @@ impl Dem {
             });
     }
 
-    /// First half kick and drift; fills the hot-loop mirror and the predicted velocities.
+    /// First half kick and drift; fills the predicted velocities.
     /// Returns the largest displacement since the last rebuild, or the first non-finite particle.
     fn kick_drift(&mut self, dt: f64) -> Result<f64, usize> {
         let grain = step_grain(self.force.len());
