@@ -1166,6 +1166,8 @@ impl Dem {
     }
 
     /// One step of Δt ([`Dem::dt_s`]) with `sources` evaluated at the new positions every step.
+    /// Sources see the positions at t + Δt and the predicted velocities v* (second-order
+    /// accurate at t + Δt), as the dashpots do.
     ///
     /// Fails only if the state becomes non-finite ([`DemError::Diverged`]).
     pub fn step(&mut self, sources: &mut impl ForceSource) -> Result<(), DemError> {
