@@ -1,29 +1,87 @@
-//! The coupled stepper of ebullition: it composes the lattice Boltzmann fluid (`lbm`) and the
-//! immersed boundary (`ibm`) with the bodies a scene has. This first slice couples rigid disks;
-//! `dem` grains and `bubble` bubbles plug into the same [`BodySet`] seam.
+//! The coupled stepper of ebullition: it composes the lattice Boltzmann fluid (`lbm`), the
+//! immersed boundary (`ibm`), the grains (`dem`) and the bubbles (`bubble`) into one model.
+//! [`Simulation::from_scene`] builds exactly the phases a [`scene::Scene`] enables (fluid only,
+//! fluid with bodies, grains only, bubbles only, all three), and [`Simulation::step`] advances
+//! them by one fluid step in the order of DESIGN.md. [`ImmersedStep`] with [`RigidDisks`] is the
+//! fluid–rigid-disk coupling the validation cases use.
 //!
 //! # Units
 //!
-//! Lattice units (h = 1, Δt = 1, ρ_f ≈ 1) inside a step; the validation set-ups in
-//! [`scenarios`] convert their physical parameters once, at the top.
+//! Lattice units (h = 1, Δt = 1, ρ_f = 1) in the fluid and the immersed boundary; SI (per disk
+//! of thickness b) in the grains, the bubbles and every read-out. The conversion happens in one
+//! module, [`units`] (forces: F_SI = F_lattice ρ_f h³ b/Δt²).
 //!
 //! # One step
 //!
-//! [`ImmersedStep::step`]: (1) moments ρ, u* = (Σ f c + G/2)/ρ; (2) IBM passes (or the implicit
-//! correction) write 2ρ Σ δu into the lattice's force field and give each body its reaction; the
-//! internal-fluid term comes from the corrected u; (3) the fused collide-and-stream with
-//! F = G + f_IBM; (4) the bodies advance ([`BodySet::advance`]).
+//! [`Simulation::step`]: (1) moments ρ, u*; (2) IBM for every body (grains at κR, bubbles at R
+//! with Ṙ n̂), reaction plus internal-fluid term; (3) fused collide-and-stream with the force
+//! field; (4) grains and bubbles sub-cycled together below the contacts' critical step, fluid
+//! loads held, contacts every sub-step, virtual mass for light bodies; (5) bubble growth;
+//! (6) divergence check ([`SimulationError::Diverged`] names step, time, place and cause).
 //!
 //! # Modules
 //!
+//! - [`simulation`]: [`Simulation`], the three-phase model.
+//! - [`phases`]: the fluid ([`phases::FluidPhase`]), grain ([`phases::GrainPhase`]) and bubble
+//!   ([`phases::BubblePhase`]) phases, each built only when the scene has it.
+//! - [`units`]: [`SceneUnits`], lattice ↔ SI.
+//! - [`readout`]: SI read-outs ([`BubbleRecord`], [`GrainRecord`], [`BreakageRecord`],
+//!   [`FluidFields`]) and [`Simulation::state_hash`].
+//! - [`divergence`]: [`SimulationError`], [`Place`].
 //! - [`adapter`]: lbm fields → ibm views.
-//! - [`stepper`]: [`ImmersedStep`], the coupled step.
+//! - [`stepper`]: [`ImmersedStep`], the fluid–rigid-disk step.
 //! - [`bodies`]: the [`BodySet`] seam, [`RigidDisks`] with the virtual mass.
 //! - [`scene`]: the scene description (SI units, serde), as read by the CLI from TOML.
 //! - [`scenarios`]: the fluid-coupled validation set-ups (moving cylinder, Schäfer–Turek 2D-1,
 //!   settling disk, light bodies).
 //!
-//! # Example
+//! # Three phases
+//!
+//! A 4 × 4 mm water box with a driven bubble under a grain:
+//!
+//! ```
+//! use ebullition_coupling::scene::*;
+//! use ebullition_coupling::Simulation;
+//!
+//! let mut scene = Scene {
+//!     name: "three-phase".into(),
+//!     description: String::new(),
+//!     domain: Domain { width: 0.004, height: 0.004, thickness: 1.0, x_edges: EdgePair::Wall, y_edges: EdgePair::Wall },
+//!     fluid: Fluid::default(),
+//!     environment: Environment::default(),
+//!     lattice: Some(LatticeSection {
+//!         spacing: 1e-4, dt: 1e-4 * 1e-4 * 0.01 / 1e-6, tau: 0.53, collision: Operator::Trt,
+//!         trt_magic: 0.1875, tau_minus_max: 10.0, mrt_bulk_rate: 1.0,
+//!         gravity_in_fluid: false, mach_limit: 0.3,
+//!     }),
+//!     ibm: Ibm::default(),
+//!     dem: Some(Dem {
+//!         density: 2650.0, normal_stiffness: 5e7, tangential_stiffness: 2e5, friction: 0.5,
+//!         restitution: 0.5, global_damping: 0.0, safety_factor: 0.1, substepping: true,
+//!     }),
+//!     grain: vec![Grain { x: 0.002, y: 0.0027, radius: 5e-4 }],
+//!     packing: None,
+//!     bonds: None,
+//!     capillary: Capillary::default(),
+//!     bubble: vec![BubbleEntry {
+//!         x: 0.002, y: 0.0015, radius: 5e-4, density: 100.0,
+//!         drive: DriveKind::VerticalVelocity, drive_value: 0.01,
+//!     }],
+//!     run: Run { end_time: 1e-2, output_interval: 10, snapshot_times: vec![], dt: None },
+//! };
+//! let mut sim = Simulation::from_scene(&scene)?;
+//! assert!(sim.substeps() > 1); // the contacts are stiffer than the fluid step allows
+//! for _ in 0..20 {
+//!     sim.step()?;
+//! }
+//! let bubble = sim.bubble_records()[0];
+//! assert!((bubble.vy - 0.01).abs() < 1e-12); // the drive holds the vertical velocity
+//! assert!(bubble.fy_hydro < 0.0); // the fluid resists
+//! assert!(sim.fluid_fields().unwrap().speed().iter().any(|&u| u > 0.0));
+//! # Ok::<(), ebullition_coupling::SimulationError>(())
+//! ```
+//!
+//! # Rigid disks
 //!
 //! A cylinder dragged through a periodic box: the implicit correction keeps the slip tiny.
 //!

@@ -312,4 +312,23 @@ fn tube_fast_speed() {
         scene.steps(),
         scene.steps() as f64 / rate
     );
+    // The parts: the fused collide-and-stream alone, and the full moments pass the IBM needs
+    // (lbm offers moments only for the whole lattice).
+    let mut fluid = sim.fluid().unwrap().clone();
+    let start = std::time::Instant::now();
+    for _ in 0..steps {
+        fluid.lattice.step();
+    }
+    let stream = start.elapsed().as_secs_f64() / steps as f64;
+    let start = std::time::Instant::now();
+    for _ in 0..steps {
+        fluid.buffers.read_moments(&fluid.lattice);
+    }
+    let moments = start.elapsed().as_secs_f64() / steps as f64;
+    println!(
+        "per step: coupled {:.3} ms, collide-and-stream {:.3} ms, moments pass {:.3} ms",
+        1e3 / rate,
+        1e3 * stream,
+        1e3 * moments
+    );
 }
