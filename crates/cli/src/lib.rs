@@ -7,6 +7,7 @@
 //!   particle steps per second.
 //! - [`scene`]: scene files (TOML, SI units), the built-in presets, and `check`'s verdicts
 //!   (`ebullition scenes`, `ebullition scenes show NAME`, `ebullition check SCENE [--json]`).
+//! - [`run`]: `ebullition run SCENE`: steps a scene with progress and writes its outputs.
 //! - [`output`]: the files `ebullition run` writes (CSV series, PNG snapshots and plots, VTK),
 //!   as pure writers over plain data.
 //!
@@ -23,6 +24,7 @@
 pub mod bench;
 pub mod commands;
 pub mod output;
+pub mod run;
 pub mod scene;
 pub mod validate;
 
@@ -74,6 +76,26 @@ pub enum Command {
         #[command(subcommand)]
         action: Option<ScenesAction>,
     },
+    /// Run a scene: progress on stderr, CSV series, PNG snapshots and plots, ParaView files.
+    Run {
+        /// A preset name (`ebullition scenes`) or the path of a scene file.
+        scene: String,
+        /// Output folder (default: a new folder named after the scene).
+        #[arg(long, value_name = "DIR")]
+        out: Option<std::path::PathBuf>,
+        /// Stop at this absolute simulated time (s).
+        #[arg(long, value_name = "SECONDS")]
+        until: Option<f64>,
+        /// Stop after this many steps.
+        #[arg(long, value_name = "N")]
+        steps: Option<u64>,
+        /// Worker threads (default: all cores).
+        #[arg(long, value_name = "N")]
+        threads: Option<usize>,
+        /// Run even if `check` reports errors.
+        #[arg(long)]
+        force: bool,
+    },
     /// Derived lattice quantities and verdicts on a scene, before any cost is paid.
     Check {
         /// A preset name or the path of a scene file.
@@ -108,6 +130,21 @@ pub fn run(cli: Cli) -> i32 {
             action: Some(ScenesAction::Show { name }),
         } => commands::scenes_show(&name),
         Command::Check { scene, json } => commands::check(&scene, json),
+        Command::Run {
+            scene,
+            out,
+            until,
+            steps,
+            threads,
+            force,
+        } => run::command(&run::RunOptions {
+            scene,
+            out,
+            until,
+            steps,
+            threads,
+            force,
+        }),
     }
 }
 

@@ -1,0 +1,480 @@
+//! `ebullition run SCENE`: steps a scene and writes what a researcher looks at.
+//!
+//! Into the output folder (`--out DIR`, default a new folder named after the scene) it writes
+//! `scene.toml` (the scene as run), `bubbles.csv`, `bonds_broken.csv` (where bonds exist), a PNG
+//! snapshot and ParaView frames at each of the scene's snapshot times, and at the end the bubble
+//! plots (position, velocity, radius, hydrodynamic force against time). The CSV rows depend
+//! only on the state, so two runs of the same scene give byte-identical files whatever the
+//! thread count.
+//!
+//! Exit codes: 0 done; 1 the scene has error findings (without `--force`) or the run
+//! diverged (the message names the step, the time, the place and the likely cause); 2 the scene
+//! or the output folder cannot be used; 130 interrupted by Ctrl-C (outputs up to the last
+//! finished step are kept).
+
+use crate::commands;
+use crate::output::csv::{BondMode, BrokenBondRow, BubbleRow, CsvWriter};
+use crate::output::vtk::{self, FluidFrame, PvdSeries};
+use crate::output::{self, Bond, Bubble, Grain, Region, frame_file_name, snapshot};
+use crate::scene::{self, Scene, check};
+use ebullition_coupling::Half;
+use ebullition_coupling::{Simulation, SimulationError};
+use ebullition_dem::BreakMode;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// What `run` was asked to do.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// A preset name or a scene file.
+    pub scene: String,
+    /// Output folder; `None`: a new folder named after the scene.
+    pub out: Option<PathBuf>,
+    /// Stop at this absolute simulated time (s).
+    pub until: Option<f64>,
+    /// Stop after this many steps.
+    pub steps: Option<u64>,
+    /// Threads; `None`: all cores.
+    pub threads: Option<usize>,
+    /// Run a scene with error findings anyway.
+    pub force: bool,
+}
+
+/// The `run` command; returns the exit code.
+pub fn command(opts: &RunOptions) -> i32 {
+    let scene = match scene::load(&opts.scene) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    let (throughput, source) = commands::throughput();
+    let report = check::check(&scene, throughput, &source);
+    for f in &report.findings {
+        if f.severity != check::Severity::Info {
+            eprintln!("{:?} [{}] {}", f.severity, f.code, f.message);
+        }
+    }
+    if report.has_errors() && !opts.force {
+        eprintln!(
+            "error: `check {}` has error findings (above); fix the scene, or run it anyway with --force",
+            opts.scene
+        );
+        return 1;
+    }
+    let threads = opts
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: cannot start {threads} threads: {e}");
+            return 2;
+        }
+    };
+    let out = match prepare_folder(opts.out.as_deref(), &scene) {
+        Ok(dir) => dir,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    let interrupted = Arc::new(AtomicBool::new(false));
+    {
+        let flag = Arc::clone(&interrupted);
+        // A second handler cannot be installed in the same process (tests call `command` more
+        // than once); the first one keeps serving the flag it was given.
+        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    }
+    pool.install(|| run_scene(&scene, opts, &out, &interrupted))
+}
+
+/// Creates the output folder (the given one, or `NAME`, `NAME-2`, … in the working directory)
+/// and writes the scene into it, which also proves it writable.
+fn prepare_folder(out: Option<&Path>, scene: &Scene) -> Result<PathBuf, String> {
+    let dir = match out {
+        Some(d) => d.to_path_buf(),
+        None => (1..)
+            .map(|k| {
+                if k == 1 {
+                    PathBuf::from(&scene.name)
+                } else {
+                    PathBuf::from(format!("{}-{k}", scene.name))
+                }
+            })
+            .find(|p| !p.exists())
+            .expect("an unused folder name exists"),
+    };
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| format!("cannot create the output folder {}: {e}", dir.display()))?;
+    output::write_atomically(&dir.join("scene.toml"), scene::to_toml(scene).as_bytes())
+        .map_err(|e| format!("cannot write into the output folder {}: {e}", dir.display()))?;
+    Ok(dir)
+}
+
+/// The open outputs of one run.
+struct Outputs {
+    dir: PathBuf,
+    /// The domain's width and height (m).
+    domain: (f64, f64),
+    bubbles: Option<CsvWriter<BubbleRow>>,
+    bonds: Option<CsvWriter<BrokenBondRow>>,
+    breakages_written: usize,
+    series: Vec<(&'static str, PvdSeries)>,
+    rows: Vec<BubbleRow>,
+}
+
+fn run_scene(scene: &Scene, opts: &RunOptions, dir: &Path, interrupted: &AtomicBool) -> i32 {
+    let built = Instant::now();
+    let mut sim = match Simulation::from_scene(scene) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return if matches!(e, SimulationError::Scene { .. }) {
+                2
+            } else {
+                1
+            };
+        }
+    };
+    eprintln!(
+        "{}: built in {:.1} s; writing to {}",
+        scene.name,
+        built.elapsed().as_secs_f64(),
+        dir.display()
+    );
+    let mut out = match Outputs::open(dir, &sim, scene) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    let dt = sim.dt_s();
+    let start = sim.step_count();
+    let mut end = scene.steps();
+    if let Some(n) = opts.steps {
+        end = end.min(start + n);
+    }
+    if let Some(t) = opts.until {
+        end = end.min((t / dt).round() as u64);
+    }
+    let snapshot_steps: Vec<u64> = scene
+        .run
+        .snapshot_times
+        .iter()
+        .map(|t| (t / dt).round() as u64)
+        .collect();
+    let cells = sim.fluid().map_or(0, |f| f.lattice.nx() * f.lattice.ny()) as f64;
+
+    let result = (|| -> Result<(), String> {
+        out.record(&sim, snapshot_steps.contains(&start), true)?;
+        let progress = Progress::new(start, end);
+        let t0 = Instant::now();
+        while sim.step_count() < end {
+            if interrupted.load(Ordering::SeqCst) {
+                return Err("interrupted".into());
+            }
+            sim.step().map_err(|e| e.to_string())?;
+            let step = sim.step_count();
+            let due = step % scene.run.output_interval == 0 || step == end;
+            out.record(&sim, snapshot_steps.contains(&step), due)?;
+            progress.update(step, sim.time_s());
+        }
+        progress.finish();
+        let wall = t0.elapsed().as_secs_f64();
+        let steps = sim.step_count() - start;
+        eprintln!(
+            "done: {steps} steps to t = {:.6} s in {wall:.1} s wall ({:.1} steps/s, {:.1} M cell updates/s)",
+            sim.time_s(),
+            steps as f64 / wall.max(1e-9),
+            cells * steps as f64 / wall.max(1e-9) / 1e6
+        );
+        Ok(())
+    })();
+    let plots = out.finish();
+    match (result, plots) {
+        (Ok(()), Ok(())) => 0,
+        (Err(e), _) if e == "interrupted" => {
+            eprintln!(
+                "interrupted at step {} (t = {:.6} s); outputs up to that step are in {}",
+                sim.step_count(),
+                sim.time_s(),
+                dir.display()
+            );
+            130
+        }
+        (Err(e), _) => {
+            eprintln!("error: {e}");
+            eprintln!("outputs up to the last good step are in {}", dir.display());
+            1
+        }
+        (Ok(()), Err(e)) => {
+            eprintln!("error: {e}");
+            2
+        }
+    }
+}
+
+impl Outputs {
+    fn open(dir: &Path, sim: &Simulation, scene: &Scene) -> Result<Self, String> {
+        let e = |e: output::OutputError| e.to_string();
+        let bubbles = match sim.bubbles() {
+            Some(_) => Some(CsvWriter::create(&dir.join("bubbles.csv")).map_err(e)?),
+            None => None,
+        };
+        let has_bonds = sim.grains().is_some_and(|g| !g.dem.bonds().is_empty());
+        let bonds = match has_bonds {
+            true => Some(CsvWriter::create(&dir.join("bonds_broken.csv")).map_err(e)?),
+            false => None,
+        };
+        let mut series = Vec::new();
+        if sim.fluid().is_some() {
+            series.push(("fluid", PvdSeries::new(&dir.join("fluid.pvd"))));
+        }
+        if sim.grains().is_some() {
+            series.push(("grains", PvdSeries::new(&dir.join("grains.pvd"))));
+        }
+        if has_bonds {
+            series.push(("bonds", PvdSeries::new(&dir.join("bonds.pvd"))));
+        }
+        if sim.bubbles().is_some() {
+            series.push(("bubbles", PvdSeries::new(&dir.join("bubbles.pvd"))));
+        }
+        Ok(Outputs {
+            dir: dir.to_path_buf(),
+            domain: (scene.domain.width, scene.domain.height),
+            bubbles,
+            bonds,
+            breakages_written: 0,
+            series,
+            rows: Vec::new(),
+        })
+    }
+
+    /// Writes what is due after a step: bubble rows (`rows_due`), new bond breakages (always),
+    /// and a snapshot with its ParaView frames (`snapshot_due`).
+    fn record(
+        &mut self,
+        sim: &Simulation,
+        snapshot_due: bool,
+        rows_due: bool,
+    ) -> Result<(), String> {
+        let e = |e: output::OutputError| e.to_string();
+        let (t, step) = (sim.time_s(), sim.step_count());
+        if rows_due && let Some(w) = &mut self.bubbles {
+            let rows: Vec<BubbleRow> = sim
+                .bubble_records()
+                .iter()
+                .map(|b| BubbleRow {
+                    t,
+                    step,
+                    id: b.id as u64,
+                    x: b.x,
+                    y: b.y,
+                    vx: b.vx,
+                    vy: b.vy,
+                    radius: b.radius,
+                    fx_hydro: b.fx_hydro,
+                    fy_hydro: b.fy_hydro,
+                })
+                .collect();
+            w.write_rows(&rows).map_err(e)?;
+            self.rows.extend(rows);
+        }
+        if let Some(w) = &mut self.bonds {
+            let all = sim.breakages();
+            let new: Vec<BrokenBondRow> = all[self.breakages_written..]
+                .iter()
+                .map(|b| BrokenBondRow {
+                    t: b.time_s,
+                    step: b.step,
+                    i: b.i as u64,
+                    j: b.j as u64,
+                    x: b.x,
+                    y: b.y,
+                    mode: match b.mode {
+                        BreakMode::Tension => BondMode::Tension,
+                        BreakMode::Shear => BondMode::Shear,
+                    },
+                })
+                .collect();
+            w.write_rows(&new).map_err(e)?;
+            self.breakages_written = all.len();
+        }
+        if snapshot_due {
+            self.snapshot(sim).map_err(e)?;
+        }
+        Ok(())
+    }
+
+    fn snapshot(&mut self, sim: &Simulation) -> Result<(), output::OutputError> {
+        let (t, step) = (sim.time_s(), sim.step_count());
+        let grains: Vec<Grain> = sim
+            .grain_records()
+            .iter()
+            .map(|g| Grain {
+                x: g.x,
+                y: g.y,
+                radius: g.radius,
+                region: match g.region {
+                    Half::Lower => Region::Lower,
+                    Half::Upper => Region::Upper,
+                },
+            })
+            .collect();
+        let bonds: Vec<Bond> = sim
+            .intact_bonds()
+            .iter()
+            .map(|&(i, j)| Bond {
+                a: [grains[i].x, grains[i].y],
+                b: [grains[j].x, grains[j].y],
+            })
+            .collect();
+        let bubbles: Vec<Bubble> = sim
+            .bubble_records()
+            .iter()
+            .map(|b| Bubble {
+                id: b.id as u64,
+                x: b.x,
+                y: b.y,
+                radius: b.radius,
+            })
+            .collect();
+        let fluid = sim.fluid_fields();
+        let speed = fluid.as_ref().map(|f| f.speed());
+        let (nx, ny, h) = match &fluid {
+            Some(f) => (f.nx, f.ny, f.spacing),
+            None => domain_raster(self.domain),
+        };
+        let snap = snapshot::Snapshot {
+            nx,
+            ny,
+            h,
+            speed: speed.as_deref(),
+            grains: &grains,
+            bonds: &bonds,
+            bubbles: &bubbles,
+            t,
+        };
+        snapshot::write_snapshot(
+            &self.dir.join(frame_file_name("snapshot", step, "png")),
+            &snap,
+        )?;
+        for (name, series) in &mut self.series {
+            let file = match *name {
+                "fluid" => frame_file_name("fluid", step, "vti"),
+                other => frame_file_name(other, step, "vtp"),
+            };
+            let path = self.dir.join(&file);
+            match *name {
+                "fluid" => {
+                    let f = fluid
+                        .as_ref()
+                        .expect("a fluid series exists only with a fluid");
+                    vtk::write_fluid_vti(
+                        &path,
+                        &FluidFrame {
+                            nx: f.nx,
+                            ny: f.ny,
+                            h: f.spacing,
+                            ux: &f.ux,
+                            uy: &f.uy,
+                            density: &f.density,
+                            pressure: None,
+                        },
+                    )?
+                }
+                "grains" => vtk::write_grains_vtp(&path, &grains)?,
+                "bonds" => vtk::write_bonds_vtp(&path, &bonds)?,
+                _ => vtk::write_bubbles_vtp(&path, &bubbles)?,
+            }
+            series.add(t, &file)?;
+        }
+        Ok(())
+    }
+
+    /// Writes the plots of the bubble series (when there are bubbles).
+    fn finish(&self) -> Result<(), String> {
+        if self.bubbles.is_none() || self.rows.is_empty() {
+            return Ok(());
+        }
+        output::plot::write_bubble_plots(&self.dir, &self.rows)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    }
+}
+
+/// A raster for snapshots of a scene without a lattice: the domain at 500 px on its long side.
+fn domain_raster((w, h): (f64, f64)) -> (usize, usize, f64) {
+    let cell = w.max(h) / 500.0;
+    (
+        (w / cell).round() as usize,
+        (h / cell).round() as usize,
+        cell,
+    )
+}
+
+/// Progress on stderr: a bar with ETA on a terminal, plain lines every 10 s otherwise.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    start: u64,
+    end: u64,
+    t0: Instant,
+    last_line: std::cell::Cell<Instant>,
+}
+
+impl Progress {
+    fn new(start: u64, end: u64) -> Self {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let bar = indicatif::ProgressBar::new(end.saturating_sub(start));
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} steps  {msg}  elapsed {elapsed}  ETA {eta}",
+                )
+                .expect("a valid template"),
+            );
+            bar
+        });
+        Progress {
+            bar,
+            start,
+            end,
+            t0: Instant::now(),
+            last_line: std::cell::Cell::new(Instant::now()),
+        }
+    }
+
+    fn update(&self, step: u64, t: f64) {
+        if let Some(bar) = &self.bar {
+            bar.set_position(step - self.start);
+            if step % 64 == 0 {
+                bar.set_message(format!("t = {t:.4} s"));
+            }
+        } else if self.last_line.get().elapsed() >= Duration::from_secs(10) || step == self.end {
+            self.last_line.set(Instant::now());
+            let done = (step - self.start) as f64 / (self.end - self.start).max(1) as f64;
+            let elapsed = self.t0.elapsed().as_secs_f64();
+            let eta = if done > 0.0 {
+                elapsed * (1.0 - done) / done
+            } else {
+                f64::NAN
+            };
+            eprintln!(
+                "step {step}/{} ({:.1} %), t = {t:.4} s, elapsed {elapsed:.0} s, ETA {eta:.0} s",
+                self.end,
+                100.0 * done
+            );
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish();
+        }
+    }
+}
