@@ -181,7 +181,7 @@ fn run_scene(scene: &Scene, opts: &RunOptions, dir: &Path, interrupted: &AtomicB
             }
             sim.step().map_err(|e| e.to_string())?;
             let step = sim.step_count();
-            let due = step % scene.run.output_interval == 0 || step == end;
+            let due = step.is_multiple_of(scene.run.output_interval) || step == end;
             out.record(&sim, snapshot_steps.contains(&step), due)?;
             progress.update(step, sim.time_s());
         }
@@ -452,7 +452,7 @@ impl Progress {
     fn update(&self, step: u64, t: f64) {
         if let Some(bar) = &self.bar {
             bar.set_position(step - self.start);
-            if step % 64 == 0 {
+            if step.is_multiple_of(64) {
                 bar.set_message(format!("t = {t:.4} s"));
             }
         } else if self.last_line.get().elapsed() >= Duration::from_secs(10) || step == self.end {
