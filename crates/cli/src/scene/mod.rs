@@ -236,3 +236,117 @@ end_time = 0.1
         assert_eq!(error_of(&text).key, "run.dt");
     }
 }
+
+#[cfg(test)]
+mod round_trip {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn edge() -> impl Strategy<Value = EdgePair> {
+        prop_oneof![Just(EdgePair::Wall), Just(EdgePair::Periodic)]
+    }
+
+    fn operator() -> impl Strategy<Value = Operator> {
+        prop_oneof![
+            Just(Operator::Bgk),
+            Just(Operator::Trt),
+            Just(Operator::Mrt)
+        ]
+    }
+
+    fn kernel() -> impl Strategy<Value = KernelChoice> {
+        prop_oneof![
+            Just(KernelChoice::Peskin4),
+            Just(KernelChoice::Roma3),
+            Just(KernelChoice::Hat2)
+        ]
+    }
+
+    fn drive() -> impl Strategy<Value = DriveKind> {
+        prop_oneof![
+            Just(DriveKind::None),
+            Just(DriveKind::InitialVelocity),
+            Just(DriveKind::VerticalVelocity),
+            Just(DriveKind::Acceleration)
+        ]
+    }
+
+    prop_compose! {
+        fn lattice()(spacing in 1e-5f64..1e-3, dt in 1e-7f64..1e-3, tau in 0.50001f64..2.0,
+                     collision in operator(), trt_magic in 0.01f64..1.0,
+                     tau_minus_max in 0.6f64..100.0, mrt_bulk_rate in 0.1f64..1.9,
+                     gravity_in_fluid in any::<bool>(), mach_limit in 0.01f64..1.0) -> LatticeSection {
+            LatticeSection { spacing, dt, tau, collision, trt_magic, tau_minus_max, mrt_bulk_rate,
+                             gravity_in_fluid, mach_limit }
+        }
+    }
+
+    prop_compose! {
+        fn bubble()(x in 0.0f64..1.0, y in 0.0f64..1.0, radius in 1e-5f64..1e-2,
+                    density in 0.1f64..500.0, drive in drive(), drive_value in -1.0f64..1.0) -> BubbleEntry {
+            BubbleEntry { x, y, radius, density, drive, drive_value }
+        }
+    }
+
+    prop_compose! {
+        fn ibm()(kernel in kernel(), cg in any::<bool>(), passes in 1u32..10,
+                 tolerance in 1e-9f64..1e-2, markers in proptest::option::of(3u32..100),
+                 marker_spacing in 0.2f64..3.0, hydraulic_radius_factor in 0.1f64..=1.0,
+                 virtual_mass in 0.0f64..2.0) -> Ibm {
+            Ibm { kernel, method: if cg { IbmMethod::Cg } else { IbmMethod::Passes }, passes,
+                  tolerance, markers, marker_spacing, hydraulic_radius_factor, virtual_mass }
+        }
+    }
+
+    prop_compose! {
+        fn scene()(cells_x in 2u32..400, cells_y in 2u32..400, lattice in proptest::option::of(lattice()),
+                   x_edges in edge(), y_edges in edge(), thickness in 1e-3f64..2.0,
+                   ibm in ibm(), bubbles in proptest::collection::vec(bubble(), 0..4),
+                   grains in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0, 1e-5f64..1e-2), 0..4),
+                   packing in proptest::option::of((any::<u64>(), 1u32..1000, 1e-5f64..1e-3, 0.0f64..0.5)),
+                   end_time in 1e-3f64..10.0, output_interval in 1u64..10_000,
+                   snapshot_times in proptest::collection::vec(0.0f64..10.0, 0..5),
+                   bonds in any::<bool>(), softening in proptest::option::of(1e3f64..1e8)) -> Scene {
+            let spacing = lattice.as_ref().map_or(1e-4, |l| l.spacing);
+            let has_grains = !grains.is_empty() || packing.is_some();
+            Scene {
+                name: "random".into(),
+                description: "a random scene".into(),
+                domain: Domain { width: f64::from(cells_x) * spacing, height: f64::from(cells_y) * spacing,
+                                 thickness, x_edges, y_edges },
+                fluid: Fluid::default(),
+                environment: Environment::default(),
+                run: Run { end_time, output_interval, snapshot_times,
+                           dt: lattice.is_none().then_some(1e-4) },
+                lattice,
+                ibm,
+                dem: has_grains.then(|| Dem { density: 2650.0, normal_stiffness: 5e7,
+                    tangential_stiffness: 2e5, friction: 0.5, restitution: 0.5, global_damping: 0.0,
+                    safety_factor: 0.1, substepping: true }),
+                grain: grains.into_iter().map(|(x, y, radius)| Grain { x, y, radius }).collect(),
+                packing: packing.map(|(seed, count, radius_min, extra)| Packing { seed, count, radius_min,
+                    radius_max: radius_min * (1.0 + extra), region: None, gap: 0.01 }),
+                bonds: bonds.then(|| Bonds { gap_tolerance: 0.02, tensile_strength: 5.0, shear_strength: 2.5,
+                    normal_stiffness: 5e6, tangential_stiffness: 1e5,
+                    law: if softening.is_some() { BondLaw::Softening } else { BondLaw::Brittle },
+                    softening_stiffness: softening }),
+                capillary: Capillary::default(),
+                bubble: bubbles,
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        /// Issue 6: a scene survives a round trip (write TOML, read it back) unchanged.
+        #[test]
+        fn a_scene_survives_a_toml_round_trip(scene in scene()) {
+            prop_assume!(scene.validate().is_ok());
+            let text = to_toml(&scene);
+            let again = parse(&text, "random.toml").map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
+            prop_assert_eq!(&scene, &again);
+            // No inline tables: every table is a `[section]` or `[[array]]` header.
+            prop_assert!(!text.contains("= {"), "{}", text);
+        }
+    }
+}
