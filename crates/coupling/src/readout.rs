@@ -265,6 +265,7 @@ impl Simulation {
                 h.vec(b.position);
             }
             hash_loads(&mut h, &g.held);
+            hash_loads(&mut h, &g.virtual_load);
             if let Some((m, i)) = &g.previous {
                 hash_loads(&mut h, m);
                 hash_loads(&mut h, i);

@@ -35,6 +35,11 @@ use ebullition_dem::{BodyView, DemError, ForceSource, GravityBuoyancy, Loads};
 use ebullition_ibm::BodyKinematics;
 use glam::DVec2;
 
+/// How the grains' virtual mass extrapolates their acceleration: constant (a_ex = aⁿ), not
+/// linear, because contacts make a grain's acceleration jump and 2aⁿ − aⁿ⁻¹ doubles the jump
+/// (docs/coupling.md, "Virtual mass").
+const GRAIN_EXTRAPOLATION: ebullition_ibm::Extrapolation = ebullition_ibm::Extrapolation::Constant;
+
 /// The three-phase model of one scene (see the module docs).
 #[derive(Clone, Debug)]
 pub struct Simulation {
@@ -59,6 +64,7 @@ pub struct Simulation {
 /// exactly that too, so the pair's impulses are equal and opposite sub-step by sub-step.
 struct GrainSources<'a> {
     held: &'a Loads,
+    virtual_load: Option<&'a Loads>,
     gravity: GravityBuoyancy,
     bubbles: Option<BubbleSide<'a>>,
 }
@@ -75,6 +81,9 @@ struct BubbleSide<'a> {
 impl ForceSource for GrainSources<'_> {
     fn accumulate(&mut self, t: f64, grains: &BodyView<'_>, loads: &mut Loads) {
         loads.add_all(self.held);
+        if let Some(v) = self.virtual_load {
+            loads.add_all(v);
+        }
         self.gravity.accumulate(t, grains, loads);
         if let Some(b) = &mut self.bubbles {
             std::mem::swap(b.now, b.before);
@@ -352,6 +361,7 @@ impl Simulation {
                     Some(b) => {
                         let mut src = GrainSources {
                             held: &g.held,
+                            virtual_load: g.virtual_mass.then_some(&g.virtual_load),
                             gravity: g.gravity,
                             bubbles: Some(BubbleSide {
                                 law: &b.interaction,
@@ -365,6 +375,7 @@ impl Simulation {
                     None => {
                         let mut src = GrainSources {
                             held: &g.held,
+                            virtual_load: g.virtual_mass.then_some(&g.virtual_load),
                             gravity: g.gravity,
                             bubbles: None,
                         };
@@ -392,28 +403,18 @@ impl Simulation {
             let n_now = g.dem.breakages().len();
             g.breakage_steps
                 .extend(std::iter::repeat_n(step, n_now - n_before));
-            if g.light {
-                let rho_f = self.units.rho_si;
-                let b = self.units.thickness_si;
+            if g.virtual_mass {
+                // The extrapolated force is held over the next fluid step like the fluid load
+                // (the added mass itself sits in the particles since the build).
                 let p = g.dem.particles();
-                let mut extra = Vec::with_capacity(p.len());
                 for (i, (u0, w0)) in g.start_velocity.iter().enumerate() {
                     let a = (p.velocity[i] - *u0) / dt_f;
                     let alpha = (p.angular_velocity[i] - w0) / dt_f;
                     g.history[i].record(a, alpha);
-                    let r = p.radius[i];
-                    let v = std::f64::consts::PI * r * r * b;
-                    let c_v = p.added_mass[i] / (rho_f * v);
-                    let vm = ebullition_ibm::VirtualMass {
-                        coefficient: c_v,
-                        extrapolation: ebullition_ibm::Extrapolation::Linear,
-                    };
-                    extra.push(vm.explicit_load(&g.history[i], rho_f, v, r));
-                }
-                let p = g.dem.particles_mut();
-                for (i, (f, t)) in extra.into_iter().enumerate() {
-                    p.extra_force[i] = f;
-                    p.extra_torque[i] = t;
+                    let (a_ex, alpha_ex) = g.history[i].extrapolated(GRAIN_EXTRAPOLATION);
+                    let (f, t) = (p.added_mass[i] * a_ex, p.added_inertia[i] * alpha_ex);
+                    g.virtual_load.force[i] = f;
+                    g.virtual_load.torque[i] = t;
                 }
             }
         }

@@ -75,8 +75,8 @@ fn closed_box_with_a_neutral_grain_stays_at_rest() {
     }];
     let mut sim = Simulation::from_scene(&s).unwrap();
     assert!(
-        sim.grains().unwrap().light,
-        "ρ_s/ρ_f = 1 gets the virtual mass"
+        sim.grains().unwrap().virtual_mass,
+        "immersed grains carry the virtual mass"
     );
     for _ in 0..100 {
         sim.step().unwrap();
@@ -213,15 +213,17 @@ fn mach_above_the_limit_names_step_cell_and_cause() {
 }
 
 /// The same three-phase scene on 1 and 2 threads gives bit-identical states. A grain sits on
-/// top of the driven bubble (bubble–grain contact from the first step) and the packing holds
-/// bonded pairs.
+/// top of the bubble, 20 µm away, and the bubble is driven up at 0.05 m/s (contact after ten
+/// steps),
+/// and the packing holds bonded pairs.
 #[test]
 fn one_and_two_threads_are_bit_identical() {
     let mut scene = sand_fast(80.0, 12);
+    scene.bubble[0].drive_value = 0.05;
     let b = scene.bubble[0].clone();
     scene.grain = vec![Grain {
         x: b.x,
-        y: b.y + b.radius + 1.5e-3 - 2e-5,
+        y: b.y + b.radius + 1.5e-3 + 2e-5,
         radius: 1.5e-3,
     }];
     let run = |threads: usize| {
@@ -232,7 +234,7 @@ fn one_and_two_threads_are_bit_identical() {
             .install(|| {
                 let mut sim = Simulation::from_scene(&scene).unwrap();
                 let mut touched = false;
-                for _ in 0..25 {
+                for _ in 0..40 {
                     sim.step().unwrap();
                     touched |= sim.bubbles().unwrap().contact.force[0] != DVec2::ZERO;
                 }

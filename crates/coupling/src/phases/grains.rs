@@ -12,8 +12,8 @@ use ebullition_dem::{
 use ebullition_ibm::AccelerationHistory;
 use glam::DVec2;
 
-/// Bodies lighter than this many times the fluid get the virtual mass (PHYSICS.md §2: explicit
-/// coupling fails below about 1.2).
+/// Bodies lighter than this many times the fluid are "light" (PHYSICS.md §2: explicit coupling
+/// fails below about 1.2); the divergence check names the virtual mass for them.
 pub const LIGHT_BODY_RATIO: f64 = 1.2;
 
 /// The grains and their coupling state (SI units).
@@ -31,8 +31,12 @@ pub struct GrainPhase {
     /// The unfiltered marker reaction and internal term of the previous step (for the
     /// two-step mean); `None` before the first step.
     pub previous: Option<(Loads, Loads)>,
-    /// Grains that get the virtual mass (ρ_s/ρ_f < [`LIGHT_BODY_RATIO`] and C_V > 0).
-    pub light: bool,
+    /// Whether the grains carry the virtual mass (with a fluid and C_V > 0: every immersed
+    /// grain, heavy ones too; see docs/coupling.md, "Virtual mass on every body").
+    pub virtual_mass: bool,
+    /// The explicit virtual-mass force and torque m_V a_ex, I_V α_ex held over the coming fluid
+    /// step (N, N·m).
+    pub virtual_load: Loads,
     /// Acceleration history per grain (for the virtual mass).
     pub history: Vec<AccelerationHistory>,
     /// Whether each grain started in the lower half of the domain.
@@ -42,7 +46,7 @@ pub struct GrainPhase {
     /// Hydraulic radius factor κ (the markers sit at κR).
     pub kappa: f64,
     /// Velocities and angular velocities at the start of the fluid step (scratch for the
-    /// acceleration history of light grains).
+    /// acceleration history of the virtual mass).
     pub start_velocity: Vec<(DVec2, f64)>,
 }
 
@@ -167,8 +171,8 @@ pub fn dem_config(scene: &Scene) -> Option<DemConfig> {
     Some(config)
 }
 
-/// What the grain phase needs before the sub-step is known: particles (with virtual mass on
-/// light grains), bonds, walls, the configuration, and the grains' own critical step (s).
+/// What the grain phase needs before the sub-step is known: particles (with the virtual mass's
+/// added mass and inertia), bonds, walls, the configuration, and the grains' own critical step (s).
 pub struct GrainDraft {
     /// The particles.
     pub particles: Particles,
@@ -179,7 +183,7 @@ pub struct GrainDraft {
     /// The configuration (time step still to be set).
     pub config: DemConfig,
     /// Whether the grains carry the virtual mass.
-    pub light: bool,
+    pub virtual_mass: bool,
     /// 2/ω_max of grain–grain, grain–wall contacts and bonds (s).
     pub critical_s: f64,
 }
@@ -196,10 +200,9 @@ impl GrainDraft {
             message: "is required when the scene has grains".into(),
         })?;
         let rho_f = scene.fluid.density;
-        let rho_s = scene.dem.as_ref().map_or(0.0, |d| d.density);
         let c_v = scene.ibm.virtual_mass;
-        let light = scene.lattice.is_some() && rho_s / rho_f < LIGHT_BODY_RATIO && c_v > 0.0;
-        if light {
+        let virtual_mass = scene.lattice.is_some() && c_v > 0.0;
+        if virtual_mass {
             for i in 0..particles.len() {
                 let r = particles.radius[i];
                 let v = std::f64::consts::PI * r * r * particles.thickness_m;
@@ -233,7 +236,7 @@ impl GrainDraft {
             bonds,
             walls,
             config,
-            light,
+            virtual_mass,
             critical_s,
         }))
     }
@@ -253,7 +256,7 @@ impl GrainDraft {
             bonds,
             walls,
             mut config,
-            light,
+            virtual_mass,
             ..
         } = self;
         config.time_step = TimeStep::Fixed { dt_s: dt_sub };
@@ -278,7 +281,8 @@ impl GrainDraft {
             held: Loads::new(n),
             marker: Loads::new(n),
             previous: None,
-            light,
+            virtual_mass,
+            virtual_load: Loads::new(n),
             history: vec![AccelerationHistory::new(); n],
             initial_lower,
             breakage_steps: Vec::new(),
