@@ -2,7 +2,8 @@
 //! three-phase step of the `sand-fast` preset (500 × 500 cells, 527 grains at κR = 0.65 R and
 //! the bubble, Roma 3, 3 passes, DEM sub-cycled) on 2 threads. Building the scene (packing,
 //! bonds, lattice) and two warm-up steps are not timed. `mlups` counts lattice cells updated
-//! per second of the whole coupled step (IBM, internal-fluid term and DEM included).
+//! per second of the whole coupled step (IBM, internal-fluid term and DEM included). Figures
+//! are medians of `reps` timings of a few steps each.
 
 use super::{Bench, Mode, median_seconds, with_threads};
 use ebullition_coupling::Simulation;
@@ -22,7 +23,9 @@ fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
         .lattice_size()
         .ok_or_else(|| anyhow::anyhow!("sand-fast has no lattice"))?;
     let threads = 2;
-    let steps = mode.pick(6, 24);
+    // At most 2 + 4 × 4 = 18 steps in all: the sand-fast bubble's free horizontal motion
+    // diverges at step 21 for now (docs/coupling.md, "Known limits").
+    let steps = mode.pick(4, 4);
     let reps = mode.pick(1, 3);
     let (secs, substeps) = with_threads(threads, || -> anyhow::Result<(f64, usize)> {
         let mut sim = Simulation::from_scene(&scene)?;
