@@ -16,7 +16,7 @@
 //! [`Simulation::step`]: (1) moments ρ, u*; (2) IBM for every body (grains at κR, bubbles at R
 //! with Ṙ n̂), reaction plus internal-fluid term; (3) fused collide-and-stream with the force
 //! field; (4) grains and bubbles sub-cycled together below the contacts' critical step, fluid
-//! loads held, contacts every sub-step, virtual mass for light bodies; (5) bubble growth;
+//! loads held, contacts every sub-step, virtual mass on every body; (5) bubble growth;
 //! (6) divergence check ([`SimulationError::Diverged`] names step, time, place and cause).
 //!
 //! # Modules
