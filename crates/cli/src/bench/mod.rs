@@ -25,7 +25,13 @@ pub struct Bench {
 
 /// All benchmarks, in the order they run.
 pub fn registry() -> Vec<Bench> {
-    [lbm::benches(), ibm::benches(), dem::benches(), coupled::benches()].concat()
+    [
+        lbm::benches(),
+        ibm::benches(),
+        dem::benches(),
+        coupled::benches(),
+    ]
+    .concat()
 }
 
 /// What the figures were measured on: CPU model, logical cores, OS.
