@@ -213,12 +213,7 @@ impl ImmersedBoundary {
             fx.len() == self.grid.cells() && fy.len() == self.grid.cells(),
             "clear_spread: force fields need nx * ny entries"
         );
-        self.ws
-            .stencils
-            .for_each_band([fx, fy], |out, local, _, _, _| {
-                out[0][local] = 0.0;
-                out[1][local] = 0.0;
-            });
+        self.ws.stencils.clear2(fx, fy);
     }
 
     /// Adds a body and returns its index. Fails (naming the body) if its radius is not
@@ -334,16 +329,20 @@ impl ImmersedBoundary {
             &mut ws.ux_m,
             &mut ws.uy_m,
         );
-        let mut initial_max_slip = 0.0f64;
-        let mut max_marker_speed = 0.0f64;
+        // Maxima of squares, one square root at the end (the same value: √ is monotonic and
+        // correctly rounded).
+        let mut initial_max_slip_sq = 0.0f64;
+        let mut max_marker_speed_sq = 0.0f64;
         for k in 0..n {
             let (vx, vy) = (ws.markers.vx[k], ws.markers.vy[k]);
             ws.sx[k] = vx - ws.ux_m[k];
             ws.sy[k] = vy - ws.uy_m[k];
-            initial_max_slip =
-                initial_max_slip.max((ws.sx[k] * ws.sx[k] + ws.sy[k] * ws.sy[k]).sqrt());
-            max_marker_speed = max_marker_speed.max((vx * vx + vy * vy).sqrt());
+            initial_max_slip_sq =
+                initial_max_slip_sq.max(ws.sx[k] * ws.sx[k] + ws.sy[k] * ws.sy[k]);
+            max_marker_speed_sq = max_marker_speed_sq.max(vx * vx + vy * vy);
         }
+        let initial_max_slip = initial_max_slip_sq.sqrt();
+        let max_marker_speed = max_marker_speed_sq.sqrt();
         let (passes, cg_iterations) = match self.config.forcing {
             Forcing::Passes { passes } => (forcing::passes(ws, view, passes), 0),
             Forcing::Implicit {
@@ -359,19 +358,20 @@ impl ImmersedBoundary {
         // Final slip from a fresh interpolation.
         ws.stencils
             .interpolate2(view.ux, view.uy, &mut ws.ux_m, &mut ws.uy_m);
-        let mut max_slip = 0.0f64;
+        let mut max_slip_sq = 0.0f64;
         let mut sum_sq = 0.0;
         let mut unsupported = 0;
         for k in 0..n {
             let (dx, dy) = (ws.markers.vx[k] - ws.ux_m[k], ws.markers.vy[k] - ws.uy_m[k]);
-            let s = (dx * dx + dy * dy).sqrt();
+            let s2 = dx * dx + dy * dy;
             if ws.stencils.nodes(k) == 0 {
                 unsupported += 1;
                 continue;
             }
-            max_slip = max_slip.max(s);
-            sum_sq += s * s;
+            max_slip_sq = max_slip_sq.max(s2);
+            sum_sq += s2;
         }
+        let max_slip = max_slip_sq.sqrt();
         // Loads: the reaction of the force spread to the fluid.
         let b = self.config.thickness_lattice;
         for (body, (range, load)) in bodies

@@ -41,6 +41,9 @@ fn cell_fraction(corner_sep: [DVec2; 4], radius: f64) -> f64 {
     if abs == 0.0 { 1.0 } else { neg / abs }
 }
 
+/// A little more than √2/2, the distance from a cell's centre to its corners.
+const CORNER_REACH: f64 = 0.7072;
+
 /// Calls `f(cell, alpha, separation)` for every cell with α > 0 inside the circle of `body`.
 /// The separation is x_c − X_c under the grid's periodicity. Cells outside a bounded axis are
 /// skipped; if `fluid` is given, so are solid nodes.
@@ -80,6 +83,20 @@ pub fn for_each_inside(
             // Unwrapped corner separations (the loop runs over unwrapped indices).
             let x0 = i as f64 - c.x;
             let y0 = j as f64 - c.y;
+            // The corners lie within √2/2 of the cell centre: a centre further than R + 0.71
+            // from the body's centre has every corner outside (α = 0), one closer than
+            // R − 0.71 every corner inside (α = 1 exactly, as `cell_fraction` gives it), so
+            // only the cells the circle crosses need the four distances.
+            let (xc, yc) = (x0 + 0.5, y0 + 0.5);
+            let d2 = xc * xc + yc * yc;
+            let (outer, inner) = (r + CORNER_REACH, r - CORNER_REACH);
+            if d2 > outer * outer {
+                continue;
+            }
+            if inner > 0.0 && d2 < inner * inner {
+                f(cell, 1.0, DVec2::new(xc, yc));
+                continue;
+            }
             let alpha = cell_fraction(
                 [
                     DVec2::new(x0, y0),

@@ -6,8 +6,18 @@
 //! with the arc length Δs_k folded into F_k by the caller. With the same weights in both, S is
 //! the transpose of I: ⟨I u, F⟩_markers = ⟨u, S F⟩_grid to round-off, near walls too.
 //!
-//! Spreading runs in parallel over bands of [`BAND_ROWS`] grid rows: each band owns its rows of
-//! the output and adds the contributions of the markers that touch them, in marker order. Every
+//! **Storage.** The 2D weight is the product φ(x) φ(y), so a marker whose stencil lies inside the
+//! grid and on fluid nodes only (almost every marker) is stored *separably*: its first cell and
+//! `support` weights per axis, each axis normalised to sum to one (48 bytes for the Roma kernel
+//! instead of 9 indices and 9 weights). The weight of node (a, b) is w_x[a] w_y[b], computed on
+//! the fly, the same product in interpolation and spreading. Only markers whose stencil is
+//! clipped (a solid node, a bounded edge) or wraps around a periodic axis keep the general form
+//! of [`Stencil::at`], in a side table. The stencils are built once per step and serve every pass,
+//! the final interpolation and the next step's [`Stencils::clear2`].
+//!
+//! **Parallel spreading.** Spreading runs in parallel over bands of [`BAND_ROWS`] grid rows: each
+//! band owns its rows of the output and adds the contributions of the markers that touch them, in
+//! marker order, row by row (a separable marker's row is `support` contiguous cells). Every
 //! cell therefore receives its sum in the same order whatever the number of threads, and the
 //! result is bit-for-bit independent of the thread count. Cost scales with the number of markers
 //! (and the number of bands), never with the whole lattice.
@@ -111,19 +121,35 @@ impl Stencil {
     }
 }
 
+/// Marks a separable stencil in `Stencils::general`.
+const SEPARABLE: u32 = u32::MAX;
+
 /// The stencils of a set of markers, with the band lists that make spreading parallel.
 ///
-/// Stored flat, `support²` entries per marker (9 for the Roma kernel, 16 for Peskin's), so that
-/// the passes stream through as few bytes as the kernel needs.
+/// Separable markers (stencil inside the grid, all nodes fluid) store their first cell and the
+/// per-axis weights; the others index a side table of general stencils (module docs).
 #[derive(Clone, Debug)]
 pub struct Stencils {
     grid: Grid,
-    stride: usize,
-    cells: Vec<u32>,
-    weights: Vec<f64>,
-    lens: Vec<u8>,
-    /// For each band of rows, the markers whose stencil reaches into it, in marker order.
-    bands: Vec<Vec<u32>>,
+    support: usize,
+    /// First cell `i0 + nx j0` of a separable stencil (unused for a general one).
+    base: Vec<u32>,
+    /// First row j0 of a separable stencil.
+    row: Vec<u32>,
+    /// `support` weights along x per marker (separable markers).
+    wx: Vec<f64>,
+    /// `support` weights along y per marker.
+    wy: Vec<f64>,
+    /// [`SEPARABLE`], or the index of the marker's stencil in the general table.
+    general: Vec<u32>,
+    /// General stencils: cells and weights, `support²` per entry, and the count used.
+    g_cells: Vec<u32>,
+    g_weights: Vec<f64>,
+    g_lens: Vec<u8>,
+    /// Markers per band of rows: band b holds `band_markers[band_start[b]..band_start[b + 1]]`,
+    /// in marker order.
+    band_start: Vec<u32>,
+    band_markers: Vec<u32>,
 }
 
 impl Stencils {
@@ -131,11 +157,17 @@ impl Stencils {
     pub fn new(grid: Grid) -> Self {
         Stencils {
             grid,
-            stride: MAX_NODES,
-            cells: Vec::new(),
-            weights: Vec::new(),
-            lens: Vec::new(),
-            bands: vec![Vec::new(); grid.ny.div_ceil(BAND_ROWS)],
+            support: 4,
+            base: Vec::new(),
+            row: Vec::new(),
+            wx: Vec::new(),
+            wy: Vec::new(),
+            general: Vec::new(),
+            g_cells: Vec::new(),
+            g_weights: Vec::new(),
+            g_lens: Vec::new(),
+            band_start: vec![0; grid.ny.div_ceil(BAND_ROWS) + 1],
+            band_markers: Vec::new(),
         }
     }
 
@@ -146,112 +178,264 @@ impl Stencils {
 
     /// The number of markers.
     pub fn len(&self) -> usize {
-        self.lens.len()
+        self.general.len()
     }
 
     /// True when there are no markers.
     pub fn is_empty(&self) -> bool {
-        self.lens.is_empty()
+        self.general.is_empty()
+    }
+
+    /// How many markers have the general (clipped or wrapped) form; the rest are separable.
+    pub fn general_count(&self) -> usize {
+        self.g_lens.len()
     }
 
     /// How many nodes marker `k` touches (0 when it sees no fluid node).
     pub fn nodes(&self, k: usize) -> usize {
-        self.lens[k] as usize
-    }
-
-    /// The `(cell, weight)` pairs of marker `k`.
-    #[inline]
-    pub fn entries(&self, k: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
-        let start = k * self.stride;
-        let end = start + self.lens[k] as usize;
-        self.cells[start..end]
-            .iter()
-            .zip(&self.weights[start..end])
-            .map(|(&c, &w)| (c as usize, w))
-    }
-
-    /// Rebuilds the stencils for markers at `(xs[k], ys[k])`. Reuses its buffers: no allocation
-    /// once the marker count and band lists have reached their size.
-    pub fn build(&mut self, kernel: DeltaKernel, xs: &[f64], ys: &[f64], fluid: Option<&[bool]>) {
-        let grid = self.grid;
-        let stride = kernel.support() * kernel.support();
-        let n = xs.len();
-        self.stride = stride;
-        self.cells.resize(n * stride, 0);
-        self.weights.resize(n * stride, 0.0);
-        self.lens.resize(n, 0);
-        self.cells
-            .par_chunks_mut(stride)
-            .zip(self.weights.par_chunks_mut(stride))
-            .zip(self.lens.par_iter_mut())
-            .zip(xs.par_iter().zip(ys.par_iter()))
-            .with_min_len(256)
-            .for_each(|(((cells, weights), len), (&x, &y))| {
-                let s = Stencil::at(kernel, &grid, x, y, fluid);
-                let l = s.len as usize;
-                cells[..l].copy_from_slice(&s.cells[..l]);
-                weights[..l].copy_from_slice(&s.weights[..l]);
-                *len = s.len;
-            });
-        for b in &mut self.bands {
-            b.clear();
+        match self.general[k] {
+            SEPARABLE => self.support * self.support,
+            g => self.g_lens[g as usize] as usize,
         }
-        let chunk = grid.nx * BAND_ROWS;
-        for k in 0..n {
-            let mut seen = [usize::MAX; 4];
-            let mut n_seen = 0;
-            let start = k * stride;
-            for &c in &self.cells[start..start + self.lens[k] as usize] {
-                let band = c as usize / chunk;
-                if !seen[..n_seen].contains(&band) {
-                    if n_seen < seen.len() {
-                        seen[n_seen] = band;
-                        n_seen += 1;
+    }
+
+    /// The `(cell, weight)` pairs of marker `k` (for tests and diagnostics; the passes use
+    /// faster paths with the same weights).
+    pub fn entries(&self, k: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let mut cells = [0usize; MAX_NODES];
+        let mut weights = [0.0; MAX_NODES];
+        let mut len = 0;
+        match self.general[k] {
+            SEPARABLE => {
+                let s = self.support;
+                let base = self.base[k] as usize;
+                for b in 0..s {
+                    for a in 0..s {
+                        cells[len] = base + a + b * self.grid.nx;
+                        weights[len] = self.wx[k * s + a] * self.wy[k * s + b];
+                        len += 1;
                     }
-                    self.bands[band].push(k as u32);
+                }
+            }
+            g => {
+                let start = g as usize * self.support * self.support;
+                len = self.g_lens[g as usize] as usize;
+                for m in 0..len {
+                    cells[m] = self.g_cells[start + m] as usize;
+                    weights[m] = self.g_weights[start + m];
                 }
             }
         }
+        (0..len).map(move |m| (cells[m], weights[m]))
     }
 
-    #[inline]
-    fn chunks(&self) -> impl IndexedParallelIterator<Item = (&[u32], &[f64], &u8)> {
-        self.cells
-            .par_chunks(self.stride)
-            .zip(self.weights.par_chunks(self.stride))
-            .zip(self.lens.par_iter())
-            .map(|((c, w), l)| (c, w, l))
+    /// Rebuilds the stencils for markers at `(xs[k], ys[k])`. Reuses its buffers: no allocation
+    /// once the marker count and the general table have reached their size.
+    pub fn build(&mut self, kernel: DeltaKernel, xs: &[f64], ys: &[f64], fluid: Option<&[bool]>) {
+        match kernel.support() {
+            2 => self.build_s::<2>(kernel, xs, ys, fluid),
+            3 => self.build_s::<3>(kernel, xs, ys, fluid),
+            _ => self.build_s::<4>(kernel, xs, ys, fluid),
+        }
+    }
+
+    fn build_s<const S: usize>(
+        &mut self,
+        kernel: DeltaKernel,
+        xs: &[f64],
+        ys: &[f64],
+        fluid: Option<&[bool]>,
+    ) {
+        let grid = self.grid;
+        let n = xs.len();
+        self.support = S;
+        self.base.resize(n, 0);
+        self.row.resize(n, 0);
+        self.wx.resize(n * S, 0.0);
+        self.wy.resize(n * S, 0.0);
+        self.general.resize(n, SEPARABLE);
+        let (nx, ny) = (grid.nx as i64, grid.ny as i64);
+        // Pass 1, parallel over markers: the separable form where it applies.
+        self.base
+            .par_iter_mut()
+            .zip(self.row.par_iter_mut())
+            .zip(self.wx.par_chunks_exact_mut(S))
+            .zip(self.wy.par_chunks_exact_mut(S))
+            .zip(self.general.par_iter_mut())
+            .zip(xs.par_iter().zip(ys.par_iter()))
+            .with_min_len(512)
+            .for_each(|(((((base, row), wx), wy), general), (&x, &y))| {
+                let (i0, ax) = kernel.axis_weights(x - 0.5);
+                let (j0, ay) = kernel.axis_weights(y - 0.5);
+                let inside = i0 >= 0 && i0 + S as i64 <= nx && j0 >= 0 && j0 + S as i64 <= ny;
+                let c0 = (i0 + nx * j0) as usize;
+                let all_fluid = inside
+                    && fluid.is_none_or(|m| {
+                        (0..S).all(|b| {
+                            let start = c0 + b * grid.nx;
+                            m[start..start + S].iter().all(|&f| f)
+                        })
+                    });
+                let (sx, sy): (f64, f64) = (ax[..S].iter().sum(), ay[..S].iter().sum());
+                if all_fluid && sx > 0.0 && sy > 0.0 {
+                    let (ix, iy) = (1.0 / sx, 1.0 / sy);
+                    for a in 0..S {
+                        wx[a] = ax[a] * ix;
+                        wy[a] = ay[a] * iy;
+                    }
+                    *base = c0 as u32;
+                    *row = j0 as u32;
+                    *general = SEPARABLE;
+                } else {
+                    *general = 0;
+                }
+            });
+        // Pass 2, sequential and rare: the general form for the clipped or wrapped markers.
+        self.g_cells.clear();
+        self.g_weights.clear();
+        self.g_lens.clear();
+        for k in 0..n {
+            if self.general[k] == SEPARABLE {
+                continue;
+            }
+            let s = Stencil::at(kernel, &grid, xs[k], ys[k], fluid);
+            let l = s.len as usize;
+            self.general[k] = self.g_lens.len() as u32;
+            self.g_lens.push(s.len);
+            self.g_cells.extend_from_slice(&s.cells[..S * S]);
+            self.g_weights.extend_from_slice(&s.weights[..S * S]);
+            debug_assert!(l <= S * S);
+        }
+        // Band lists by counting: markers in increasing order within each band.
+        let bands = self.band_start.len() - 1;
+        let chunk = grid.nx * BAND_ROWS;
+        let mut counts = std::mem::take(&mut self.band_start);
+        counts.fill(0);
+        let touched = |st: &Self, k: usize| -> ([usize; 4], usize) {
+            let mut seen = [usize::MAX; 4];
+            let mut n_seen = 0;
+            match st.general[k] {
+                SEPARABLE => {
+                    let j0 = st.row[k] as usize;
+                    let (lo, hi) = (j0 / BAND_ROWS, (j0 + S - 1) / BAND_ROWS);
+                    for (b, slot) in (lo..=hi).zip(seen.iter_mut()) {
+                        *slot = b;
+                        n_seen += 1;
+                    }
+                }
+                g => {
+                    let start = g as usize * S * S;
+                    let len = st.g_lens[g as usize] as usize;
+                    for &c in &st.g_cells[start..start + len] {
+                        let band = c as usize / chunk;
+                        if !seen[..n_seen].contains(&band) && n_seen < seen.len() {
+                            seen[n_seen] = band;
+                            n_seen += 1;
+                        }
+                    }
+                }
+            }
+            (seen, n_seen)
+        };
+        for k in 0..n {
+            let (seen, n_seen) = touched(self, k);
+            for &b in &seen[..n_seen] {
+                counts[b + 1] += 1;
+            }
+        }
+        for b in 0..bands {
+            counts[b + 1] += counts[b];
+        }
+        self.band_markers.resize(counts[bands] as usize, 0);
+        let mut fill: Vec<u32> = counts[..bands].to_vec();
+        for k in 0..n {
+            let (seen, n_seen) = touched(self, k);
+            for &b in &seen[..n_seen] {
+                self.band_markers[fill[b] as usize] = k as u32;
+                fill[b] += 1;
+            }
+        }
+        self.band_start = counts;
+    }
+
+    /// Σ over the stencil of marker `k` of w_c `fields[f][c]`, for each field.
+    #[inline(always)]
+    fn gather<const S: usize, const N: usize>(&self, k: usize, fields: &[&[f64]; N]) -> [f64; N] {
+        let mut acc = [0.0; N];
+        match self.general[k] {
+            SEPARABLE => {
+                let nx = self.grid.nx;
+                let base = self.base[k] as usize;
+                let wx: &[f64; S] = self.wx[k * S..k * S + S].try_into().expect("S weights");
+                let wy: &[f64; S] = self.wy[k * S..k * S + S].try_into().expect("S weights");
+                for (b, &wyb) in wy.iter().enumerate() {
+                    let start = base + b * nx;
+                    for (f, field) in fields.iter().enumerate() {
+                        let row: &[f64; S] = field[start..start + S].try_into().expect("S cells");
+                        let mut r = 0.0;
+                        for a in 0..S {
+                            r += wx[a] * row[a];
+                        }
+                        acc[f] += wyb * r;
+                    }
+                }
+            }
+            g => {
+                let start = g as usize * S * S;
+                let len = self.g_lens[g as usize] as usize;
+                let cells = &self.g_cells[start..start + len];
+                let weights = &self.g_weights[start..start + len];
+                for (&c, &w) in cells.iter().zip(weights) {
+                    for (f, field) in fields.iter().enumerate() {
+                        acc[f] += w * field[c as usize];
+                    }
+                }
+            }
+        }
+        acc
     }
 
     /// Interpolates `field` at every marker into `out` (parallel over markers).
     pub fn interpolate(&self, field: &[f64], out: &mut [f64]) {
-        out.par_iter_mut()
-            .zip(self.chunks())
-            .with_min_len(256)
-            .for_each(|(o, (cells, weights, &len))| {
-                let len = len as usize;
-                *o = cells[..len]
-                    .iter()
-                    .zip(&weights[..len])
-                    .map(|(&c, &w)| w * field[c as usize])
-                    .sum();
-            });
+        match self.support {
+            2 => self.interpolate_s::<2>(field, out),
+            3 => self.interpolate_s::<3>(field, out),
+            _ => self.interpolate_s::<4>(field, out),
+        }
+    }
+
+    fn interpolate_s<const S: usize>(&self, field: &[f64], out: &mut [f64]) {
+        out[..self.len()]
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(512)
+            .for_each(|(k, o)| *o = self.gather::<S, 1>(k, &[field])[0]);
     }
 
     /// Interpolates a vector field (two components) at every marker.
     pub fn interpolate2(&self, fx: &[f64], fy: &[f64], outx: &mut [f64], outy: &mut [f64]) {
-        outx.par_iter_mut()
-            .zip(outy.par_iter_mut())
-            .zip(self.chunks())
-            .with_min_len(256)
-            .for_each(|((ox, oy), (cells, weights, &len))| {
-                let len = len as usize;
-                let (mut a, mut b) = (0.0, 0.0);
-                for (&c, &w) in cells[..len].iter().zip(&weights[..len]) {
-                    let c = c as usize;
-                    a += w * fx[c];
-                    b += w * fy[c];
-                }
+        match self.support {
+            2 => self.interpolate2_s::<2>(fx, fy, outx, outy),
+            3 => self.interpolate2_s::<3>(fx, fy, outx, outy),
+            _ => self.interpolate2_s::<4>(fx, fy, outx, outy),
+        }
+    }
+
+    fn interpolate2_s<const S: usize>(
+        &self,
+        fx: &[f64],
+        fy: &[f64],
+        outx: &mut [f64],
+        outy: &mut [f64],
+    ) {
+        let n = self.len();
+        outx[..n]
+            .par_iter_mut()
+            .zip(outy[..n].par_iter_mut())
+            .enumerate()
+            .with_min_len(512)
+            .for_each(|(k, (ox, oy))| {
+                let [a, b] = self.gather::<S, 2>(k, &[fx, fy]);
                 *ox = a;
                 *oy = b;
             });
@@ -265,33 +449,91 @@ impl Stencils {
         out1: &mut [f64],
         out2: &mut [f64],
     ) {
-        let [f0, f1, f2] = fields;
-        out0.par_iter_mut()
-            .zip(out1.par_iter_mut())
-            .zip(out2.par_iter_mut())
-            .zip(self.chunks())
-            .with_min_len(256)
-            .for_each(|(((o0, o1), o2), (cells, weights, &len))| {
-                let len = len as usize;
-                let (mut a, mut b, mut c2) = (0.0, 0.0, 0.0);
-                for (&c, &w) in cells[..len].iter().zip(&weights[..len]) {
-                    let c = c as usize;
-                    a += w * f0[c];
-                    b += w * f1[c];
-                    c2 += w * f2[c];
-                }
+        match self.support {
+            2 => self.interpolate3_s::<2>(fields, out0, out1, out2),
+            3 => self.interpolate3_s::<3>(fields, out0, out1, out2),
+            _ => self.interpolate3_s::<4>(fields, out0, out1, out2),
+        }
+    }
+
+    fn interpolate3_s<const S: usize>(
+        &self,
+        fields: [&[f64]; 3],
+        out0: &mut [f64],
+        out1: &mut [f64],
+        out2: &mut [f64],
+    ) {
+        let n = self.len();
+        out0[..n]
+            .par_iter_mut()
+            .zip(out1[..n].par_iter_mut())
+            .zip(out2[..n].par_iter_mut())
+            .enumerate()
+            .with_min_len(512)
+            .for_each(|(k, ((o0, o1), o2))| {
+                let [a, b, c] = self.gather::<S, 3>(k, &fields);
                 *o0 = a;
                 *o1 = b;
-                *o2 = c2;
+                *o2 = c;
             });
     }
 
     /// Adds the spread of the marker values `(vx, vy)` to `(outx, outy)`:
     /// out_c += Σ_k w_kc v_k. Fold Δs_k (and any density) into `v` before calling.
     pub fn spread2(&self, vx: &[f64], vy: &[f64], outx: &mut [f64], outy: &mut [f64]) {
-        self.for_each_band([outx, outy], |out, local, k, w, _| {
-            out[0][local] += w * vx[k];
-            out[1][local] += w * vy[k];
+        self.for_each_run([outx, outy], |out, local, _, k, w| {
+            let (a, b) = (vx[k], vy[k]);
+            let len = w.len();
+            for (o, &wa) in out[0][local..local + len].iter_mut().zip(w) {
+                *o += wa * a;
+            }
+            for (o, &wa) in out[1][local..local + len].iter_mut().zip(w) {
+                *o += wa * b;
+            }
+        });
+    }
+
+    /// One traversal for the last forcing pass: adds the spread of `(sx, sy)` to the velocity
+    /// `(ux, uy)` and 2 ρ_c times the spread of `(gx, gy)` to the force density `(fx, fy)`:
+    /// u_c += Σ_k w_kc s_k, f_c += 2 ρ_c Σ_k w_kc g_k.
+    #[allow(clippy::too_many_arguments)] // two marker vectors, the density and four outputs
+    pub fn spread_velocity_and_force(
+        &self,
+        (sx, sy): (&[f64], &[f64]),
+        (gx, gy): (&[f64], &[f64]),
+        rho: &[f64],
+        ux: &mut [f64],
+        uy: &mut [f64],
+        fx: &mut [f64],
+        fy: &mut [f64],
+    ) {
+        self.for_each_run([ux, uy, fx, fy], |out, local, global, k, w| {
+            let len = w.len();
+            let rho = &rho[global..global + len];
+            let (a, b) = (sx[k], sy[k]);
+            let (c, d) = (gx[k], gy[k]);
+            for (o, &wa) in out[0][local..local + len].iter_mut().zip(w) {
+                *o += wa * a;
+            }
+            for (o, &wa) in out[1][local..local + len].iter_mut().zip(w) {
+                *o += wa * b;
+            }
+            for ((o, &wa), &r) in out[2][local..local + len].iter_mut().zip(w).zip(rho) {
+                *o += 2.0 * r * (wa * c);
+            }
+            for ((o, &wa), &r) in out[3][local..local + len].iter_mut().zip(w).zip(rho) {
+                *o += 2.0 * r * (wa * d);
+            }
+        });
+    }
+
+    /// Zeroes `(outx, outy)` on every node the stencils touch (a cost that scales with the
+    /// markers, not the grid).
+    pub fn clear2(&self, outx: &mut [f64], outy: &mut [f64]) {
+        self.for_each_run([outx, outy], |out, local, _, _, w| {
+            let len = w.len();
+            out[0][local..local + len].fill(0.0);
+            out[1][local..local + len].fill(0.0);
         });
     }
 
@@ -303,25 +545,83 @@ impl Stencils {
     where
         F: Fn(&mut [&mut [f64]; N], usize, usize, f64, usize) + Sync,
     {
-        let chunk = self.grid.nx * BAND_ROWS;
+        self.for_each_run(targets, |out, local, global, k, w| {
+            for (m, &wm) in w.iter().enumerate() {
+                f(out, local + m, k, wm, global + m);
+            }
+        });
+    }
+
+    /// Runs `f(band_slices, local_start, global_start, marker, weights)` for every run of
+    /// contiguous stencil nodes that falls in a band: a row of a separable stencil
+    /// (`weights.len() == support`), or one node of a general stencil. Parallel over bands, each
+    /// owning its rows of the `N` targets, markers in increasing order within a band.
+    pub fn for_each_run<const N: usize, F>(&self, targets: [&mut [f64]; N], f: F)
+    where
+        F: Fn(&mut [&mut [f64]; N], usize, usize, usize, &[f64]) + Sync,
+    {
+        match self.support {
+            2 => self.for_each_run_s::<N, 2, F>(targets, f),
+            3 => self.for_each_run_s::<N, 3, F>(targets, f),
+            _ => self.for_each_run_s::<N, 4, F>(targets, f),
+        }
+    }
+
+    fn for_each_run_s<const N: usize, const S: usize, F>(&self, targets: [&mut [f64]; N], f: F)
+    where
+        F: Fn(&mut [&mut [f64]; N], usize, usize, usize, &[f64]) + Sync,
+    {
+        let nx = self.grid.nx;
+        let chunk = nx * BAND_ROWS;
+        let bands = self.band_start.len() - 1;
         let mut iters = targets.map(|t| t.chunks_mut(chunk));
-        let mut bands: Vec<[&mut [f64]; N]> = Vec::with_capacity(self.bands.len());
-        for _ in 0..self.bands.len() {
-            bands.push(std::array::from_fn(|i| {
+        let mut slices: Vec<[&mut [f64]; N]> = Vec::with_capacity(bands);
+        for _ in 0..bands {
+            slices.push(std::array::from_fn(|i| {
                 iters[i].next().expect("one chunk per band")
             }));
         }
-        bands
+        slices
             .into_par_iter()
-            .zip(self.bands.par_iter())
             .enumerate()
-            .for_each(|(b, (mut slices, list))| {
-                let lo = b * chunk;
-                let hi = lo + slices[0].len();
+            .for_each(|(band, mut out)| {
+                let lo = band * chunk;
+                let hi = lo + out[0].len();
+                let row_lo = band * BAND_ROWS;
+                let row_hi = row_lo + (hi - lo) / nx;
+                let list = &self.band_markers
+                    [self.band_start[band] as usize..self.band_start[band + 1] as usize];
                 for &k in list {
-                    for (c, w) in self.entries(k as usize) {
-                        if c >= lo && c < hi {
-                            f(&mut slices, c - lo, k as usize, w, c);
+                    let k = k as usize;
+                    match self.general[k] {
+                        SEPARABLE => {
+                            let base = self.base[k] as usize;
+                            let j0 = self.row[k] as usize;
+                            let wx: &[f64; S] =
+                                self.wx[k * S..k * S + S].try_into().expect("S weights");
+                            let wy: &[f64; S] =
+                                self.wy[k * S..k * S + S].try_into().expect("S weights");
+                            for (b, &wyb) in wy.iter().enumerate() {
+                                let j = j0 + b;
+                                if j < row_lo || j >= row_hi {
+                                    continue;
+                                }
+                                let global = base + b * nx;
+                                let w: [f64; S] = std::array::from_fn(|a| wx[a] * wyb);
+                                f(&mut out, global - lo, global, k, &w);
+                            }
+                        }
+                        g => {
+                            let start = g as usize * S * S;
+                            let len = self.g_lens[g as usize] as usize;
+                            let cells = &self.g_cells[start..start + len];
+                            let weights = &self.g_weights[start..start + len];
+                            for (&c, w) in cells.iter().zip(weights.chunks_exact(1)) {
+                                let c = c as usize;
+                                if c >= lo && c < hi {
+                                    f(&mut out, c - lo, c, k, w);
+                                }
+                            }
                         }
                     }
                 }

@@ -3,7 +3,7 @@
 //! definite unless markers crowd closer than the kernel resolves, and CG converges on the
 //! smooth slip that the fluid produces either way.
 
-use super::multi_direct::{Strength, apply};
+use super::multi_direct::apply_total;
 use crate::boundary::Workspace;
 use crate::field::FluidViewMut;
 
@@ -34,10 +34,7 @@ fn apply_m(ws: &mut Workspace) {
     } = ws;
     stencils.spread2(px, py, scratch_x, scratch_y);
     stencils.interpolate2(scratch_x, scratch_y, qx, qy);
-    stencils.for_each_band([scratch_x, scratch_y], |out, local, _, _, _| {
-        out[0][local] = 0.0;
-        out[1][local] = 0.0;
-    });
+    stencils.clear2(scratch_x, scratch_y);
 }
 
 /// Solves for the strengths until the largest slip is at most `target`, applies them, and
@@ -81,6 +78,6 @@ pub(crate) fn implicit(
         }
         iterations += 1;
     }
-    apply(ws, view, Strength::Total);
+    apply_total(ws, view);
     iterations
 }

@@ -79,15 +79,44 @@ impl DeltaKernel {
     /// coordinate `s` (the marker position minus ½, since node j sits at j + ½).
     ///
     /// Returns the first (unwrapped) node index and `support()` weights, of which the ones past
-    /// `support()` are zero.
+    /// `support()` are zero. All nodes of one marker share one square root: with r the offset
+    /// from the node below or nearest, the weights are the closed forms below (each equal to
+    /// [`DeltaKernel::weight`] at that node's distance, to round-off; tested).
     #[inline]
     pub(crate) fn axis_weights(self, s: f64) -> (i64, [f64; 4]) {
-        let first = (s - self.half_width()).floor() as i64 + 1;
-        let mut w = [0.0; 4];
-        for (m, wm) in w.iter_mut().enumerate().take(self.support()) {
-            *wm = self.weight(s - (first + m as i64) as f64);
+        match self {
+            DeltaKernel::Peskin4 => {
+                // Nodes i − 1 … i + 2, i = ⌊s⌋, r = s − i ∈ [0, 1), q = √(1 + 4r − 4r²).
+                let i = s.floor();
+                let r = s - i;
+                let q = (1.0 + 4.0 * r - 4.0 * r * r).max(0.0).sqrt();
+                let w = [
+                    (3.0 - 2.0 * r - q) * 0.125,
+                    (3.0 - 2.0 * r + q) * 0.125,
+                    (1.0 + 2.0 * r + q) * 0.125,
+                    (1.0 + 2.0 * r - q) * 0.125,
+                ];
+                (i as i64 - 1, w.map(|x| x.max(0.0)))
+            }
+            DeltaKernel::Roma3 => {
+                // Nodes first … first + 2, r = s − (first + 1) ∈ (−½, ½], q = √(1 − 3r²).
+                let first = (s - 1.5).floor() as i64 + 1;
+                let r = s - (first + 1) as f64;
+                let q = (1.0 - 3.0 * r * r).max(0.0).sqrt();
+                let w = [
+                    (2.0 - 3.0 * r - q) / 6.0,
+                    (1.0 + q) / 3.0,
+                    (2.0 + 3.0 * r - q) / 6.0,
+                    0.0,
+                ];
+                (first, w.map(|x| x.max(0.0)))
+            }
+            DeltaKernel::Hat2 => {
+                let i = s.floor();
+                let r = s - i;
+                (i as i64, [1.0 - r, r, 0.0, 0.0])
+            }
         }
-        (first, w)
     }
 }
 
@@ -116,6 +145,20 @@ mod tests {
                 (k.weight(b - eps) - k.weight(b + eps)).abs() < 1e-7,
                 "{k:?}"
             );
+        }
+    }
+
+    #[test]
+    fn closed_form_axis_weights_match_the_kernel() {
+        for k in DeltaKernel::ALL {
+            for m in 0..=200 {
+                let s = 3.0 + m as f64 / 100.0;
+                let (first, w) = k.axis_weights(s);
+                for (a, &wa) in w.iter().enumerate().take(k.support()) {
+                    let direct = k.weight(s - (first + a as i64) as f64);
+                    assert!((wa - direct).abs() < 1e-14, "{k:?} s={s} node {a}");
+                }
+            }
         }
     }
 
