@@ -150,6 +150,8 @@ pub struct Stencils {
     /// in marker order.
     band_start: Vec<u32>,
     band_markers: Vec<u32>,
+    /// Scratch for filling the band lists.
+    band_fill: Vec<u32>,
 }
 
 impl Stencils {
@@ -168,6 +170,7 @@ impl Stencils {
             g_lens: Vec::new(),
             band_start: vec![0; grid.ny.div_ceil(BAND_ROWS) + 1],
             band_markers: Vec::new(),
+            band_fill: Vec::new(),
         }
     }
 
@@ -308,54 +311,58 @@ impl Stencils {
         }
         // Band lists by counting: markers in increasing order within each band.
         let bands = self.band_start.len() - 1;
-        let chunk = grid.nx * BAND_ROWS;
         let mut counts = std::mem::take(&mut self.band_start);
         counts.fill(0);
-        let touched = |st: &Self, k: usize| -> ([usize; 4], usize) {
-            let mut seen = [usize::MAX; 4];
-            let mut n_seen = 0;
-            match st.general[k] {
-                SEPARABLE => {
-                    let j0 = st.row[k] as usize;
-                    let (lo, hi) = (j0 / BAND_ROWS, (j0 + S - 1) / BAND_ROWS);
-                    for (b, slot) in (lo..=hi).zip(seen.iter_mut()) {
-                        *slot = b;
-                        n_seen += 1;
-                    }
-                }
-                g => {
-                    let start = g as usize * S * S;
-                    let len = st.g_lens[g as usize] as usize;
-                    for &c in &st.g_cells[start..start + len] {
-                        let band = c as usize / chunk;
-                        if !seen[..n_seen].contains(&band) && n_seen < seen.len() {
-                            seen[n_seen] = band;
-                            n_seen += 1;
-                        }
-                    }
-                }
-            }
-            (seen, n_seen)
-        };
         for k in 0..n {
-            let (seen, n_seen) = touched(self, k);
-            for &b in &seen[..n_seen] {
-                counts[b + 1] += 1;
-            }
+            self.for_bands::<S>(k, |b| counts[b + 1] += 1);
         }
         for b in 0..bands {
             counts[b + 1] += counts[b];
         }
         self.band_markers.resize(counts[bands] as usize, 0);
-        let mut fill: Vec<u32> = counts[..bands].to_vec();
+        let mut fill = std::mem::take(&mut self.band_fill);
+        fill.clear();
+        fill.extend_from_slice(&counts[..bands]);
+        let mut markers = std::mem::take(&mut self.band_markers);
         for k in 0..n {
-            let (seen, n_seen) = touched(self, k);
-            for &b in &seen[..n_seen] {
-                self.band_markers[fill[b] as usize] = k as u32;
+            self.for_bands::<S>(k, |b| {
+                markers[fill[b] as usize] = k as u32;
                 fill[b] += 1;
+            });
+        }
+        self.band_markers = markers;
+        self.band_fill = fill;
+        self.band_start = counts;
+    }
+
+    /// Calls `f(band)` once for each band of rows that marker `k`'s stencil reaches into.
+    #[inline(always)]
+    fn for_bands<const S: usize>(&self, k: usize, mut f: impl FnMut(usize)) {
+        match self.general[k] {
+            SEPARABLE => {
+                let j0 = self.row[k] as usize;
+                let (lo, hi) = (j0 / BAND_ROWS, (j0 + S - 1) / BAND_ROWS);
+                f(lo);
+                if hi != lo {
+                    f(hi);
+                }
+            }
+            g => {
+                let chunk = self.grid.nx * BAND_ROWS;
+                let start = g as usize * S * S;
+                let len = self.g_lens[g as usize] as usize;
+                let mut seen = [usize::MAX; 4];
+                let mut n_seen = 0;
+                for &c in &self.g_cells[start..start + len] {
+                    let band = c as usize / chunk;
+                    if !seen[..n_seen].contains(&band) && n_seen < seen.len() {
+                        seen[n_seen] = band;
+                        n_seen += 1;
+                        f(band);
+                    }
+                }
             }
         }
-        self.band_start = counts;
     }
 
     /// Σ over the stencil of marker `k` of w_c `fields[f][c]`, for each field.
@@ -481,16 +488,7 @@ impl Stencils {
     /// Adds the spread of the marker values `(vx, vy)` to `(outx, outy)`:
     /// out_c += Σ_k w_kc v_k. Fold Δs_k (and any density) into `v` before calling.
     pub fn spread2(&self, vx: &[f64], vy: &[f64], outx: &mut [f64], outy: &mut [f64]) {
-        self.for_each_run([outx, outy], |out, local, _, k, w| {
-            let (a, b) = (vx[k], vy[k]);
-            let len = w.len();
-            for (o, &wa) in out[0][local..local + len].iter_mut().zip(w) {
-                *o += wa * a;
-            }
-            for (o, &wa) in out[1][local..local + len].iter_mut().zip(w) {
-                *o += wa * b;
-            }
-        });
+        self.for_each_run([outx, outy], &Spread2 { vx, vy });
     }
 
     /// One traversal for the last forcing pass: adds the spread of `(sx, sy)` to the velocity
@@ -507,34 +505,22 @@ impl Stencils {
         fx: &mut [f64],
         fy: &mut [f64],
     ) {
-        self.for_each_run([ux, uy, fx, fy], |out, local, global, k, w| {
-            let len = w.len();
-            let rho = &rho[global..global + len];
-            let (a, b) = (sx[k], sy[k]);
-            let (c, d) = (gx[k], gy[k]);
-            for (o, &wa) in out[0][local..local + len].iter_mut().zip(w) {
-                *o += wa * a;
-            }
-            for (o, &wa) in out[1][local..local + len].iter_mut().zip(w) {
-                *o += wa * b;
-            }
-            for ((o, &wa), &r) in out[2][local..local + len].iter_mut().zip(w).zip(rho) {
-                *o += 2.0 * r * (wa * c);
-            }
-            for ((o, &wa), &r) in out[3][local..local + len].iter_mut().zip(w).zip(rho) {
-                *o += 2.0 * r * (wa * d);
-            }
-        });
+        self.for_each_run(
+            [ux, uy, fx, fy],
+            &SpreadVelocityForce {
+                sx,
+                sy,
+                gx,
+                gy,
+                rho,
+            },
+        );
     }
 
     /// Zeroes `(outx, outy)` on every node the stencils touch (a cost that scales with the
     /// markers, not the grid).
     pub fn clear2(&self, outx: &mut [f64], outy: &mut [f64]) {
-        self.for_each_run([outx, outy], |out, local, _, _, w| {
-            let len = w.len();
-            out[0][local..local + len].fill(0.0);
-            out[1][local..local + len].fill(0.0);
-        });
+        self.for_each_run([outx, outy], &Clear);
     }
 
     /// Runs `f(band_slices, local_cell, marker, weight, global_cell)` for every stencil entry,
@@ -545,32 +531,25 @@ impl Stencils {
     where
         F: Fn(&mut [&mut [f64]; N], usize, usize, f64, usize) + Sync,
     {
-        self.for_each_run(targets, |out, local, global, k, w| {
-            for (m, &wm) in w.iter().enumerate() {
-                f(out, local + m, k, wm, global + m);
-            }
-        });
+        self.for_each_run(targets, &PerEntry(f));
     }
 
-    /// Runs `f(band_slices, local_start, global_start, marker, weights)` for every run of
-    /// contiguous stencil nodes that falls in a band: a row of a separable stencil
-    /// (`weights.len() == support`), or one node of a general stencil. Parallel over bands, each
-    /// owning its rows of the `N` targets, markers in increasing order within a band.
-    pub fn for_each_run<const N: usize, F>(&self, targets: [&mut [f64]; N], f: F)
-    where
-        F: Fn(&mut [&mut [f64]; N], usize, usize, usize, &[f64]) + Sync,
-    {
+    /// Runs `op` on every run of contiguous stencil nodes that falls in a band: a row of a
+    /// separable stencil (`support` nodes), or one node of a general stencil. Parallel over
+    /// bands, each owning its rows of the `N` targets, markers in increasing order within a band.
+    pub fn for_each_run<const N: usize, O: RunOp<N>>(&self, targets: [&mut [f64]; N], op: &O) {
         match self.support {
-            2 => self.for_each_run_s::<N, 2, F>(targets, f),
-            3 => self.for_each_run_s::<N, 3, F>(targets, f),
-            _ => self.for_each_run_s::<N, 4, F>(targets, f),
+            2 => self.for_each_run_s::<N, 2, O>(targets, op),
+            3 => self.for_each_run_s::<N, 3, O>(targets, op),
+            _ => self.for_each_run_s::<N, 4, O>(targets, op),
         }
     }
 
-    fn for_each_run_s<const N: usize, const S: usize, F>(&self, targets: [&mut [f64]; N], f: F)
-    where
-        F: Fn(&mut [&mut [f64]; N], usize, usize, usize, &[f64]) + Sync,
-    {
+    fn for_each_run_s<const N: usize, const S: usize, O: RunOp<N>>(
+        &self,
+        targets: [&mut [f64]; N],
+        op: &O,
+    ) {
         let nx = self.grid.nx;
         let chunk = nx * BAND_ROWS;
         let bands = self.band_start.len() - 1;
@@ -608,7 +587,7 @@ impl Stencils {
                                 }
                                 let global = base + b * nx;
                                 let w: [f64; S] = std::array::from_fn(|a| wx[a] * wyb);
-                                f(&mut out, global - lo, global, k, &w);
+                                op.run(&mut out, global - lo, global, k, &w);
                             }
                         }
                         g => {
@@ -616,15 +595,143 @@ impl Stencils {
                             let len = self.g_lens[g as usize] as usize;
                             let cells = &self.g_cells[start..start + len];
                             let weights = &self.g_weights[start..start + len];
-                            for (&c, w) in cells.iter().zip(weights.chunks_exact(1)) {
+                            for (&c, &w) in cells.iter().zip(weights) {
                                 let c = c as usize;
                                 if c >= lo && c < hi {
-                                    f(&mut out, c - lo, c, k, w);
+                                    op.run(&mut out, c - lo, c, k, &[w]);
                                 }
                             }
                         }
                     }
                 }
             });
+    }
+}
+
+/// An operation on a run of `L` contiguous nodes of `N` band-owned target fields, for
+/// [`Stencils::for_each_run`]: `local` is the run's first cell within the band's slices,
+/// `global` its flat cell index, `k` the marker and `w` the run's weights. Generic over `L` so
+/// that each run length (a stencil row, or one node) gets its own unrolled loop.
+pub trait RunOp<const N: usize>: Sync {
+    /// Applies the operation to one run.
+    fn run<const L: usize>(
+        &self,
+        out: &mut [&mut [f64]; N],
+        local: usize,
+        global: usize,
+        k: usize,
+        w: &[f64; L],
+    );
+}
+
+/// The run of `L` cells starting at `at`, as a fixed-size array (one bounds check per run).
+#[inline(always)]
+fn run_of<const L: usize>(field: &mut [f64], at: usize) -> &mut [f64; L] {
+    (&mut field[at..at + L]).try_into().expect("L cells")
+}
+
+struct Spread2<'a> {
+    vx: &'a [f64],
+    vy: &'a [f64],
+}
+
+impl RunOp<2> for Spread2<'_> {
+    #[inline(always)]
+    fn run<const L: usize>(
+        &self,
+        out: &mut [&mut [f64]; 2],
+        local: usize,
+        _: usize,
+        k: usize,
+        w: &[f64; L],
+    ) {
+        let (a, b) = (self.vx[k], self.vy[k]);
+        let ox = run_of::<L>(out[0], local);
+        for m in 0..L {
+            ox[m] += w[m] * a;
+        }
+        let oy = run_of::<L>(out[1], local);
+        for m in 0..L {
+            oy[m] += w[m] * b;
+        }
+    }
+}
+
+struct SpreadVelocityForce<'a> {
+    sx: &'a [f64],
+    sy: &'a [f64],
+    gx: &'a [f64],
+    gy: &'a [f64],
+    rho: &'a [f64],
+}
+
+impl RunOp<4> for SpreadVelocityForce<'_> {
+    #[inline(always)]
+    fn run<const L: usize>(
+        &self,
+        out: &mut [&mut [f64]; 4],
+        local: usize,
+        global: usize,
+        k: usize,
+        w: &[f64; L],
+    ) {
+        let rho: &[f64; L] = self.rho[global..global + L].try_into().expect("L cells");
+        let (a, b) = (self.sx[k], self.sy[k]);
+        let (c, d) = (self.gx[k], self.gy[k]);
+        let ux = run_of::<L>(out[0], local);
+        for m in 0..L {
+            ux[m] += w[m] * a;
+        }
+        let uy = run_of::<L>(out[1], local);
+        for m in 0..L {
+            uy[m] += w[m] * b;
+        }
+        let fx = run_of::<L>(out[2], local);
+        for m in 0..L {
+            fx[m] += 2.0 * rho[m] * (w[m] * c);
+        }
+        let fy = run_of::<L>(out[3], local);
+        for m in 0..L {
+            fy[m] += 2.0 * rho[m] * (w[m] * d);
+        }
+    }
+}
+
+struct Clear;
+
+impl RunOp<2> for Clear {
+    #[inline(always)]
+    fn run<const L: usize>(
+        &self,
+        out: &mut [&mut [f64]; 2],
+        local: usize,
+        _: usize,
+        _: usize,
+        _: &[f64; L],
+    ) {
+        run_of::<L>(out[0], local).fill(0.0);
+        run_of::<L>(out[1], local).fill(0.0);
+    }
+}
+
+/// Adapts a per-entry closure (the public [`Stencils::for_each_band`]) to [`RunOp`].
+struct PerEntry<F>(F);
+
+impl<const N: usize, F> RunOp<N> for PerEntry<F>
+where
+    F: Fn(&mut [&mut [f64]; N], usize, usize, f64, usize) + Sync,
+{
+    #[inline(always)]
+    fn run<const L: usize>(
+        &self,
+        out: &mut [&mut [f64]; N],
+        local: usize,
+        global: usize,
+        k: usize,
+        w: &[f64; L],
+    ) {
+        for (m, &wm) in w.iter().enumerate() {
+            (self.0)(out, local + m, k, wm, global + m);
+        }
     }
 }
