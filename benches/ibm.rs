@@ -1,5 +1,9 @@
 //! Criterion benchmarks of the ibm crate: one forcing step (3 capped passes) on the sand-like
 //! scene, and one implicit step on a single cylinder.
+
+// `criterion_group!` generates a public function that cannot carry a doc comment.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use ebullition_ibm::scenarios::{SyntheticFluid, sand_like_bodies};
 use ebullition_ibm::{
