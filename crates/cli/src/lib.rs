@@ -7,7 +7,7 @@
 //!   particle steps per second.
 //! - [`scene`]: scene files (TOML, SI units), the built-in presets, and `check`'s verdicts
 //!   (`ebullition scenes`, `ebullition scenes show NAME`, `ebullition check SCENE [--json]`).
-//! - [`run`]: `ebullition run SCENE`: steps a scene with progress and writes its outputs.
+//! - [`run`](mod@run): `ebullition run SCENE`: steps a scene with progress and writes its outputs.
 //! - [`output`]: the files `ebullition run` writes (CSV series, PNG snapshots and plots, VTK),
 //!   as pure writers over plain data.
 //!
