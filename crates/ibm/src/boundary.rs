@@ -100,6 +100,8 @@ pub(crate) struct Workspace {
     /// A grid-sized scratch field, zero outside the implicit solve.
     pub(crate) scratch_x: Vec<f64>,
     pub(crate) scratch_y: Vec<f64>,
+    /// Scratch of the clustered passes.
+    pub(crate) clusters: forcing::ClusterScratch,
 }
 
 /// The immersed boundary of a set of circular bodies on one grid.
@@ -113,6 +115,9 @@ pub struct ImmersedBoundary {
     grid: Grid,
     ws: Workspace,
     loads: Vec<HydroLoad>,
+    /// Run the capped passes task by task (`forcing::clustered`, the default) rather than
+    /// pass by pass over all markers; the results are the same bit for bit (tested).
+    clustered: bool,
 }
 
 impl ImmersedBoundary {
@@ -151,7 +156,9 @@ impl ImmersedBoundary {
                 qy: Vec::new(),
                 scratch_x: vec![0.0; n],
                 scratch_y: vec![0.0; n],
+                clusters: forcing::ClusterScratch::default(),
             },
+            clustered: true,
             loads: Vec::new(),
         })
     }
@@ -344,6 +351,9 @@ impl ImmersedBoundary {
         let initial_max_slip = initial_max_slip_sq.sqrt();
         let max_marker_speed = max_marker_speed_sq.sqrt();
         let (passes, cg_iterations) = match self.config.forcing {
+            Forcing::Passes { passes } if self.clustered => {
+                (forcing::clustered_passes(ws, view, passes), 0)
+            }
             Forcing::Passes { passes } => (forcing::passes(ws, view, passes), 0),
             Forcing::Implicit {
                 tolerance,
@@ -355,9 +365,11 @@ impl ImmersedBoundary {
                 (1, it)
             }
         };
-        // Final slip from a fresh interpolation.
-        ws.stencils
-            .interpolate2(view.ux, view.uy, &mut ws.ux_m, &mut ws.uy_m);
+        // Final slip from a fresh interpolation (the clustered passes leave it in ux_m, uy_m).
+        if !(self.clustered && matches!(self.config.forcing, Forcing::Passes { .. })) {
+            ws.stencils
+                .interpolate2(view.ux, view.uy, &mut ws.ux_m, &mut ws.uy_m);
+        }
         let mut max_slip_sq = 0.0f64;
         let mut sum_sq = 0.0;
         let mut unsupported = 0;
@@ -409,4 +421,92 @@ fn check_radius(body: usize, radius: f64) -> Result<(), IbmError> {
         return Err(IbmError::NonPositiveRadius { body, radius });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenarios::{SyntheticFluid, sand_like_bodies};
+    use glam::DVec2;
+
+    /// u_x, u_y, f_x, f_y, the loads and the report.
+    type Outputs = (
+        Vec<f64>,
+        Vec<f64>,
+        Vec<f64>,
+        Vec<f64>,
+        Vec<HydroLoad>,
+        ForcingReport,
+    );
+
+    /// Runs two steps with the clustered or the pass-by-pass form; returns every output.
+    fn run(
+        clustered: bool,
+        kernel: DeltaKernel,
+        grid: Grid,
+        walls: bool,
+        bodies: &[BodyKinematics],
+    ) -> Outputs {
+        let mut f = SyntheticFluid::new(grid, 0.02, walls);
+        let config = IbmConfig {
+            kernel,
+            forcing: Forcing::Passes { passes: 3 },
+            thickness_lattice: 1.0,
+        };
+        let mut ibm = ImmersedBoundary::new(config, grid).unwrap();
+        ibm.clustered = clustered;
+        for b in bodies {
+            ibm.add_body(b, MarkerSpacing::Target { spacing: 0.7 })
+                .unwrap();
+        }
+        let mut report = ForcingReport::default();
+        for _ in 0..2 {
+            ibm.clear_spread(&mut f.fx, &mut f.fy);
+            report = ibm.step(&mut f.view(), bodies).unwrap();
+        }
+        (f.ux, f.uy, f.fx, f.fy, ibm.loads().to_vec(), report)
+    }
+
+    #[test]
+    fn clustered_passes_equal_the_pass_by_pass_form_bit_for_bit() {
+        // Sand (many small clusters), crowded bodies (clusters of several bodies, some taller
+        // than a task band), walls with a mask and a periodic seam (general stencils).
+        let sand = sand_like_bodies(160, 60, 0.65);
+        let mut crowded = Vec::new();
+        for b in 0..30 {
+            crowded.push(BodyKinematics {
+                centre: DVec2::new(5.0 + 3.1 * b as f64, 10.0 + 1.7 * (b % 23) as f64),
+                radius: 2.0 + 0.5 * (b % 4) as f64,
+                velocity: DVec2::new(0.01, -0.001 * b as f64),
+                angular_velocity: 1e-3,
+                growth_rate: 1e-4 * (b % 2) as f64,
+            });
+        }
+        crowded.push(BodyKinematics {
+            centre: DVec2::new(50.0, 40.0),
+            radius: 25.0,
+            velocity: DVec2::new(0.0, 0.01),
+            ..Default::default()
+        });
+        crowded.push(BodyKinematics {
+            centre: DVec2::new(0.5, 2.0),
+            radius: 3.0,
+            ..Default::default()
+        });
+        let cases = [
+            (Grid::new(160, 160, [false, false]), false, sand),
+            (Grid::new(100, 96, [true, false]), true, crowded.clone()),
+            (Grid::new(100, 96, [true, true]), false, crowded),
+        ];
+        for kernel in DeltaKernel::ALL {
+            for (grid, walls, bodies) in &cases {
+                let a = run(true, kernel, *grid, *walls, bodies);
+                let b = run(false, kernel, *grid, *walls, bodies);
+                assert!(a.0 == b.0 && a.1 == b.1, "{kernel:?} {grid:?}: velocity");
+                assert!(a.2 == b.2 && a.3 == b.3, "{kernel:?} {grid:?}: force");
+                assert!(a.4 == b.4, "{kernel:?} {grid:?}: loads");
+                assert_eq!(a.5, b.5, "{kernel:?} {grid:?}: report");
+            }
+        }
+    }
 }

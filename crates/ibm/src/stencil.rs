@@ -9,7 +9,7 @@
 //! **Storage.** The 2D weight is the product φ(x) φ(y), so a marker whose stencil lies inside the
 //! grid and on fluid nodes only (almost every marker) is stored *separably*: its first cell and
 //! `support` weights per axis, each axis normalised to sum to one (48 bytes for the Roma kernel
-//! instead of 9 indices and 9 weights). The weight of node (a, b) is w_x[a] w_y[b], computed on
+//! instead of 9 indices and 9 weights). The weight of node (a, b) is w_x(a) w_y(b), computed on
 //! the fly, the same product in interpolation and spreading. Only markers whose stencil is
 //! clipped (a solid node, a bounded edge) or wraps around a periodic axis keep the general form
 //! of [`Stencil::at`], in a side table. The stencils are built once per step and serve every pass,
@@ -365,10 +365,162 @@ impl Stencils {
         }
     }
 
-    /// Σ over the stencil of marker `k` of w_c `fields[f][c]`, for each field.
+    /// Σ over the stencil of marker `k` of w_c `fields[f][c]`, for each field; `general`,
+    /// `base`, `wx`, `wy` are the marker's entries of the tables of the same names.
     #[inline(always)]
-    fn gather<const S: usize, const N: usize>(&self, k: usize, fields: &[&[f64]; N]) -> [f64; N] {
+    fn gather<const S: usize, const N: usize>(
+        &self,
+        k: usize,
+        (general, base, wx, wy): (u32, u32, &[f64], &[f64]),
+        fields: &[&[f64]; N],
+    ) -> [f64; N] {
         let mut acc = [0.0; N];
+        if general == SEPARABLE {
+            let nx = self.grid.nx;
+            let base = base as usize;
+            let wx: &[f64; S] = wx.try_into().expect("S weights");
+            let wy: &[f64; S] = wy.try_into().expect("S weights");
+            for (b, &wyb) in wy.iter().enumerate() {
+                let start = base + b * nx;
+                for (f, field) in fields.iter().enumerate() {
+                    let row: &[f64; S] = field[start..start + S].try_into().expect("S cells");
+                    let mut r = 0.0;
+                    for a in 0..S {
+                        r += wx[a] * row[a];
+                    }
+                    acc[f] += wyb * r;
+                }
+            }
+        } else {
+            let g = general as usize;
+            let start = g * S * S;
+            let len = self.g_lens[g] as usize;
+            let cells = &self.g_cells[start..start + len];
+            let weights = &self.g_weights[start..start + len];
+            for (&c, &w) in cells.iter().zip(weights) {
+                for (f, field) in fields.iter().enumerate() {
+                    acc[f] += w * field[c as usize];
+                }
+            }
+        }
+        let _ = k;
+        acc
+    }
+
+    /// The per-marker entries [`Stencils::gather`] reads, in marker order, in parallel.
+    #[inline(always)]
+    fn marker_tables<const S: usize>(
+        &self,
+    ) -> impl IndexedParallelIterator<Item = (u32, u32, &[f64], &[f64])> + '_ {
+        self.general
+            .par_iter()
+            .zip(self.base.par_iter())
+            .zip(self.wx.par_chunks_exact(S))
+            .zip(self.wy.par_chunks_exact(S))
+            .map(|(((&g, &b), wx), wy)| (g, b, wx, wy))
+    }
+
+    /// The rows and columns marker `k`'s stencil touches, inclusive:
+    /// `(i_lo, i_hi, j_lo, j_hi)`; `None` when it touches no node.
+    pub(crate) fn marker_box(&self, k: usize) -> Option<[usize; 4]> {
+        let nx = self.grid.nx;
+        match self.general[k] {
+            SEPARABLE => {
+                let s = self.support;
+                let (i0, j0) = (self.base[k] as usize % nx, self.row[k] as usize);
+                Some([i0, i0 + s - 1, j0, j0 + s - 1])
+            }
+            g => {
+                let start = g as usize * self.support * self.support;
+                let len = self.g_lens[g as usize] as usize;
+                let cells = &self.g_cells[start..start + len];
+                cells.iter().fold(None, |acc, &c| {
+                    let (i, j) = (c as usize % nx, c as usize / nx);
+                    Some(match acc {
+                        None => [i, i, j, j],
+                        Some([a, b, c2, d]) => [a.min(i), b.max(i), c2.min(j), d.max(j)],
+                    })
+                })
+            }
+        }
+    }
+
+    /// Σ_c w_kc `fields[f][c − offset]` for marker `k`, on fields that start at cell `offset`
+    /// (a slice of rows that holds the whole stencil).
+    #[inline]
+    pub(crate) fn gather_in<const N: usize>(
+        &self,
+        k: usize,
+        fields: &[&[f64]; N],
+        offset: usize,
+    ) -> [f64; N] {
+        match self.support {
+            2 => self.gather_in_s::<2, N>(k, fields, offset),
+            3 => self.gather_in_s::<3, N>(k, fields, offset),
+            _ => self.gather_in_s::<4, N>(k, fields, offset),
+        }
+    }
+
+    #[inline(always)]
+    fn gather_in_s<const S: usize, const N: usize>(
+        &self,
+        k: usize,
+        fields: &[&[f64]; N],
+        offset: usize,
+    ) -> [f64; N] {
+        let g = self.general[k];
+        let base = self.base[k].wrapping_sub(offset as u32);
+        if g != SEPARABLE {
+            let start = g as usize * S * S;
+            let len = self.g_lens[g as usize] as usize;
+            let mut acc = [0.0; N];
+            for (&c, &w) in self.g_cells[start..start + len]
+                .iter()
+                .zip(&self.g_weights[start..start + len])
+            {
+                for (f, field) in fields.iter().enumerate() {
+                    acc[f] += w * field[c as usize - offset];
+                }
+            }
+            return acc;
+        }
+        self.gather::<S, N>(
+            k,
+            (
+                g,
+                base,
+                &self.wx[k * S..k * S + S],
+                &self.wy[k * S..k * S + S],
+            ),
+            fields,
+        )
+    }
+
+    /// Runs `op` on marker `k`'s runs of nodes, on targets that start at cell `offset` (a
+    /// slice of rows that holds the whole stencil).
+    #[inline]
+    pub(crate) fn spread_in<const N: usize, O: RunOp<N>>(
+        &self,
+        k: usize,
+        targets: &mut [&mut [f64]; N],
+        offset: usize,
+        op: &O,
+    ) {
+        match self.support {
+            2 => self.spread_in_s::<N, 2, O>(k, targets, offset, op),
+            3 => self.spread_in_s::<N, 3, O>(k, targets, offset, op),
+            _ => self.spread_in_s::<N, 4, O>(k, targets, offset, op),
+        }
+    }
+
+    #[inline(always)]
+    fn spread_in_s<const N: usize, const S: usize, O: RunOp<N>>(
+        &self,
+        k: usize,
+        targets: &mut [&mut [f64]; N],
+        offset: usize,
+        op: &O,
+    ) {
         match self.general[k] {
             SEPARABLE => {
                 let nx = self.grid.nx;
@@ -376,30 +528,23 @@ impl Stencils {
                 let wx: &[f64; S] = self.wx[k * S..k * S + S].try_into().expect("S weights");
                 let wy: &[f64; S] = self.wy[k * S..k * S + S].try_into().expect("S weights");
                 for (b, &wyb) in wy.iter().enumerate() {
-                    let start = base + b * nx;
-                    for (f, field) in fields.iter().enumerate() {
-                        let row: &[f64; S] = field[start..start + S].try_into().expect("S cells");
-                        let mut r = 0.0;
-                        for a in 0..S {
-                            r += wx[a] * row[a];
-                        }
-                        acc[f] += wyb * r;
-                    }
+                    let global = base + b * nx;
+                    let w: [f64; S] = std::array::from_fn(|a| wx[a] * wyb);
+                    op.run(targets, global - offset, global, k, &w);
                 }
             }
             g => {
                 let start = g as usize * S * S;
                 let len = self.g_lens[g as usize] as usize;
-                let cells = &self.g_cells[start..start + len];
-                let weights = &self.g_weights[start..start + len];
-                for (&c, &w) in cells.iter().zip(weights) {
-                    for (f, field) in fields.iter().enumerate() {
-                        acc[f] += w * field[c as usize];
-                    }
+                for (&c, &w) in self.g_cells[start..start + len]
+                    .iter()
+                    .zip(&self.g_weights[start..start + len])
+                {
+                    let c = c as usize;
+                    op.run(targets, c - offset, c, k, &[w]);
                 }
             }
         }
-        acc
     }
 
     /// Interpolates `field` at every marker into `out` (parallel over markers).
@@ -414,9 +559,10 @@ impl Stencils {
     fn interpolate_s<const S: usize>(&self, field: &[f64], out: &mut [f64]) {
         out[..self.len()]
             .par_iter_mut()
+            .zip(self.marker_tables::<S>())
             .enumerate()
             .with_min_len(512)
-            .for_each(|(k, o)| *o = self.gather::<S, 1>(k, &[field])[0]);
+            .for_each(|(k, (o, t))| *o = self.gather::<S, 1>(k, t, &[field])[0]);
     }
 
     /// Interpolates a vector field (two components) at every marker.
@@ -439,10 +585,11 @@ impl Stencils {
         outx[..n]
             .par_iter_mut()
             .zip(outy[..n].par_iter_mut())
+            .zip(self.marker_tables::<S>())
             .enumerate()
             .with_min_len(512)
-            .for_each(|(k, (ox, oy))| {
-                let [a, b] = self.gather::<S, 2>(k, &[fx, fy]);
+            .for_each(|(k, ((ox, oy), t))| {
+                let [a, b] = self.gather::<S, 2>(k, t, &[fx, fy]);
                 *ox = a;
                 *oy = b;
             });
@@ -475,10 +622,11 @@ impl Stencils {
             .par_iter_mut()
             .zip(out1[..n].par_iter_mut())
             .zip(out2[..n].par_iter_mut())
+            .zip(self.marker_tables::<S>())
             .enumerate()
             .with_min_len(512)
-            .for_each(|(k, ((o0, o1), o2))| {
-                let [a, b, c] = self.gather::<S, 3>(k, &fields);
+            .for_each(|(k, (((o0, o1), o2), t))| {
+                let [a, b, c] = self.gather::<S, 3>(k, t, &fields);
                 *o0 = a;
                 *o1 = b;
                 *o2 = c;
@@ -630,9 +778,9 @@ fn run_of<const L: usize>(field: &mut [f64], at: usize) -> &mut [f64; L] {
     (&mut field[at..at + L]).try_into().expect("L cells")
 }
 
-struct Spread2<'a> {
-    vx: &'a [f64],
-    vy: &'a [f64],
+pub(crate) struct Spread2<'a> {
+    pub(crate) vx: &'a [f64],
+    pub(crate) vy: &'a [f64],
 }
 
 impl RunOp<2> for Spread2<'_> {
@@ -657,12 +805,12 @@ impl RunOp<2> for Spread2<'_> {
     }
 }
 
-struct SpreadVelocityForce<'a> {
-    sx: &'a [f64],
-    sy: &'a [f64],
-    gx: &'a [f64],
-    gy: &'a [f64],
-    rho: &'a [f64],
+pub(crate) struct SpreadVelocityForce<'a> {
+    pub(crate) sx: &'a [f64],
+    pub(crate) sy: &'a [f64],
+    pub(crate) gx: &'a [f64],
+    pub(crate) gy: &'a [f64],
+    pub(crate) rho: &'a [f64],
 }
 
 impl RunOp<4> for SpreadVelocityForce<'_> {

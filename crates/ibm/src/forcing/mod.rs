@@ -17,9 +17,14 @@
 //! M = I ∘ S symmetric positive (semi-)definite, by conjugate gradients (Wu & Shu 2009), and
 //! applies g in one spread. Its residual is the remaining slip.
 
+mod clustered;
 mod conjugate_gradient;
 mod multi_direct;
 
+pub(crate) use clustered::ClusterScratch;
+pub use clustered::TASK_ROWS;
+
+pub(crate) use clustered::passes as clustered_passes;
 pub(crate) use conjugate_gradient::implicit;
 pub(crate) use multi_direct::passes;
 

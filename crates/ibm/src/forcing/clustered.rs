@@ -1,0 +1,356 @@
+//! The capped passes run task by task over fixed bands of rows, so that a task's fields stay in
+//! cache over all its passes.
+//!
+//! Bodies whose stencils touch a common node belong to one *cluster* (found from the bounding
+//! boxes of their stencils). Distinct clusters touch disjoint nodes, so a pass over one cluster
+//! neither reads nor writes what another cluster's pass touches: running all the passes of one
+//! group of clusters before the next gives the same numbers as running each pass over every
+//! marker, bit for bit (each node receives the contributions of the same markers, in increasing
+//! marker order; tested against the pass-by-pass form).
+//!
+//! A cluster whose rows lie within [t H, (t + 2) H) for the band of its first row t
+//! (H = [`TASK_ROWS`]) belongs to task t. The even tasks own disjoint row ranges and run in
+//! parallel, then the odd ones; the few clusters taller than H run last, one after the other.
+//! The split depends on the geometry only, never on the thread count.
+
+use crate::boundary::Workspace;
+use crate::field::FluidViewMut;
+use crate::stencil::RunOp;
+use rayon::prelude::*;
+use std::ops::Range;
+
+/// Rows per band of the task split.
+pub const TASK_ROWS: usize = 32;
+
+/// Per-step scratch of the clustered passes, reused from step to step.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ClusterScratch {
+    /// Stencil box of each body `[i_lo, i_hi, j_lo, j_hi]`, or `None` (no node touched).
+    boxes: Vec<Option<[usize; 4]>>,
+    /// Union–find parent per body.
+    parent: Vec<u32>,
+    /// Bodies sorted by first row, for the sweep.
+    sorted: Vec<u32>,
+    /// Box of each cluster root.
+    cluster_box: Vec<Option<[usize; 4]>>,
+    /// Task of each body (`usize::MAX` for the sequential remainder).
+    task_of: Vec<usize>,
+    /// Markers in task order.
+    order: Vec<u32>,
+    /// Per task (index t, then the remainder last): its range in `order`.
+    ranges: Vec<Range<usize>>,
+    /// Marker vectors in task order: velocity at the marker, strength, slip.
+    ux: Vec<f64>,
+    uy: Vec<f64>,
+    gx: Vec<f64>,
+    gy: Vec<f64>,
+}
+
+fn find(parent: &mut [u32], mut a: usize) -> usize {
+    while parent[a] as usize != a {
+        let p = parent[a] as usize;
+        parent[a] = parent[p];
+        a = p;
+    }
+    a
+}
+
+fn union_box(a: Option<[usize; 4]>, b: Option<[usize; 4]>) -> Option<[usize; 4]> {
+    match (a, b) {
+        (None, x) | (x, None) => x,
+        (Some(a), Some(b)) => Some([
+            a[0].min(b[0]),
+            a[1].max(b[1]),
+            a[2].min(b[2]),
+            a[3].max(b[3]),
+        ]),
+    }
+}
+
+/// Skips `skip` entries of `f`, returns the next `take` and leaves `f` at the rest.
+fn cut<'a>(f: &mut &'a mut [f64], skip: usize, take: usize) -> &'a mut [f64] {
+    let rest = std::mem::take(f);
+    let (_, rest) = rest.split_at_mut(skip);
+    let (mine, rest) = rest.split_at_mut(take);
+    *f = rest;
+    mine
+}
+
+/// One task: a range of rows it owns and its markers.
+struct Task<'a> {
+    offset: usize,
+    fields: [&'a mut [f64]; 4],
+    order: &'a [u32],
+    ux: &'a mut [f64],
+    uy: &'a mut [f64],
+    gx: &'a mut [f64],
+    gy: &'a mut [f64],
+}
+
+/// Spreads one marker's slip into u (and, in the last pass, 2 ρ times its strength into f).
+struct OneMarker<'a> {
+    s: [f64; 2],
+    g: [f64; 2],
+    force: bool,
+    rho: &'a [f64],
+}
+
+impl RunOp<4> for OneMarker<'_> {
+    #[inline(always)]
+    fn run<const L: usize>(
+        &self,
+        out: &mut [&mut [f64]; 4],
+        local: usize,
+        global: usize,
+        _: usize,
+        w: &[f64; L],
+    ) {
+        let [a, b] = self.s;
+        let [c, d] = self.g;
+        let [ux, uy, fx, fy] = out;
+        let ux: &mut [f64; L] = (&mut ux[local..local + L]).try_into().expect("L cells");
+        for m in 0..L {
+            ux[m] += w[m] * a;
+        }
+        let uy: &mut [f64; L] = (&mut uy[local..local + L]).try_into().expect("L cells");
+        for m in 0..L {
+            uy[m] += w[m] * b;
+        }
+        if self.force {
+            let rho: &[f64; L] = self.rho[global..global + L].try_into().expect("L cells");
+            let fx: &mut [f64; L] = (&mut fx[local..local + L]).try_into().expect("L cells");
+            for m in 0..L {
+                fx[m] += 2.0 * rho[m] * (w[m] * c);
+            }
+            let fy: &mut [f64; L] = (&mut fy[local..local + L]).try_into().expect("L cells");
+            for m in 0..L {
+                fy[m] += 2.0 * rho[m] * (w[m] * d);
+            }
+        }
+    }
+}
+
+/// Runs `count` passes as [`super::passes`] does, task by task; on return `ws.gx`, `ws.gy`
+/// hold the strengths and `ws.ux_m`, `ws.uy_m` the velocity interpolated after the last pass.
+pub(crate) fn passes(ws: &mut Workspace, view: &mut FluidViewMut<'_>, count: usize) -> usize {
+    let Workspace {
+        markers,
+        stencils,
+        ux_m,
+        uy_m,
+        gx,
+        gy,
+        clusters: cs,
+        ..
+    } = ws;
+    let grid = *stencils.grid();
+    let (nx, ny) = (grid.nx, grid.ny);
+    let bodies = markers.ranges.len();
+    // Boxes of the bodies' stencils.
+    cs.boxes.clear();
+    for r in &markers.ranges {
+        let mut b = None;
+        for k in r.clone() {
+            b = union_box(b, stencils.marker_box(k));
+        }
+        cs.boxes.push(b);
+    }
+    // Clusters: sweep over the bodies sorted by first row, uniting overlapping boxes.
+    cs.parent.clear();
+    cs.parent.extend(0..bodies as u32);
+    cs.sorted.clear();
+    cs.sorted
+        .extend((0..bodies as u32).filter(|&b| cs.boxes[b as usize].is_some()));
+    let boxes = &cs.boxes;
+    cs.sorted
+        .sort_unstable_by_key(|&b| (boxes[b as usize].map_or(0, |x| x[2]), b));
+    for (p, &a) in cs.sorted.iter().enumerate() {
+        let ba = cs.boxes[a as usize].expect("sorted bodies have boxes");
+        for &b in &cs.sorted[p + 1..] {
+            let bb = cs.boxes[b as usize].expect("sorted bodies have boxes");
+            if bb[2] > ba[3] {
+                break;
+            }
+            if bb[0] <= ba[1] && ba[0] <= bb[1] {
+                let (ra, rb) = (
+                    find(&mut cs.parent, a as usize),
+                    find(&mut cs.parent, b as usize),
+                );
+                if ra != rb {
+                    let (lo, hi) = (ra.min(rb), ra.max(rb));
+                    cs.parent[hi] = lo as u32;
+                }
+            }
+        }
+    }
+    cs.cluster_box.clear();
+    cs.cluster_box.resize(bodies, None);
+    for b in 0..bodies {
+        let r = find(&mut cs.parent, b);
+        cs.cluster_box[r] = union_box(cs.cluster_box[r], cs.boxes[b]);
+    }
+    // Tasks.
+    let tasks = ny.div_ceil(TASK_ROWS);
+    let rest = tasks;
+    cs.task_of.clear();
+    for b in 0..bodies {
+        let r = find(&mut cs.parent, b);
+        let t = match cs.cluster_box[r] {
+            Some([_, _, j_lo, j_hi]) => {
+                let t = j_lo / TASK_ROWS;
+                if j_hi < (t + 2) * TASK_ROWS { t } else { rest }
+            }
+            None => rest,
+        };
+        cs.task_of.push(t);
+    }
+    // Markers in task order: even tasks, odd tasks, the rest; bodies ascending within a task.
+    let slot = |t: usize| {
+        if t == rest {
+            tasks
+        } else if t.is_multiple_of(2) {
+            t / 2
+        } else {
+            tasks.div_ceil(2) + t / 2
+        }
+    };
+    let mut starts = vec![0usize; tasks + 2];
+    for (b, r) in markers.ranges.iter().enumerate() {
+        starts[slot(cs.task_of[b]) + 1] += r.len();
+    }
+    for s in 0..=tasks {
+        starts[s + 1] += starts[s];
+    }
+    let n = markers.len();
+    cs.order.resize(n, 0);
+    let mut fill = starts.clone();
+    for (b, r) in markers.ranges.iter().enumerate() {
+        let s = slot(cs.task_of[b]);
+        for k in r.clone() {
+            cs.order[fill[s]] = k as u32;
+            fill[s] += 1;
+        }
+    }
+    cs.ranges.clear();
+    for s in 0..=tasks {
+        cs.ranges.push(starts[s]..starts[s + 1]);
+    }
+    for v in [&mut cs.ux, &mut cs.uy] {
+        v.resize(n, 0.0);
+    }
+    for v in [&mut cs.gx, &mut cs.gy] {
+        v.clear();
+        v.resize(n, 0.0);
+    }
+    for (i, &k) in cs.order.iter().enumerate() {
+        cs.ux[i] = ux_m[k as usize];
+        cs.uy[i] = uy_m[k as usize];
+    }
+    let rho = view.density;
+    let run_task = |task: Task<'_>| {
+        let Task {
+            offset,
+            mut fields,
+            order,
+            ux,
+            uy,
+            gx,
+            gy,
+        } = task;
+        for pass in 0..count {
+            let last = pass + 1 == count;
+            if pass > 0 {
+                for (i, &k) in order.iter().enumerate() {
+                    let [a, b] =
+                        stencils.gather_in(k as usize, &[&*fields[0], &*fields[1]], offset);
+                    ux[i] = a;
+                    uy[i] = b;
+                }
+            }
+            for (i, &k) in order.iter().enumerate() {
+                let k = k as usize;
+                let ds = markers.ds[k];
+                let sx = (markers.vx[k] - ux[i]) * ds;
+                let sy = (markers.vy[k] - uy[i]) * ds;
+                gx[i] += sx;
+                gy[i] += sy;
+                let op = OneMarker {
+                    s: [sx, sy],
+                    g: [gx[i], gy[i]],
+                    force: last,
+                    rho,
+                };
+                stencils.spread_in(k, &mut fields, offset, &op);
+            }
+        }
+        for (i, &k) in order.iter().enumerate() {
+            let [a, b] = stencils.gather_in(k as usize, &[&*fields[0], &*fields[1]], offset);
+            ux[i] = a;
+            uy[i] = b;
+        }
+    };
+    // The even tasks, then the odd ones, in parallel; each owns rows [t H, (t + 2) H).
+    for phase in 0..2 {
+        let mut list: Vec<Task<'_>> = Vec::with_capacity(tasks.div_ceil(2));
+        let [mut fux, mut fuy, mut ffx, mut ffy] =
+            [&mut *view.ux, &mut *view.uy, &mut *view.fx, &mut *view.fy];
+        let first = if phase == 0 { 0 } else { tasks.div_ceil(2) };
+        let range_all =
+            cs.ranges[first].start..cs.ranges[first + (tasks - phase).div_ceil(2)].start;
+        let mut order = &cs.order[range_all.clone()];
+        let (mut ux, mut uy, mut gx_o, mut gy_o) = (
+            &mut cs.ux[range_all.clone()],
+            &mut cs.uy[range_all.clone()],
+            &mut cs.gx[range_all.clone()],
+            &mut cs.gy[range_all.clone()],
+        );
+        let mut row = 0;
+        for t in (phase..tasks).step_by(2) {
+            let (r0, r1) = (t * TASK_ROWS, ((t + 2) * TASK_ROWS).min(ny));
+            let skip = (r0 - row) * nx;
+            let take = (r1 - r0) * nx;
+            row = r1;
+            let fields = [
+                cut(&mut fux, skip, take),
+                cut(&mut fuy, skip, take),
+                cut(&mut ffx, skip, take),
+                cut(&mut ffy, skip, take),
+            ];
+            let len = cs.ranges[slot(t)].len();
+            let (o, orest) = order.split_at(len);
+            order = orest;
+            list.push(Task {
+                offset: r0 * nx,
+                fields,
+                order: o,
+                ux: cut(&mut ux, 0, len),
+                uy: cut(&mut uy, 0, len),
+                gx: cut(&mut gx_o, 0, len),
+                gy: cut(&mut gy_o, 0, len),
+            });
+            if r1 == ny {
+                break;
+            }
+        }
+        list.into_par_iter().for_each(run_task);
+    }
+    // The tall clusters, one after the other, on the whole fields.
+    let r = cs.ranges[tasks].clone();
+    run_task(Task {
+        offset: 0,
+        fields: [&mut *view.ux, &mut *view.uy, &mut *view.fx, &mut *view.fy],
+        order: &cs.order[r.clone()],
+        ux: &mut cs.ux[r.clone()],
+        uy: &mut cs.uy[r.clone()],
+        gx: &mut cs.gx[r.clone()],
+        gy: &mut cs.gy[r],
+    });
+    for (i, &k) in cs.order.iter().enumerate() {
+        let k = k as usize;
+        gx[k] = cs.gx[i];
+        gy[k] = cs.gy[i];
+        ux_m[k] = cs.ux[i];
+        uy_m[k] = cs.uy[i];
+    }
+    count
+}
