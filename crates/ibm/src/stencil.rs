@@ -25,6 +25,7 @@
 use crate::DeltaKernel;
 use crate::field::Grid;
 use rayon::prelude::*;
+use std::sync::OnceLock;
 
 /// Most nodes one marker can touch (a 4 × 4 Peskin stencil).
 pub const MAX_NODES: usize = 16;
@@ -146,12 +147,15 @@ pub struct Stencils {
     g_cells: Vec<u32>,
     g_weights: Vec<f64>,
     g_lens: Vec<u8>,
-    /// Markers per band of rows: band b holds `band_markers[band_start[b]..band_start[b + 1]]`,
-    /// in marker order.
-    band_start: Vec<u32>,
-    band_markers: Vec<u32>,
-    /// Scratch for filling the band lists.
-    band_fill: Vec<u32>,
+    /// Markers per band of rows, built on first use.
+    bands: OnceLock<Bands>,
+}
+
+/// Markers per band of rows: band b holds `markers[start[b]..start[b + 1]]`, in marker order.
+#[derive(Clone, Debug)]
+struct Bands {
+    start: Vec<u32>,
+    markers: Vec<u32>,
 }
 
 impl Stencils {
@@ -168,9 +172,7 @@ impl Stencils {
             g_cells: Vec::new(),
             g_weights: Vec::new(),
             g_lens: Vec::new(),
-            band_start: vec![0; grid.ny.div_ceil(BAND_ROWS) + 1],
-            band_markers: Vec::new(),
-            band_fill: Vec::new(),
+            bands: OnceLock::new(),
         }
     }
 
@@ -309,30 +311,40 @@ impl Stencils {
             self.g_weights.extend_from_slice(&s.weights[..S * S]);
             debug_assert!(l <= S * S);
         }
-        // Band lists by counting: markers in increasing order within each band.
-        let bands = self.band_start.len() - 1;
-        let mut counts = std::mem::take(&mut self.band_start);
-        counts.fill(0);
+        // The band lists are built on first use (parallel spreading); the capped passes and
+        // clearing do without them.
+        self.bands = OnceLock::new();
+    }
+
+    /// The band lists, built on first use after [`Stencils::build`].
+    fn bands(&self) -> &Bands {
+        self.bands.get_or_init(|| match self.support {
+            2 => self.build_bands::<2>(),
+            3 => self.build_bands::<3>(),
+            _ => self.build_bands::<4>(),
+        })
+    }
+
+    /// Band lists by counting: markers in increasing order within each band.
+    fn build_bands<const S: usize>(&self) -> Bands {
+        let n = self.len();
+        let bands = self.grid.ny.div_ceil(BAND_ROWS);
+        let mut start = vec![0u32; bands + 1];
         for k in 0..n {
-            self.for_bands::<S>(k, |b| counts[b + 1] += 1);
+            self.for_bands::<S>(k, |b| start[b + 1] += 1);
         }
         for b in 0..bands {
-            counts[b + 1] += counts[b];
+            start[b + 1] += start[b];
         }
-        self.band_markers.resize(counts[bands] as usize, 0);
-        let mut fill = std::mem::take(&mut self.band_fill);
-        fill.clear();
-        fill.extend_from_slice(&counts[..bands]);
-        let mut markers = std::mem::take(&mut self.band_markers);
+        let mut markers = vec![0u32; start[bands] as usize];
+        let mut fill = start[..bands].to_vec();
         for k in 0..n {
             self.for_bands::<S>(k, |b| {
                 markers[fill[b] as usize] = k as u32;
                 fill[b] += 1;
             });
         }
-        self.band_markers = markers;
-        self.band_fill = fill;
-        self.band_start = counts;
+        Bands { start, markers }
     }
 
     /// Calls `f(band)` once for each band of rows that marker `k`'s stencil reaches into.
@@ -667,8 +679,14 @@ impl Stencils {
 
     /// Zeroes `(outx, outy)` on every node the stencils touch (a cost that scales with the
     /// markers, not the grid).
+    ///
+    /// Sequential, marker after marker: zeroing is idempotent, so the order does not matter,
+    /// and it needs no band lists.
     pub fn clear2(&self, outx: &mut [f64], outy: &mut [f64]) {
-        self.for_each_run([outx, outy], &Clear);
+        let mut targets = [outx, outy];
+        for k in 0..self.len() {
+            self.spread_in(k, &mut targets, 0, &Clear);
+        }
     }
 
     /// Runs `f(band_slices, local_cell, marker, weight, global_cell)` for every stencil entry,
@@ -700,7 +718,8 @@ impl Stencils {
     ) {
         let nx = self.grid.nx;
         let chunk = nx * BAND_ROWS;
-        let bands = self.band_start.len() - 1;
+        let lists = self.bands();
+        let bands = lists.start.len() - 1;
         let mut iters = targets.map(|t| t.chunks_mut(chunk));
         let mut slices: Vec<[&mut [f64]; N]> = Vec::with_capacity(bands);
         for _ in 0..bands {
@@ -716,8 +735,8 @@ impl Stencils {
                 let hi = lo + out[0].len();
                 let row_lo = band * BAND_ROWS;
                 let row_hi = row_lo + (hi - lo) / nx;
-                let list = &self.band_markers
-                    [self.band_start[band] as usize..self.band_start[band + 1] as usize];
+                let list =
+                    &lists.markers[lists.start[band] as usize..lists.start[band + 1] as usize];
                 for &k in list {
                     let k = k as usize;
                     match self.general[k] {
