@@ -12,6 +12,7 @@
 use crate::body::BodyKinematics;
 use crate::field::{FluidView, Grid};
 use glam::DVec2;
+use rayon::prelude::*;
 
 /// Σ α_c u_c h² b and Σ α_c (x_c − X_c) × u_c h² b over one body (lattice units), and the
 /// volume Σ α_c h² b they were taken over.
@@ -133,6 +134,28 @@ pub fn internal_moments(
     m
 }
 
+/// [`internal_moments`] of every body at once, in parallel over the bodies: `out[b]` is
+/// `internal_moments(view, &bodies[b], thickness_lattice)` bit for bit (each body's sum runs
+/// in its own fixed order), whatever the number of threads.
+///
+/// # Panics
+/// If `out` and `bodies` differ in length.
+pub fn internal_moments_all(
+    view: &FluidView<'_>,
+    bodies: &[BodyKinematics],
+    thickness_lattice: f64,
+    out: &mut [InternalMoments],
+) {
+    assert_eq!(
+        bodies.len(),
+        out.len(),
+        "internal_moments_all: one output per body"
+    );
+    out.par_iter_mut()
+        .zip(bodies.par_iter())
+        .for_each(|(o, b)| *o = internal_moments(view, b, thickness_lattice));
+}
+
 /// The backward difference of a body's internal moments over one fluid step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct InternalFluid {
@@ -166,6 +189,31 @@ impl InternalFluid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn all_bodies_at_once_equal_one_at_a_time() {
+        let grid = Grid::new(64, 48, [true, false]);
+        let fluid = crate::scenarios::SyntheticFluid::new(grid, 0.02, true);
+        let view = FluidView {
+            grid,
+            density: &fluid.density,
+            ux: &fluid.ux,
+            uy: &fluid.uy,
+            fluid: fluid.fluid.as_deref(),
+        };
+        let bodies: Vec<BodyKinematics> = (0..9)
+            .map(|b| BodyKinematics {
+                centre: DVec2::new(7.0 * b as f64 + 0.3, 5.0 + 4.5 * b as f64),
+                radius: 2.0 + b as f64,
+                ..Default::default()
+            })
+            .collect();
+        let mut all = vec![InternalMoments::default(); bodies.len()];
+        internal_moments_all(&view, &bodies, 2.0, &mut all);
+        for (b, m) in bodies.iter().zip(&all) {
+            assert_eq!(*m, internal_moments(&view, b, 2.0));
+        }
+    }
 
     #[test]
     fn fractions_sum_to_the_circle_area() {

@@ -82,7 +82,7 @@ pub use boundary::{IbmConfig, ImmersedBoundary};
 pub use error::IbmError;
 pub use field::{FluidView, FluidViewMut, Grid};
 pub use forcing::{Forcing, ForcingReport};
-pub use internal_fluid::{InternalFluid, InternalMoments, internal_moments};
+pub use internal_fluid::{InternalFluid, InternalMoments, internal_moments, internal_moments_all};
 pub use kernel::DeltaKernel;
 pub use markers::{MarkerSpacing, Markers};
 pub use stencil::{Stencil, Stencils};

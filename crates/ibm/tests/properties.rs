@@ -206,6 +206,48 @@ fn spreading_does_not_depend_on_the_thread_count() {
     assert!(a.0 == c.0 && a.2 == c.2);
 }
 
+/// The sand-like benchmark scene (smaller): the capped passes, run task by task over bands of
+/// rows, give the same fields, loads and report for 1, 2 and 3 threads.
+#[test]
+fn sand_scene_does_not_depend_on_the_thread_count() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let grid = Grid::new(200, 200, [false, false]);
+            let mut f = SyntheticFluid::new(grid, 0.01, false);
+            let config = IbmConfig {
+                kernel: DeltaKernel::Roma3,
+                forcing: Forcing::Passes { passes: 3 },
+                thickness_lattice: 1.0,
+            };
+            let mut ibm = ImmersedBoundary::new(config, grid).unwrap();
+            let bodies = ebullition_ibm::scenarios::sand_like_bodies(200, 90, 0.65);
+            for b in &bodies {
+                ibm.add_body(b, MarkerSpacing::Target { spacing: 0.7 })
+                    .unwrap();
+            }
+            let mut report = None;
+            for _ in 0..2 {
+                ibm.clear_spread(&mut f.fx, &mut f.fy);
+                report = Some(ibm.step(&mut f.view(), &bodies).unwrap());
+            }
+            (f.ux, f.uy, f.fx, f.fy, ibm.loads().to_vec(), report)
+        })
+    };
+    let a = run(1);
+    for threads in [2, 3] {
+        let b = run(threads);
+        assert!(
+            a.0 == b.0 && a.1 == b.1 && a.2 == b.2 && a.3 == b.3,
+            "{threads} threads"
+        );
+        assert!(a.4 == b.4 && a.5 == b.5, "{threads} threads");
+    }
+}
+
 #[test]
 fn bad_input_is_reported_with_the_body() {
     let grid = Grid::new(32, 32, [false, false]);

@@ -4,11 +4,17 @@
 //!   sand-like scene of synthetic fields.
 //! - `ibm/sand-share`: the IBM time of a coupled step (clearing its share of the force field,
 //!   stencils, N_s = 3 capped passes, loads) as a fraction of one fluid-only step
-//!   (`Lattice::step`, the fused collide-and-stream) on the same 500 × 500 grid.
+//!   (`Lattice::step`, the fused collide-and-stream) on the same 500 × 500 grid. Reported
+//!   apart, with the other parts of a coupled step: the moments pass (`Lattice::macroscopic`)
+//!   and the per-body internal-fluid moments (one body after the other, as `coupling` calls
+//!   them now, and all at once with `internal_moments_all`).
 
 use super::{Bench, median_seconds, with_threads};
 use ebullition_ibm::scenarios::{SyntheticFluid, sand_like_bodies};
-use ebullition_ibm::{DeltaKernel, Forcing, Grid, IbmConfig, ImmersedBoundary, MarkerSpacing};
+use ebullition_ibm::{
+    DeltaKernel, Forcing, Grid, IbmConfig, ImmersedBoundary, InternalMoments, MarkerSpacing,
+    internal_moments, internal_moments_all,
+};
 use ebullition_lbm::{Edges, Lattice, LatticeConfig};
 use serde_json::{Value, json};
 
@@ -58,6 +64,22 @@ fn run_benches(mode: super::Mode) -> anyhow::Result<Vec<Value>> {
             let mut view = fluid.view();
             ibm.step(&mut view, &bodies).expect("bench scene is valid");
         });
+        // The internal-fluid moments a coupled step takes per body (crates/coupling calls
+        // `internal_moments` once per body, sequentially, after the IBM step).
+        let internal = median_seconds(reps, || {
+            let view = fluid.view();
+            let view = view.as_view();
+            let mut sum = 0.0;
+            for b in &bodies {
+                sum += internal_moments(&view, b, 1.0).volume;
+            }
+            std::hint::black_box(sum);
+        });
+        let mut moments_out = vec![InternalMoments::default(); bodies.len()];
+        let internal_parallel = median_seconds(reps, || {
+            let view = fluid.view();
+            internal_moments_all(&view.as_view(), &bodies, 1.0, &mut moments_out);
+        });
         let mut lattice =
             Lattice::new(LatticeConfig::new(N, N, 0.505).with_edges(Edges::closed()))?;
         lattice.force_field_mut();
@@ -89,7 +111,9 @@ fn run_benches(mode: super::Mode) -> anyhow::Result<Vec<Value>> {
                 "fluid_step_ms": fluid_step * 1e3,
                 "moments_ms": moments * 1e3,
                 "moments_fraction": moments / fluid_step,
-                "note": "fraction = IBM step / fused collide-and-stream; the moments pass the coupled step also needs is reported apart",
+                "internal_fluid_ms": internal * 1e3,
+                "internal_fluid_parallel_ms": internal_parallel * 1e3,
+                "note": "fraction = IBM step (clear_spread + step) / fused collide-and-stream; the moments pass and the per-body internal-fluid moments a coupled step also needs are reported apart",
             }),
         ])
     })?
