@@ -100,7 +100,7 @@ struct BubbleSources<'a> {
     held: &'a Loads,
     contact: Option<(&'a Loads, &'a Loads)>,
     phase_gravity: GravityBuoyancy,
-    walls: ebullition_bubble::Walls,
+    walls: &'a mut crate::phases::bubbles::WallContact,
     pairs: ebullition_bubble::BubblePairs,
 }
 
@@ -393,7 +393,7 @@ impl Simulation {
                         .is_some()
                         .then_some((&b.contact, &b.contact_before)),
                     phase_gravity: b.gravity,
-                    walls: b.walls,
+                    walls: &mut b.walls,
                     pairs: b.pairs,
                 };
                 b.integrator.step(&mut b.bubbles, t, dt, &mut src);

@@ -138,9 +138,7 @@ fn impulse_to_the_bodies_is_minus_the_impulse_to_the_fluid() {
     assert!(total_fluid.y > 0.0, "the rising bubble drags the fluid up");
 }
 
-/// The tube: two free bubbles start to rise and the fluid holds them back. Only the first 30
-/// steps: the light-body coupling develops a growing oscillation after about 50 steps and
-/// diverges after about 200 (docs/coupling.md, "Known limits").
+/// The tube: two free bubbles start to rise and the fluid holds them back (the first 30 steps).
 #[test]
 fn tube_bubbles_rise() {
     let mut sim = Simulation::from_scene(&tube_fast(0.4)).unwrap(); // 60 × 120 cells
@@ -156,6 +154,47 @@ fn tube_bubbles_rise() {
         // It grows on the way up (P falls), by ΔR/R ≈ ρ g Δy / (2 P) ≈ 5e-7 per mm.
         assert!(r.radius > 0.001, "{r:?}");
     }
+}
+
+/// The tube's light bubbles (ρ_b/ρ_f = 0.1) rise for 0.08 s (1200 steps, 90 × 180 cells) without
+/// diverging. With the virtual mass's linear extrapolation (the code before) the marker force
+/// oscillated from step 50 and the fluid diverged at step 215: the reaction of step n answers
+/// aⁿ, so the explicit force m_V a_ex that is to cancel it must take aⁿ (docs/coupling.md).
+/// The speed is checked against the force balance of a 2D disk, (ρ_f − ρ_b) π R² g =
+/// ½ ρ_f U² 2R C_D, with C_D between 0.8 and 2.5 (a cylinder at Re ≈ 300, walls included):
+/// 0.10–0.19 m/s; having reached it within U/a₀ (a₀ = (ρ_f − ρ_b) g/(ρ_b + ρ_f)), a bubble has
+/// risen at least the slow speed times the rest of the run. The two bubbles start mirrored
+/// about the centre line and stay so.
+#[test]
+fn light_bubbles_in_a_tube_rise_without_diverging() {
+    let scene = tube_fast(0.6);
+    let width = scene.domain.width;
+    let mut sim = Simulation::from_scene(&scene).unwrap();
+    for _ in 0..1200 {
+        sim.step().unwrap();
+    }
+    let (rho_f, rho_b, r, g) = (1000.0, 100.0, 1e-3, 9.81);
+    let speed = |c_d: f64| ((rho_f - rho_b) * std::f64::consts::PI * r * g / (rho_f * c_d)).sqrt();
+    let (slow, fast) = (speed(2.5), speed(0.8));
+    let a0 = (rho_f - rho_b) * g / (rho_b + rho_f);
+    let rise = slow * (sim.time_s() - fast / a0);
+    let b = sim.bubble_records();
+    for rec in &b {
+        assert!(rec.y - 0.003 > rise, "risen less than {rise:.4} m: {rec:?}");
+        assert!(
+            (slow..fast).contains(&rec.vy),
+            "rise speed {} m/s outside {slow:.3}–{fast:.3}: {rec:?}",
+            rec.vy
+        );
+    }
+    // Mirror symmetry about the centre line (x ↦ W − x): round-off only.
+    assert!(
+        (b[0].x - (width - b[1].x)).abs() < 1e-9 * width,
+        "{:?} vs {:?}",
+        b[0],
+        b[1]
+    );
+    assert!((b[0].y - b[1].y).abs() < 1e-9 * width);
 }
 
 /// The three presets' small forms build and step.

@@ -9,7 +9,7 @@ use ebullition_bubble::{
     GrainInteraction, GrainInteractionConfig, Hydrostatic, HydrostaticConfig, Integrator,
     LinearContact, Walls, WallsConfig,
 };
-use ebullition_dem::{GravityBuoyancy, Loads, Volume};
+use ebullition_dem::{BodyView, ForceSource, GravityBuoyancy, Loads, Volume};
 use ebullition_ibm::{AccelerationHistory, Extrapolation, VirtualMass};
 use glam::DVec2;
 
@@ -24,8 +24,9 @@ pub struct BubblePhase {
     pub hydrostatic: Hydrostatic,
     /// (ρ_b − ρ_f) V g, evaluated every sub-step with the current radius.
     pub gravity: GravityBuoyancy,
-    /// Contact with the domain's wall edges (α k_n δ).
-    pub walls: Walls,
+    /// Contact with the domain's wall edges (α k_n δ, with a fluid: at the kernel's reach and
+    /// critically damped, see [`WallContact`]).
+    pub walls: WallContact,
     /// Bubble–bubble contact (α k_n δ, no coalescence).
     pub pairs: BubblePairs,
     /// Bubble–grain contact α k_n δ and capillary force.
@@ -50,6 +51,8 @@ pub struct BubblePhase {
     pub warnings: Vec<BubbleWarning>,
     /// Fluid density ρ_f (kg/m³).
     pub rho_fluid: f64,
+    /// Whether the bubbles are immersed in a lattice fluid (virtual mass, wall damping).
+    pub immersed: bool,
 }
 
 /// The bubbles' contact law with grains and walls: α from the scene, k_n of the grains (the
@@ -63,6 +66,67 @@ pub fn contact_law(scene: &Scene) -> LinearContact {
             .map_or(LinearContact::default().normal_stiffness, |d| {
                 d.normal_stiffness
             }),
+    }
+}
+
+/// The bubbles' contact with the domain's wall edges: the scene's law α k_n δ, and in a scene
+/// with a lattice two more terms that the coupled light bubble needs (docs/coupling.md, "Light
+/// bubbles at a wall"):
+///
+/// - the walls act at the immersed boundary's reach: the box is shrunk by the delta kernel's
+///   half-width (1.5 h for Roma 3), so that no marker stencil is clipped by a wall and the
+///   diffuse bubble (whose fluid moves rigidly to about R + 1.2 h, measured) keeps a gap to
+///   the wall; without it the sub-cell gap's squeeze flow reached Mach 0.3;
+/// - a dashpot, critical for the bubble's effective mass m* = m + C_V ρ_f V: the lattice cannot
+///   resolve the film whose drainage dissipates a bubble's approach to a wall, and an undamped
+///   spring on a light body whose fluid reaction lags by the acoustic time R/c_s gains energy
+///   (a bounce at three times the approach speed, measured).
+///
+/// Without a lattice: the scene's box and law unchanged, no damping.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WallContact {
+    /// The (shrunk) box's α k_n δ.
+    pub walls: Walls,
+    /// The lower-left corner of the box the contact acts in (m).
+    pub min: DVec2,
+    /// The upper-right corner (m).
+    pub max: DVec2,
+    /// α k_n (N/m).
+    pub stiffness: f64,
+    /// The dashpot per bubble, 2 √(α k_n m*) (N s/m); zero without a lattice.
+    pub damping: Vec<f64>,
+}
+
+impl ForceSource for WallContact {
+    fn accumulate(&mut self, t: f64, bubbles: &BodyView<'_>, loads: &mut Loads) {
+        self.walls.accumulate(t, bubbles, loads);
+        for i in 0..bubbles.len() {
+            let c = self.damping.get(i).copied().unwrap_or(0.0);
+            if c == 0.0 {
+                continue;
+            }
+            let (x, v, r) = (bubbles.position[i], bubbles.velocity[i], bubbles.radius[i]);
+            let spring = self.walls.force(x, r);
+            // Each wall it touches damps the normal velocity; the total normal force stays
+            // repulsive (a dashpot does not pull a separating bubble back).
+            let damp = |spring: f64, touching_low: bool, touching_high: bool, v: f64| {
+                let d = if touching_low || touching_high {
+                    -c * v
+                } else {
+                    0.0
+                };
+                if touching_low {
+                    d.max(-spring)
+                } else if touching_high {
+                    d.min(-spring)
+                } else {
+                    0.0
+                }
+            };
+            let fx = damp(spring.x, x.x - self.min.x < r, self.max.x - x.x < r, v.x);
+            let fy = damp(spring.y, x.y - self.min.y < r, self.max.y - x.y < r, v.y);
+            loads.add(i, DVec2::new(fx, fy), 0.0);
+        }
     }
 }
 
@@ -113,13 +177,27 @@ impl BubblePhase {
             EdgePair::Wall => (0.0, len),
             EdgePair::Periodic => (f64::NEG_INFINITY, f64::INFINITY),
         };
+        // With a fluid the walls act at the kernel's reach (see `WallContact`).
+        let reach = scene.lattice.as_ref().map_or(0.0, |l| {
+            crate::phases::fluid::ibm_config(scene).kernel.half_width() * l.spacing
+        });
         let (x0, x1) = span(d.x_edges, d.width);
         let (y0, y1) = span(d.y_edges, d.height);
-        let walls = Walls::new(&WallsConfig {
-            min: DVec2::new(x0, y0),
-            max: DVec2::new(x1, y1),
-            contact: law,
-        })?;
+        let (min, max) = (
+            DVec2::new(x0 + reach, y0 + reach),
+            DVec2::new(x1 - reach, y1 - reach),
+        );
+        let walls = WallContact {
+            walls: Walls::new(&WallsConfig {
+                min,
+                max,
+                contact: law,
+            })?,
+            min,
+            max,
+            stiffness: law.stiffness(),
+            damping: Vec::new(),
+        };
         let c = &scene.capillary;
         let capillary = (c.surface_tension > 0.0).then(|| CapillaryConfig {
             contact_angle_rad: c.contact_angle_deg.to_radians(),
@@ -133,10 +211,13 @@ impl BubblePhase {
             volume,
         )?;
         let n = bubbles.len();
+        // Constant extrapolation: the marker reaction of step n answers the acceleration aⁿ
+        // that put the markers at Uⁿ, so the explicit virtual-mass force that is to cancel it
+        // must be m_V aⁿ, not the linear estimate of aⁿ⁺¹ (docs/coupling.md, "Light bubbles").
         let virtual_mass = if scene.lattice.is_some() {
             VirtualMass {
                 coefficient: scene.ibm.virtual_mass,
-                extrapolation: Extrapolation::Linear,
+                extrapolation: Extrapolation::Constant,
             }
         } else {
             VirtualMass::off()
@@ -157,6 +238,7 @@ impl BubblePhase {
             history: vec![AccelerationHistory::new(); n],
             warnings,
             rho_fluid: scene.fluid.density,
+            immersed: scene.lattice.is_some(),
             bubbles,
         }))
     }
@@ -176,6 +258,18 @@ impl BubblePhase {
     /// Sets the integrator's added mass and extrapolated force for the coming fluid step
     /// (the volume changes as the bubble grows).
     pub(crate) fn prepare_virtual_mass(&mut self) -> Result<(), SimulationError> {
+        if self.immersed {
+            // The wall dashpot, critical for m* = m + C_V ρ_f V (`WallContact`).
+            let n = self.bubbles.len();
+            self.walls.damping.resize(n, 0.0);
+            for k in 0..n {
+                let m_eff = self.bubbles.masses()[k]
+                    + self
+                        .virtual_mass
+                        .added_mass(self.rho_fluid, self.bubbles.volume_of(k));
+                self.walls.damping[k] = 2.0 * (self.walls.stiffness * m_eff).sqrt();
+            }
+        }
         if self.virtual_mass.coefficient == 0.0 {
             return Ok(());
         }

@@ -77,13 +77,16 @@ pub fn bubble(x: f64, y: f64, radius: f64) -> BubbleEntry {
     }
 }
 
-/// `tube-fast`: 150 × 300 cells of 0.2 mm, τ = 0.505, two bubbles R = 1 mm, Roma 3, 3 passes.
+/// `tube-fast`: 150 × 300 cells of 0.2 mm, τ = 0.505, two bubbles R = 1 mm, Roma 3, 3 passes,
+/// C_V = 1.5, bubble–wall contact α = 1.6e-3.
 /// `scale` < 1 shrinks the domain (cells) and keeps h, Δt, τ and the bubbles' size.
 pub fn tube_fast(scale: f64) -> Scene {
     let h = 2.0e-4;
     let (nx, ny) = ((150.0 * scale).round(), (300.0 * scale).round());
     let mut s = empty("tube-fast", nx * h, ny * h);
     s.lattice = Some(lattice(h, 6.6667e-5, 0.505));
+    s.ibm.virtual_mass = 1.5;
+    s.capillary.contact_reduction = 1.6e-3;
     s.bubble = vec![
         bubble(nx * h / 3.0, 0.003, 0.001),
         bubble(2.0 * nx * h / 3.0, 0.003, 0.001),
