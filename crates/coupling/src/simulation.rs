@@ -13,8 +13,9 @@
 //!    bubble–bubble contacts, virtual masses included): the fluid loads are held, gravity with
 //!    buoyancy (ρ − ρ_f) V g, contacts, bonds and the bubble–grain forces (equal and opposite,
 //!    from one evaluation) are recomputed every sub-step; every immersed body carries the
-//!    virtual mass C_V ρ_f V with the extrapolated acceleration (bubbles linear, grains
-//!    constant: docs/coupling.md);
+//!    virtual mass C_V ρ_f V with the acceleration of the last step (constant extrapolation,
+//!    bubbles and grains: docs/coupling.md); bubbles meet the walls at the kernel's reach,
+//!    damped ([`crate::phases::bubbles::WallContact`]);
 //! 5. bubble radii from the hydrostatic pressure (the markers follow next step);
 //! 6. the divergence check ([`SimulationError::Diverged`] names step, time, place and cause).
 //!

@@ -43,7 +43,7 @@ pub struct BubblePhase {
     pub marker: Loads,
     /// The unfiltered marker reaction and internal term of the previous step.
     pub previous: Option<(Loads, Loads)>,
-    /// The virtual-mass settings (C_V from the scene, linear extrapolation).
+    /// The virtual-mass settings (C_V from the scene, constant extrapolation).
     pub virtual_mass: VirtualMass,
     /// Acceleration history per bubble.
     pub history: Vec<AccelerationHistory>,
