@@ -29,7 +29,9 @@ proptest! {
     fn pair_forces_are_equal_and_opposite(seed in 0u64..1_000_000) {
         let dem = random_cluster(seed, 20).unwrap();
         let (dp, df, dl, seen) = run_momentum(dem, 30).unwrap();
-        prop_assert!(seen > 0);
+        // A few seeds scatter the 20 disks so that none touch within 30 steps (seed 719753):
+        // such a cluster tests nothing about pair forces, so it is not counted.
+        prop_assume!(seen > 0);
         // Round-off only: ~1e-16 per step.
         prop_assert!(dp < 1e-12, "momentum error {dp}");
         prop_assert!(df < 1e-12, "force imbalance {df}");
