@@ -286,7 +286,13 @@ impl Outputs {
             w.write_rows(&rows).map_err(e)?;
             self.rows.extend(rows);
         }
-        if let Some(w) = &mut self.bonds {
+        // Breakages are rare: count them (cheap) before building the records (a copy of all).
+        let broken = sim.grains().map_or(0, |g| g.dem.breakages().len());
+        if let Some(w) = self
+            .bonds
+            .as_mut()
+            .filter(|_| broken > self.breakages_written)
+        {
             let all = sim.breakages();
             let new: Vec<BrokenBondRow> = all[self.breakages_written..]
                 .iter()
