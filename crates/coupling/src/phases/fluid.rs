@@ -54,6 +54,57 @@ pub struct Immersed {
     pub moments: Vec<InternalMoments>,
 }
 
+impl Immersed {
+    /// The immersed boundary of `bodies` (lattice units) on `grid`, each with markers at its
+    /// radius by `spacing`, the internal-fluid term included; `implicit[b]` marks the bodies
+    /// that take the implicit added mass (a missing entry: not implicit), which then share one
+    /// [`Correction`]. Fails, naming the body, if the immersed boundary rejects one.
+    pub fn new(
+        config: IbmConfig,
+        grid: ebullition_ibm::Grid,
+        spacing: MarkerSpacing,
+        bodies: &[BodyKinematics],
+        implicit: &[bool],
+    ) -> Result<Self, ebullition_ibm::IbmError> {
+        let mut ibm = ImmersedBoundary::new(config, grid)?;
+        for b in bodies {
+            ibm.add_body(b, spacing)?;
+        }
+        let chosen: Vec<usize> = (0..bodies.len())
+            .filter(|&b| implicit.get(b).copied().unwrap_or(false))
+            .collect();
+        let correction = if chosen.is_empty() {
+            None
+        } else {
+            let mut c = ImmersedBoundary::new(config, grid)?;
+            for &b in &chosen {
+                c.add_body(&bodies[b], spacing)?;
+            }
+            let n = grid.cells();
+            Some(Correction {
+                ibm: c,
+                kinematics: chosen.iter().map(|&b| bodies[b]).collect(),
+                bodies: chosen,
+                ux: vec![0.0; n],
+                uy: vec![0.0; n],
+                fx: vec![0.0; n],
+                fy: vec![0.0; n],
+            })
+        };
+        Ok(Immersed {
+            ibm,
+            kinematics: bodies.to_vec(),
+            internal_previous: vec![None; bodies.len()],
+            loads: vec![LatticeLoad::default(); bodies.len()],
+            report: ForcingReport::default(),
+            internal_term: InternalFluidTerm::Included,
+            correction,
+            rows: Vec::new(),
+            moments: Vec::new(),
+        })
+    }
+}
+
 /// The within-step correction of the bodies with an implicit added mass: a second immersed
 /// boundary holding only those bodies, run on zero fields with each body's velocity change
 /// over the step as its marker velocity. Forcing is linear, so what it spreads is the
@@ -208,43 +259,13 @@ impl FluidPhase {
         let immersed = if bodies.is_empty() {
             None
         } else {
-            let mut ibm = ImmersedBoundary::new(ibm_config(scene), buffers.grid)?;
-            let spacing = marker_spacing(scene);
-            for b in bodies {
-                ibm.add_body(b, spacing)?;
-            }
-            let chosen: Vec<usize> = (0..bodies.len())
-                .filter(|&b| implicit.get(b).copied().unwrap_or(false))
-                .collect();
-            let correction = if chosen.is_empty() {
-                None
-            } else {
-                let mut c = ImmersedBoundary::new(ibm_config(scene), buffers.grid)?;
-                for &b in &chosen {
-                    c.add_body(&bodies[b], spacing)?;
-                }
-                let n = buffers.grid.cells();
-                Some(Correction {
-                    ibm: c,
-                    kinematics: chosen.iter().map(|&b| bodies[b]).collect(),
-                    bodies: chosen,
-                    ux: vec![0.0; n],
-                    uy: vec![0.0; n],
-                    fx: vec![0.0; n],
-                    fy: vec![0.0; n],
-                })
-            };
-            Some(Immersed {
-                ibm,
-                kinematics: bodies.to_vec(),
-                internal_previous: vec![None; bodies.len()],
-                loads: vec![LatticeLoad::default(); bodies.len()],
-                report: ForcingReport::default(),
-                internal_term: InternalFluidTerm::Included,
-                correction,
-                rows: Vec::new(),
-                moments: Vec::new(),
-            })
+            Some(Immersed::new(
+                ibm_config(scene),
+                buffers.grid,
+                marker_spacing(scene),
+                bodies,
+                implicit,
+            )?)
         };
         let mach_limit = scene.lattice.as_ref().map_or(0.3, |l| l.mach_limit);
         Ok(Some(FluidPhase {
