@@ -3,7 +3,7 @@
 //! non-dominated and complete; a setting that diverges is reported as diverged, with its step.
 
 use ebullition::scene;
-use ebullition::study::{self, Axis, Plan, Setting, report};
+use ebullition::study::{self, Axis, Plan, Samples, Setting, report};
 use std::path::Path;
 
 /// A shrunk tube: 8 × 16 mm of water, h = 0.4 mm, one light bubble of R = 1 mm.
@@ -217,8 +217,15 @@ fn the_tube_plans_vary_one_setting_around_the_fast_preset() {
             }
         }
     }
-    // The other paper scenes plan too; a scene without bubbles is refused.
+    // The other paper scenes plan too; silt-fast (τ = 1) takes τ on both sides of its own and
+    // none below 0.505 (0.5001 would be 1.5 million steps); a scene without bubbles is refused.
     assert!(study::plan_for("sand-fast", true).is_ok());
+    let silt = study::plan_for("silt", false).expect("the silt study plans");
+    let labels: Vec<&str> = silt.settings.iter().map(|s| s.label.as_str()).collect();
+    for want in ["tau=0.505", "tau=0.6", "tau=1.5", "paper"] {
+        assert!(labels.contains(&want), "{want} in {labels:?}");
+    }
+    assert!(!labels.contains(&"tau=0.5001"), "{labels:?}");
     assert!(study::plan_for("no-such-scene", true).is_err());
 }
 
@@ -235,4 +242,243 @@ fn richardson_recovers_a_second_order_limit() {
     // The front of three points, one dominated.
     let front = study::pareto_front(&[Some((1.0, 5.0)), Some((2.0, 6.0)), Some((3.0, 1.0)), None]);
     assert_eq!(front, vec![0, 2]);
+}
+
+/// Samples of one driven bubble and two grains at one time (`Samples` fields in the module
+/// documentation's notation).
+fn body_samples(x: f64, f: (f64, f64), grains: [[f64; 2]; 2], phi: f64, broken: f64) -> Samples {
+    Samples {
+        height: vec![vec![0.1]],
+        radius: vec![vec![0.01]],
+        height0: vec![0.0],
+        radius0: vec![0.01],
+        rise_velocity: vec![0.2],
+        driven: vec![true],
+        x: vec![vec![x]],
+        x0: vec![0.5],
+        force_mean: vec![f.0],
+        force_rms: vec![f.1],
+        grains0: vec![[0.0, 0.0], [1.0, 0.0]],
+        grains: vec![grains.to_vec()],
+        grain_rms_displacement: vec![0.1],
+        solid_fraction0: 0.5,
+        solid_fraction: vec![phi],
+        bonds0: 10,
+        broken_bonds: vec![broken],
+    }
+}
+
+#[test]
+fn the_body_measures_are_as_defined() {
+    let r = body_samples(0.501, (-1.0, 2.0), [[0.0, 0.1], [1.0, 0.1]], 0.45, 4.0);
+    let s = body_samples(0.5025, (-1.5, 2.2), [[0.0, 0.13], [1.0, 0.07]], 0.46, 5.0);
+    let e = study::errors(&s, &r);
+    let close = |a: Option<f64>, b: f64| a.is_some_and(|a| (a - b).abs() < 1e-12);
+    // x: 1.5 mm off, over the larger of the reference's 1 mm shift and R = 10 mm.
+    assert!(close(e.x_position, 0.15), "{e:?}");
+    // Force: the mean is 0.5 N off, the RMS 0.2 N, over the reference's RMS of 2 N.
+    assert!(close(e.force, 0.25), "{e:?}");
+    // Grains: 30 mm RMS off the reference's grains, which moved 100 mm RMS.
+    assert!(close(e.displacement, 0.3), "{e:?}");
+    // Band: 0.01 off, over the reference's change of 0.05.
+    assert!(close(e.solid_fraction, 0.2), "{e:?}");
+    // Bonds: 5 broken against 4.
+    assert!(close(e.bonds, 0.25), "{e:?}");
+    assert!((e.max() - 0.3).abs() < 1e-12);
+    assert_eq!(e.bubble(), 0.0);
+    // A band that hardly changes is measured against the floor, not its change.
+    let r2 = body_samples(0.501, (-1.0, 2.0), [[0.0, 0.1], [1.0, 0.1]], 0.499, 4.0);
+    let s2 = body_samples(0.501, (-1.0, 2.0), [[0.0, 0.1], [1.0, 0.1]], 0.498, 4.0);
+    let e2 = study::errors(&s2, &r2);
+    assert!(close(
+        e2.solid_fraction,
+        0.001 / study::SOLID_FRACTION_FLOOR
+    ));
+    assert!(close(e2.displacement, 0.0));
+    // Other grains: no grain measures. A free bubble: no bubble measures.
+    let mut other = s.clone();
+    other.grains0[1][0] += 1e-6;
+    let e3 = study::errors(&other, &r);
+    assert_eq!((e3.displacement, e3.solid_fraction), (None, None));
+    assert!(e3.bonds.is_some());
+    let mut free = s.clone();
+    free.driven = vec![false];
+    let e4 = study::errors(&free, &r);
+    assert_eq!((e4.x_position, e4.force), (None, None));
+}
+
+#[test]
+fn the_grain_field_extrapolates_with_its_observed_order() {
+    // Grain g at h: x*_g + c_g h² (second order), at h = 0.4, 0.2, 0.1; x*_g = x_g(0) + 1.
+    let level = |h: f64| {
+        let g = |x0: f64, c: f64| [x0, 1.0 + c * h * h];
+        let mut s = body_samples(0.5, (-1.0, 2.0), [g(0.0, 1.0), g(1.0, -2.0)], 0.45, 4.0);
+        s.driven = vec![false];
+        s.bonds0 = 0;
+        s.broken_bonds.clear();
+        s.solid_fraction.clear();
+        s
+    };
+    let (c, m, f) = (level(0.4), level(0.2), level(0.1));
+    let re = study::reference_error(Some(&c), &m, &f);
+    let (lo, hi) = re.observed_order.expect("the field converges");
+    assert!(
+        (lo - 2.0).abs() < 1e-9 && (hi - 2.0).abs() < 1e-9,
+        "{lo}–{hi}"
+    );
+    // The fine level is off the limit by (0.01, 0.02) against a displacement of 1.
+    let want = ((0.01f64.powi(2) + 0.02f64.powi(2)) / 2.0).sqrt() / 1.0;
+    let got = re.errors.displacement.expect("a grain field");
+    assert!((got - want).abs() < 1e-9, "{got} against {want}");
+}
+
+/// A shrunk sand box: 8 × 8 mm, h = 0.25 mm, a bubble R = 1 mm driven up at 0.02 m/s through
+/// a seeded packing of 8 grains (R 0.8–1.0 mm) with bonds.
+const SMALL_SAND: &str = r#"
+name = "small-sand"
+description = "a shrunk sand box for the study test"
+
+[domain]
+width = 0.008
+height = 0.008
+thickness = 1.0
+x_edges = "wall"
+y_edges = "wall"
+
+[fluid]
+density = 1000.0
+viscosity = 1.0e-6
+
+[environment]
+gravity = 9.81
+surface_pressure = 1.0e7
+
+[lattice]
+spacing = 2.5e-4
+dt = 1.0417e-4     # (τ − ½) h²/(3ν) at τ = 0.505
+tau = 0.505
+collision = "mrt"
+tau_minus_max = 1.0
+
+[ibm]
+kernel = "roma3"
+passes = 3
+marker_spacing = 1.0
+hydraulic_radius_factor = 0.65
+virtual_mass = 1.0
+implicit_added_mass = true
+
+[dem]
+density = 2650.0
+normal_stiffness = 5.0e7
+tangential_stiffness = 2.0e5
+friction = 0.5
+restitution = 0.5
+safety_factor = 0.1
+substepping = true
+
+[packing]
+seed = 7
+count = 8
+radius_min = 8.0e-4
+radius_max = 1.0e-3
+gap = 0.01
+
+[bonds]
+gap_tolerance = 0.02
+tensile_strength = 5.0
+shear_strength = 2.5
+normal_stiffness = 5.0e7
+tangential_stiffness = 2.0e5
+law = "brittle"
+
+[[bubble]]
+x = 0.004
+y = 0.002
+radius = 1.0e-3
+density = 100.0
+drive = "vertical-velocity"
+drive_value = 0.02
+
+[run]
+end_time = 0.002
+output_interval = 10
+"#;
+
+#[test]
+fn a_sand_box_has_the_same_grains_at_every_spacing_and_measures_them() {
+    let base = scene::parse(SMALL_SAND, "small-sand").expect("the test scene parses");
+    let h = base.lattice.as_ref().unwrap().spacing;
+    let setting = |label: &str, axis, scene| Setting {
+        label: label.into(),
+        axis,
+        scene,
+    };
+    let window = 2.0e-3;
+    let plan = Plan {
+        scene_name: "small-sand".into(),
+        description: "test plan".into(),
+        window,
+        times: vec![window / 3.0, 2.0 * window / 3.0, window],
+        settings: vec![
+            setting("base", Axis::Base, base.clone()),
+            setting(
+                "h=0.5mm",
+                Axis::Spacing,
+                study::with_spacing(&base, 2.0 * h),
+            ),
+            setting(
+                "h=0.125mm",
+                Axis::Spacing,
+                study::with_spacing(&base, 0.5 * h),
+            ),
+        ],
+        reference: 2,
+        levels: Some([1, 0, 2]),
+    };
+    let result = study::run_plan(&plan, false);
+    let samples: Vec<&Samples> = result
+        .rows
+        .iter()
+        .map(|r| match &r.outcome {
+            study::Outcome::Ok { samples } => &**samples,
+            other => panic!("{}: {other:?}", r.label),
+        })
+        .collect();
+    // The packing is generated in metres: the same 8 grains at every h.
+    assert_eq!(samples[0].grains0.len(), 8);
+    assert!(study::same_packing(samples[0], samples[1]));
+    assert!(study::same_packing(samples[0], samples[2]));
+    assert!(samples[0].bonds0 > 0, "the packing is bonded");
+    // The grains fall and the bubble is driven: every body measure exists, finite, ≥ 0.
+    for s in &samples {
+        assert!(s.grain_rms_displacement.iter().all(|&d| d > 0.0));
+    }
+    let e = result.rows[0].errors.expect("the base has errors");
+    for v in [
+        e.x_position,
+        e.force,
+        e.displacement,
+        e.solid_fraction,
+        e.bonds,
+    ] {
+        let v = v.expect("measured");
+        assert!(v.is_finite() && v >= 0.0, "{e:?}");
+    }
+    assert!(e.displacement.unwrap() > 0.0, "h moves the grains: {e:?}");
+    assert!(e.bubble() < 1e-6, "the drive prescribes the height: {e:?}");
+    let re = result.reference_error.expect("the three levels finish");
+    assert!(re.errors.displacement.is_some());
+    // The grain table and the new CSV columns.
+    let md = report::markdown(&result);
+    assert!(md.contains("| grains (%) |"), "{md}");
+    let csv = report::csv(&result);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    let at = |name: &str| row[header.iter().position(|&h| h == name).unwrap()];
+    assert!(at("displacement_error_pct").parse::<f64>().unwrap() > 0.0);
+    assert_eq!(
+        at("broken_bonds").parse::<f64>().unwrap(),
+        samples[0].broken_bonds[2]
+    );
 }

@@ -11,6 +11,14 @@
 //! (where it diverged: scaled from its steps done to its steps planned) over this row's;
 //! `cpu_s` the CPU time of all threads (Linux). Empty fields are values that do not exist for
 //! that row.
+//!
+//! Then the measures of driven bubbles, grains and bonds (empty for a scene without them, the
+//! tube): `x_error_pct,force_error_pct,displacement_error_pct,solid_fraction_error_pct,
+//! bonds_error_pct` (the [`Errors`](super::Errors) fields in %, each part of `error_pct`);
+//! `x_shift_m` (the first driven bubble's horizontal displacement at the last sample time),
+//! `fy_mean_n,fy_rms_n` (its vertical hydrodynamic force, mean and RMS over the samples'
+//! interval), `grain_rms_displacement_m`, `solid_fraction` and `broken_bonds` (at the last sample
+//! time), and `cost_vs_paper_cpu` (as `cost_vs_paper`, from CPU times).
 
 use super::{Outcome, Row, StudyResult};
 use crate::output::plot::format_sig;
@@ -20,7 +28,54 @@ use std::path::Path;
 /// The CSV header.
 pub const CSV_HEADER: &str = "setting,axis,tau,dt_s,h_m,collision,tau_minus_max,markers,ibm,\
 kernel,steps,wall_s,status,diverged_step,error_pct,height_error_pct,radius_error_pct,\
-velocity_error_pct,rise_velocity_m_s,cost_vs_paper,pareto,reference,cpu_s";
+velocity_error_pct,rise_velocity_m_s,cost_vs_paper,pareto,reference,cpu_s,x_error_pct,\
+force_error_pct,displacement_error_pct,solid_fraction_error_pct,bonds_error_pct,x_shift_m,\
+fy_mean_n,fy_rms_n,grain_rms_displacement_m,solid_fraction,broken_bonds,cost_vs_paper_cpu";
+
+/// The values a row's grain table shows: the first driven bubble's horizontal shift at the
+/// last time and its mean and RMS vertical force; the grains' RMS displacement, the band's
+/// solid fraction and the broken bonds at the last time (each `None` where it does not exist).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BodyValues {
+    /// Horizontal displacement (m) of the first driven bubble at the last sample time.
+    pub x_shift: Option<f64>,
+    /// Its mean vertical hydrodynamic force (N).
+    pub fy_mean: Option<f64>,
+    /// Its RMS vertical hydrodynamic force (N).
+    pub fy_rms: Option<f64>,
+    /// The grains' RMS displacement (m) at the last sample time.
+    pub grain_rms_displacement: Option<f64>,
+    /// The band's solid fraction at the last sample time.
+    pub solid_fraction: Option<f64>,
+    /// Broken bonds by the last sample time.
+    pub broken_bonds: Option<f64>,
+}
+
+/// The [`BodyValues`] of a row (all `None` unless it finished).
+pub fn body_values(row: &Row) -> BodyValues {
+    let Outcome::Ok { samples: s } = &row.outcome else {
+        return BodyValues::default();
+    };
+    let b = s.driven.iter().position(|&d| d);
+    BodyValues {
+        x_shift: b.and_then(|b| Some(s.x[b].last()? - s.x0[b])),
+        fy_mean: b.map(|b| s.force_mean[b]),
+        fy_rms: b.map(|b| s.force_rms[b]),
+        grain_rms_displacement: s.grain_rms_displacement.last().copied(),
+        solid_fraction: s.solid_fraction.last().copied(),
+        broken_bonds: s.broken_bonds.last().copied(),
+    }
+}
+
+/// Whether a study measured driven bubbles or grains (its Markdown then has the grain table).
+pub fn has_body_measures(result: &StudyResult) -> bool {
+    result.rows.iter().any(|r| match &r.outcome {
+        Outcome::Ok { samples } => {
+            samples.driven.iter().any(|&d| d) || !samples.grain_rms_displacement.is_empty()
+        }
+        _ => false,
+    })
+}
 
 /// The status word of an outcome.
 pub fn status(o: &Outcome) -> &'static str {
@@ -62,9 +117,11 @@ pub fn csv(result: &StudyResult) -> String {
             _ => String::new(),
         };
         let pct = |v: f64| format!("{:.4}", 100.0 * v);
+        let v = body_values(r);
         let _ = writeln!(
             out,
-            "{},{},{},{:e},{:e},{},{},{},{},{},{},{:.6},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{:e},{:e},{},{},{},{},{},{},{:.6},{},{},{},{},{},{},{},{},{},{},{},{},{},{},\
+             {},{},{},{},{},{},{},{},{}",
             r.label,
             r.axis.name(),
             r.tau,
@@ -88,6 +145,18 @@ pub fn csv(result: &StudyResult) -> String {
             r.pareto,
             r.reference,
             opt(r.cpu_s, &|v| format!("{v:.2}")),
+            opt(r.errors.and_then(|e| e.x_position), &pct),
+            opt(r.errors.and_then(|e| e.force), &pct),
+            opt(r.errors.and_then(|e| e.displacement), &pct),
+            opt(r.errors.and_then(|e| e.solid_fraction), &pct),
+            opt(r.errors.and_then(|e| e.bonds), &pct),
+            opt(v.x_shift, &|v| format!("{v:e}")),
+            opt(v.fy_mean, &|v| format!("{v:e}")),
+            opt(v.fy_rms, &|v| format!("{v:e}")),
+            opt(v.grain_rms_displacement, &|v| format!("{v:e}")),
+            opt(v.solid_fraction, &|v| format!("{v:.6}")),
+            opt(v.broken_bonds, &|v| format!("{v}")),
+            opt(r.cost_vs_paper_cpu, &|v| format!("{v:.2}")),
         );
     }
     out
@@ -110,14 +179,29 @@ pub fn markdown(result: &StudyResult) -> String {
                 ),
                 None => "no quantity converges monotonically: order 1 assumed".into(),
             };
-            let _ = writeln!(
-                out,
-                "Reference `{}`: its own error by Richardson extrapolation from the two finest \
-                 levels ({order}): height {:.2} %, radius {:.2} %, rise velocity {:.2} %.\n",
-                result.reference,
+            let mut parts = format!(
+                "height {:.2} %, radius {:.2} %, rise velocity {:.2} %",
                 100.0 * re.errors.height,
                 100.0 * re.errors.radius,
                 100.0 * re.errors.velocity
+            );
+            let e = &re.errors;
+            for (name, v) in [
+                ("horizontal position", e.x_position),
+                ("force", e.force),
+                ("grain displacement", e.displacement),
+                ("band solid fraction", e.solid_fraction),
+                ("broken bonds", e.bonds),
+            ] {
+                if let Some(v) = v {
+                    let _ = write!(parts, ", {name} {:.2} %", 100.0 * v);
+                }
+            }
+            let _ = writeln!(
+                out,
+                "Reference `{}`: its own error by Richardson extrapolation from the two finest \
+                 levels ({order}): {parts}.\n",
+                result.reference,
             );
         }
         None => {
@@ -128,6 +212,10 @@ pub fn markdown(result: &StudyResult) -> String {
                 result.reference
             );
         }
+    }
+    if has_body_measures(result) {
+        body_table(&mut out, result);
+        return out;
     }
     out.push_str(
         "| setting | axis | τ | Δt (s) | h (mm) | collision | markers | IBM | kernel | steps | \
@@ -177,6 +265,78 @@ pub fn markdown(result: &StudyResult) -> String {
         );
     }
     out
+}
+
+/// The `error` cell of a row: `diverged (…)`, `failed`, `reference`, the error in %, or `–`.
+fn error_cell(r: &Row) -> String {
+    match (&r.outcome, r.errors) {
+        (Outcome::Diverged { step, time_s, .. }, _) => {
+            format!("diverged (step {step}, t = {} s)", format_sig(*time_s, 3))
+        }
+        (Outcome::Failed { .. }, _) => "failed".into(),
+        _ if r.reference => "reference".into(),
+        (_, Some(e)) => format!("{:.2}", 100.0 * e.max()),
+        _ => "–".into(),
+    }
+}
+
+/// The table of a study with driven bubbles or grains: the settings, then `bubble` (the
+/// largest of the height, radius and rise-velocity errors, ≈ 0 for a prescribed vertical
+/// velocity) and the body measures' errors, then their values at the last sample time.
+fn body_table(out: &mut String, result: &StudyResult) {
+    out.push_str(
+        "| setting | axis | τ | Δt (s) | h (mm) | collision | markers | IBM | kernel | steps | \
+         wall (s) | CPU (s) | error (%) | bubble (%) | x (%) | force (%) | grains (%) | band φ (%) \
+         | bonds (%) | x shift (µm) | Fy mean (N) | Fy RMS (N) | grain RMS disp. (µm) | band φ | \
+         broken bonds | × cheaper (wall) | × cheaper (CPU) | Pareto |\n",
+    );
+    out.push_str(&"|---".repeat(28));
+    out.push_str("|\n");
+    for r in &result.rows {
+        let part = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.2}", 100.0 * v));
+        let e = r.errors;
+        let v = body_values(r);
+        let sig = |v: Option<f64>, scale: f64| v.map_or("–".into(), |v| format_sig(v * scale, 3));
+        let collision = if r.collision == "bgk" {
+            r.collision.clone()
+        } else {
+            format!("{} (τ−max {})", r.collision, r.tau_minus_max)
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} \
+             | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            r.label,
+            r.axis.name(),
+            r.tau,
+            format_sig(r.dt, 3),
+            format_sig(r.spacing * 1e3, 3),
+            collision,
+            r.markers,
+            r.ibm,
+            r.kernel,
+            r.steps,
+            r.wall_s,
+            r.cpu_s.map_or("–".into(), |v| format!("{v:.1}")),
+            error_cell(r),
+            part(e.map(|e| e.bubble())),
+            part(e.and_then(|e| e.x_position)),
+            part(e.and_then(|e| e.force)),
+            part(e.and_then(|e| e.displacement)),
+            part(e.and_then(|e| e.solid_fraction)),
+            part(e.and_then(|e| e.bonds)),
+            sig(v.x_shift, 1e6),
+            sig(v.fy_mean, 1.0),
+            sig(v.fy_rms, 1.0),
+            sig(v.grain_rms_displacement, 1e6),
+            v.solid_fraction.map_or("–".into(), |v| format!("{v:.4}")),
+            v.broken_bonds.map_or("–".into(), |v| format!("{v}")),
+            r.cost_vs_paper.map_or("–".into(), |v| format!("{v:.1}")),
+            r.cost_vs_paper_cpu
+                .map_or("–".into(), |v| format!("{v:.1}")),
+            if r.pareto { "★" } else { "" },
+        );
+    }
 }
 
 /// Writes `study.csv`, `study.md`, `study.json` and `study.png` into `dir`.
