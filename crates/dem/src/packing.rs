@@ -4,7 +4,10 @@
 //! rectangle and then removes every overlap by collective rearrangement: each sweep moves both
 //! disks of each overlapping pair apart by half their overlap (radii inflated by the requested
 //! gap, applied at once: Gauss–Seidel), pushes disks out of obstacles (e.g. the bubble) and back
-//! inside the region, until no inflated overlap is left. It reaches area fractions up to about
+//! inside the region, until no inflated overlap is left. The region's edges (on the axes that
+//! are not periodic) keep the same gap from the disks as the disks keep from each other: a disk
+//! generated in contact with a wall is an artefact of the generator (the fluid between it and
+//! the wall would be sealed off from the start). It reaches area fractions up to about
 //! 0.8 (2D random close packing of polydisperse disks is ≈ 0.84); beyond that it reports
 //! [`DemError::Packing`].
 //!
@@ -75,7 +78,8 @@ pub struct PackingSpec {
     pub density_kg_m3: f64,
     /// How many disks.
     pub target: PackingTarget,
-    /// The smallest surface gap left between disks, as a fraction of the smaller radius.
+    /// The smallest surface gap left between disks, and between a disk and the region's
+    /// edges, as a fraction of the smallest radius of the range (`radius_min_m`).
     /// Default: `1e-3`.
     #[serde(default = "default_gap")]
     pub gap_fraction: f64,
@@ -153,9 +157,12 @@ pub fn generate(spec: &PackingSpec) -> Result<Particles, DemError> {
             reason: format!("radius range [{r0}, {r1}] m must satisfy 0 < min ≤ max"),
         });
     }
-    if !(size.x > 2.0 * r1 && size.y > 2.0 * r1) {
+    let gap = spec.gap_fraction * r0;
+    if !(size.x > 2.0 * (r1 + gap) && size.y > 2.0 * (r1 + gap)) {
         return Err(DemError::Packing {
-            reason: format!("region {size:?} m is smaller than the largest disk"),
+            reason: format!(
+                "region {size:?} m is smaller than the largest disk with its gap from the edges"
+            ),
         });
     }
     crate::contact::linear_spring_dashpot::positive("density (kg/m^3)", spec.density_kg_m3)?;
@@ -198,20 +205,12 @@ pub fn generate(spec: &PackingSpec) -> Result<Particles, DemError> {
         .iter()
         .map(|&r| {
             DVec2::new(
-                rng.random_range(min.x + r..=max.x - r),
-                rng.random_range(min.y + r..=max.y - r),
+                rng.random_range(min.x + r + gap..=max.x - r - gap),
+                rng.random_range(min.y + r + gap..=max.y - r - gap),
             )
         })
         .collect();
-    relax(
-        &mut pos,
-        &radii,
-        min,
-        max,
-        spec.gap_fraction * r0,
-        &spec.obstacles,
-        [false; 2],
-    )?;
+    relax(&mut pos, &radii, min, max, gap, &spec.obstacles, [false; 2])?;
     // Order by cell so that neighbours are close in memory.
     let mut order: Vec<usize> = (0..pos.len()).collect();
     let cell = 2.0 * r1;
@@ -236,7 +235,8 @@ pub fn generate(spec: &PackingSpec) -> Result<Particles, DemError> {
 }
 
 /// Collective rearrangement: pushes overlapping disks apart until every surface gap is at least
-/// `gap` (m), keeping centres inside [min + r, max − r] on non-periodic axes.
+/// `gap` (m), keeping centres inside [min + r + gap, max − r − gap] on non-periodic axes (the
+/// same gap from the region's edges).
 fn relax(
     pos: &mut [DVec2],
     radii: &[f64],
@@ -280,7 +280,7 @@ fn relax(
                         p[axis] -= hi - lo;
                     }
                 } else {
-                    p[axis] = p[axis].clamp(lo + r, hi - r);
+                    p[axis] = p[axis].clamp(lo + r + gap, hi - r - gap);
                 }
             }
         };
@@ -679,4 +679,61 @@ pub fn sequential_bed(
         rad.push(r);
     }
     (pos, rad)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The smallest surface gap of each disk to the region's four edges, and between any two
+    /// disks (m).
+    fn gaps(p: &Particles, min: DVec2, max: DVec2) -> (f64, f64) {
+        let n = p.position.len();
+        let mut wall = f64::INFINITY;
+        let mut pair = f64::INFINITY;
+        for i in 0..n {
+            let (c, r) = (p.position[i], p.radius[i]);
+            wall = wall
+                .min(c.x - r - min.x)
+                .min(max.x - c.x - r)
+                .min(c.y - r - min.y)
+                .min(max.y - c.y - r);
+            for j in i + 1..n {
+                pair = pair.min((p.position[j] - c).length() - r - p.radius[j]);
+            }
+        }
+        (wall, pair)
+    }
+
+    #[test]
+    fn the_walls_keep_the_same_gap_as_the_disks() {
+        // The silt skeleton (823 disks at an area fraction of 0.53, gap 1 % of the smallest
+        // radius as in the silt presets) and a denser sand-like packing (0.7) that pushes many
+        // disks against the edges; the edges of the second region are away from the origin.
+        let mut silt = silt_skeleton(2023);
+        silt.gap_fraction = 0.01;
+        let mut dense = PackingSpec {
+            target: PackingTarget::AreaFraction { fraction: 0.7 },
+            ..PackingSpec::new(
+                DVec2::new(0.01, 0.02),
+                DVec2::new(0.04, 0.05),
+                1.5e-3,
+                2.5e-3,
+                2650.0,
+                7,
+            )
+        };
+        dense.gap_fraction = 0.01;
+        for spec in [silt, dense] {
+            let p = generate(&spec).unwrap();
+            let gap = spec.gap_fraction * spec.radius_min_m;
+            let (wall, pair) = gaps(&p, spec.region_min, spec.region_max);
+            // Round-off of the clamp: a few ulps of the region's coordinates.
+            let eps = 1e-12 * spec.region_max.max_element();
+            assert!(wall >= gap - eps, "wall gap {wall:e} m < {gap:e} m");
+            assert!(pair >= gap - eps, "pair gap {pair:e} m < {gap:e} m");
+            // The generator used the edges: some disk sits at the gap (not far inside).
+            assert!(wall < 1.01 * gap + eps, "no disk near an edge: {wall:e} m");
+        }
+    }
 }
