@@ -35,6 +35,11 @@ fn ibm_light_body_added_mass() {
 }
 
 #[test]
+fn ibm_light_body_explicit_virtual_mass() {
+    assert_passes("ibm/light-body-explicit-virtual-mass", Mode::Quick);
+}
+
+#[test]
 fn ibm_light_body_no_virtual_mass() {
     assert_passes("ibm/light-body-no-virtual-mass", Mode::Quick);
 }

@@ -5,7 +5,10 @@
 
 use super::{Case, Check, ErrorKind, Mode};
 use ebullition_coupling::InternalFluidTerm;
-use ebullition_coupling::scenarios::light_body::{LightBody, light_body};
+use ebullition_coupling::scenarios::light_body::{
+    AcceleratedCylinder, AcceleratedCylinderResult, AddedMass, LightBody, LightBodyResult,
+    accelerated_cylinder, light_body,
+};
 use ebullition_coupling::scenarios::moving_cylinder::{MovingCylinder, moving_cylinder};
 use ebullition_coupling::scenarios::schafer_turek::{
     DRAG_REFERENCE, SchaferTurek, effective_diameter_offset, schafer_turek_2d1,
@@ -15,6 +18,7 @@ use ebullition_coupling::scenarios::settling_disk::{
 };
 use ebullition_ibm::scenarios::momentum_balance;
 use ebullition_ibm::{DeltaKernel, Forcing, VirtualMass};
+use ebullition_lbm::Collision;
 
 /// The `ibm/*` cases.
 pub(crate) fn cases() -> Vec<Case> {
@@ -53,6 +57,11 @@ pub(crate) fn cases() -> Vec<Case> {
             id: "ibm/light-body-convergence",
             summary: "bubble-like disk (0.1): rise velocity at 3 D/U_g within 2 % between the two finest grids",
             run: light_body_convergence,
+        },
+        Case {
+            id: "ibm/light-body-explicit-virtual-mass",
+            summary: "report: the added-mass sweep with the explicit virtual mass (C_V = 2)",
+            run: light_body_explicit_virtual_mass,
         },
         Case {
             id: "ibm/light-body-no-virtual-mass",
@@ -288,122 +297,269 @@ const DRAG_RETRACTION: f64 = 0.39;
 
 const RATIOS: [f64; 6] = [1.5, 1.0, 0.5, 0.1, 0.01, 0.001];
 
-fn light_setup(mode: Mode, ratio: f64, virtual_mass: VirtualMass) -> LightBody {
-    let r = mode.pick(8.0, 16.0);
-    let nu = 1e-5;
-    let t1 = 1.2e-4 * r * r / nu;
+/// The speed (lattice units) that a body falling or rising at g/C_A would reach at the end of
+/// the window: it sets g. Potential flow holds while the body has moved little; the wake's
+/// drag grows with the displacement s over the window, s/R ≈ 1.2e-4 R/(2 ν) × this speed.
+/// At 0.005 the lightest body moves 0.38 R at R = 16 (0.19 R at R = 8), and the prescribed
+/// cylinder's marker force lies 0.5 % above its low-speed limit (2.354 against 2.342 at 0.00125,
+/// MRT, R = 16); at 0.02 (the earlier setting) it lies 7 % above (docs/ibm.md).
+const LIGHT_END_SPEED: f64 = 0.005;
+
+/// The collision operator of the light-body cases: MRT with s_e = s_ε = 1 (bulk viscosity
+/// 1/6, PHYSICS.md §1: the rate that damps the acoustics TRT cannot damp at τ → ½). At
+/// τ = 0.50003 TRT's bulk viscosity is the shear one, 1e-5: the direct forcing's correction
+/// is not solenoidal, its acoustic part is not damped, and the 10-diameter travel runs diverge
+/// after 2–5 D with either coupling (TRT with τ⁻ ≤ 1 after 5.3 D; MRT with s_e = 1 and
+/// τ⁻ ≤ 10 travels 10 D: the bulk rate decides, not the q rate; docs/ibm.md).
+fn light_collision() -> Collision {
+    Collision::mrt()
+}
+
+/// The radius of the light-body cases: the R ≥ 16 cells (full), 8 (quick).
+fn light_radius(mode: Mode) -> f64 {
+    mode.pick(8.0, 16.0)
+}
+
+/// ν_lb of the light-body cases (the issue's ≈ 1e-5: the Basset-like correction √(ν t)/R
+/// stays near 1 % over the window).
+const LIGHT_NU: f64 = 1e-5;
+
+/// The released disk of the sweeps: markers at R (the simulator's bubbles carry none
+/// retracted), the internal-fluid term over the markers' circle, the hydrodynamic radius
+/// `effective_radius_offset` beyond it (from [`light_effective_radius`]).
+fn light_setup(
+    mode: Mode,
+    ratio: f64,
+    added_mass: AddedMass,
+    effective_radius_offset: f64,
+) -> LightBody {
+    let r = light_radius(mode);
+    let t1 = 1.2e-4 * r * r / LIGHT_NU;
     LightBody {
         radius_cells: r,
         width_diameters: 10,
         height_diameters: 10,
         density_ratio: ratio,
-        nu_lattice: nu,
-        // Speeds up to about 0.02 (Mach 0.035) at the end of the window.
-        gravity_lattice: 0.02 / t1,
-        virtual_mass,
+        nu_lattice: LIGHT_NU,
+        gravity_lattice: LIGHT_END_SPEED / t1,
+        added_mass,
         internal_term: InternalFluidTerm::Included,
         kernel: KERNEL,
         forcing: Forcing::Passes { passes: 3 },
-        travel_diameters: mode.pick(0.0, 10.0),
-        marker_retraction: RETRACTION,
+        collision: light_collision(),
+        travel_diameters: 0.0,
+        marker_retraction: 0.0,
+        effective_radius_offset,
         probe_step: 0,
-        // Travel runs: 10 diameters take about 6000 steps at R = 8 for the lightest bodies.
-        max_steps: 20_000,
+        max_steps: 0,
     }
 }
 
-/// How far inside R the markers of the free bodies (settling disk, light bodies) sit, cells:
-/// Breugem's (2012) retraction. A calibration, stated as one: with it the marker force on a disk
-/// accelerating from rest at R = 8 cells is (C_A + 1) ρ_f V a to 1 % (2.01 measured, 2.55 with
-/// the markers at R; docs/ibm.md). The steady drag of `ibm/schafer-turek-2d1` implies a smaller
-/// offset (its report: about 0.4 cells in radius at D = 20): the diffuse boundary's effective
-/// radius is larger for the added mass than for the drag.
+/// The hydrodynamic radius of the light bodies' diffuse boundary for the added mass: the
+/// same disk, box, lattice, kernel and window with a prescribed acceleration (the cylinder
+/// case `accelerated_cylinder`; its marker force is (1 + C_A) ρ_f π R_e² a). The steady drag
+/// of `ibm/schafer-turek-2d1` implies a smaller offset, 0.39 cells in radius at D = 20
+/// ([`DRAG_RETRACTION`]): the drag and the added mass see the diffuse boundary differently
+/// (docs/ibm.md), and a₀ needs the added mass's.
+fn light_effective_radius(mode: Mode) -> anyhow::Result<AcceleratedCylinderResult> {
+    let r = light_radius(mode);
+    let t1 = 1.2e-4 * r * r / LIGHT_NU;
+    Ok(accelerated_cylinder(&AcceleratedCylinder {
+        radius_cells: r,
+        width_diameters: 10,
+        height_diameters: 10,
+        nu_lattice: LIGHT_NU,
+        // The end speed LIGHT_END_SPEED: a little above the lightest body's (g/1.27 at R = 16).
+        acceleration_lattice: LIGHT_END_SPEED / t1,
+        kernel: KERNEL,
+        forcing: Forcing::Passes { passes: 3 },
+        collision: light_collision(),
+        marker_retraction: 0.0,
+    })?)
+}
+
+/// How far inside R the markers of `ibm/light-body-convergence` sit, cells: Breugem's (2012)
+/// retraction, a calibration stated as one (with it the marker force on a disk accelerating
+/// from rest at R = 8 cells is (C_A + 1) ρ_f V a to 1 %, 2.01 measured; docs/ibm.md). The
+/// added-mass case measures its effective radius instead ([`light_effective_radius`]).
 const RETRACTION: f64 = 1.0;
 
-fn light_body_added_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
-    let vm = VirtualMass {
-        coefficient: 2.0,
-        extrapolation: ebullition_ibm::Extrapolation::Constant,
+/// The window's checks of one released disk: the error against a₀ (the tolerance,
+/// `check` false: report only), the distinction from the no-internal-term value, and the
+/// error that the drag-implied radius would give (report).
+fn light_window_checks(s: &LightBody, r: &LightBodyResult, check: bool, tag: &str) -> Vec<Check> {
+    let g = s.gravity_lattice;
+    let ratio = s.density_ratio;
+    let scale = r.expected.abs().max(0.1 * g);
+    let err = (r.acceleration - r.expected).abs() / scale;
+    let main = if check {
+        // The criterion: |a − a0| < 0.05 max(|a0|, 0.1 g).
+        Check::at_most(
+            "acceleration_error_over_scale",
+            err,
+            0.05,
+            ErrorKind::Relative,
+        )
+    } else {
+        Check::report("acceleration_error_over_scale", err, None).with_pass(true)
     };
-    let mut checks = Vec::new();
-    for ratio in RATIOS {
-        let mut s = light_setup(mode, ratio, vm);
-        s.travel_diameters = 0.0;
-        let r = light_body(&s)?;
-        let g = s.gravity_lattice;
-        let scale = r.expected.abs().max(0.1 * g);
-        // The criterion: |a − a0| < 0.05 max(|a0|, 0.1 g). It separates the correct
-        // added mass from the one without the internal-fluid term, (ρ_b + 2ρ_f), which is 2x
-        // off for the lightest bodies.
-        checks.push(
-            Check::at_most(
-                "acceleration_error_over_scale",
-                (r.acceleration - r.expected).abs() / scale,
-                0.05,
-                ErrorKind::Relative,
-            )
-            .param("density_ratio", ratio)
-            .param("acceleration", r.acceleration)
-            .param("expected", r.expected)
+    let drag_expected = s.expected_acceleration(DRAG_RETRACTION, s.internal_term);
+    let drag_scale = drag_expected.abs().max(0.1 * g);
+    let mut checks = vec![
+        main.param("density_ratio", ratio)
+            .param("coupling", tag)
+            .param("acceleration_over_g", r.acceleration / g)
+            .param("expected_over_g", r.expected / g)
             .param(
-                "expected_without_internal_term",
-                r.expected_without_internal,
+                "expected_without_internal_term_over_g",
+                r.expected_without_internal / g,
+            )
+            .param(
+                "acceleration_halves_over_g",
+                format!(
+                    "{:.4}, {:.4}",
+                    r.acceleration_halves.0 / g,
+                    r.acceleration_halves.1 / g
+                ),
             )
             .param("added_mass_coefficient", r.added_mass_coefficient)
+            .param("effective_radius_cells", r.effective_radius)
             .param("radius_cells", s.radius_cells)
             .param("window_steps", format!("{}..{}", r.window.0, r.window.1))
-            .param("virtual_mass", vm.coefficient)
-            .param("marker_force_over_rho_v_a", r.marker_force_over_rho_v_a),
-        );
+            .param("window_travel_radii", r.window_travel_radii)
+            .param("marker_force_over_rho_v_a", r.marker_force_over_rho_v_a)
+            .param("internal_force_over_rho_v_a", r.internal_force_over_rho_v_a)
+            .param("implicit_mass_over_rho_v", r.implicit_mass_over_rho_v)
+            .param("bounded_over_window", r.bounded)
+            .param("failure", r.failure.clone().unwrap_or_default()),
+        // Report: with the hydrodynamic radius that the cylinder's steady drag implies.
+        Check::report(
+            "acceleration_error_over_scale_drag_radius",
+            (r.acceleration - drag_expected).abs() / drag_scale,
+            None,
+        )
+        .with_pass(true)
+        .param("density_ratio", ratio)
+        .param("coupling", tag)
+        .param("expected_over_g", drag_expected / g)
+        .param("effective_radius_offset_cells", DRAG_RETRACTION),
+    ];
+    if check {
         let catches =
             (r.acceleration - r.expected_without_internal).abs() / scale > 0.05 || ratio == 1.0;
         checks.push(
             Check::holds("distinct_from_no_internal_term", catches).param("density_ratio", ratio),
         );
-        // Boundedness: over the window (quick); over 10 diameters of travel (full), at R = 8
-        // cells so that the run stays affordable. A neutrally buoyant body does not travel.
-        let travel = if mode == Mode::Full && ratio != 1.0 {
-            let mut t = light_setup(Mode::Quick, ratio, vm);
-            t.travel_diameters = 10.0;
-            light_body(&t)?
-        } else {
-            r
-        };
-        checks.push(
-            Check::holds("bounded", travel.bounded)
+    }
+    checks
+}
+
+/// The travel run: gravity scaled per density ratio so that every body starts with the
+/// acceleration of the lightest body under [`TRAVEL_GRAVITY`] × the window's gravity (about
+/// the same number of steps to 10 D for all ratios; boundedness, not accuracy, is checked).
+fn light_travel(s: &LightBody) -> anyhow::Result<LightBodyResult> {
+    let mut t = *s;
+    t.gravity_lattice = travel_gravity_ratio(s) * s.gravity_lattice;
+    t.travel_diameters = 10.0;
+    // 10 D took 23 000–26 000 steps at R = 16 (0.001 and 0.5, the slowest; top speeds 0.027 and
+    // 0.030, Mach ≤ 0.05); the cap leaves 50 % margin.
+    t.max_steps = 40_000;
+    Ok(light_body(&t)?)
+}
+
+fn light_body_added_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let cylinder = light_effective_radius(mode)?;
+    let offset = cylinder.effective_radius_offset;
+    let mut checks = vec![
+        Check::report("effective_radius_offset_cells", offset, None)
+            .with_pass(true)
+            .param("from", "accelerated_cylinder (prescribed acceleration)")
+            .param(
+                "marker_force_over_rho_v_a",
+                cylinder.marker_force_over_rho_v_a,
+            )
+            .param("drag_implied_offset_cells", DRAG_RETRACTION),
+    ];
+    for ratio in RATIOS {
+        let s = light_setup(mode, ratio, AddedMass::Implicit, offset);
+        let r = light_body(&s)?;
+        checks.extend(light_window_checks(&s, &r, true, "implicit"));
+        // Boundedness: over the window (quick); over 10 diameters of travel (full). A
+        // neutrally buoyant body does not travel.
+        if mode == Mode::Full && ratio != 1.0 {
+            let travel = light_travel(&s)?;
+            checks.push(
+                Check::holds(
+                    "travelled_10_diameters_bounded",
+                    travel.bounded && travel.travel_diameters >= 10.0,
+                )
                 .param("density_ratio", ratio)
+                .param("radius_cells", s.radius_cells)
                 .param("travel_diameters", travel.travel_diameters)
+                .param("gravity_over_window_gravity", travel_gravity_ratio(&s))
                 .param("max_speed", travel.max_speed)
                 .param("steps", travel.steps)
                 .param("failure", travel.failure.clone().unwrap_or_default()),
-        );
-        if mode == Mode::Full && ratio != 1.0 {
+            );
+        } else {
             checks.push(
-                Check::holds("travelled_10_diameters", travel.travel_diameters >= 10.0)
-                    .param("density_ratio", ratio),
+                Check::holds("bounded", r.bounded)
+                    .param("density_ratio", ratio)
+                    .param("max_speed", r.max_speed)
+                    .param("steps", r.steps)
+                    .param("failure", r.failure.clone().unwrap_or_default()),
             );
         }
     }
     Ok(checks)
 }
 
-fn light_body_no_virtual_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
+/// The travel runs' gravity, in units of the window's, for the lightest body: 10 D in about
+/// 23 000 steps at R = 16 instead of 29 000 at 4.
+const TRAVEL_GRAVITY: f64 = 8.0;
+
+/// The travel run's gravity over the window's ([`light_travel`]).
+fn travel_gravity_ratio(s: &LightBody) -> f64 {
+    let lightest = LightBody {
+        density_ratio: 0.0,
+        ..*s
+    };
+    let a_target =
+        TRAVEL_GRAVITY * lightest.expected_acceleration(s.effective_radius_offset, s.internal_term);
+    let a = s.expected_acceleration(s.effective_radius_offset, s.internal_term);
+    if a == 0.0 {
+        f64::NAN
+    } else {
+        (a_target / a).abs()
+    }
+}
+
+/// Report: the sweep with an explicit coupling (virtual mass `vm`), otherwise as the
+/// added-mass case (window only).
+fn light_body_explicit_sweep(mode: Mode, vm: VirtualMass, tag: &str) -> anyhow::Result<Vec<Check>> {
+    let offset = light_effective_radius(mode)?.effective_radius_offset;
     let mut checks = Vec::new();
     for ratio in RATIOS {
-        let mut s = light_setup(mode, ratio, VirtualMass::off());
-        s.travel_diameters = 0.0;
+        let s = light_setup(mode, ratio, AddedMass::Explicit(vm), offset);
         let r = light_body(&s)?;
-        let scale = r.expected.abs().max(0.1 * s.gravity_lattice);
-        let err = (r.acceleration - r.expected).abs() / scale;
-        checks.push(
-            Check::report("acceleration_error_over_scale", err, None)
-                .with_pass(true)
-                .param("density_ratio", ratio)
-                .param("bounded", r.bounded)
-                .param("failure", r.failure.clone().unwrap_or_default()),
-        );
+        checks.extend(light_window_checks(&s, &r, false, tag));
     }
     Ok(checks)
+}
+
+fn light_body_explicit_virtual_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    light_body_explicit_sweep(
+        mode,
+        VirtualMass {
+            coefficient: 2.0,
+            extrapolation: ebullition_ibm::Extrapolation::Constant,
+        },
+        "explicit virtual mass C_V = 2",
+    )
+}
+
+fn light_body_no_virtual_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    light_body_explicit_sweep(mode, VirtualMass::off(), "explicit, C_V = 0")
 }
 
 fn light_body_convergence(mode: Mode) -> anyhow::Result<Vec<Check>> {
@@ -421,19 +577,29 @@ fn light_body_convergence(mode: Mode) -> anyhow::Result<Vec<Check>> {
     for r in radii {
         let d = 2.0 * r;
         let nu = u_g * d / galileo;
-        let mut s = light_setup(
-            mode,
-            ratio,
-            VirtualMass {
+        // The explicit virtual mass (C_V = 2), TRT and the 1-cell retraction, as when this
+        // case was set up (its figures in docs/ibm.md).
+        let s = LightBody {
+            radius_cells: r,
+            width_diameters: 10,
+            height_diameters: 10,
+            density_ratio: ratio,
+            nu_lattice: nu,
+            gravity_lattice: u_g * u_g / ((1.0 - ratio) * d),
+            added_mass: AddedMass::Explicit(VirtualMass {
                 coefficient: 2.0,
                 extrapolation: ebullition_ibm::Extrapolation::Constant,
-            },
-        );
-        s.radius_cells = r;
-        s.nu_lattice = nu;
-        s.gravity_lattice = u_g * u_g / ((1.0 - ratio) * d);
-        s.travel_diameters = 0.0;
-        s.probe_step = (3.0 * d / u_g).round() as u64;
+            }),
+            internal_term: InternalFluidTerm::Included,
+            kernel: KERNEL,
+            forcing: Forcing::Passes { passes: 3 },
+            collision: Collision::trt(),
+            travel_diameters: 0.0,
+            max_steps: 0,
+            marker_retraction: RETRACTION,
+            effective_radius_offset: RETRACTION,
+            probe_step: (3.0 * d / u_g).round() as u64,
+        };
         let res = light_body(&s)?;
         if let Some(f) = res.failure {
             anyhow::bail!("R = {r} cells: {f}");
