@@ -34,13 +34,34 @@ pub(crate) struct StepInput<'a> {
     pub field: Option<(&'a [f64], &'a [f64])>,
 }
 
+/// Where the fused step writes the moments of the new populations (see [`step`]): ρ, u_x, u_y,
+/// one value per cell, and the force density of their half-force shift (uniform; the force
+/// field is taken as zero).
+pub(crate) struct MomentsOut<'a> {
+    pub rho: &'a mut [f64],
+    pub ux: &'a mut [f64],
+    pub uy: &'a mut [f64],
+    pub g: [f64; 2],
+}
+
 /// One fused step from `input.src` into `dst`, dispatching to the monomorphised kernel.
-pub(crate) fn step<O: CollisionOperator>(op: O, input: StepInput<'_>, dst: &mut [f64]) {
+///
+/// With `moments`, each block of rows also fills the moments of the populations it has just
+/// written (what the next step's pull will see), one row behind the step, while those rows are
+/// in cache: row j once rows j − 1, j and j + 1 of the block are written. The first and last
+/// row of each block need a neighbour block's rows: they are returned, for the caller to fill
+/// from the new buffer once the step is done.
+pub(crate) fn step<O: CollisionOperator>(
+    op: O,
+    input: StepInput<'_>,
+    dst: &mut [f64],
+    moments: Option<MomentsOut<'_>>,
+) -> Vec<usize> {
     let forced = input.g != [0.0, 0.0];
     match (input.field.is_some(), forced) {
-        (true, _) => step_with::<O, true, true>(op, input, dst),
-        (false, true) => step_with::<O, true, false>(op, input, dst),
-        (false, false) => step_with::<O, false, false>(op, input, dst),
+        (true, _) => step_with::<O, true, true>(op, input, dst, moments),
+        (false, true) => step_with::<O, true, false>(op, input, dst, moments),
+        (false, false) => step_with::<O, false, false>(op, input, dst, moments),
     }
 }
 
@@ -48,7 +69,8 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     op: O,
     input: StepInput<'_>,
     dst: &mut [f64],
-) {
+    moments: Option<MomentsOut<'_>>,
+) -> Vec<usize> {
     let (nx, ny) = (input.links.nx, input.links.ny);
     let n = nx * ny;
     let serial = n < SERIAL_CELLS;
@@ -63,19 +85,76 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     let blocks: Vec<[&mut [f64]; 9]> = (0..nblocks)
         .map(|_| std::array::from_fn(|q| chunks[q].next().expect("one chunk per block")))
         .collect();
-    let body = |(b, mut block): (usize, [&mut [f64]; 9])| {
+    let Some(out) = moments else {
+        let body = |(b, mut block): (usize, [&mut [f64]; 9])| {
+            let rows = block[0].len() / nx;
+            for r in 0..rows {
+                let j = b * rows_per_block + r;
+                let row = block.each_mut().map(|p| &mut p[r * nx..(r + 1) * nx]);
+                row_kernel::<O, FORCED, FIELD>(op, &input, j, row);
+            }
+        };
+        if serial {
+            blocks.into_iter().enumerate().for_each(body);
+        } else {
+            blocks.into_par_iter().enumerate().for_each(body);
+        }
+        return Vec::new();
+    };
+    let g = out.g;
+    let links = input.links;
+    let mut m = [out.rho, out.ux, out.uy].map(|v| v.chunks_mut(block_len));
+    let items: Vec<_> = blocks
+        .into_iter()
+        .map(|block| {
+            let [r, a, b] = m.each_mut().map(|c| c.next().expect("one chunk per block"));
+            (block, (r, a, b))
+        })
+        .collect();
+    let body = |(b, (mut block, (mr, ma, mb))): (usize, ([&mut [f64]; 9], _))| {
+        let (mr, ma, mb): (&mut [f64], &mut [f64], &mut [f64]) = (mr, ma, mb);
         let rows = block[0].len() / nx;
+        let j0 = b * rows_per_block;
         for r in 0..rows {
-            let j = b * rows_per_block + r;
             let row = block.each_mut().map(|p| &mut p[r * nx..(r + 1) * nx]);
-            row_kernel::<O, FORCED, FIELD>(op, &input, j, row);
+            row_kernel::<O, FORCED, FIELD>(op, &input, j0 + r, row);
+            if r >= 2 {
+                // Rows r − 2, r − 1 and r of the block are written: the moments of row r − 1.
+                let window = Window {
+                    planes: block.each_ref().map(|p| &**p),
+                    first: j0 * nx,
+                    nx,
+                };
+                let cells = (r - 1) * nx..r * nx;
+                moments_row(
+                    &window,
+                    links,
+                    g,
+                    None,
+                    j0 + r - 1,
+                    &mut mr[cells.clone()],
+                    &mut ma[cells.clone()],
+                    &mut mb[cells],
+                );
+            }
         }
     };
     if serial {
-        blocks.into_iter().enumerate().for_each(body);
+        items.into_iter().enumerate().for_each(body);
     } else {
-        blocks.into_par_iter().enumerate().for_each(body);
+        items.into_par_iter().enumerate().for_each(body);
     }
+    let mut left = Vec::new();
+    for b in 0..nblocks {
+        let j0 = b * rows_per_block;
+        let rows = rows_per_block.min(ny - j0);
+        if rows >= 3 {
+            left.extend([j0, j0 + rows - 1]);
+        } else {
+            left.extend(j0..j0 + rows);
+        }
+    }
+    left
 }
 
 /// Cells per chunk of the force-field path (two stack buffers of this many values).
@@ -196,6 +275,53 @@ fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     }
 }
 
+/// Read access to the nine post-collision planes, row by row: the whole source buffer
+/// ([`Global`]) or the rows of one block that the fused step has just written ([`Window`]).
+pub(crate) trait Planes {
+    /// Row `j` (nx values) of plane `q`.
+    fn row(&self, q: usize, j: usize) -> &[f64];
+    /// The value of plane `q` at flat cell `cell`.
+    fn get(&self, q: usize, cell: usize) -> f64;
+}
+
+/// The whole post-collision buffer `f[q * n + cell]`.
+pub(crate) struct Global<'a> {
+    pub src: &'a [f64],
+    pub nx: usize,
+    pub n: usize,
+}
+
+impl Planes for Global<'_> {
+    #[inline(always)]
+    fn row(&self, q: usize, j: usize) -> &[f64] {
+        let start = q * self.n + j * self.nx;
+        &self.src[start..start + self.nx]
+    }
+    #[inline(always)]
+    fn get(&self, q: usize, cell: usize) -> f64 {
+        self.src[q * self.n + cell]
+    }
+}
+
+/// Consecutive rows of the nine planes, starting at flat cell `first` (a row start).
+pub(crate) struct Window<'a> {
+    pub planes: [&'a [f64]; 9],
+    pub first: usize,
+    pub nx: usize,
+}
+
+impl Planes for Window<'_> {
+    #[inline(always)]
+    fn row(&self, q: usize, j: usize) -> &[f64] {
+        let start = j * self.nx - self.first;
+        &self.planes[q][start..start + self.nx]
+    }
+    #[inline(always)]
+    fn get(&self, q: usize, cell: usize) -> f64 {
+        self.planes[q][cell - self.first]
+    }
+}
+
 /// Fills one row of ρ, u_x, u_y (each of length nx) from the pulled populations, with the
 /// half-force shift u = (Σ f c + F/2)/ρ; solid cells get (ρ₀, 0, 0). Same structure as the step:
 /// a vectorised periodic pass over the interior, then the end cells and the link-rule cells.
@@ -207,17 +333,35 @@ pub(crate) fn macroscopic_row(
     b: &mut [f64],
 ) {
     let links = input.links;
+    let planes = Global {
+        src: input.src,
+        nx: links.nx,
+        n: links.nx * links.ny,
+    };
+    moments_row(&planes, links, input.g, input.field, j, r, a, b);
+}
+
+/// [`macroscopic_row`] on any [`Planes`] that hold rows j − 1, j and j + 1 (wrapped).
+#[inline(always)]
+pub(crate) fn moments_row<P: Planes>(
+    planes: &P,
+    links: &Links,
+    [gx, gy]: [f64; 2],
+    field: Option<(&[f64], &[f64])>,
+    j: usize,
+    r: &mut [f64],
+    a: &mut [f64],
+    b: &mut [f64],
+) {
     let (nx, ny) = (links.nx, links.ny);
-    let n = nx * ny;
-    let src = input.src;
-    let [gx, gy] = input.g;
-    let base: [usize; 9] = std::array::from_fn(|q| q * n + wrap(j, CY[q], ny) * nx);
+    // The source row of each direction (periodic wrap in y).
+    let src_row: [usize; 9] = std::array::from_fn(|q| wrap(j, CY[q], ny));
     // Pass 1: ρ and Σ f c of every cell as if the box were periodic.
     if nx >= 3 {
         let m = nx - 2;
         let s: [&[f64]; 9] = std::array::from_fn(|q| {
-            let start = (base[q] as isize + 1 - CX[q] as isize) as usize;
-            &src[start..start + m]
+            let start = (1 - CX[q] as isize) as usize;
+            &planes.row(q, src_row[q])[start..start + m]
         });
         let (rr, aa, bb) = (&mut r[1..1 + m], &mut a[1..1 + m], &mut b[1..1 + m]);
         for x in 0..m {
@@ -236,7 +380,7 @@ pub(crate) fn macroscopic_row(
         )
     };
     for &i in ends {
-        let f: [f64; 9] = std::array::from_fn(|q| src[base[q] + wrap(i, CX[q], nx)]);
+        let f: [f64; 9] = std::array::from_fn(|q| planes.row(q, src_row[q])[wrap(i, CX[q], nx)]);
         (r[i], a[i], b[i]) = moments(&f);
     }
     let (lo, hi) = (links.row_start[j] as usize, links.row_start[j + 1] as usize);
@@ -244,11 +388,11 @@ pub(crate) fn macroscopic_row(
     for &(cell, code) in fixups {
         let i = cell as usize - j * nx;
         if code & SOLID == 0 {
-            (r[i], a[i], b[i]) = moments(&links.pulled(src, i, j, code));
+            (r[i], a[i], b[i]) = moments(&links.pulled_with(|q, c| planes.get(q, c), i, j, code));
         }
     }
     // Pass 2: u = (Σ f c + F/2)/ρ.
-    match input.field {
+    match field {
         Some((fx, fy)) => {
             let (fxr, fyr) = (&fx[j * nx..(j + 1) * nx], &fy[j * nx..(j + 1) * nx]);
             for i in 0..nx {

@@ -623,12 +623,76 @@ impl Lattice {
                 .then_some((&self.force_x[..], &self.force_y[..])),
         };
         match self.op {
-            Operator::Bgk(op) => kernel::step(op, input, &mut self.f_next),
-            Operator::Trt(op) => kernel::step(op, input, &mut self.f_next),
-            Operator::Mrt(op) => kernel::step(op, input, &mut self.f_next),
-        }
+            Operator::Bgk(op) => kernel::step(op, input, &mut self.f_next, None),
+            Operator::Trt(op) => kernel::step(op, input, &mut self.f_next, None),
+            Operator::Mrt(op) => kernel::step(op, input, &mut self.f_next, None),
+        };
         std::mem::swap(&mut self.f, &mut self.f_next);
         self.step += 1;
+    }
+
+    /// [`Lattice::step`], then ρ, u_x, u_y of the new populations in `rho`, `ux`, `uy` (every
+    /// cell), bit for bit what [`Lattice::macroscopic`] would give right after the step **with
+    /// the force field zero** (u = (Σ f c + G/2)/ρ with the uniform force G alone, computed as
+    /// G + 0). For a coupling that zeroes its share of the force field before reading the
+    /// moments: it then needs no separate moments pass.
+    ///
+    /// The moments are taken inside the step, one row behind it while the rows just written
+    /// are in cache (a separate pass reads all nine populations again from memory); the first
+    /// and last row of each block of the step's rows are filled afterwards from the new buffer.
+    /// Every value depends only on the populations, so the result does not depend on the number
+    /// of threads.
+    ///
+    /// # Panics
+    /// If a slice does not have [`Lattice::len`] elements.
+    pub fn step_with_moments(&mut self, rho: &mut [f64], ux: &mut [f64], uy: &mut [f64]) {
+        let n = self.len();
+        assert!(
+            rho.len() == n && ux.len() == n && uy.len() == n,
+            "step_with_moments: each output needs nx * ny = {n} values"
+        );
+        let [gx, gy] = self.config.force;
+        // G + 0, as `macroscopic` forms G + f with f = 0.
+        let g = [gx + 0.0, gy + 0.0];
+        let input = StepInput {
+            src: &self.f,
+            links: &self.links,
+            g: self.config.force,
+            field: self
+                .force_field_active
+                .then_some((&self.force_x[..], &self.force_y[..])),
+        };
+        let out = kernel::MomentsOut {
+            rho: &mut *rho,
+            ux: &mut *ux,
+            uy: &mut *uy,
+            g,
+        };
+        let left = match self.op {
+            Operator::Bgk(op) => kernel::step(op, input, &mut self.f_next, Some(out)),
+            Operator::Trt(op) => kernel::step(op, input, &mut self.f_next, Some(out)),
+            Operator::Mrt(op) => kernel::step(op, input, &mut self.f_next, Some(out)),
+        };
+        std::mem::swap(&mut self.f, &mut self.f_next);
+        self.step += 1;
+        // The rows at the blocks' seams, from the new buffer.
+        let (nx, ny) = (self.nx(), self.ny());
+        let mut wanted = vec![false; ny];
+        for j in left {
+            wanted[j] = true;
+        }
+        let input = StepInput {
+            src: &self.f,
+            links: &self.links,
+            g,
+            field: None,
+        };
+        rho.par_chunks_mut(nx)
+            .zip(ux.par_chunks_mut(nx))
+            .zip(uy.par_chunks_mut(nx))
+            .enumerate()
+            .filter(|(j, _)| wanted[*j])
+            .for_each(|(j, ((r, a), b))| kernel::macroscopic_row(&input, j, r, a, b));
     }
 
     /// The divergence guard: scans every fluid cell and returns [`LbmError::Unstable`] for the
@@ -718,6 +782,98 @@ impl Default for Guard {
         Self {
             every: 100,
             mach_limit: 0.5,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{EdgeKind, InflowProfile, NonEquilibrium};
+
+    /// A stepped lattice with walls or edges, solid cells, a uniform force and an active
+    /// force field, so that every kind of cell has a non-trivial state.
+    fn busy(nx: usize, ny: usize, edges: Edges, collision: Collision) -> Lattice {
+        let mut lattice = Lattice::new(
+            LatticeConfig::new(nx, ny, 0.58)
+                .with_collision(collision)
+                .with_edges(edges)
+                .with_force([1e-6, -2e-6]),
+        )
+        .expect("valid lattice");
+        let mut solid = vec![false; nx * ny];
+        for j in 10..14 {
+            for i in 5..9 {
+                solid[i + nx * j] = true;
+            }
+        }
+        solid[20 + nx * 3] = true;
+        lattice.set_solid_mask(&solid).expect("valid mask");
+        let n = nx * ny;
+        let rho: Vec<f64> = (0..n).map(|c| 1.0 + 1e-3 * ((c * 7) % 11) as f64).collect();
+        let ux: Vec<f64> = (0..n).map(|c| 1e-3 * ((c * 3) % 5) as f64).collect();
+        let uy: Vec<f64> = (0..n).map(|c| -1e-3 * ((c * 5) % 7) as f64).collect();
+        lattice
+            .initialise(&rho, &ux, &uy, NonEquilibrium::None)
+            .expect("valid start");
+        for step in 0..3 {
+            let (fx, fy) = lattice.force_field_mut();
+            for c in 0..n {
+                fx[c] = 1e-5 * (((c + step) % 13) as f64 - 6.0);
+                fy[c] = 1e-5 * (((c + 2 * step) % 9) as f64 - 4.0);
+            }
+            lattice.step();
+        }
+        lattice
+    }
+
+    #[test]
+    fn fused_moments_equal_a_step_then_the_moments_with_a_zero_force_field() {
+        let open = Edges {
+            left: EdgeKind::Velocity {
+                profile: InflowProfile::Parabolic { u_max: 0.02 },
+            },
+            right: EdgeKind::Pressure { rho: 1.0 },
+            bottom: EdgeKind::Wall,
+            top: EdgeKind::MovingWall {
+                velocity: [0.01, 0.0],
+            },
+        };
+        // 37 × 29 runs serially (one block); 150 × 131 in blocks of rows, whose seams are
+        // filled after the step.
+        for (nx, ny) in [(37, 29), (150, 131)] {
+            for edges in [Edges::closed(), Edges::periodic(), Edges::channel_x(), open] {
+                for collision in [Collision::Bgk, Collision::trt(), Collision::mrt()] {
+                    for threads in [1, 2, 3] {
+                        let pool = rayon::ThreadPoolBuilder::new()
+                            .num_threads(threads)
+                            .build()
+                            .expect("a pool");
+                        pool.install(|| {
+                            let mut fused = busy(nx, ny, edges, collision);
+                            let mut plain = fused.clone();
+                            let n = nx * ny;
+                            let (mut r, mut a, mut b) =
+                                (vec![-7.0; n], vec![-7.0; n], vec![-7.0; n]);
+                            fused.step_with_moments(&mut r, &mut a, &mut b);
+                            plain.step();
+                            assert_eq!(fused.f, plain.f, "populations");
+                            let (fx, fy) = plain.force_field_mut();
+                            fx.fill(0.0);
+                            fy.fill(0.0);
+                            let (rho, ux, uy) = plain.fields();
+                            for c in 0..n {
+                                let what = format!(
+                                    "{nx}x{ny} {edges:?} {collision:?} {threads} threads, cell {c}"
+                                );
+                                assert_eq!(r[c].to_bits(), rho[c].to_bits(), "rho {what}");
+                                assert_eq!(a[c].to_bits(), ux[c].to_bits(), "ux {what}");
+                                assert_eq!(b[c].to_bits(), uy[c].to_bits(), "uy {what}");
+                            }
+                        });
+                    }
+                }
+            }
         }
     }
 }

@@ -9,10 +9,14 @@
 //!   walls): the fluid-only step the coupled one is compared with (target: at most 2× it).
 //! - `coupled/sand-split`: where the coupled step's time goes, in ms per fluid step, measured
 //!   through `Simulation`'s public phases on clones of the warmed-up simulation:
-//!   `moments_ms` (the moments on the rows near the bodies, as `FluidPhase::force` reads
-//!   them), `ibm_ms` (clearing and spreading the force, the forcing
-//!   passes, the internal-fluid term: `FluidPhase::force` less the moments pass),
-//!   `collide_stream_ms` (`FluidPhase::stream`), `response_ms` and `correction_ms` (the
+//!   `moments_ms` (the separate moments pass on the rows near the bodies, as
+//!   `FluidPhase::force` reads them when the buffers do not hold them yet: the first step and
+//!   every `FLUID_CHECK_INTERVAL`-th), `ibm_ms` (clearing and spreading the force, the forcing
+//!   passes, the internal-fluid term: `FluidPhase::force_with` with the moments ready, as the
+//!   step runs it), `collide_stream_ms` (`FluidPhase::stream`), `collide_stream_moments_ms`
+//!   (`FluidPhase::stream_with_moments`, the step's form: collide-and-stream with the next
+//!   moments read inside it; `moments_in_step_ms` the difference), `response_ms` and
+//!   `correction_ms` (the
 //!   implicit added mass: `RigidResponse::of` for each body that takes it, and
 //!   `FluidPhase::correct`), `dem_ms` (the grains' `dem_substeps` sub-steps with gravity and the
 //!   held fluid loads, without the bubble contact), `rest_ms` (the coupled step less those: the
@@ -97,6 +101,7 @@ struct Split {
     moments: f64,
     force: f64,
     stream: f64,
+    stream_moments: f64,
     response: f64,
     correction: f64,
     dem: f64,
@@ -111,9 +116,11 @@ fn split(sim: &Simulation, reps: usize, calls: usize) -> anyhow::Result<Split> {
     let moments = per_call(reps, calls, || {
         fluid.buffers.read_moments_rows(&fluid.lattice, &rows);
     });
+    // The IBM part as `Simulation::step` runs it: the moments are already in the buffers,
+    // read inside the last step's collide-and-stream.
     let mut failure = None;
     let force = per_call(reps, calls, || {
-        if let Err(e) = fluid.force(&kinematics) {
+        if let Err(e) = fluid.force_with(&kinematics, true) {
             failure.get_or_insert(e);
         }
     });
@@ -121,6 +128,9 @@ fn split(sim: &Simulation, reps: usize, calls: usize) -> anyhow::Result<Split> {
         return Err(e.into());
     }
     let stream = per_call(reps, calls, || fluid.stream());
+    let stream_moments = per_call(reps, calls, || {
+        fluid.stream_with_moments();
+    });
     // The implicit added mass: each implicit body's response to a unit velocity change, and
     // the within-step correction (a second immersed boundary of those bodies; its cost does
     // not depend on the change, so a zero change is timed).
@@ -171,6 +181,7 @@ fn split(sim: &Simulation, reps: usize, calls: usize) -> anyhow::Result<Split> {
         moments,
         force,
         stream,
+        stream_moments,
         response,
         correction,
         dem,
@@ -242,7 +253,8 @@ fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
             Ok((secs, sim.substeps(), parts, fluid_secs, records, frame))
         })??;
     let ms = |s: f64| round3(s * 1e3);
-    let rest = secs - parts.force - parts.stream - parts.response - parts.correction - parts.dem;
+    let rest =
+        secs - parts.force - parts.stream_moments - parts.response - parts.correction - parts.dem;
     let outputs = records / interval + frame * snapshots / run_steps;
     Ok(vec![
         json!({
@@ -271,8 +283,10 @@ fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
             "dem_substeps": substeps,
             "step_ms": ms(secs),
             "moments_ms": ms(parts.moments),
-            "ibm_ms": ms(parts.force - parts.moments),
+            "ibm_ms": ms(parts.force),
             "collide_stream_ms": ms(parts.stream),
+            "collide_stream_moments_ms": ms(parts.stream_moments),
+            "moments_in_step_ms": ms(parts.stream_moments - parts.stream),
             "response_ms": ms(parts.response),
             "correction_ms": ms(parts.correction),
             "dem_ms": ms(parts.dem),

@@ -9,7 +9,9 @@
 //!   over the whole lattice, and `Lattice::macroscopic_rows` over the rows near the bodies that
 //!   the IBM and the internal-fluid term read) and the per-body internal-fluid moments (one
 //!   body after the other, as `coupling` calls them now, and all at once with
-//!   `internal_moments_all`).
+//!   `internal_moments_all`), and the fused step that reads the next step's moments inside
+//!   the collide-and-stream (`Lattice::step_with_moments`, `step_with_moments_ms`; what the
+//!   moments then add to a step is `step_with_moments_ms − fluid_step_ms`).
 
 use super::{Bench, median_seconds, with_threads};
 use ebullition_coupling::adapter::rows_near_bodies;
@@ -89,6 +91,10 @@ fn run_benches(mode: super::Mode) -> anyhow::Result<Vec<Value>> {
         let fluid_step = median_seconds(reps, || lattice.step());
         let (mut rho, mut ux, mut uy) = (vec![0.0; N * N], vec![0.0; N * N], vec![0.0; N * N]);
         let moments = median_seconds(reps, || lattice.macroscopic(&mut rho, &mut ux, &mut uy));
+        // The step that reads the next step's moments inside it (what `coupling` runs).
+        let fused_step = median_seconds(reps, || {
+            lattice.step_with_moments(&mut rho, &mut ux, &mut uy)
+        });
         // The rows the IBM reads: the stencils (kernel half-width + 1 around the κR circles)
         // and the internal-fluid circles of radius R = κR / κ.
         let contact: Vec<_> = bodies
@@ -132,6 +138,8 @@ fn run_benches(mode: super::Mode) -> anyhow::Result<Vec<Value>> {
                 "moments_rows_ms": moments_rows * 1e3,
                 "moments_rows": row_count,
                 "fraction_with_moments_rows": (ibm_step + moments_rows) / fluid_step,
+                "step_with_moments_ms": fused_step * 1e3,
+                "fraction_with_fused_moments": (ibm_step + fused_step - fluid_step) / fluid_step,
                 "internal_fluid_ms": internal * 1e3,
                 "internal_fluid_parallel_ms": internal_parallel * 1e3,
                 "note": "fraction = IBM step (clear_spread + step) / fused collide-and-stream; the moments pass (whole lattice, and only the rows near the bodies) and the per-body internal-fluid moments a coupled step also needs are reported apart",

@@ -16,6 +16,10 @@ use ebullition_ibm::{
 };
 use ebullition_lbm::{Collision, EdgeKind, Edges, Lattice, LatticeConfig};
 use glam::DVec2;
+use rayon::prelude::*;
+
+/// Cells per task of the parallel divergence check.
+const CHECK_CHUNK: usize = 16 * 1024;
 
 /// The loads of one body from one fluid step, in lattice units (per lattice depth).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -281,6 +285,20 @@ impl FluidPhase {
     /// to do without an immersed boundary. The force field and the corrected velocity may
     /// still be amended (an implicit body response) before [`FluidPhase::stream`].
     pub fn force(&mut self, kinematics: &[BodyKinematics]) -> Result<(), SimulationError> {
+        self.force_with(kinematics, false)
+    }
+
+    /// [`FluidPhase::force`]; with `moments_ready` the buffers already hold the moments of the
+    /// current populations on every row (the last step was [`FluidPhase::stream_with_moments`]
+    /// and nothing has written them since), so the moments pass is skipped. They equal the
+    /// moments read here bit for bit: those are read after the IBM's share of the force field
+    /// is cleared, and the field holds nothing else (the correction spreads on the same
+    /// stencils), so it is zero then, as the fused read takes it.
+    pub fn force_with(
+        &mut self,
+        kinematics: &[BodyKinematics],
+        moments_ready: bool,
+    ) -> Result<(), SimulationError> {
         if let Some(im) = &mut self.immersed {
             {
                 let (fx, fy) = self.lattice.force_field_mut();
@@ -292,7 +310,9 @@ impl FluidPhase {
             // and the internal-fluid circles touch: the moments pass scales with the bodies.
             let reach = im.ibm.config().kernel.half_width() + 1.0;
             im.rows = rows_near_bodies(&self.buffers.grid, &im.kinematics, reach);
-            self.buffers.read_moments_rows(&self.lattice, &im.rows);
+            if !moments_ready {
+                self.buffers.read_moments_rows(&self.lattice, &im.rows);
+            }
             im.report = {
                 let (fx, fy) = self.lattice.force_field_mut();
                 let mut view = self.buffers.view_mut(fx, fy);
@@ -413,6 +433,22 @@ impl FluidPhase {
         self.lattice.step();
     }
 
+    /// [`FluidPhase::stream`], and with an immersed boundary the moments of the new
+    /// populations into the buffers on every row, taken inside the step
+    /// ([`Lattice::step_with_moments`]), for the next [`FluidPhase::force_with`] with
+    /// `moments_ready`. Returns whether it read them (false without bodies). The buffers then no
+    /// longer hold the velocity this step's collision used: check that before.
+    pub fn stream_with_moments(&mut self) -> bool {
+        if self.immersed.is_none() {
+            self.lattice.step();
+            return false;
+        }
+        let b = &mut self.buffers;
+        self.lattice
+            .step_with_moments(&mut b.rho, &mut b.ux, &mut b.uy);
+        true
+    }
+
     /// The divergence check on ρ and u. With bodies it reads the buffers of this step (what
     /// the collision used, no extra pass); without, it reads the moments afresh when
     /// `fresh` is true and does nothing otherwise.
@@ -438,6 +474,33 @@ impl FluidPhase {
         let limit2 = limit * limit;
         let b = &self.buffers;
         let mask = b.fluid.as_deref();
+        // First whether any cell fails, in parallel over chunks and without branches; only
+        // then, rarely, which one comes first (the same cell as a serial scan).
+        let chunks: Vec<std::ops::Range<usize>> = cells
+            .iter()
+            .flat_map(|r| {
+                (r.start..r.end)
+                    .step_by(CHECK_CHUNK)
+                    .map(move |c| c..(c + CHECK_CHUNK).min(r.end))
+            })
+            .collect();
+        let any_bad = chunks.par_iter().any(|r| {
+            let (rho, ux, uy) = (&b.rho[r.clone()], &b.ux[r.clone()], &b.uy[r.clone()]);
+            let fails = |(&r, (&x, &y)): (&f64, (&f64, &f64))| {
+                // NaN fails every comparison, so `!(… & …)` catches it.
+                !((r > 0.0) & (x * x + y * y <= limit2))
+            };
+            let cells = rho.iter().zip(ux.iter().zip(uy.iter()));
+            match mask {
+                Some(m) => cells
+                    .zip(&m[r.clone()])
+                    .fold(false, |bad, (c, &fluid)| bad | (fluid & fails(c))),
+                None => cells.fold(false, |bad, c| bad | fails(c)),
+            }
+        });
+        if !any_bad {
+            return Ok(());
+        }
         let bad = cells.into_iter().flatten().find(|&cell| {
             let (r, x, y) = (b.rho[cell], b.ux[cell], b.uy[cell]);
             let u2 = x * x + y * y;

@@ -97,21 +97,36 @@ impl Links {
     #[inline]
     pub fn pulled(&self, src: &[f64], i: usize, j: usize, code: u32) -> [f64; 9] {
         let n = self.nx * self.ny;
+        self.pulled_with(|q, cell| src[q * n + cell], i, j, code)
+    }
+
+    /// [`Links::pulled`] with the post-collision value of direction q at a cell given by
+    /// `get(q, cell)` (flat cell index): the same operations in the same order, so the same
+    /// bits, from any storage that holds the cell and its neighbours' rows (the fused step
+    /// reads the rows it has just written).
+    #[inline(always)]
+    pub fn pulled_with(
+        &self,
+        get: impl Fn(usize, usize) -> f64,
+        i: usize,
+        j: usize,
+        code: u32,
+    ) -> [f64; 9] {
         let cell = i + self.nx * j;
         let mut f = [0.0; 9];
-        f[0] = src[cell];
+        f[0] = get(0, cell);
         for q in 1..9 {
             let rule = (code >> (3 * q)) & 7;
             let o = OPPOSITE[q];
             f[q] = match rule {
-                STREAM => src[q * n + self.wrapped_source(i, j, q)],
-                BOUNCE => src[o * n + cell],
+                STREAM => get(q, self.wrapped_source(i, j, q)),
+                BOUNCE => get(o, cell),
                 _ => {
                     let e = (rule - EDGE0) as usize;
-                    let reflected = src[o * n + cell];
+                    let reflected = get(o, cell);
                     match self.edges.get(Edge::ALL[e]) {
                         EdgeKind::Pressure { rho } => {
-                            let (ux, uy) = self.own_velocity(src, cell);
+                            let (ux, uy) = own_velocity(|q| get(q, cell));
                             let cu = f64::from(CX[q]) * ux + f64::from(CY[q]) * uy;
                             -reflected
                                 + 2.0
@@ -174,19 +189,19 @@ impl Links {
             }
         }
     }
+}
 
-    /// Velocity Σ f* c / Σ f* of a cell's stored populations.
-    fn own_velocity(&self, src: &[f64], cell: usize) -> (f64, f64) {
-        let n = self.nx * self.ny;
-        let (mut rho, mut jx, mut jy) = (0.0, 0.0, 0.0);
-        for q in 0..9 {
-            let v = src[q * n + cell];
-            rho += v;
-            jx += v * f64::from(CX[q]);
-            jy += v * f64::from(CY[q]);
-        }
-        (jx / rho, jy / rho)
+/// Velocity Σ f* c / Σ f* of a cell's stored populations, `get(q)` the value of direction q.
+#[inline(always)]
+fn own_velocity(get: impl Fn(usize) -> f64) -> (f64, f64) {
+    let (mut rho, mut jx, mut jy) = (0.0, 0.0, 0.0);
+    for q in 0..9 {
+        let v = get(q);
+        rho += v;
+        jx += v * f64::from(CX[q]);
+        jy += v * f64::from(CY[q]);
     }
+    (jx / rho, jy / rho)
 }
 
 /// (i − c) mod len for c ∈ {−1, 0, 1}.
