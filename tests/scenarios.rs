@@ -421,65 +421,346 @@ fn sand_bubble_pushes_grains_aside_and_they_refill_its_path() {
 // ---------------------------------------------------------------------------------------------
 // Silt: a bubble driven up through bonded grains.
 
+/// What the silt checks measure over a run.
+#[derive(Debug, Default)]
+struct SiltMeasures {
+    steps: u64,
+    stopped: Option<String>,
+    /// The bubble's height at the start and the end (m).
+    y_start: f64,
+    y_end: f64,
+    bonds: usize,
+    broken: usize,
+    /// Broken bonds by the angle θ of their position from the vertical through the bubble's
+    /// centre at the step they broke (degrees, + to the right): below (|θ| > 90), then six
+    /// 30° bins from −90 to 90 (up-left −90…−30, −30…0 | 0…30, up-right 30…90 …).
+    at_bubble: [usize; 7],
+    /// The same about the bubble's starting point (where the paper's cracks start).
+    at_start: [usize; 7],
+    /// Broken bonds above the bubble's centre at breakage, and their mean |θ| (degrees).
+    above: usize,
+    above_mean_angle: f64,
+    /// The path band (sand's definition): solid fraction before, lowest while the bubble's
+    /// centre is in it, and after the bubble has left it (its bottom a bubble radius above the
+    /// band's top); the control band a quarter width aside at the same three moments.
+    band: Option<Band>,
+    phi: [f64; 3],
+    control: [f64; 3],
+    /// Deepest grain–grain overlap over the run, relative to the smaller radius.
+    overlap: f64,
+    /// Fluid density range (kg/m³) and largest speed (m/s), sampled every 50 steps and at the end.
+    rho_range: [f64; 2],
+    speed_max: f64,
+}
+
+fn angle_bin(theta: f64) -> usize {
+    if theta.abs() > 90.0 {
+        0
+    } else {
+        1 + (((theta + 90.0) / 30.0) as usize).min(5)
+    }
+}
+
+fn measure_silt(scene: &Scene, steps: u64) -> Result<SiltMeasures, SimulationError> {
+    let mut sim = Simulation::from_scene(scene)?;
+    let b0 = sim.bubble_records()[0];
+    let r_max = scene.packing.as_ref().map_or(0.0, |p| p.radius_max);
+    let half_width = b0.radius + 2.0 * r_max;
+    let (y_lo, y_hi) = (b0.y + 2.0 * b0.radius, b0.y + 2.0 * b0.radius + 2.0 * r_max);
+    let band = Band::vertical(b0.x, half_width, y_lo, y_hi);
+    let side = if b0.x < 0.5 * scene.domain.width {
+        1.0
+    } else {
+        -1.0
+    };
+    // The control band beside the path, adjacent to it (silt's domain is too narrow for
+    // sand's quarter width: the two bands would overlap).
+    let control = Band::vertical(b0.x + side * 2.0 * half_width, half_width, y_lo, y_hi);
+    let grains0 = sim.grain_records();
+    let mut m = SiltMeasures {
+        y_start: b0.y,
+        y_end: b0.y,
+        bonds: sim.intact_bonds().len(),
+        band: Some(band),
+        phi: [solid_fraction(&grains0, &band), f64::INFINITY, f64::NAN],
+        control: [solid_fraction(&grains0, &control), f64::NAN, f64::NAN],
+        overlap: deepest_overlap(&grains0).map_or(0.0, |o| o.relative),
+        rho_range: [f64::INFINITY, 0.0],
+        ..SiltMeasures::default()
+    };
+    let mut path = vec![(b0.x, b0.y)];
+    let sample = |sim: &Simulation, m: &mut SiltMeasures| {
+        if let Some(f) = sim.fluid_fields() {
+            for (&r, s) in f.density.iter().zip(f.speed()) {
+                m.rho_range = [m.rho_range[0].min(r), m.rho_range[1].max(r)];
+                m.speed_max = m.speed_max.max(s);
+            }
+        }
+    };
+    for _ in 0..steps {
+        if let Err(e) = sim.step() {
+            m.stopped = Some(e.to_string());
+            break;
+        }
+        m.steps += 1;
+        let b = sim.bubble_records()[0];
+        path.push((b.x, b.y));
+        let grains = sim.grain_records();
+        if let Some(o) = deepest_overlap(&grains) {
+            m.overlap = m.overlap.max(o.relative);
+        }
+        if b.y > y_lo && b.y < y_hi {
+            let phi = solid_fraction(&grains, &band);
+            if phi < m.phi[1] {
+                m.phi[1] = phi;
+                m.control[1] = solid_fraction(&grains, &control);
+            }
+        }
+        if b.y - b.radius > y_hi + b.radius {
+            m.phi[2] = solid_fraction(&grains, &band);
+            m.control[2] = solid_fraction(&grains, &control);
+        }
+        m.y_end = b.y;
+        if m.steps.is_multiple_of(50) {
+            sample(&sim, &mut m);
+        }
+    }
+    sample(&sim, &mut m);
+    let mut angles = Vec::new();
+    for br in sim.breakages() {
+        let (bx, by) = path[(br.step as usize).min(path.len() - 1)];
+        let theta = (br.x - bx).atan2(br.y - by).to_degrees();
+        m.at_bubble[angle_bin(theta)] += 1;
+        m.at_start[angle_bin((br.x - b0.x).atan2(br.y - b0.y).to_degrees())] += 1;
+        if theta.abs() <= 90.0 {
+            angles.push(theta.abs());
+        }
+    }
+    m.broken = sim.breakages().len();
+    m.above = angles.len();
+    m.above_mean_angle = angles.iter().sum::<f64>() / angles.len().max(1) as f64;
+    Ok(m)
+}
+
+fn print_silt(label: &str, m: &SiltMeasures) {
+    println!(
+        "{label}: {} steps{}; bubble y {:.4e} → {:.4e} m; bonds {}, broken {}: about the bubble \
+         below {} | −90…−60 {} −60…−30 {} −30…0 {} | 0…30 {} 30…60 {} 60…90 {}; about its start \
+         below {} | {} {} {} | {} {} {}; above the bubble {} (mean |θ| {:.1}°); path band {:?}: \
+         solid fraction {:.3} before, {:.3} passing, {:.3} after (beside the path {:.3}, {:.3}, \
+         {:.3}); deepest overlap {:.2e} R; fluid density {:.1}–{:.1} kg/m³, speed ≤ {:.3e} m/s",
+        m.steps,
+        m.stopped
+            .as_ref()
+            .map_or(String::new(), |e| format!(" (stopped: {e})")),
+        m.y_start,
+        m.y_end,
+        m.bonds,
+        m.broken,
+        m.at_bubble[0],
+        m.at_bubble[1],
+        m.at_bubble[2],
+        m.at_bubble[3],
+        m.at_bubble[4],
+        m.at_bubble[5],
+        m.at_bubble[6],
+        m.at_start[0],
+        m.at_start[1],
+        m.at_start[2],
+        m.at_start[3],
+        m.at_start[4],
+        m.at_start[5],
+        m.at_start[6],
+        m.above,
+        m.above_mean_angle,
+        m.band,
+        m.phi[0],
+        m.phi[1],
+        m.phi[2],
+        m.control[0],
+        m.control[1],
+        m.control[2],
+        m.overlap,
+        m.rho_range[0],
+        m.rho_range[1],
+        m.speed_max,
+    );
+}
+
 /// The whole `silt-fast` preset, as far as it runs: where it stops, the bubble's rise, the
-/// broken bonds and where they lie relative to the bubble (the angle from the vertical through
-/// the bubble's centre at the step they broke: the paper's cracks run up-left and up-right).
+/// broken bonds and where they lie relative to the bubble (the paper's cracks run up-left and
+/// up-right), and the path band's solid fraction.
 #[test]
 #[ignore = "the whole preset, as far as it runs"]
 fn full_silt_fast() {
     let scene = preset("silt-fast");
-    let steps = fluid_steps(&scene, scene.run.end_time);
-    let mut sim = Simulation::from_scene(&scene).expect("builds");
-    let b0 = sim.bubble_records()[0];
-    let bonds0 = sim.intact_bonds().len();
-    let mut at_step = vec![(b0.x, b0.y)];
-    let mut overlap: f64 = deepest_overlap(&sim.grain_records()).map_or(0.0, |o| o.relative);
-    let mut stopped = None;
-    let mut ran = 0;
-    for _ in 0..steps {
-        if let Err(e) = sim.step() {
-            stopped = Some(e.to_string());
-            break;
-        }
-        ran += 1;
-        let b = sim.bubble_records()[0];
-        at_step.push((b.x, b.y));
-        if let Some(o) = deepest_overlap(&sim.grain_records()) {
-            overlap = overlap.max(o.relative);
-        }
-    }
-    // Bins of the angle from the vertical (degrees, + to the right): below the bubble's
-    // centre (|θ| > 90), up-left (−90..−20), up (−20..20), up-right (20..90).
-    let mut bins = [0usize; 4];
-    for br in sim.breakages() {
-        let (bx, by) = at_step[(br.step as usize).min(at_step.len() - 1)];
-        let theta = (br.x - bx).atan2(br.y - by).to_degrees();
-        let k = match theta {
-            t if t.abs() > 90.0 => 0,
-            t if t < -20.0 => 1,
-            t if t <= 20.0 => 2,
-            _ => 3,
-        };
-        bins[k] += 1;
-    }
-    let b = at_step[at_step.len() - 1];
-    println!(
-        "silt-fast: {ran} of {steps} steps ({:.4e} of {} s){}; bubble y {:.4e} → {:.4e} m; bonds \
-         {bonds0}, broken {} (below {}, up-left {}, up {}, up-right {}); deepest overlap {:.2e} R",
-        sim.time_s(),
-        scene.run.end_time,
-        stopped
-            .as_ref()
-            .map_or(String::new(), |e| format!(", stopped: {e}")),
-        b0.y,
-        b.1,
-        bins.iter().sum::<usize>(),
-        bins[0],
-        bins[1],
-        bins[2],
-        bins[3],
-        overlap
+    let t0 = std::time::Instant::now();
+    let m = measure_silt(&scene, fluid_steps(&scene, scene.run.end_time)).expect("builds");
+    print_silt("silt-fast", &m);
+    println!("wall {:.1} s", t0.elapsed().as_secs_f64());
+    assert!(
+        m.steps > 0 && m.y_end > m.y_start,
+        "the bubble moves up while it runs"
     );
-    assert!(ran > 0 && b.1 > b0.y, "the bubble moves up while it runs");
-    assert!(overlap <= 0.02, "grain overlap {overlap} R");
+    assert!(m.overlap <= 0.02, "grain overlap {} R", m.overlap);
+}
+
+/// `silt-fast` on a 0.8 × 0.8 mm box (80 × 80 cells) with the preset's packing density (263
+/// grains for 823 on 1 × 2 mm), the bubble at (0.4, 0.2) mm driven up at 5 mm/s for 0.045 s:
+/// it rises 0.225 mm, its centre through the path band above its start (the band's "after"
+/// needs 0.08 s: `full_silt_fast` measures it).
+fn coarse_silt() -> Scene {
+    let mut scene = preset("silt-fast");
+    let h = scene.lattice.as_ref().expect("a lattice").spacing;
+    let (w, t) = (80.0 * h, 80.0 * h);
+    let full = scene.domain.width * scene.domain.height;
+    scene.domain.width = w;
+    scene.domain.height = t;
+    let packing = scene.packing.as_mut().expect("a packing");
+    packing.count = (f64::from(packing.count) * w * t / full).round() as u32;
+    scene.bubble[0].x = 0.5 * w;
+    scene.bubble[0].y = 0.25 * t;
+    scene.run.end_time = 0.045;
+    scene
+}
+
+#[test]
+fn silt_bubble_breaks_bonds_above_it_and_opens_its_path() {
+    let scene = coarse_silt();
+    let m = measure_silt(&scene, fluid_steps(&scene, scene.run.end_time)).expect("builds");
+    print_silt("silt, 80 × 80", &m);
+    assert!(m.stopped.is_none(), "{:?}", m.stopped);
+    assert!(m.y_end > m.y_start, "the bubble rises");
+    assert!(m.overlap <= 0.02, "grain overlap {} R", m.overlap);
+    // Bonds break, most of them above the bubble, on both sides of its path.
+    let (left, right) = (
+        m.at_bubble[1] + m.at_bubble[2] + m.at_bubble[3],
+        m.at_bubble[4] + m.at_bubble[5] + m.at_bubble[6],
+    );
+    assert!(
+        m.above > m.at_bubble[0],
+        "above {}, below {}",
+        m.above,
+        m.at_bubble[0]
+    );
+    assert!(left > 0 && right > 0, "up-left {left}, up-right {right}");
+    // The bubble opens the band it passes (sand's criterion).
+    assert!(
+        m.phi[1] < 0.85 * m.phi[0],
+        "passing {} before {}",
+        m.phi[1],
+        m.phi[0]
+    );
+}
+
+/// The hypothesis of issue 8 that the paper's unrelaxed forcing passes amplify the slip of
+/// silt's small IBM circles (κR = 1–1.6 h, 7–11 markers inside one kernel support), above all
+/// at the walls, where the clipped kernels concentrate the weights: a pass multiplies the slip
+/// by I − A with A = interpolation ∘ spreading (Δs weights), so it grows where an eigenvalue of
+/// A exceeds 2. Measured on `silt-fast`'s stencils after one step: A's largest eigenvalue over
+/// all markers (power iteration; A is similar to a symmetric positive semi-definite matrix, so
+/// its eigenvalues are real and ≥ 0), each body's own block, and what three passes leave of a
+/// uniform slip. All below 1: the passes contract, at the walls too.
+#[test]
+fn silt_forcing_passes_contract_the_slip_of_its_small_circles() {
+    use std::collections::HashMap;
+    let scene = preset("silt-fast");
+    let mut sim = Simulation::from_scene(&scene).expect("builds");
+    sim.step().expect("one step");
+    let imm = sim
+        .fluid()
+        .and_then(|f| f.immersed.as_ref())
+        .expect("bodies");
+    let (st, m, grid) = (imm.ibm.stencils(), imm.ibm.markers(), *imm.ibm.grid());
+    let n = m.len();
+    let mut field = (vec![0.0; grid.cells()], vec![0.0; grid.cells()]);
+    // A x (x component only; the y component is the same operator).
+    let mut apply = |x: &[f64]| -> Vec<f64> {
+        let s: Vec<f64> = x.iter().zip(&m.ds).map(|(a, d)| a * d).collect();
+        let zero = vec![0.0; n];
+        st.spread2(&s, &zero, &mut field.0, &mut field.1);
+        let (mut ox, mut oy) = (vec![0.0; n], vec![0.0; n]);
+        st.interpolate2(&field.0, &field.1, &mut ox, &mut oy);
+        st.clear2(&mut field.0, &mut field.1);
+        ox
+    };
+    let norm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
+    let mut x: Vec<f64> = (0..n).map(|k| 1.0 + ((k * 7919) % 13) as f64).collect();
+    let mut lambda = 0.0;
+    for _ in 0..300 {
+        let ax = apply(&x);
+        lambda = norm(&ax) / norm(&x);
+        let scale = norm(&ax);
+        x = ax.iter().map(|a| a / scale).collect();
+    }
+    // Three unrelaxed passes on a uniform slip.
+    let mut slip = vec![1.0; n];
+    for _ in 0..3 {
+        let a = apply(&slip);
+        for (s, a) in slip.iter_mut().zip(a) {
+            *s -= a;
+        }
+    }
+    // Each body's own block: dense, power iteration.
+    let (nx, ny) = (grid.nx as f64, grid.ny as f64);
+    let (mut own_max, mut own_wall_max, mut wall_bodies, mut residual_max) =
+        (0.0f64, 0.0f64, 0, 0.0f64);
+    for (b, range) in m.ranges.iter().enumerate() {
+        let ks: Vec<usize> = range.clone().collect();
+        let maps: Vec<HashMap<usize, f64>> = ks.iter().map(|&k| st.entries(k).collect()).collect();
+        let a: Vec<Vec<f64>> = (0..ks.len())
+            .map(|i| {
+                (0..ks.len())
+                    .map(|j| {
+                        let w: f64 = maps[i]
+                            .iter()
+                            .filter_map(|(c, w)| maps[j].get(c).map(|w2| w * w2))
+                            .sum();
+                        w * m.ds[ks[j]]
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut v: Vec<f64> = (0..ks.len()).map(|i| 1.0 + 0.1 * i as f64).collect();
+        let mut l = 0.0;
+        for _ in 0..300 {
+            let av: Vec<f64> = a
+                .iter()
+                .map(|row| row.iter().zip(&v).map(|(p, q)| p * q).sum())
+                .collect();
+            l = norm(&av) / norm(&v);
+            let scale = norm(&av);
+            v = av.iter().map(|q| q / scale).collect();
+        }
+        own_max = own_max.max(l);
+        let k = &imm.kinematics[b];
+        let wall = (k.centre.x - k.radius)
+            .min(nx - k.centre.x - k.radius)
+            .min(k.centre.y - k.radius)
+            .min(ny - k.centre.y - k.radius);
+        if wall < 1.0 {
+            wall_bodies += 1;
+            own_wall_max = own_wall_max.max(l);
+        }
+        let r = (ks.iter().map(|&k| slip[k] * slip[k]).sum::<f64>() / ks.len() as f64).sqrt();
+        residual_max = residual_max.max(r);
+    }
+    println!(
+        "silt-fast after one step: {n} markers on {} bodies; largest eigenvalue of A {lambda:.3} \
+         (all markers), {own_max:.3} (one body's own block), {own_wall_max:.3} (the {wall_bodies} \
+         bodies whose IBM circle is within 1 h of a wall); a uniform slip keeps at most \
+         {residual_max:.3} of itself after 3 passes (rms per body)",
+        m.ranges.len()
+    );
+    // |1 − λ| < 1 for every eigenvalue λ ∈ [0, λ_max] when λ_max < 2; the measured values are
+    // below 1, where no mode even changes sign.
+    assert!(lambda > 0.0 && lambda < 1.0, "λ_max = {lambda}");
+    assert!(own_wall_max < 1.0 && own_max < 1.0);
+    // PHYSICS.md §2: a Roma 3 pass leaves ≈ 0.51 of a large body's rigid slip, 0.13 after three;
+    // the small circles contract faster (λ ≈ 0.57), so 0.2 bounds every body, the bubble
+    // included.
+    assert!(
+        residual_max < 0.2,
+        "uniform slip left after 3 passes: {residual_max}"
+    );
 }
