@@ -511,6 +511,33 @@ fn light_body_added_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
             );
         }
     }
+    // The same criterion catches a body equation without the internal-fluid term: the lightest
+    // body run without it (its load and its Jacobian the markers' alone) follows
+    // (ρ_f − ρ_b) g/(ρ_b + (1 + C_A) ρ_f V_e/V) and misses a₀ by far more than the tolerance.
+    let mut s = light_setup(mode, 0.001, AddedMass::Implicit, offset);
+    s.internal_term = InternalFluidTerm::Omitted;
+    let r = light_body(&s)?;
+    let g = s.gravity_lattice;
+    let a0 = s.expected_acceleration(offset, InternalFluidTerm::Included);
+    let scale = a0.abs().max(0.1 * g);
+    let missed = (r.acceleration - a0).abs() / scale;
+    checks.push(
+        Check::holds("run_without_internal_term_fails_criterion", missed > 0.05)
+            .param("density_ratio", 0.001)
+            .param("error_over_scale_against_a0", missed)
+            .param("acceleration_over_g", r.acceleration / g)
+            .param("expected_over_g", a0 / g)
+            .param(
+                "expected_without_internal_term_over_g",
+                r.expected_without_internal / g,
+            )
+            .param(
+                "error_against_no_internal_value",
+                (r.acceleration - r.expected_without_internal).abs()
+                    / r.expected_without_internal.abs(),
+            )
+            .param("failure", r.failure.clone().unwrap_or_default()),
+    );
     Ok(checks)
 }
 

@@ -182,8 +182,13 @@ impl ImplicitDisk {
             let im = self.fluid.immersed.as_ref().expect("one body");
             let response =
                 RigidResponse::of(&im.ibm, 0, &im.kinematics[0], &self.fluid.buffers.view());
-            // K = −J Δt with Δt = 1.
-            let k = response.jacobian().map(|row| row.map(|j| -j));
+            // K = −J Δt with Δt = 1; without the internal-fluid term the body's load is the
+            // markers' alone, and so is its Jacobian.
+            let j = match im.internal_term {
+                InternalFluidTerm::Included => response.jacobian(),
+                InternalFluidTerm::Omitted => response.marker_jacobian(),
+            };
+            let k = j.map(|row| row.map(|j| -j));
             (im.loads[0], k)
         };
         let held = match self.previous {
