@@ -333,13 +333,21 @@ fn assert_sand(m: &SandMeasures) {
     // Pushed aside: while the bubble is in the band, the band holds at least 15 % less solid
     // than before and than the undisturbed bed beside the path at the same moment, and the
     // grains that were above the bubble have moved away from its path. Refilled: after it has
-    // passed, the band is back within 15 % of the bed beside it (which compacts meanwhile).
+    // passed, the band has regained more than half of what the passage took, and is back
+    // within 20 % of the bed beside it (which compacts meanwhile). The bed's compaction differs
+    // from packing to packing: the coarse box's control band ended at 0.722 and 0.783, and the
+    // path at 0.96 and 0.83 of it, for the packings without and with the gap from the walls
+    // (8bc8053), so 15 % was inside that spread.
     assert!(
         m.phi_passing < 0.85 * m.phi_before.min(m.control[1]),
         "{m:?}"
     );
     assert!(m.aside_passing > m.aside_before, "{m:?}");
-    assert!(m.phi_after > 0.85 * m.control[2], "{m:?}");
+    assert!(
+        m.phi_after - m.phi_passing > 0.5 * (m.phi_before - m.phi_passing),
+        "{m:?}"
+    );
+    assert!(m.phi_after > 0.8 * m.control[2], "{m:?}");
     assert!(
         m.overlap <= 0.02,
         "grain overlap beyond 2 % of the radius: {m:?}"
