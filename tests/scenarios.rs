@@ -441,7 +441,7 @@ struct SiltMeasures {
     broken: usize,
     /// Broken bonds by the angle θ of their position from the vertical through the bubble's
     /// centre at the step they broke (degrees, + to the right): below (|θ| > 90), then six
-    /// 30° bins from −90 to 90 (up-left −90…−30, −30…0 | 0…30, up-right 30…90 …).
+    /// 30° bins, [−90, −60), [−60, −30), [−30, 0) up-left, [0, 30), [30, 60), [60, 90] up-right.
     at_bubble: [usize; 7],
     /// The same about the bubble's starting point (where the paper's cracks start).
     at_start: [usize; 7],
@@ -450,7 +450,7 @@ struct SiltMeasures {
     above_mean_angle: f64,
     /// The path band (sand's definition): solid fraction before, lowest while the bubble's
     /// centre is in it, and after the bubble has left it (its bottom a bubble radius above the
-    /// band's top); the control band a quarter width aside at the same three moments.
+    /// band's top); the same band beside the path, adjacent to it, at the same three moments.
     band: Option<Band>,
     phi: [f64; 3],
     control: [f64; 3],
