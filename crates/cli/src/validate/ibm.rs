@@ -7,7 +7,7 @@ use super::{Case, Check, ErrorKind, Mode};
 use ebullition_coupling::InternalFluidTerm;
 use ebullition_coupling::scenarios::light_body::{
     AcceleratedCylinder, AcceleratedCylinderResult, AddedMass, LightBody, LightBodyResult,
-    accelerated_cylinder, light_body,
+    SteadyStop, accelerated_cylinder, light_body,
 };
 use ebullition_coupling::scenarios::moving_cylinder::{MovingCylinder, moving_cylinder};
 use ebullition_coupling::scenarios::schafer_turek::{
@@ -55,7 +55,7 @@ pub(crate) fn cases() -> Vec<Case> {
         },
         Case {
             id: "ibm/light-body-convergence",
-            summary: "bubble-like disk (0.1): rise velocity at 3 D/U_g within 2 % between the two finest grids",
+            summary: "bubble-like disk (0.1): rise velocity at 3 D/U_T within 2 % between the two finest grids",
             run: light_body_convergence,
         },
         Case {
@@ -291,8 +291,8 @@ fn settling_case(mode: Mode) -> anyhow::Result<Vec<Check>> {
 /// offset that the steady drag of `ibm/schafer-turek-2d1` implies for Roma 3 (0.78 cells at
 /// D = 20, its full form's report), so that the disk's hydrodynamic diameter is its contact
 /// diameter. The terminal speed is a balance of steady drag and buoyant weight, so the drag's
-/// offset is the one that applies (not the added-mass calibration [`RETRACTION`]); with
-/// [`RETRACTION`] the disk is 1.2 cells too small in diameter and settles 3 % too fast at d = 32.
+/// offset is the one that applies (not the added-mass calibration of a 1-cell retraction); with
+/// a 1-cell retraction the disk is 1.2 cells too small in diameter and settles 3 % too fast at d = 32.
 const DRAG_RETRACTION: f64 = 0.39;
 
 const RATIOS: [f64; 6] = [1.5, 1.0, 0.5, 0.1, 0.01, 0.001];
@@ -350,7 +350,7 @@ fn light_setup(
         travel_diameters: 0.0,
         marker_retraction: 0.0,
         effective_radius_offset,
-        probe_step: 0,
+        steady: None,
         max_steps: 0,
     }
 }
@@ -377,12 +377,6 @@ fn light_effective_radius(mode: Mode) -> anyhow::Result<AcceleratedCylinderResul
         marker_retraction: 0.0,
     })?)
 }
-
-/// How far inside R the markers of `ibm/light-body-convergence` sit, cells: Breugem's (2012)
-/// retraction, a calibration stated as one (with it the marker force on a disk accelerating
-/// from rest at R = 8 cells is (C_A + 1) ρ_f V a to 1 %, 2.01 measured; docs/ibm.md). The
-/// added-mass case measures its effective radius instead ([`light_effective_radius`]).
-const RETRACTION: f64 = 1.0;
 
 /// The window's checks of one released disk: the error against a₀ (the tolerance,
 /// `check` false: report only), the distinction from the no-internal-term value, and the
@@ -589,75 +583,184 @@ fn light_body_no_virtual_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
     light_body_explicit_sweep(mode, VirtualMass::off(), "explicit, C_V = 0")
 }
 
+/// The quick form's bound. Its triple (R = 4, 6, 8) is the full one (8, 12, 16) halved, so under
+/// an error E R^−p its finest change is 2^p times the full form's: a quick change below
+/// 2 % · 2^p is a full one below the 2 %. The observed order is 1.34 on the full triple
+/// and 1.40 on the quick one (reported, `observed_order`; docs/ibm.md); the bound takes p = 1,
+/// the diffuse boundary's first order and below both, so 4 % (stricter than the 5.1 % that
+/// p = 1.34 would allow).
+const CONVERGENCE_QUICK_BOUND: f64 = 0.04;
+
+/// The Galileo number Ga = U_g D/ν of `ibm/light-body-convergence`, U_g = √((1 − ρ_b/ρ_f) g D):
+/// a terminal Reynolds number U_T D/ν of about 36 (checked ≤ 50 at every resolution), a steady
+/// wake, no shedding (a cylinder sheds from Re ≈ 47 unbounded, later between walls).
+const CONVERGENCE_GALILEO: f64 = 40.0;
+
+/// U_g in lattice units at every resolution (the same Mach number): U_T ≈ 0.027.
+const CONVERGENCE_U_G: f64 = 0.03;
+
+/// The convergence runs' box height, diameters (periodic along the rise). The 10 D box of the
+/// added-mass case is too short for a terminal velocity: the body meets its periodic image's
+/// wake after about 9 D of travel and keeps speeding up (1.38 U_g at 40 D/U_g, R = 8, against
+/// 0.90 at the steady stop here, after about 14 D of travel).
+const CONVERGENCE_HEIGHT_DIAMETERS: usize = 30;
+
+/// When the rise speed counts as steady: the mean velocity over the last 2 D of travel within
+/// 0.5 % of the mean over the 2 D before (`SteadyStop`). The terminal velocity enters only
+/// through the probe time 3 D/U_T, and the velocity there responds to it as
+/// (d ln u/d ln t) δU_T/U_T, with d ln u/d ln t = 0.30–0.38 at the probe (reported): the creep
+/// that the stop leaves (the speed 1–1.3 % above U_T at 30 D/U_g in a trial run at R = 8 in a
+/// 40 D box) moves the probed velocity by about 0.4 %, alike at every resolution (docs/ibm.md).
+/// The stop came after 15.7–16.6 D/U_T, 13.9–14.6 D of travel, at every resolution.
+const CONVERGENCE_STEADY: SteadyStop = SteadyStop {
+    tolerance: 0.005,
+    span_diameters: 2.0,
+    min_travel_diameters: 3.0,
+};
+
+/// The grid-convergence order p implied by the changes between three resolutions r0 < r1 < r2
+/// under an error E r^(−p): the root of (r0^−p − r1^−p)/(r1^−p − r2^−p) = c01/c12 (signed
+/// changes), by bisection on p ∈ [0.05, 8]; NaN when the changes are not monotone.
+fn observed_order(r: [f64; 3], u: [f64; 3]) -> f64 {
+    let target = (u[1] - u[0]) / (u[2] - u[1]);
+    let f = |p: f64| (r[0].powf(-p) - r[1].powf(-p)) / (r[1].powf(-p) - r[2].powf(-p)) - target;
+    let (mut lo, mut hi) = (0.05, 8.0);
+    if !target.is_finite() || f(lo) * f(hi) > 0.0 {
+        return f64::NAN;
+    }
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if f(lo) * f(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 fn light_body_convergence(mode: Mode) -> anyhow::Result<Vec<Check>> {
-    // ρ_b/ρ_f = 0.1 with a Galileo number Ga = U_g D/ν = 40, U_g = √((1 − ρ_b/ρ_f) g D): a
-    // terminal Reynolds number of about 30 (checked below, ≤ 50), steady, no shedding. The
-    // velocity scale U_g is 0.03 in lattice units at every resolution (the same Mach number), so
-    // the time 3 D/U_g, taken in place of 3 D/U_T (U_T is what is being computed), is 3 D/0.03
-    // steps.
+    // ρ_b/ρ_f = 0.1, the simulator's method for bubbles (implicit added mass, MRT, markers at
+    // R), as `ibm/light-body-added-mass`. Each run goes on until its rise speed is steady
+    // (CONVERGENCE_STEADY), its own U_T; the velocity at t = 3 D/U_T is then read from the
+    // recorded history (linear between steps).
     let ratio = 0.1;
-    let galileo = 40.0;
-    let u_g = 0.03;
-    let radii: [f64; 3] = mode.pick([6.0, 8.0, 12.0], [8.0, 12.0, 16.0]);
-    let mut velocities = Vec::new();
-    let mut reynolds = Vec::new();
-    for r in radii {
+    let u_g = CONVERGENCE_U_G;
+    // The quick triple is the full one halved (the same ratios 2 : 3 : 4, the same observed
+    // order).
+    let radii: [f64; 3] = mode.pick([4.0, 6.0, 8.0], [8.0, 12.0, 16.0]);
+    let mut probes = [0.0; 3];
+    let mut terminal = [0.0; 3];
+    let mut checks = Vec::new();
+    let mut reynolds_max = 0.0f64;
+    for (i, r) in radii.into_iter().enumerate() {
         let d = 2.0 * r;
-        let nu = u_g * d / galileo;
-        // The explicit virtual mass (C_V = 2), TRT and the 1-cell retraction, as when this
-        // case was set up (its figures in docs/ibm.md).
+        let nu = u_g * d / CONVERGENCE_GALILEO;
         let s = LightBody {
             radius_cells: r,
             width_diameters: 10,
-            height_diameters: 10,
+            height_diameters: CONVERGENCE_HEIGHT_DIAMETERS,
             density_ratio: ratio,
             nu_lattice: nu,
             gravity_lattice: u_g * u_g / ((1.0 - ratio) * d),
-            added_mass: AddedMass::Explicit(VirtualMass {
-                coefficient: 2.0,
-                extrapolation: ebullition_ibm::Extrapolation::Constant,
-            }),
+            added_mass: AddedMass::Implicit,
             internal_term: InternalFluidTerm::Included,
             kernel: KERNEL,
             forcing: Forcing::Passes { passes: 3 },
-            collision: Collision::trt(),
+            collision: light_collision(),
             travel_diameters: 0.0,
-            max_steps: 0,
-            marker_retraction: RETRACTION,
-            effective_radius_offset: RETRACTION,
-            probe_step: (3.0 * d / u_g).round() as u64,
+            // The stop came at 17–18 D/U_g (about 16 D/U_T); a run that is not steady by
+            // 40 D/U_g fails the case.
+            max_steps: (40.0 * d / u_g).round() as u64,
+            marker_retraction: 0.0,
+            // a₀ (the window's expected value) is not used here.
+            effective_radius_offset: 0.0,
+            steady: Some(CONVERGENCE_STEADY),
         };
         let res = light_body(&s)?;
-        if let Some(f) = res.failure {
+        if let Some(f) = &res.failure {
             anyhow::bail!("R = {r} cells: {f}");
         }
-        velocities.push(res.probe_velocity / u_g);
-        reynolds.push(res.probe_velocity * d / nu);
+        let Some(steady_step) = res.steady_step else {
+            anyhow::bail!(
+                "R = {r} cells: the rise speed was not steady within {} steps",
+                s.max_steps
+            );
+        };
+        let u_t = res.terminal_velocity;
+        let t_probe = 3.0 * d / u_t;
+        let u_probe = res.velocity_at(t_probe);
+        // d ln u/d ln t at the probe, over ± 0.25 D/U_T.
+        let dt = 0.25 * d / u_t;
+        let log_slope = (res.velocity_at(t_probe + dt) / res.velocity_at(t_probe - dt)).ln()
+            / ((t_probe + dt) / (t_probe - dt)).ln();
+        let re_t = u_t * d / nu;
+        reynolds_max = reynolds_max.max(re_t);
+        probes[i] = u_probe;
+        terminal[i] = u_t;
+        // The history every D/U_T, over U_T (the approach to the terminal velocity).
+        let every = (d / u_t).round().max(1.0) as usize;
+        let approach: Vec<f64> = res
+            .velocity_history
+            .iter()
+            .skip(every - 1)
+            .step_by(every)
+            .map(|u| (u / u_t * 1e4).round() / 1e4)
+            .collect();
+        checks.push(
+            Check::report("velocity_at_3d_over_u_t", u_probe / u_t, None)
+                .param("radius_cells", r)
+                .param("terminal_velocity", u_t)
+                .param("terminal_velocity_over_u_g", u_t / u_g)
+                .param("terminal_reynolds", re_t)
+                .param("velocity_at_probe_over_u_g", u_probe / u_g)
+                .param("probe_step", t_probe)
+                .param("steady_step", steady_step)
+                .param("steady_after_d_over_u_t", steady_step as f64 * u_t / d)
+                .param("travel_diameters_at_steady", res.travel_diameters)
+                .param("dlnu_dlnt_at_probe", log_slope)
+                .param("velocity_over_u_t_every_d_over_u_t", approach)
+                .param(
+                    "lattice",
+                    format!(
+                        "{} x {}",
+                        (20.0 * r).round(),
+                        (d * CONVERGENCE_HEIGHT_DIAMETERS as f64).round()
+                    ),
+                ),
+        );
     }
-    let change = (velocities[2] - velocities[1]).abs() / velocities[2].abs();
-    let mut checks = vec![
+    let change = (probes[2] - probes[1]).abs() / probes[2].abs();
+    let order = observed_order(radii, probes);
+    checks.push(
         // The criterion: under 2 % between the two finest of three resolutions (full:
-        // R = 8, 12, 16). The quick triple (6, 8, 12) is coarser: with the first-order error of
-        // the diffuse boundary, E/R, the change from 8 to 12 is twice that from 12 to 16, so the
-        // quick bound is 4 %.
+        // R = 8, 12, 16); quick: CONVERGENCE_QUICK_BOUND.
         Check::at_most(
             "rise_velocity_change_finest",
             change,
-            mode.pick(0.04, 0.02),
+            mode.pick(CONVERGENCE_QUICK_BOUND, 0.02),
             ErrorKind::Relative,
         )
         .param("radii_cells", format!("{radii:?}"))
-        .param("velocities_over_u_g", format!("{velocities:?}"))
+        .param("velocities_at_3d_over_u_t_lattice", format!("{probes:?}"))
+        .param("terminal_velocities_lattice", format!("{terminal:?}"))
+        .param(
+            "terminal_velocity_change_finest",
+            (terminal[2] - terminal[1]).abs() / terminal[2].abs(),
+        )
         .param(
             "coarse_to_middle_change",
-            (velocities[1] - velocities[0]).abs() / velocities[1].abs(),
-        ),
-        Check::at_most("reynolds_at_probe", reynolds[2], 50.0, ErrorKind::Absolute),
-    ];
-    checks.push(Check::report(
-        "rise_velocity_over_u_g_finest",
-        velocities[2],
-        None,
+            (probes[1] - probes[0]).abs() / probes[1].abs(),
+        )
+        .param("observed_order", order)
+        .param("coupling", "implicit added mass, MRT, markers at R"),
+    );
+    checks.push(Check::at_most(
+        "terminal_reynolds_max",
+        reynolds_max,
+        50.0,
+        ErrorKind::Absolute,
     ));
+    checks.push(Check::report("observed_order", order, None).with_pass(true));
     Ok(checks)
 }

@@ -29,6 +29,11 @@
 //! a₀ = (ρ_f − ρ_b) g V / (ρ_b V + ρ_f ((1 + C_A) V_e − V_i)),
 //! with V = π R² (the contact radius carries mass and buoyancy), V_e = π R_e², V_i = π R_i²
 //! (0 without the internal term). With R_e = R_i = R it is the textbook value.
+//!
+//! The rise to a terminal velocity: the result keeps the body's velocity after every step
+//! ([`LightBodyResult::velocity_history`]), and with [`LightBody::steady`] the run goes on until
+//! the speed is steady ([`SteadyStop`]), so that a time defined by the terminal velocity U_T
+//! (3 D/U_T for `ibm/light-body-convergence`) is read from the history after the run.
 
 use crate::adapter::FluidBuffers;
 use crate::phases::fluid::{FluidPhase, Immersed, LatticeLoad};
@@ -92,8 +97,25 @@ pub struct LightBody {
     /// How far beyond the markers the fluid moves rigidly with the body (the hydrodynamic
     /// radius is R − `marker_retraction` + this), cells: the expected a₀ uses it (module docs).
     pub effective_radius_offset: f64,
-    /// Also run to this step and report the body's velocity there (0: not needed).
-    pub probe_step: u64,
+    /// Keep running until the rise speed is steady ([`SteadyStop`]), or for at most
+    /// `max_steps`; `None`: no such stop.
+    pub steady: Option<SteadyStop>,
+}
+
+/// When the released body's speed counts as steady (its terminal velocity U_T): at step n, with
+/// k = `span_diameters` · D/|u(n)| steps (the time to travel that many diameters at the present
+/// speed), the mean velocity over the last k steps differs from the mean over the k steps before
+/// by at most `tolerance` times the former (means: the step-to-step velocity carries a small
+/// acoustic ripple), and the body has travelled at least `min_travel_diameters`. U_T is the mean
+/// over the last span ([`LightBodyResult::terminal_velocity`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SteadyStop {
+    /// Relative change allowed between the two spans' means.
+    pub tolerance: f64,
+    /// The span, in diameters travelled at the present speed.
+    pub span_diameters: f64,
+    /// No stop before the body has travelled this far, diameters (past the start-up).
+    pub min_travel_diameters: f64,
 }
 
 /// The outcome of [`light_body`].
@@ -126,8 +148,16 @@ pub struct LightBodyResult {
     pub steps: u64,
     /// The error, if the run stopped on one.
     pub failure: Option<String>,
-    /// The velocity (y) at `probe_step`, lattice units (NaN if not reached).
-    pub probe_velocity: f64,
+    /// The body's velocity along y after each step, lattice units: entry n − 1 after step n
+    /// (the velocity at time n; it is 0 at time 0). [`LightBodyResult::velocity_at`] reads it
+    /// at any time of the run.
+    pub velocity_history: Vec<f64>,
+    /// The step at which the speed became steady ([`LightBody::steady`]); `None` if it did not
+    /// within `max_steps` (or no steady stop was asked for).
+    pub steady_step: Option<u64>,
+    /// The terminal velocity along y: the mean over the last span at `steady_step` (NaN if
+    /// the speed did not become steady).
+    pub terminal_velocity: f64,
     /// Mean marker force over the window (with the implicit coupling: the forcing's plus the
     /// correction's), over ρ_f V a (the added mass it implies, (1 + C_A) V_e/V in potential
     /// flow).
@@ -137,6 +167,31 @@ pub struct LightBodyResult {
     /// Mean implicit translational added mass ½ (K_xx + K_yy) over the window, over ρ_f V
     /// (NaN with the explicit coupling).
     pub implicit_mass_over_rho_v: f64,
+}
+
+impl LightBodyResult {
+    /// The velocity along y at time `t` (steps, not necessarily whole), linear between the
+    /// recorded steps, from 0 at t = 0; NaN outside the run.
+    pub fn velocity_at(&self, t: f64) -> f64 {
+        let u = |n: usize| {
+            if n == 0 {
+                0.0
+            } else {
+                self.velocity_history[n - 1]
+            }
+        };
+        let last = self.velocity_history.len() as f64;
+        if !(0.0..=last).contains(&t) {
+            return f64::NAN;
+        }
+        let n = t.floor() as usize;
+        let w = t - n as f64;
+        if w == 0.0 {
+            u(n)
+        } else {
+            (1.0 - w) * u(n) + w * u(n + 1)
+        }
+    }
 }
 
 /// What one coupled step gives the released disk (lattice units, y components).
@@ -418,13 +473,16 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
     let (mut y0, mut y1) = (start_y, start_y);
     let mut max_speed = 0.0f64;
     let mut failure = None;
-    let total = if s.travel_diameters > 0.0 {
+    let total = if s.travel_diameters > 0.0 || s.steady.is_some() {
         s.max_steps.max(t1)
     } else {
         t1
-    }
-    .max(s.probe_step);
-    let mut probe_velocity = f64::NAN;
+    };
+    let mut history = Vec::with_capacity(total.min(1 << 20) as usize);
+    // Prefix sums of the history (entry n: the sum over steps 1..=n), for the spans' means.
+    let mut sums = vec![0.0];
+    let mut steady_step = None;
+    let mut terminal_velocity = f64::NAN;
     let mut steps = 0;
     let mut travelled = 0.0;
     let (mut f_markers, mut f_internal, mut k_sum) = (0.0, 0.0, 0.0);
@@ -455,10 +513,26 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
             u1 = out.velocity.y;
             y1 = out.centre_y;
         }
-        if n == s.probe_step {
-            probe_velocity = out.velocity.y;
+        history.push(out.velocity.y);
+        sums.push(sums[sums.len() - 1] + out.velocity.y);
+        let mut steady_now = s.steady.is_none();
+        if let Some(st) = s.steady
+            && steady_step.is_none()
+            && travelled >= st.min_travel_diameters
+        {
+            let k = (st.span_diameters * d / out.velocity.y.abs()).round();
+            if k.is_finite() && k >= 1.0 && 2 * (k as u64) <= n {
+                let (n, k) = (n as usize, k as usize);
+                let last = (sums[n] - sums[n - k]) / k as f64;
+                let before = (sums[n - k] - sums[n - 2 * k]) / k as f64;
+                if (last - before).abs() <= st.tolerance * last.abs() {
+                    steady_now = true;
+                    steady_step = Some(n as u64);
+                    terminal_velocity = last;
+                }
+            }
         }
-        if n >= t1 && n >= s.probe_step && travelled >= s.travel_diameters {
+        if n >= t1 && travelled >= s.travel_diameters && steady_now {
             break;
         }
         if n % 500 == 0
@@ -478,7 +552,9 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
     };
     let rho_v_a = rho_f * volume * acceleration * span;
     Ok(LightBodyResult {
-        probe_velocity,
+        velocity_history: history,
+        steady_step,
+        terminal_velocity,
         marker_force_over_rho_v_a: -f_markers / rho_v_a,
         internal_force_over_rho_v_a: f_internal / rho_v_a,
         implicit_mass_over_rho_v: k_sum / (span * rho_f * volume),
