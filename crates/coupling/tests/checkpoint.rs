@@ -38,27 +38,40 @@ fn saved_and_restored(scene: &Scene, steps: u64) -> (Simulation, Simulation) {
     (sim, restored)
 }
 
+/// Contacts (grain pairs and grain–wall) that carry a tangential spring.
+fn contact_history(s: &ebullition_dem::DemState) -> usize {
+    s.pairs
+        .iter()
+        .filter(|p| p.history.tangential_m != 0.0)
+        .count()
+        + s.wall_contacts
+            .iter()
+            .filter(|w| w.history.tangential_m != 0.0)
+            .count()
+}
+
 #[test]
 fn a_restored_three_phase_run_continues_bit_for_bit() {
     let scene = three_phase();
-    let (mut sim, mut restored) = saved_and_restored(&scene, 16);
-    assert_eq!(restored.step_count(), 16);
+    // Checkpoint at the first step where some contact carries a tangential spring (the
+    // packing keeps a gap from the walls and between grains, so contacts form only as the
+    // grains settle and the bubble pushes), so that the checkpoint must carry that history.
+    let mut probe = Simulation::from_scene(&scene).unwrap();
+    while contact_history(&probe.grains().unwrap().dem.state()) == 0 {
+        assert!(
+            probe.step_count() < 200,
+            "no contact history within 200 steps"
+        );
+        probe.step().unwrap();
+    }
+    let at = probe.step_count();
+    let (mut sim, mut restored) = saved_and_restored(&scene, at);
+    assert_eq!(restored.step_count(), at);
     assert_eq!(restored.state_hash(), sim.state_hash());
     let (a, b) = (sim.grains().unwrap(), restored.grains().unwrap());
     assert_eq!(a.dem.state(), b.dem.state());
-    let state = a.dem.state();
-    let history = |s: &ebullition_dem::DemState| {
-        s.pairs
-            .iter()
-            .filter(|p| p.history.tangential_m != 0.0)
-            .count()
-            + s.wall_contacts
-                .iter()
-                .filter(|w| w.history.tangential_m != 0.0)
-                .count()
-    };
     assert!(
-        history(&state) > 0,
+        contact_history(&a.dem.state()) > 0,
         "the checkpoint must carry DEM contact history"
     );
     let mut touched = false;
