@@ -12,6 +12,9 @@
 //!   `internal_moments_all`), and the fused step that reads the next step's moments inside
 //!   the collide-and-stream (`Lattice::step_with_moments`, `step_with_moments_ms`; what the
 //!   moments then add to a step is `step_with_moments_ms − fluid_step_ms`).
+//! - Both also report the IBM step and the fluid step on one thread as thread CPU time
+//!   (`*_cpu_1thread*`, the mean over `8 reps` steps from `/proc/thread-self/schedstat`): on a
+//!   shared machine the wall-clock medians move with the other tenants, the CPU time far less.
 
 use super::{Bench, median_seconds, with_threads};
 use ebullition_coupling::adapter::rows_near_bodies;
@@ -110,6 +113,7 @@ fn run_benches(mode: super::Mode) -> anyhow::Result<Vec<Value>> {
         let moments_rows = median_seconds(reps, || {
             lattice.macroscopic_rows(&rows, &mut rho, &mut ux, &mut uy)
         });
+        let cpu = one_thread_cpu(reps)?;
         Ok(vec![
             json!({
                 "name": "ibm/markers",
@@ -119,7 +123,8 @@ fn run_benches(mode: super::Mode) -> anyhow::Result<Vec<Value>> {
                 "bodies": GRAINS,
                 "kernel": "roma3",
                 "passes": PASSES,
-                "note": "one IBM step (stencils, 3 passes, final slip, loads) per marker per pass",
+                "ns_per_marker_iteration_cpu_1thread": cpu.0 * 1e9 / (markers * PASSES) as f64,
+                "note": "one IBM step (stencils, 3 passes, final slip, loads) per marker per pass; _cpu_1thread: the mean thread CPU time of one step on one thread (robust to other tenants)",
             }),
             json!({
                 "name": "ibm/sand-share",
@@ -140,10 +145,55 @@ fn run_benches(mode: super::Mode) -> anyhow::Result<Vec<Value>> {
                 "fraction_with_moments_rows": (ibm_step + moments_rows) / fluid_step,
                 "step_with_moments_ms": fused_step * 1e3,
                 "fraction_with_fused_moments": (ibm_step + fused_step - fluid_step) / fluid_step,
+                "ibm_step_cpu_1thread_ms": cpu.0 * 1e3,
+                "fluid_step_cpu_1thread_ms": cpu.1 * 1e3,
+                "fraction_cpu_1thread": cpu.0 / cpu.1,
                 "internal_fluid_ms": internal * 1e3,
                 "internal_fluid_parallel_ms": internal_parallel * 1e3,
                 "note": "fraction = IBM step (clear_spread + step) / fused collide-and-stream; the moments pass (whole lattice, and only the rows near the bodies) and the per-body internal-fluid moments a coupled step also needs are reported apart",
             }),
         ])
+    })?
+}
+
+/// CPU time of the calling thread in seconds (`/proc/thread-self/schedstat`, Linux), or `None`.
+fn thread_cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
+/// The mean thread CPU time of `reps` calls of `f` (after one warm-up), or NaN where the
+/// thread's CPU time cannot be read. The kernel updates it at scheduler ticks, so only a total
+/// over many calls is accurate.
+fn mean_cpu_seconds(reps: usize, mut f: impl FnMut()) -> f64 {
+    f();
+    let t0 = thread_cpu_seconds();
+    for _ in 0..reps.max(1) {
+        f();
+    }
+    match (t0, thread_cpu_seconds()) {
+        (Some(a), Some(b)) => (b - a) / reps.max(1) as f64,
+        _ => f64::NAN,
+    }
+}
+
+/// The IBM step and the fluid step on one thread, as thread CPU time (mean of `8 reps`):
+/// what the other tenants of a loaded machine change least.
+fn one_thread_cpu(reps: usize) -> anyhow::Result<(f64, f64)> {
+    with_threads(1, || -> anyhow::Result<(f64, f64)> {
+        let (mut ibm, bodies) = setup()?;
+        let mut fluid = SyntheticFluid::new(*ibm.grid(), 0.01, false);
+        let ibm_step = mean_cpu_seconds(8 * reps, || {
+            let (fx, fy) = (&mut fluid.fx, &mut fluid.fy);
+            ibm.clear_spread(fx, fy);
+            let mut view = fluid.view();
+            ibm.step(&mut view, &bodies).expect("bench scene is valid");
+        });
+        let mut lattice =
+            Lattice::new(LatticeConfig::new(N, N, 0.505).with_edges(Edges::closed()))?;
+        lattice.force_field_mut();
+        let fluid_step = mean_cpu_seconds(8 * reps, || lattice.step());
+        Ok((ibm_step, fluid_step))
     })?
 }
