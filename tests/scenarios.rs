@@ -400,22 +400,34 @@ fn full_sand_hydrostatic_start() {
     }
 }
 
-/// `sand-fast` on a 3 × 3 cm box (150 × 150 cells) with the preset's packing density (47 grains
-/// for 527 on 10 × 10 cm), the bubble at (1.5, 0.75) cm driven up at 0.2 m/s for 0.06 s: it
-/// passes a band one grain diameter tall above its start.
-fn coarse_sand() -> Scene {
-    let mut scene = preset("sand-fast");
+/// A preset on a box of `nx` × `ny` of its cells with its packing density (the grain count
+/// scaled by the area), the bubble at mid-width and `bubble_y` (m), run to `end_time` (s).
+fn shrunk(
+    name: &str,
+    nx: f64,
+    ny: f64,
+    bubble_y: impl Fn(f64, f64) -> f64,
+    end_time: f64,
+) -> Scene {
+    let mut scene = preset(name);
     let h = scene.lattice.as_ref().expect("a lattice").spacing;
-    let (w, t) = (150.0 * h, 225.0 * h);
+    let (w, t) = (nx * h, ny * h);
     let full = scene.domain.width * scene.domain.height;
     scene.domain.width = w;
     scene.domain.height = t;
     let packing = scene.packing.as_mut().expect("a packing");
     packing.count = (f64::from(packing.count) * w * t / full).round() as u32;
     scene.bubble[0].x = 0.5 * w;
-    scene.bubble[0].y = 0.25 * w;
-    scene.run.end_time = 0.09;
+    scene.bubble[0].y = bubble_y(w, t);
+    scene.run.end_time = end_time;
     scene
+}
+
+/// `sand-fast` on a 3 × 4.5 cm box (150 × 225 cells) with the preset's packing density (71
+/// grains for 527 on 10 × 10 cm), the bubble at (1.5, 0.75) cm driven up at 0.2 m/s for 0.09 s:
+/// it passes a band one grain diameter tall above its start.
+fn coarse_sand() -> Scene {
+    shrunk("sand-fast", 150.0, 225.0, |w, _| 0.25 * w, 0.09)
 }
 
 #[test]
@@ -618,18 +630,7 @@ fn full_silt_fast() {
 /// it rises 0.225 mm, its centre through the path band above its start (the band's "after"
 /// needs 0.08 s: `full_silt_fast` measures it).
 fn coarse_silt() -> Scene {
-    let mut scene = preset("silt-fast");
-    let h = scene.lattice.as_ref().expect("a lattice").spacing;
-    let (w, t) = (80.0 * h, 80.0 * h);
-    let full = scene.domain.width * scene.domain.height;
-    scene.domain.width = w;
-    scene.domain.height = t;
-    let packing = scene.packing.as_mut().expect("a packing");
-    packing.count = (f64::from(packing.count) * w * t / full).round() as u32;
-    scene.bubble[0].x = 0.5 * w;
-    scene.bubble[0].y = 0.25 * t;
-    scene.run.end_time = 0.045;
-    scene
+    shrunk("silt-fast", 80.0, 80.0, |_, t| 0.25 * t, 0.045)
 }
 
 #[test]

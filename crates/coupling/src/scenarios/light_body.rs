@@ -395,15 +395,7 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
         forcing: s.forcing,
         thickness_lattice: 1.0,
     };
-    let marker_radius = r - s.marker_retraction;
-    if marker_radius <= 0.0 {
-        return Err(CouplingError::BadSetup {
-            what: format!(
-                "marker retraction {} cells leaves no markers on a disk of radius {r}",
-                s.marker_retraction
-            ),
-        });
-    }
+    let marker_radius = retracted(r, s.marker_retraction)?;
     let centre = DVec2::new(0.5 * nx as f64, 0.5 * ny as f64);
     let mut coupled = match s.added_mass {
         AddedMass::Explicit(vm) => {
@@ -642,15 +634,7 @@ pub fn accelerated_cylinder(
             .with_collision(s.collision)
             .with_edges(edges),
     )?;
-    let marker_radius = r - s.marker_retraction;
-    if marker_radius <= 0.0 {
-        return Err(CouplingError::BadSetup {
-            what: format!(
-                "marker retraction {} cells leaves no markers on a disk of radius {r}",
-                s.marker_retraction
-            ),
-        });
-    }
+    let marker_radius = retracted(r, s.marker_retraction)?;
     let centre = DVec2::new(0.5 * nx as f64, 0.5 * ny as f64);
     let mut disk = RigidDisk::new(centre, r, 1.0).with_motion(crate::Motion::Prescribed {
         velocity: DVec2::ZERO,
@@ -700,4 +684,17 @@ pub fn accelerated_cylinder(
         effective_radius_offset: r_eff - marker_radius,
         window: (t0, t1),
     })
+}
+
+/// The markers' radius, `retraction` cells inside the disk's radius `r` (cells).
+fn retracted(r: f64, retraction: f64) -> Result<f64, CouplingError> {
+    let marker_radius = r - retraction;
+    if marker_radius <= 0.0 {
+        return Err(CouplingError::BadSetup {
+            what: format!(
+                "marker retraction {retraction} cells leaves no markers on a disk of radius {r}"
+            ),
+        });
+    }
+    Ok(marker_radius)
 }
