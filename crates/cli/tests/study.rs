@@ -2,7 +2,7 @@
 //! steps in all) writes a CSV, a Markdown table, JSON and a PNG that parse; its Pareto front is
 //! non-dominated and complete; a setting that diverges is reported as diverged, with its step.
 
-use ebullition::scene;
+use ebullition::scene::{self, Scene};
 use ebullition::study::{self, Axis, Plan, Samples, Setting, report};
 use std::path::Path;
 
@@ -46,42 +46,53 @@ end_time = 0.016
 output_interval = 10
 "#;
 
+fn setting(label: &str, axis: Axis, scene: Scene) -> Setting {
+    Setting {
+        label: label.into(),
+        axis,
+        scene,
+    }
+}
+
+/// A plan over `window` (s) sampled at its thirds: the base, the base at 2h and at h/2 (the
+/// reference; with the base, the three levels of the Richardson estimate), labelled `levels`,
+/// then `more` settings.
+fn three_level_plan(
+    name: &str,
+    base: &Scene,
+    window: f64,
+    levels: [&str; 2],
+    more: Vec<Setting>,
+) -> Plan {
+    let h = base.lattice.as_ref().unwrap().spacing;
+    let mut settings = vec![
+        setting("base", Axis::Base, base.clone()),
+        setting(levels[0], Axis::Spacing, study::with_spacing(base, 2.0 * h)),
+        setting(levels[1], Axis::Spacing, study::with_spacing(base, 0.5 * h)),
+    ];
+    settings.extend(more);
+    Plan {
+        scene_name: name.into(),
+        description: "test plan".into(),
+        window,
+        times: vec![window / 3.0, 2.0 * window / 3.0, window],
+        settings,
+        reference: 2,
+        levels: Some([1, 0, 2]),
+    }
+}
+
 fn small_plan() -> Plan {
     let base = scene::parse(SMALL_TUBE, "small-tube").expect("the test scene parses");
-    let h = base.lattice.as_ref().unwrap().spacing;
     // Δt 40 times too large at the same τ: the lattice force and speeds blow past the Mach
     // limit within a few steps.
     let mut unstable = base.clone();
     unstable.lattice.as_mut().unwrap().dt *= 40.0;
-    let setting = |label: &str, axis, scene| Setting {
-        label: label.into(),
-        axis,
-        scene,
-    };
-    let window = 0.016;
-    Plan {
-        scene_name: "small-tube".into(),
-        description: "test plan".into(),
-        window,
-        times: vec![window / 3.0, 2.0 * window / 3.0, window],
-        settings: vec![
-            setting("base", Axis::Base, base.clone()),
-            setting(
-                "h=0.8mm",
-                Axis::Spacing,
-                study::with_spacing(&base, 2.0 * h),
-            ),
-            setting(
-                "h=0.2mm",
-                Axis::Spacing,
-                study::with_spacing(&base, 0.5 * h),
-            ),
-            setting("tau=0.52", Axis::Tau, study::with_tau(&base, 0.52)),
-            setting("dt x40", Axis::Tau, unstable),
-        ],
-        reference: 2,
-        levels: Some([1, 0, 2]),
-    }
+    let more = vec![
+        setting("tau=0.52", Axis::Tau, study::with_tau(&base, 0.52)),
+        setting("dt x40", Axis::Tau, unstable),
+    ];
+    three_level_plan("small-tube", &base, 0.016, ["h=0.8mm", "h=0.2mm"], more)
 }
 
 /// The CSV's rows as maps from column to field.
@@ -408,34 +419,13 @@ output_interval = 10
 #[test]
 fn a_sand_box_has_the_same_grains_at_every_spacing_and_measures_them() {
     let base = scene::parse(SMALL_SAND, "small-sand").expect("the test scene parses");
-    let h = base.lattice.as_ref().unwrap().spacing;
-    let setting = |label: &str, axis, scene| Setting {
-        label: label.into(),
-        axis,
-        scene,
-    };
-    let window = 2.0e-3;
-    let plan = Plan {
-        scene_name: "small-sand".into(),
-        description: "test plan".into(),
-        window,
-        times: vec![window / 3.0, 2.0 * window / 3.0, window],
-        settings: vec![
-            setting("base", Axis::Base, base.clone()),
-            setting(
-                "h=0.5mm",
-                Axis::Spacing,
-                study::with_spacing(&base, 2.0 * h),
-            ),
-            setting(
-                "h=0.125mm",
-                Axis::Spacing,
-                study::with_spacing(&base, 0.5 * h),
-            ),
-        ],
-        reference: 2,
-        levels: Some([1, 0, 2]),
-    };
+    let plan = three_level_plan(
+        "small-sand",
+        &base,
+        2.0e-3,
+        ["h=0.5mm", "h=0.125mm"],
+        vec![],
+    );
     let result = study::run_plan(&plan, false);
     let samples: Vec<&Samples> = result
         .rows
