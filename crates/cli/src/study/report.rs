@@ -224,47 +224,50 @@ pub fn markdown(result: &StudyResult) -> String {
     );
     out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in &result.rows {
-        let error = match (&r.outcome, r.errors) {
-            (Outcome::Diverged { step, time_s, .. }, _) => {
-                format!("diverged (step {step}, t = {} s)", format_sig(*time_s, 3))
-            }
-            (Outcome::Failed { .. }, _) => "failed".into(),
-            _ if r.reference => "reference".into(),
-            (_, Some(e)) => format!("{:.2}", 100.0 * e.max()),
-            _ => "–".into(),
-        };
-        let part = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.2}", 100.0 * v));
-        let collision = if r.collision == "bgk" {
-            r.collision.clone()
-        } else {
-            format!("{} (τ−max {})", r.collision, r.tau_minus_max)
-        };
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} \
-             | {} | {} | {} |",
-            r.label,
-            r.axis.name(),
-            r.tau,
-            format_sig(r.dt, 3),
-            format_sig(r.spacing * 1e3, 3),
-            collision,
-            r.markers,
-            r.ibm,
-            r.kernel,
-            r.steps,
-            r.wall_s,
-            r.cpu_s.map_or("–".into(), |v| format!("{v:.1}")),
-            error,
-            part(r.errors.map(|e| e.height)),
-            part(r.errors.map(|e| e.radius)),
-            part(r.errors.map(|e| e.velocity)),
+            "{} {} | {} | {} | {} | {} | {} | {} |",
+            setting_cells(r),
+            error_cell(r),
+            percent(r.errors.map(|e| e.height)),
+            percent(r.errors.map(|e| e.radius)),
+            percent(r.errors.map(|e| e.velocity)),
             mean_rise(r).map_or("–".into(), |v| format!("{v:.4}")),
             r.cost_vs_paper.map_or("–".into(), |v| format!("{v:.1}")),
             if r.pareto { "★" } else { "" },
         );
     }
     out
+}
+
+/// A row's first twelve cells (setting, axis, τ, Δt, h, collision, markers, IBM, kernel,
+/// steps, wall and CPU time), from the opening `|` to the one before the error cell.
+fn setting_cells(r: &Row) -> String {
+    let collision = if r.collision == "bgk" {
+        r.collision.clone()
+    } else {
+        format!("{} (τ−max {})", r.collision, r.tau_minus_max)
+    };
+    format!(
+        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {} |",
+        r.label,
+        r.axis.name(),
+        r.tau,
+        format_sig(r.dt, 3),
+        format_sig(r.spacing * 1e3, 3),
+        collision,
+        r.markers,
+        r.ibm,
+        r.kernel,
+        r.steps,
+        r.wall_s,
+        r.cpu_s.map_or("–".into(), |v| format!("{v:.1}")),
+    )
+}
+
+/// A relative error as a percentage with two decimals, or `–`.
+fn percent(v: Option<f64>) -> String {
+    v.map_or("–".into(), |v| format!("{:.2}", 100.0 * v))
 }
 
 /// The `error` cell of a row: `diverged (…)`, `failed`, `reference`, the error in %, or `–`.
@@ -293,38 +296,20 @@ fn body_table(out: &mut String, result: &StudyResult) {
     out.push_str(&"|---".repeat(28));
     out.push_str("|\n");
     for r in &result.rows {
-        let part = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.2}", 100.0 * v));
         let e = r.errors;
         let v = body_values(r);
         let sig = |v: Option<f64>, scale: f64| v.map_or("–".into(), |v| format_sig(v * scale, 3));
-        let collision = if r.collision == "bgk" {
-            r.collision.clone()
-        } else {
-            format!("{} (τ−max {})", r.collision, r.tau_minus_max)
-        };
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} \
-             | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            r.label,
-            r.axis.name(),
-            r.tau,
-            format_sig(r.dt, 3),
-            format_sig(r.spacing * 1e3, 3),
-            collision,
-            r.markers,
-            r.ibm,
-            r.kernel,
-            r.steps,
-            r.wall_s,
-            r.cpu_s.map_or("–".into(), |v| format!("{v:.1}")),
+            "{} {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            setting_cells(r),
             error_cell(r),
-            part(e.map(|e| e.bubble())),
-            part(e.and_then(|e| e.x_position)),
-            part(e.and_then(|e| e.force)),
-            part(e.and_then(|e| e.displacement)),
-            part(e.and_then(|e| e.solid_fraction)),
-            part(e.and_then(|e| e.bonds)),
+            percent(e.map(|e| e.bubble())),
+            percent(e.and_then(|e| e.x_position)),
+            percent(e.and_then(|e| e.force)),
+            percent(e.and_then(|e| e.displacement)),
+            percent(e.and_then(|e| e.solid_fraction)),
+            percent(e.and_then(|e| e.bonds)),
             sig(v.x_shift, 1e6),
             sig(v.fy_mean, 1.0),
             sig(v.fy_rms, 1.0),
