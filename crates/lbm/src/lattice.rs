@@ -614,6 +614,13 @@ impl Lattice {
 
     /// One fused collide-and-stream step, with F = uniform force + force field.
     pub fn step(&mut self) {
+        self.collide_and_stream(None);
+    }
+
+    /// The fused step into the other buffer, then the swap; with `moments`, the kernel's
+    /// moments of the new populations (see [`Lattice::step_with_moments`]). Returns the rows
+    /// the kernel left for the caller (the seams of its row blocks; none without `moments`).
+    fn collide_and_stream(&mut self, moments: Option<kernel::MomentsOut<'_>>) -> Vec<usize> {
         let input = StepInput {
             src: &self.f,
             links: &self.links,
@@ -622,13 +629,14 @@ impl Lattice {
                 .force_field_active
                 .then_some((&self.force_x[..], &self.force_y[..])),
         };
-        match self.op {
-            Operator::Bgk(op) => kernel::step(op, input, &mut self.f_next, None),
-            Operator::Trt(op) => kernel::step(op, input, &mut self.f_next, None),
-            Operator::Mrt(op) => kernel::step(op, input, &mut self.f_next, None),
+        let left = match self.op {
+            Operator::Bgk(op) => kernel::step(op, input, &mut self.f_next, moments),
+            Operator::Trt(op) => kernel::step(op, input, &mut self.f_next, moments),
+            Operator::Mrt(op) => kernel::step(op, input, &mut self.f_next, moments),
         };
         std::mem::swap(&mut self.f, &mut self.f_next);
         self.step += 1;
+        left
     }
 
     /// [`Lattice::step`], then ρ, u_x, u_y of the new populations in `rho`, `ux`, `uy` (every
@@ -654,27 +662,12 @@ impl Lattice {
         let [gx, gy] = self.config.force;
         // G + 0, as `macroscopic` forms G + f with f = 0.
         let g = [gx + 0.0, gy + 0.0];
-        let input = StepInput {
-            src: &self.f,
-            links: &self.links,
-            g: self.config.force,
-            field: self
-                .force_field_active
-                .then_some((&self.force_x[..], &self.force_y[..])),
-        };
-        let out = kernel::MomentsOut {
+        let left = self.collide_and_stream(Some(kernel::MomentsOut {
             rho: &mut *rho,
             ux: &mut *ux,
             uy: &mut *uy,
             g,
-        };
-        let left = match self.op {
-            Operator::Bgk(op) => kernel::step(op, input, &mut self.f_next, Some(out)),
-            Operator::Trt(op) => kernel::step(op, input, &mut self.f_next, Some(out)),
-            Operator::Mrt(op) => kernel::step(op, input, &mut self.f_next, Some(out)),
-        };
-        std::mem::swap(&mut self.f, &mut self.f_next);
-        self.step += 1;
+        }));
         // The rows at the blocks' seams, from the new buffer.
         let (nx, ny) = (self.nx(), self.ny());
         let mut wanted = vec![false; ny];
