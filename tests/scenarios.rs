@@ -201,20 +201,45 @@ struct SandMeasures {
     vx_max: f64,
 }
 
-fn measure_sand(scene: &Scene, steps: u64) -> Result<SandMeasures, SimulationError> {
-    let mut sim = Simulation::from_scene(scene)?;
-    let b0 = sim.bubble_records()[0];
+/// The band on the bubble's path: two grain radii on each side of it, one grain diameter
+/// tall, its bottom a bubble diameter above the bubble's start; `side` (±1) points to the wider
+/// half of the domain, where a control band beside the path fits.
+struct PathBand {
+    band: Band,
+    half_width: f64,
+    y_lo: f64,
+    y_hi: f64,
+    side: f64,
+}
+
+fn path_band(scene: &Scene, b0: &BubbleRecord) -> PathBand {
     let r_max = scene.packing.as_ref().map_or(0.0, |p| p.radius_max);
-    // A band two grain radii on each side of the path, one grain diameter tall, its bottom a
-    // bubble diameter above the bubble's start.
     let half_width = b0.radius + 2.0 * r_max;
     let (y_lo, y_hi) = (b0.y + 2.0 * b0.radius, b0.y + 2.0 * b0.radius + 2.0 * r_max);
-    let band = Band::vertical(b0.x, half_width, y_lo, y_hi);
     let side = if b0.x < 0.5 * scene.domain.width {
         1.0
     } else {
         -1.0
     };
+    PathBand {
+        band: Band::vertical(b0.x, half_width, y_lo, y_hi),
+        half_width,
+        y_lo,
+        y_hi,
+        side,
+    }
+}
+
+fn measure_sand(scene: &Scene, steps: u64) -> Result<SandMeasures, SimulationError> {
+    let mut sim = Simulation::from_scene(scene)?;
+    let b0 = sim.bubble_records()[0];
+    let PathBand {
+        band,
+        half_width,
+        y_lo,
+        y_hi,
+        side,
+    } = path_band(scene, &b0);
     let control = Band::vertical(
         b0.x + side * 0.25 * scene.domain.width,
         half_width,
@@ -484,15 +509,13 @@ fn angle_bin(theta: f64) -> usize {
 fn measure_silt(scene: &Scene, steps: u64) -> Result<SiltMeasures, SimulationError> {
     let mut sim = Simulation::from_scene(scene)?;
     let b0 = sim.bubble_records()[0];
-    let r_max = scene.packing.as_ref().map_or(0.0, |p| p.radius_max);
-    let half_width = b0.radius + 2.0 * r_max;
-    let (y_lo, y_hi) = (b0.y + 2.0 * b0.radius, b0.y + 2.0 * b0.radius + 2.0 * r_max);
-    let band = Band::vertical(b0.x, half_width, y_lo, y_hi);
-    let side = if b0.x < 0.5 * scene.domain.width {
-        1.0
-    } else {
-        -1.0
-    };
+    let PathBand {
+        band,
+        half_width,
+        y_lo,
+        y_hi,
+        side,
+    } = path_band(scene, &b0);
     // The control band beside the path, adjacent to it (silt's domain is too narrow for
     // sand's quarter width: the two bands would overlap).
     let control = Band::vertical(b0.x + side * 2.0 * half_width, half_width, y_lo, y_hi);
