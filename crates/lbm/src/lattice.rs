@@ -389,13 +389,7 @@ impl Lattice {
                 wanted[r.clone()].fill(true);
             }
         }
-        let input = self.step_input();
-        rho.par_chunks_mut(nx)
-            .zip(ux.par_chunks_mut(nx))
-            .zip(uy.par_chunks_mut(nx))
-            .enumerate()
-            .filter(|(j, _)| wanted[*j])
-            .for_each(|(j, ((r, a), b))| kernel::macroscopic_row(&input, j, r, a, b));
+        moments_of_rows(&self.step_input(), nx, &wanted, rho, ux, uy);
     }
 
     /// ρ, u_x, u_y as new vectors (see [`Lattice::macroscopic`]).
@@ -680,12 +674,7 @@ impl Lattice {
             g,
             field: None,
         };
-        rho.par_chunks_mut(nx)
-            .zip(ux.par_chunks_mut(nx))
-            .zip(uy.par_chunks_mut(nx))
-            .enumerate()
-            .filter(|(j, _)| wanted[*j])
-            .for_each(|(j, ((r, a), b))| kernel::macroscopic_row(&input, j, r, a, b));
+        moments_of_rows(&input, nx, &wanted, rho, ux, uy);
     }
 
     /// The divergence guard: scans every fluid cell and returns [`LbmError::Unstable`] for the
@@ -777,4 +766,21 @@ impl Default for Guard {
             mach_limit: 0.5,
         }
     }
+}
+
+/// ρ, u_x, u_y of the rows (of `nx` cells) marked in `wanted`, in parallel over rows.
+fn moments_of_rows(
+    input: &StepInput<'_>,
+    nx: usize,
+    wanted: &[bool],
+    rho: &mut [f64],
+    ux: &mut [f64],
+    uy: &mut [f64],
+) {
+    rho.par_chunks_mut(nx)
+        .zip(ux.par_chunks_mut(nx))
+        .zip(uy.par_chunks_mut(nx))
+        .enumerate()
+        .filter(|(j, _)| wanted[*j])
+        .for_each(|(j, ((r, a), b))| kernel::macroscopic_row(input, j, r, a, b));
 }
