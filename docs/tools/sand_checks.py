@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""The sand checks of docs/scenarios.md, from the output folder of `ebullition run`.
+
+`full_sand_fast` (tests/scenarios.rs) measures sand-fast in process, every step. The paper's
+`sand` is a million steps (about an hour), so its checks are taken afterwards from what `run`
+wrote: the grains at each snapshot (`grains_*.vtp`), the bubble every output interval
+(`bubbles.csv`). The definitions are the test's:
+
+- the path band: x_b0 ± (R_b + 2 R_max), from 2 R_b above the bubble's start, 2 R_max tall;
+  the control band the same, a quarter of the width aside, towards the wider half;
+- solid fraction: the exact area of the disks inside the band over its area (here by
+  integrating each disk's chord over x, to 1e-9 relative);
+- the deepest grain-grain overlap over the smaller radius (here: at the snapshots only);
+- the grains that start in the path band: their mean distance from the path's vertical.
+
+Python 3 standard library only. Usage: python3 docs/tools/sand_checks.py OUT [R_MAX]
+(R_MAX, m, defaults to 2.5e-3: the sand presets' largest grain radius).
+"""
+
+import csv
+import glob
+import math
+import os
+import re
+import sys
+
+
+def read_vtp(path):
+    """(step, [(x, y, radius)]) of a grains_*.vtp or bubbles_*.vtp snapshot of `run` (ASCII)."""
+    text = open(path).read()
+
+    def array(name_pattern):
+        m = re.search(r"<DataArray[^>]*" + name_pattern + r"[^>]*>(.*?)</DataArray>", text, re.S)
+        return [float(v) for v in m.group(1).split()]
+
+    radius = array(r'Name="radius"')
+    points = array(r'NumberOfComponents="3"')
+    disks = [(points[3 * i], points[3 * i + 1], r) for i, r in enumerate(radius)]
+    step = int(re.search(r"_(\d+)\.vtp$", path).group(1))
+    return step, disks
+
+
+def disk_in_band(x, y, r, band, n=4000):
+    """Area of the disk (x, y, r) inside band = (x0, x1, y0, y1), by the midpoint rule on the
+    chord length over x (smooth except at the band's edges, which the rule brackets)."""
+    x0, x1, y0, y1 = band
+    a, b = max(x0, x - r), min(x1, x + r)
+    if a >= b or y + r <= y0 or y - r >= y1:
+        return 0.0
+    dx = (b - a) / n
+    area = 0.0
+    for k in range(n):
+        xs = a + (k + 0.5) * dx
+        s = math.sqrt(max(r * r - (xs - x) ** 2, 0.0))
+        area += max(min(y + s, y1) - max(y - s, y0), 0.0)
+    return area * dx
+
+
+def solid_fraction(grains, band):
+    x0, x1, y0, y1 = band
+    return sum(disk_in_band(x, y, r, band) for x, y, r in grains) / ((x1 - x0) * (y1 - y0))
+
+
+def deepest_overlap(grains):
+    order = sorted(range(len(grains)), key=lambda i: grains[i][0])
+    r_max = max(g[2] for g in grains)
+    best = 0.0
+    for k, a in enumerate(order):
+        xa, ya, ra = grains[a]
+        for b in order[k + 1:]:
+            xb, yb, rb = grains[b]
+            if xb - xa > ra + r_max:
+                break
+            depth = ra + rb - math.hypot(xb - xa, yb - ya)
+            if depth > 0.0:
+                best = max(best, depth / min(ra, rb))
+    return best
+
+
+def main():
+    out = sys.argv[1]
+    r_max = float(sys.argv[2]) if len(sys.argv) > 2 else 2.5e-3
+    scene = open(os.path.join(out, "scene.toml")).read()
+
+    def key(name):
+        return float(re.search(r"^" + name + r"\s*=\s*([0-9.eE+-]+)", scene, re.M).group(1))
+
+    width, dt = key("width"), key("dt")
+    rows = list(csv.DictReader(open(os.path.join(out, "bubbles.csv"))))
+    b0 = rows[0]
+    xb, yb, rb = float(b0["x"]), float(b0["y"]), float(b0["radius"])
+    half = rb + 2.0 * r_max
+    y_lo, y_hi = yb + 2.0 * rb, yb + 2.0 * rb + 2.0 * r_max
+    side = 1.0 if xb < 0.5 * width else -1.0
+    band = (xb - half, xb + half, y_lo, y_hi)
+    xc = xb + side * 0.25 * width
+    control = (xc - half, xc + half, y_lo, y_hi)
+
+    snaps = sorted(read_vtp(p) for p in glob.glob(os.path.join(out, "grains_*.vtp")))
+    tracked = [i for i, (x, y, _) in enumerate(snaps[0][1]) if abs(x - xb) < half and y_lo < y < y_hi]
+    print(f"path band x {band[0]*1e3:.2f}..{band[1]*1e3:.2f} mm, y {y_lo*1e3:.2f}..{y_hi*1e3:.2f} mm;"
+          f" control at x {xc*1e3:.2f} mm; {len(tracked)} grains start in the band")
+    print("step       t (s)     bubble y (mm)  phi path  phi control  aside (mm)  overlap (R)")
+    for step, grains in snaps:
+        aside = sum(abs(grains[i][0] - xb) for i in tracked) / max(len(tracked), 1)
+        bubble = read_vtp(os.path.join(out, f"bubbles_{step:08}.vtp"))[1][0]
+        print(f"{step:<10} {step * dt:8.4f}  {bubble[1]*1e3:13.2f}  {solid_fraction(grains, band):8.3f}  "
+              f"{solid_fraction(grains, control):11.3f}  {aside*1e3:10.2f}  {deepest_overlap(grains):11.2e}")
+
+    fy = [float(r["fy_hydro"]) for r in rows[1:]]
+    if fy:
+        mean = sum(fy) / len(fy)
+        s = sorted(fy)
+        q = lambda p: s[round((len(s) - 1) * p)]
+        print(f"fy_hydro over {len(fy)} rows of bubbles.csv: mean {mean:.3f} N, 5-95 % {q(0.05):.3f} .. {q(0.95):.3f} N,"
+              f" min {s[0]:.3f} N, max {s[-1]:.3f} N")
+    last = rows[-1]
+    print(f"bubble: y {yb*1e3:.2f} -> {float(last['y'])*1e3:.2f} mm at t = {float(last['t']):.4f} s,"
+          f" x {xb*1e3:.2f} -> {float(last['x'])*1e3:.2f} mm, radius {rb:.6e} -> {float(last['radius']):.6e} m")
+
+
+if __name__ == "__main__":
+    main()
