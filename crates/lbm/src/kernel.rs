@@ -158,7 +158,7 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
 }
 
 /// Cells per chunk of the force-field path (two stack buffers of this many values).
-const CHUNK: usize = 64;
+const CHUNK: usize = 512;
 
 /// Collides a span of cells: sources `s`, destinations `d` (all of one length), force
 /// `(bx, by)` per cell when `FIELD`, else the uniform `(gx, gy)`.
@@ -342,6 +342,11 @@ pub(crate) fn macroscopic_row(
 }
 
 /// [`macroscopic_row`] on any [`Planes`] that hold rows j − 1, j and j + 1 (wrapped).
+///
+/// Each cell's velocity is its Σ f c shifted and divided as soon as its sums are known: in
+/// the vectorised interior loop for the periodic cells, then cell by cell for the end cells
+/// and the link-rule cells that overwrite them (the same operations on the same sums as a
+/// separate pass over the row would do, so the same bits, without a second sweep).
 #[inline(always)]
 pub(crate) fn moments_row<P: Planes>(
     planes: &P,
@@ -356,7 +361,8 @@ pub(crate) fn moments_row<P: Planes>(
     let (nx, ny) = (links.nx, links.ny);
     // The source row of each direction (periodic wrap in y).
     let src_row: [usize; 9] = std::array::from_fn(|q| wrap(j, CY[q], ny));
-    // Pass 1: ρ and Σ f c of every cell as if the box were periodic.
+    let field = field.map(|(fx, fy)| (&fx[j * nx..(j + 1) * nx], &fy[j * nx..(j + 1) * nx]));
+    // ρ, Σ f c and u = (Σ f c + F/2)/ρ of every cell as if the box were periodic.
     if nx >= 3 {
         let m = nx - 2;
         let s: [&[f64]; 9] = std::array::from_fn(|q| {
@@ -364,55 +370,63 @@ pub(crate) fn moments_row<P: Planes>(
             &planes.row(q, src_row[q])[start..start + m]
         });
         let (rr, aa, bb) = (&mut r[1..1 + m], &mut a[1..1 + m], &mut b[1..1 + m]);
-        for x in 0..m {
+        let sums = |x: usize| {
             let f: [f64; 9] = std::array::from_fn(|q| s[q][x]);
-            rr[x] = f[0] + ((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8]));
-            aa[x] = (f[1] - f[3]) + ((f[5] - f[7]) - (f[6] - f[8]));
-            bb[x] = (f[2] - f[4]) + ((f[5] - f[7]) + (f[6] - f[8]));
+            (
+                f[0] + ((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8])),
+                (f[1] - f[3]) + ((f[5] - f[7]) - (f[6] - f[8])),
+                (f[2] - f[4]) + ((f[5] - f[7]) + (f[6] - f[8])),
+            )
+        };
+        match field {
+            Some((fxr, fyr)) => {
+                let (fxr, fyr) = (&fxr[1..1 + m], &fyr[1..1 + m]);
+                for x in 0..m {
+                    let (rho, jx, jy) = sums(x);
+                    let inv = 1.0 / rho;
+                    rr[x] = rho;
+                    aa[x] = (jx + 0.5 * (gx + fxr[x])) * inv;
+                    bb[x] = (jy + 0.5 * (gy + fyr[x])) * inv;
+                }
+            }
+            None => {
+                for x in 0..m {
+                    let (rho, jx, jy) = sums(x);
+                    let inv = 1.0 / rho;
+                    rr[x] = rho;
+                    aa[x] = (jx + 0.5 * gx) * inv;
+                    bb[x] = (jy + 0.5 * gy) * inv;
+                }
+            }
         }
     }
-    let ends: &[usize] = if nx == 1 { &[0] } else { &[0, nx - 1] };
-    let moments = |f: &[f64; 9]| -> (f64, f64, f64) {
-        (
-            f[0] + ((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8])),
-            (f[1] - f[3]) + ((f[5] - f[7]) - (f[6] - f[8])),
-            (f[2] - f[4]) + ((f[5] - f[7]) + (f[6] - f[8])),
-        )
+    // ρ and u of one cell from its pulled populations.
+    let moments = |f: &[f64; 9], i: usize| -> (f64, f64, f64) {
+        let rho = f[0] + ((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8]));
+        let jx = (f[1] - f[3]) + ((f[5] - f[7]) - (f[6] - f[8]));
+        let jy = (f[2] - f[4]) + ((f[5] - f[7]) + (f[6] - f[8]));
+        let inv = 1.0 / rho;
+        match field {
+            Some((fxr, fyr)) => (
+                rho,
+                (jx + 0.5 * (gx + fxr[i])) * inv,
+                (jy + 0.5 * (gy + fyr[i])) * inv,
+            ),
+            None => (rho, (jx + 0.5 * gx) * inv, (jy + 0.5 * gy) * inv),
+        }
     };
+    let ends: &[usize] = if nx == 1 { &[0] } else { &[0, nx - 1] };
     for &i in ends {
         let f: [f64; 9] = std::array::from_fn(|q| planes.row(q, src_row[q])[wrap(i, CX[q], nx)]);
-        (r[i], a[i], b[i]) = moments(&f);
+        (r[i], a[i], b[i]) = moments(&f, i);
     }
     let (lo, hi) = (links.row_start[j] as usize, links.row_start[j + 1] as usize);
-    let fixups = &links.fixups[lo..hi];
-    for &(cell, code) in fixups {
+    for &(cell, code) in &links.fixups[lo..hi] {
         let i = cell as usize - j * nx;
-        if code & SOLID == 0 {
-            (r[i], a[i], b[i]) = moments(&links.pulled_with(|q, c| planes.get(q, c), i, j, code));
-        }
-    }
-    // Pass 2: u = (Σ f c + F/2)/ρ.
-    match field {
-        Some((fx, fy)) => {
-            let (fxr, fyr) = (&fx[j * nx..(j + 1) * nx], &fy[j * nx..(j + 1) * nx]);
-            for i in 0..nx {
-                let inv = 1.0 / r[i];
-                a[i] = (a[i] + 0.5 * (gx + fxr[i])) * inv;
-                b[i] = (b[i] + 0.5 * (gy + fyr[i])) * inv;
-            }
-        }
-        None => {
-            for i in 0..nx {
-                let inv = 1.0 / r[i];
-                a[i] = (a[i] + 0.5 * gx) * inv;
-                b[i] = (b[i] + 0.5 * gy) * inv;
-            }
-        }
-    }
-    for &(cell, code) in fixups {
-        if code & SOLID != 0 {
-            let i = cell as usize - j * nx;
-            (r[i], a[i], b[i]) = (links.rho0, 0.0, 0.0);
-        }
+        (r[i], a[i], b[i]) = if code & SOLID == 0 {
+            moments(&links.pulled_with(|q, c| planes.get(q, c), i, j, code), i)
+        } else {
+            (links.rho0, 0.0, 0.0)
+        };
     }
 }
