@@ -25,6 +25,11 @@
 //!   `run` adds per step at the preset's output interval and snapshot count: the CSV read-outs
 //!   every `output_interval` steps, and per snapshot the PNG, the VTK frames written to a
 //!   temporary folder, amortised over the run's steps).
+//! - `*_cpu_1thread`: the coupled and the fluid-only step on one thread, as the mean thread CPU
+//!   time of 40 steps (80 without `--quick`; four times as many for the fluid) after the
+//!   warm-up, and their ratio
+//!   (`coupled_over_fluid_cpu_1thread`): what the other tenants of a shared machine change
+//!   least.
 
 use super::{Bench, Mode, median_seconds, with_threads};
 use crate::output::vtk::{self, FluidFrame};
@@ -188,6 +193,39 @@ fn split(sim: &Simulation, reps: usize, calls: usize) -> anyhow::Result<Split> {
     })
 }
 
+/// The coupled step of `scene` and the fluid-only step of `fluid_scene` on one thread: the mean
+/// thread CPU time per step (seconds) of `steps` and `4 steps` steps after `warm_up` steps
+/// (the thread's CPU time moves at scheduler ticks: the totals are long enough for that).
+fn one_thread_cpu(
+    scene: &Scene,
+    fluid_scene: &Scene,
+    warm_up: usize,
+    steps: usize,
+) -> anyhow::Result<(f64, f64)> {
+    with_threads(1, || -> anyhow::Result<(f64, f64)> {
+        let mut sim = Simulation::from_scene(scene)?;
+        for _ in 0..warm_up {
+            sim.step()?;
+        }
+        let mut failure = None;
+        let coupled = super::ibm::mean_cpu_seconds(steps, || {
+            if let Err(e) = sim.step() {
+                failure.get_or_insert(e);
+            }
+        });
+        let mut fluid = Simulation::from_scene(fluid_scene)?;
+        let fluid_secs = super::ibm::mean_cpu_seconds(4 * steps, || {
+            if let Err(e) = fluid.step() {
+                failure.get_or_insert(e);
+            }
+        });
+        match failure {
+            Some(e) => Err(e.into()),
+            None => Ok((coupled, fluid_secs)),
+        }
+    })?
+}
+
 /// The sand-fast scene without bodies: its lattice alone.
 fn fluid_only(scene: &Scene) -> Scene {
     let mut s = scene.clone();
@@ -252,6 +290,7 @@ fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
             }
             Ok((secs, sim.substeps(), parts, fluid_secs, records, frame))
         })??;
+    let (cpu, fluid_cpu) = one_thread_cpu(&scene, &fluid_scene, warm_up, 4 * steps)?;
     let ms = |s: f64| round3(s * 1e3);
     let rest =
         secs - parts.force - parts.stream_moments - parts.response - parts.correction - parts.dem;
@@ -264,6 +303,7 @@ fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
             "threads": threads,
             "mlups": round2(cells / secs / 1e6),
             "ms_per_step": round2(secs * 1e3),
+            "ms_per_step_cpu_1thread": ms(cpu),
             "dem_substeps": substeps,
         }),
         json!({
@@ -274,6 +314,8 @@ fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
             "mlups": round2(cells / fluid_secs / 1e6),
             "ms_per_step": round2(fluid_secs * 1e3),
             "coupled_over_fluid": round2(secs / fluid_secs),
+            "ms_per_step_cpu_1thread": ms(fluid_cpu),
+            "coupled_over_fluid_cpu_1thread": round2(cpu / fluid_cpu),
         }),
         json!({
             "name": "coupled/sand-split",

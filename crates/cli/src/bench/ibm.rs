@@ -166,7 +166,7 @@ fn thread_cpu_seconds() -> Option<f64> {
 /// The mean thread CPU time of `reps` calls of `f` (after one warm-up), or NaN where the
 /// thread's CPU time cannot be read. The kernel updates it at scheduler ticks, so only a total
 /// over many calls is accurate.
-fn mean_cpu_seconds(reps: usize, mut f: impl FnMut()) -> f64 {
+pub(super) fn mean_cpu_seconds(reps: usize, mut f: impl FnMut()) -> f64 {
     f();
     let t0 = thread_cpu_seconds();
     for _ in 0..reps.max(1) {
