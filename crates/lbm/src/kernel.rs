@@ -191,7 +191,11 @@ fn span<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
 }
 
 /// Collides and streams row `j` into its nine destination rows `d` (each of length nx).
-#[inline(always)]
+///
+/// Not inlined, nor is [`moments_row`]: inlined both into the block loop of
+/// [`step_with`], the step with a force field and the moments took ≈ 10 % longer (one thread,
+/// thread CPU time, 500 × 500, MRT: 2.4–2.6 ms against 2.7–2.9), the same arithmetic either way.
+#[inline(never)]
 fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     op: O,
     input: &StepInput<'_>,
@@ -347,7 +351,7 @@ pub(crate) fn macroscopic_row(
 /// the vectorised interior loop for the periodic cells, then cell by cell for the end cells
 /// and the link-rule cells that overwrite them (the same operations on the same sums as a
 /// separate pass over the row would do, so the same bits, without a second sweep).
-#[inline(always)]
+#[inline(never)]
 pub(crate) fn moments_row<P: Planes>(
     planes: &P,
     links: &Links,
