@@ -262,7 +262,7 @@ pub fn critical_step(
                 "bond-tangential",
             );
             let kr = law.rotational_stiffness(particles.radius[b.i], particles.radius[b.j]);
-            consider(kr * (ii + ij), "bond-rotation");
+            consider(kr * (ii + ij) * damped, "bond-rotation");
         }
     }
     let omega = best.0.sqrt();
@@ -971,7 +971,22 @@ impl Dem {
             let rot = (self.particles.angle[j] - self.particles.angle[i]) - bond.rest_rotation_rad;
             let tr = self.bond_kr[b] * rot;
             // The dashpots on the relative velocity at this time (the predicted velocities, as
-            // the contacts' dashpots), normal and tangential; not counted towards breaking.
+            // the contacts' dashpots), normal, tangential and rotational; not counted towards
+            // breaking. The rotational one, c = 2ζ√(k_r I*), damps the mode in which a pair
+            // counter-rotates without slip at the bond: there the normal and tangential
+            // dashpots see nothing, and the undamped k_r spring (a period far below the fluid
+            // step for silt's grains) let such pairs spin up to thousands of rad/s.
+            let trd = if law.damping_ratio > 0.0 {
+                let ii = p.inertia[i] + p.added_inertia[i];
+                let ij = p.inertia[j] + p.added_inertia[j];
+                let i_star = ii * ij / (ii + ij);
+                2.0 * law.damping_ratio
+                    * (self.bond_kr[b] * i_star).sqrt()
+                    * (self.angvel_pred[j] - self.angvel_pred[i])
+            } else {
+                0.0
+            };
+            let tr = tr + trd;
             let (fd, ftd) = if law.damping_ratio > 0.0 {
                 let (mi, mj) = (p.mass[i] + p.added_mass[i], p.mass[j] + p.added_mass[j]);
                 let m_star = mi * mj / (mi + mj);

@@ -1,19 +1,39 @@
-//! The bonds' dashpots (`BondLaw::damping_ratio`): a bonded pair set ringing decays by the
-//! damped oscillator's logarithmic decrement, and without dashpots it keeps its amplitude.
+//! The bonds' dashpots (`BondLaw::damping_ratio`): a bonded pair set ringing, in its normal
+//! mode or counter-rotating, decays by the damped oscillator's logarithmic decrement, and
+//! without dashpots it keeps its amplitude.
 
 use ebullition_dem::{
     BondCreation, BondLaw, ConstantForce, Dem, DemConfig, Domain, Particles, TimeStep,
 };
 use glam::DVec2;
 
-/// Two touching disks, bonded, moving apart at ±`v`: the overlap's extrema over the run.
-fn ringing(zeta: f64, v: f64) -> (Vec<f64>, f64) {
+/// How a bonded pair is set ringing.
+#[derive(Clone, Copy)]
+enum Mode {
+    /// Moving apart along the bond at ±v (m/s): the normal spring rings.
+    Normal,
+    /// Spinning in opposite senses at ±v/R (rad/s) with no slip at the bond: only the
+    /// rotational spring k_r rings.
+    CounterRotating,
+}
+
+/// Two touching disks, bonded, set ringing in `mode` at speed `v`: the extrema of the ringing
+/// coordinate (the overlap, or the relative angle) over three periods, and ω of the mode.
+fn ringing_in(mode: Mode, zeta: f64, v: f64) -> (Vec<f64>, f64) {
     let r = 1e-3;
     let mut p = Particles::new(1.0);
     p.push_disk(DVec2::new(-r, 0.0), r, 2650.0);
     p.push_disk(DVec2::new(r, 0.0), r, 2650.0);
-    p.velocity[0] = DVec2::new(-v, 0.0);
-    p.velocity[1] = DVec2::new(v, 0.0);
+    match mode {
+        Mode::Normal => {
+            p.velocity[0] = DVec2::new(-v, 0.0);
+            p.velocity[1] = DVec2::new(v, 0.0);
+        }
+        Mode::CounterRotating => {
+            p.angular_velocity[0] = -v / r;
+            p.angular_velocity[1] = v / r;
+        }
+    }
     let law = BondLaw {
         normal_stiffness_n_per_m: 5e6,
         tensile_strength_n: 1e6, // never breaks here
@@ -21,8 +41,10 @@ fn ringing(zeta: f64, v: f64) -> (Vec<f64>, f64) {
         damping_ratio: zeta,
         ..BondLaw::default()
     };
-    let m_star = 0.5 * p.mass[0];
-    let omega = (law.normal_stiffness_n_per_m / m_star).sqrt();
+    let omega = match mode {
+        Mode::Normal => (law.normal_stiffness_n_per_m / (0.5 * p.mass[0])).sqrt(),
+        Mode::CounterRotating => (law.rotational_stiffness(r, r) / (0.5 * p.inertia[0])).sqrt(),
+    };
     let mut config = DemConfig::new(Domain::new(DVec2::splat(-0.01), DVec2::splat(0.01)));
     config.bond = Some(law);
     config.time_step = TimeStep::Fixed { dt_s: 2e-3 / omega };
@@ -41,7 +63,11 @@ fn ringing(zeta: f64, v: f64) -> (Vec<f64>, f64) {
     let (mut extrema, mut last, mut rising) = (Vec::new(), 0.0f64, true);
     for _ in 0..steps {
         dem.step(&mut none).unwrap();
-        let x = dem.particles().position[1].x - dem.particles().position[0].x - 2.0 * r;
+        let q = dem.particles();
+        let x = match mode {
+            Mode::Normal => q.position[1].x - q.position[0].x - 2.0 * r,
+            Mode::CounterRotating => q.angle[1] - q.angle[0],
+        };
         if (x > last) != rising {
             extrema.push(last.abs());
             rising = !rising;
@@ -49,6 +75,10 @@ fn ringing(zeta: f64, v: f64) -> (Vec<f64>, f64) {
         last = x;
     }
     (extrema, omega)
+}
+
+fn ringing(zeta: f64, v: f64) -> (Vec<f64>, f64) {
+    ringing_in(Mode::Normal, zeta, v)
 }
 
 #[test]
@@ -102,4 +132,30 @@ fn bond_damping_lowers_the_critical_step() {
     let ratio = at(1.0) / at(0.0);
     let expected = 2f64.sqrt() - 1.0;
     assert!((ratio - expected).abs() < 1e-12, "{ratio} vs {expected}");
+}
+
+/// The mode the normal and tangential dashpots cannot see: a pair counter-rotating without
+/// slip at the bond rings on k_r alone (silt's grains spun up in it until the fluid diverged,
+/// docs/scenarios.md). The rotational dashpot damps it by the same decrement as the normal
+/// mode; without dashpots its amplitude holds.
+#[test]
+fn a_counter_rotating_bonded_pair_decays_by_the_same_decrement() {
+    let zeta = 0.1;
+    let (ext, _) = ringing_in(Mode::CounterRotating, zeta, 1e-3);
+    assert!(ext.len() >= 3, "{ext:?}");
+    let expected = (-std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()).exp();
+    for w in ext.windows(2) {
+        let ratio = w[1] / w[0];
+        assert!(
+            (ratio / expected - 1.0).abs() < 0.01,
+            "{ratio} vs {expected}: {ext:?}"
+        );
+    }
+    let (ext, omega) = ringing_in(Mode::CounterRotating, 0.0, 1e-3);
+    // Relative angle φ = θ₁ − θ₀ starts at rate 2v/R: amplitude 2v/(R ω).
+    let amplitude = 2.0 * 1e-3 / (1e-3 * omega);
+    assert!(ext.len() >= 3, "{ext:?}");
+    for a in &ext {
+        assert!((a / amplitude - 1.0).abs() < 1e-3, "{a} vs {amplitude}");
+    }
 }

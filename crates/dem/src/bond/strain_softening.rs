@@ -67,8 +67,9 @@ pub struct BondLaw {
     /// Bond width factor λ: w = 2 λ min(R₁, R₂) sets k_r = K_n^b w²/12. Default: `1.0`.
     #[serde(default = "default_width")]
     pub width_factor: f64,
-    /// Damping ratio ζ of the bond's normal and tangential dashpots, c = 2 ζ √(K m*) on the
-    /// pair's relative velocity (m* = m₁m₂/(m₁ + m₂), added masses included; 1 is critical).
+    /// Damping ratio ζ of the bond's normal, tangential and rotational dashpots: c = 2 ζ √(K m*)
+    /// on the pair's relative velocity (m* = m₁m₂/(m₁ + m₂), added masses included) and
+    /// c_r = 2 ζ √(k_r I*) on its relative angular velocity (I* likewise); 1 is critical.
     /// The dashpots do not count towards breaking (the strengths are compared with the
     /// springs' forces). Default: `0.0` (elastic bonds, as the paper's).
     #[serde(default)]
