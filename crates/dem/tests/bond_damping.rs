@@ -81,13 +81,10 @@ fn ringing(zeta: f64, v: f64) -> (Vec<f64>, f64) {
     ringing_in(Mode::Normal, zeta, v)
 }
 
-#[test]
-fn a_damped_bond_decays_by_the_logarithmic_decrement() {
-    let zeta = 0.1;
-    let (ext, _) = ringing(zeta, 1e-3);
+/// Successive extrema (half a damped period apart) fall by exp(−π ζ/√(1 − ζ²)). The step is
+/// 1/3000 of a period: the discrete decrement is exact to well below 1 %.
+fn assert_decrement(ext: &[f64], zeta: f64) {
     assert!(ext.len() >= 3, "{ext:?}");
-    // Successive extrema (half a damped period apart): ratio exp(−π ζ/√(1 − ζ²)). The step is
-    // 1/3000 of a period: the discrete decrement is exact to well below 1 %.
     let expected = (-std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()).exp();
     for w in ext.windows(2) {
         let ratio = w[1] / w[0];
@@ -96,6 +93,13 @@ fn a_damped_bond_decays_by_the_logarithmic_decrement() {
             "{ratio} vs {expected}: {ext:?}"
         );
     }
+}
+
+#[test]
+fn a_damped_bond_decays_by_the_logarithmic_decrement() {
+    let zeta = 0.1;
+    let (ext, _) = ringing(zeta, 1e-3);
+    assert_decrement(&ext, zeta);
 }
 
 #[test]
@@ -142,15 +146,7 @@ fn bond_damping_lowers_the_critical_step() {
 fn a_counter_rotating_bonded_pair_decays_by_the_same_decrement() {
     let zeta = 0.1;
     let (ext, _) = ringing_in(Mode::CounterRotating, zeta, 1e-3);
-    assert!(ext.len() >= 3, "{ext:?}");
-    let expected = (-std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()).exp();
-    for w in ext.windows(2) {
-        let ratio = w[1] / w[0];
-        assert!(
-            (ratio / expected - 1.0).abs() < 0.01,
-            "{ratio} vs {expected}: {ext:?}"
-        );
-    }
+    assert_decrement(&ext, zeta);
     let (ext, omega) = ringing_in(Mode::CounterRotating, 0.0, 1e-3);
     // Relative angle φ = θ₁ − θ₀ starts at rate 2v/R: amplitude 2v/(R ω).
     let amplitude = 2.0 * 1e-3 / (1e-3 * omega);
