@@ -345,6 +345,17 @@ pub(crate) fn macroscopic_row(
     moments_row(&planes, links, input.g, input.field, j, r, a, b);
 }
 
+/// ρ, Σ f c_x and Σ f c_y of one cell's nine populations, summed in the order every moment
+/// read-out of this module uses (so they agree to the bit).
+#[inline(always)]
+fn sums(f: &[f64; 9]) -> (f64, f64, f64) {
+    (
+        f[0] + ((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8])),
+        (f[1] - f[3]) + ((f[5] - f[7]) - (f[6] - f[8])),
+        (f[2] - f[4]) + ((f[5] - f[7]) + (f[6] - f[8])),
+    )
+}
+
 /// [`macroscopic_row`] on any [`Planes`] that hold rows j − 1, j and j + 1 (wrapped).
 ///
 /// Each cell's velocity is its Σ f c shifted and divided as soon as its sums are known: in
@@ -374,19 +385,12 @@ pub(crate) fn moments_row<P: Planes>(
             &planes.row(q, src_row[q])[start..start + m]
         });
         let (rr, aa, bb) = (&mut r[1..1 + m], &mut a[1..1 + m], &mut b[1..1 + m]);
-        let sums = |x: usize| {
-            let f: [f64; 9] = std::array::from_fn(|q| s[q][x]);
-            (
-                f[0] + ((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8])),
-                (f[1] - f[3]) + ((f[5] - f[7]) - (f[6] - f[8])),
-                (f[2] - f[4]) + ((f[5] - f[7]) + (f[6] - f[8])),
-            )
-        };
+        let cell_sums = |x: usize| sums(&std::array::from_fn(|q| s[q][x]));
         match field {
             Some((fxr, fyr)) => {
                 let (fxr, fyr) = (&fxr[1..1 + m], &fyr[1..1 + m]);
                 for x in 0..m {
-                    let (rho, jx, jy) = sums(x);
+                    let (rho, jx, jy) = cell_sums(x);
                     let inv = 1.0 / rho;
                     rr[x] = rho;
                     aa[x] = (jx + 0.5 * (gx + fxr[x])) * inv;
@@ -395,7 +399,7 @@ pub(crate) fn moments_row<P: Planes>(
             }
             None => {
                 for x in 0..m {
-                    let (rho, jx, jy) = sums(x);
+                    let (rho, jx, jy) = cell_sums(x);
                     let inv = 1.0 / rho;
                     rr[x] = rho;
                     aa[x] = (jx + 0.5 * gx) * inv;
@@ -406,9 +410,7 @@ pub(crate) fn moments_row<P: Planes>(
     }
     // ρ and u of one cell from its pulled populations.
     let moments = |f: &[f64; 9], i: usize| -> (f64, f64, f64) {
-        let rho = f[0] + ((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8]));
-        let jx = (f[1] - f[3]) + ((f[5] - f[7]) - (f[6] - f[8]));
-        let jy = (f[2] - f[4]) + ((f[5] - f[7]) + (f[6] - f[8]));
+        let (rho, jx, jy) = sums(f);
         let inv = 1.0 / rho;
         match field {
             Some((fxr, fyr)) => (
