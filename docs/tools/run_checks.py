@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The sand checks of docs/scenarios.md, from the output folder of `ebullition run`.
+"""The sand and silt checks of docs/scenarios.md, from the output folder of `ebullition run`.
 
 `full_sand_fast` (tests/scenarios.rs) measures sand-fast in process, every step. The paper's
 `sand` is a million steps (about an hour), so its checks are taken afterwards from what `run`
@@ -11,10 +11,14 @@ wrote: the grains at each snapshot (`grains_*.vtp`), the bubble every output int
 - solid fraction: the exact area of the disks inside the band over its area (here by
   integrating each disk's chord over x, to 1e-9 relative);
 - the deepest grain-grain overlap over the smaller radius (here: at the snapshots only);
-- the grains that start in the path band: their mean distance from the path's vertical.
+- the grains that start in the path band: their mean distance from the path's vertical;
+- where bonds broke (`bonds_broken.csv`, silt): the angle of each broken bond's position from
+  the vertical through the bubble's centre when it broke (here interpolated in time between the
+  rows of bubbles.csv) and through its start, + to the right, in 30° bins above the centre.
 
-Python 3 standard library only. Usage: python3 docs/tools/sand_checks.py OUT [R_MAX]
-(R_MAX, m, defaults to 2.5e-3: the sand presets' largest grain radius).
+Python 3 standard library only. Usage: python3 docs/tools/run_checks.py OUT [R_MAX]
+(R_MAX, m, the packing's largest grain radius: 2.5e-3 for the sand presets, the default,
+2.5e-5 for silt's).
 """
 
 import csv
@@ -114,6 +118,38 @@ def main():
         q = lambda p: s[round((len(s) - 1) * p)]
         print(f"fy_hydro over {len(fy)} rows of bubbles.csv: mean {mean:.3f} N, 5-95 % {q(0.05):.3f} .. {q(0.95):.3f} N,"
               f" min {s[0]:.3f} N, max {s[-1]:.3f} N")
+    broken_path = os.path.join(out, "bonds_broken.csv")
+    broken = list(csv.DictReader(open(broken_path))) if os.path.exists(broken_path) else []
+    if broken:
+        ts = [float(r["t"]) for r in rows]
+
+        def bubble_at(t):
+            k = next((k for k in range(1, len(ts)) if ts[k] >= t), len(ts) - 1)
+            w = 0.0 if ts[k] == ts[k - 1] else min(max((t - ts[k - 1]) / (ts[k] - ts[k - 1]), 0.0), 1.0)
+            a, b = rows[k - 1], rows[k]
+            return (float(a["x"]) + w * (float(b["x"]) - float(a["x"])),
+                    float(a["y"]) + w * (float(b["y"]) - float(a["y"])))
+
+        def bins(centre):
+            below, counts, above_theta = 0, [0] * 6, []
+            for r in broken:
+                x, y = float(r["x"]), float(r["y"])
+                cx, cy = centre(float(r["t"]))
+                if y < cy:
+                    below += 1
+                    continue
+                theta = math.degrees(math.atan2(x - cx, y - cy))
+                counts[min(int((theta + 90.0) // 30.0), 5)] += 1
+                above_theta.append(abs(theta))
+            return below, counts, above_theta
+
+        print(f"bonds broken: {len(broken)}; by angle: below | -90..-60, -60..-30, -30..0 | 0..30, 30..60, 60..90")
+        below, counts, above = bins(bubble_at)
+        mean = sum(above) / len(above) if above else float("nan")
+        print(f"  about the bubble: {below} | {counts[0]}, {counts[1]}, {counts[2]} | {counts[3]}, {counts[4]}, {counts[5]}"
+              f" ({len(above)} above its centre, mean |theta| {mean:.1f} deg)")
+        below, counts, _ = bins(lambda t: (xb, yb))
+        print(f"  about its start:  {below} | {counts[0]}, {counts[1]}, {counts[2]} | {counts[3]}, {counts[4]}, {counts[5]}")
     last = rows[-1]
     print(f"bubble: y {yb*1e3:.2f} -> {float(last['y'])*1e3:.2f} mm at t = {float(last['t']):.4f} s,"
           f" x {xb*1e3:.2f} -> {float(last['x'])*1e3:.2f} mm, radius {rb:.6e} -> {float(last['radius']):.6e} m")
