@@ -796,3 +796,41 @@ fn silt_forcing_passes_contract_the_slip_of_its_small_circles() {
         "uniform slip left after 3 passes: {residual_max}"
     );
 }
+
+/// The scene files of docs/scenes (silt-fast refined to h/4, docs/scenarios.md, "At h/4") still
+/// read, build, and are what the page says: h a quarter of silt-fast's and Δt a sixteenth (the
+/// same τ, so water's ν), with its packing and bonds.
+#[test]
+fn docs_scene_files_are_silt_fast_at_a_quarter_of_its_spacing() {
+    let fast = preset("silt-fast");
+    let (h, dt) = {
+        let l = fast.lattice.as_ref().expect("a lattice");
+        (l.spacing, l.dt)
+    };
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/scenes");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("docs/scenes") {
+        let path = entry.expect("an entry").path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let scene = ebullition::scene::read(&path).unwrap_or_else(|e| panic!("{e}"));
+        let l = scene.lattice.as_ref().expect("a lattice");
+        let name = path.display();
+        assert!(
+            (l.spacing / h - 0.25).abs() < 1e-12,
+            "{name}: h {}",
+            l.spacing
+        );
+        assert!((l.dt / dt - 1.0 / 16.0).abs() < 1e-4, "{name}: dt {}", l.dt);
+        assert_eq!(
+            l.tau,
+            fast.lattice.as_ref().expect("a lattice").tau,
+            "{name}"
+        );
+        assert_eq!(scene.bonds, fast.bonds, "{name}");
+        Simulation::from_scene(&scene).unwrap_or_else(|e| panic!("{name}: {e}"));
+        n += 1;
+    }
+    assert_eq!(n, 2, "the two files the page names");
+}
