@@ -206,51 +206,50 @@ struct SandMeasures {
 /// half of the domain, where a control band beside the path fits.
 struct PathBand {
     band: Band,
-    half_width: f64,
-    y_lo: f64,
-    y_hi: f64,
     side: f64,
 }
 
-fn path_band(scene: &Scene, b0: &BubbleRecord) -> PathBand {
+impl PathBand {
+    /// The same band moved `dx` (m) aside, towards the wider half.
+    fn beside(&self, dx: f64) -> Band {
+        let shift = self.side * dx;
+        Band {
+            x_min: self.band.x_min + shift,
+            x_max: self.band.x_max + shift,
+            ..self.band
+        }
+    }
+
+    /// Whether a point at height `y` is within the band's height.
+    fn spans(&self, y: f64) -> bool {
+        y > self.band.y_min && y < self.band.y_max
+    }
+}
+
+/// The scene's simulation, its bubble's starting record, and the band on its path.
+fn start_on_path(scene: &Scene) -> Result<(Simulation, BubbleRecord, PathBand), SimulationError> {
+    let sim = Simulation::from_scene(scene)?;
+    let b0 = sim.bubble_records()[0];
     let r_max = scene.packing.as_ref().map_or(0.0, |p| p.radius_max);
-    let half_width = b0.radius + 2.0 * r_max;
-    let (y_lo, y_hi) = (b0.y + 2.0 * b0.radius, b0.y + 2.0 * b0.radius + 2.0 * r_max);
+    let y_lo = b0.y + 2.0 * b0.radius;
     let side = if b0.x < 0.5 * scene.domain.width {
         1.0
     } else {
         -1.0
     };
-    PathBand {
-        band: Band::vertical(b0.x, half_width, y_lo, y_hi),
-        half_width,
-        y_lo,
-        y_hi,
-        side,
-    }
+    let band = Band::vertical(b0.x, b0.radius + 2.0 * r_max, y_lo, y_lo + 2.0 * r_max);
+    Ok((sim, b0, PathBand { band, side }))
 }
 
 fn measure_sand(scene: &Scene, steps: u64) -> Result<SandMeasures, SimulationError> {
-    let mut sim = Simulation::from_scene(scene)?;
-    let b0 = sim.bubble_records()[0];
-    let PathBand {
-        band,
-        half_width,
-        y_lo,
-        y_hi,
-        side,
-    } = path_band(scene, &b0);
-    let control = Band::vertical(
-        b0.x + side * 0.25 * scene.domain.width,
-        half_width,
-        y_lo,
-        y_hi,
-    );
+    let (mut sim, b0, path_band) = start_on_path(scene)?;
+    let band = path_band.band;
+    let control = path_band.beside(0.25 * scene.domain.width);
     let grains0: Vec<GrainRecord> = sim.grain_records();
     let tracked: Vec<usize> = (0..grains0.len())
         .filter(|&i| {
             let g = &grains0[i];
-            (g.x - b0.x).abs() < half_width && g.y > y_lo && g.y < y_hi
+            g.x > band.x_min && g.x < band.x_max && path_band.spans(g.y)
         })
         .collect();
     let aside = |g: &[GrainRecord]| {
@@ -281,7 +280,7 @@ fn measure_sand(scene: &Scene, steps: u64) -> Result<SandMeasures, SimulationErr
         if let Some(o) = deepest_overlap(&grains) {
             m.overlap = m.overlap.max(o.relative);
         }
-        if b.y > y_lo && b.y < y_hi {
+        if path_band.spans(b.y) {
             let phi = solid_fraction(&grains, &band);
             if phi < m.phi_passing {
                 m.phi_passing = phi;
@@ -289,7 +288,7 @@ fn measure_sand(scene: &Scene, steps: u64) -> Result<SandMeasures, SimulationErr
             }
             m.aside_passing = m.aside_passing.max(aside(&grains));
         }
-        if b.y - b.radius > y_hi + b.radius {
+        if b.y - b.radius > band.y_max + b.radius {
             m.phi_after = solid_fraction(&grains, &band);
             m.control[2] = solid_fraction(&grains, &control);
         }
@@ -507,18 +506,11 @@ fn angle_bin(theta: f64) -> usize {
 }
 
 fn measure_silt(scene: &Scene, steps: u64) -> Result<SiltMeasures, SimulationError> {
-    let mut sim = Simulation::from_scene(scene)?;
-    let b0 = sim.bubble_records()[0];
-    let PathBand {
-        band,
-        half_width,
-        y_lo,
-        y_hi,
-        side,
-    } = path_band(scene, &b0);
+    let (mut sim, b0, path_band) = start_on_path(scene)?;
+    let band = path_band.band;
     // The control band beside the path, adjacent to it (silt's domain is too narrow for
     // sand's quarter width: the two bands would overlap).
-    let control = Band::vertical(b0.x + side * 2.0 * half_width, half_width, y_lo, y_hi);
+    let control = path_band.beside(band.x_max - band.x_min);
     let grains0 = sim.grain_records();
     let mut m = SiltMeasures {
         y_start: b0.y,
@@ -552,14 +544,14 @@ fn measure_silt(scene: &Scene, steps: u64) -> Result<SiltMeasures, SimulationErr
         if let Some(o) = deepest_overlap(&grains) {
             m.overlap = m.overlap.max(o.relative);
         }
-        if b.y > y_lo && b.y < y_hi {
+        if path_band.spans(b.y) {
             let phi = solid_fraction(&grains, &band);
             if phi < m.phi[1] {
                 m.phi[1] = phi;
                 m.control[1] = solid_fraction(&grains, &control);
             }
         }
-        if b.y - b.radius > y_hi + b.radius {
+        if b.y - b.radius > band.y_max + b.radius {
             m.phi[2] = solid_fraction(&grains, &band);
             m.control[2] = solid_fraction(&grains, &control);
         }
