@@ -4,7 +4,7 @@
 //! Finding codes are an interface (scripts read them): `viscosity-mismatch`, `tau-near-half`,
 //! `mach-high`, `marker-spacing`, `grain-underresolved`, `light-body`, `dem-substeps`,
 //! `dem-unstable`, `overlap`, `outside-domain`, `pore-sealed`, `capillary-negligible`,
-//! `hydrostatic-compressibility`, `packing-infeasible`.
+//! `hydrostatic-compressibility`, `packing-infeasible`, `fluid-softer-than-bonds`.
 
 use super::{DriveKind, EdgePair, Scene};
 use serde::Serialize;
@@ -90,6 +90,10 @@ pub const DERIVED_KEYS: &[&str] = &[
     "cell_updates",
     "estimated_wall_s",
 ];
+
+/// The largest bond stress over the lattice fluid's pressure scale that `check` accepts without
+/// `fluid-softer-than-bonds`: a 10 % density change where water would change by nothing.
+pub const BOND_STRESS_LIMIT: f64 = 0.1;
 
 /// Bytes of lattice state per cell: two population buffers (2 × 9 f64), ρ and u (3 f64), the
 /// force field (2 f64) and the solid mask (1 byte).
@@ -207,6 +211,7 @@ impl Checker<'_> {
                 }
             }
             self.check_ibm(l.spacing);
+            self.check_bond_stress(l.spacing, l.dt);
         }
         self.check_bodies();
         let dem_particle_steps = self.check_dem(dt, steps);
@@ -304,6 +309,30 @@ impl Checker<'_> {
                     self.find(Severity::Info, "light-body", format!("bubble {k}: ρ_b/ρ_f = {ratio:.3} < 1.2; stabilised by the internal-fluid term only (virtual mass off), which holds down to ≈ 0.3"));
                 }
             }
+        }
+    }
+
+    /// The stress a bond carries before it fails against the lattice fluid's pressure scale
+    /// ρ c_s² = ρ (h/Δt)²/3. The lattice fluid is weakly compressible: a pressure difference Δp
+    /// changes its density by Δp/(ρ c_s²). Water holds a pushed, pore-sealed packing in place
+    /// (lifting it would need a vacuum under it), so its bonds fail first; a lattice fluid whose
+    /// pressure scale is below the bonds' stress thins instead, and a driven bubble lifts the
+    /// whole bonded packing as a piston (docs/scenarios.md, Silt).
+    fn check_bond_stress(&mut self, h: f64, dt: f64) {
+        let s = self.scene;
+        let (r_min, r_max) = grain_radius_range(s);
+        let Some(bonds) = s.bonds.as_ref().filter(|_| r_max > 0.0) else {
+            return;
+        };
+        // The dem crate's bond width, w = 2 min(R₁, R₂) (λ = 1), over the thickness b.
+        let stress =
+            bonds.tensile_strength.max(bonds.shear_strength) / (2.0 * r_min * s.domain.thickness);
+        let c_s = h / dt / 3f64.sqrt();
+        let pressure = s.fluid.density * c_s * c_s;
+        let ratio = stress / pressure;
+        self.put("bond_stress_over_fluid_pressure", ratio);
+        if ratio > BOND_STRESS_LIMIT {
+            self.find(Severity::Warning, "fluid-softer-than-bonds", format!("a bond carries up to {stress:.3e} Pa (strength over its width 2 R_min b), {ratio:.3} × the lattice fluid's pressure scale ρ c_s² = {pressure:.3e} Pa (c_s = h/(√3 Δt) = {c_s:.3} m/s): a pressure difference of that size changes this fluid's density by {:.0} %, so where water would hold a pushed packing in place and let its bonds fail, this fluid gives way and a driven bubble lifts the bonded packing as a piston; lower lattice.dt below {:.3e} s (τ closer to ½ at this h)", 100.0 * ratio, dt * (ratio / BOND_STRESS_LIMIT).sqrt().recip()));
         }
     }
 
@@ -551,6 +580,27 @@ mod tests {
         assert!(silt.has("grain-underresolved"));
         assert!(silt.has("dem-substeps") || silt.has("dem-unstable"));
         assert!(silt.has_errors());
+    }
+
+    #[test]
+    fn bonds_stronger_than_the_lattice_fluid_are_found() {
+        // silt-fast: 0.01 N over 2 R_min = 30 µm is 333 Pa, against ρ c_s² = 1000 (h/Δt)²/3 =
+        // 120 Pa (docs/scenarios.md: its bonded packing lifts as a piston at 5 N, 0.05 N and
+        // 0.1 N); sand's 5 N over 3 mm against the fluid's 7.5e8 Pa (sand-fast: 0.09 of it).
+        let fast = report("silt-fast");
+        assert!(fast.has("fluid-softer-than-bonds"), "{:#?}", fast.findings);
+        let ratio = fast.derived["bond_stress_over_fluid_pressure"]
+            .as_f64()
+            .unwrap();
+        assert!((ratio / (1000.0 / 360.0) - 1.0).abs() < 1e-3, "{ratio}");
+        for name in ["sand", "sand-fast"] {
+            let r = report(name);
+            assert!(
+                !r.has("fluid-softer-than-bonds"),
+                "{name}: {:#?}",
+                r.findings
+            );
+        }
     }
 
     #[test]
