@@ -16,9 +16,11 @@ wrote: the grains at each snapshot (`grains_*.vtp`), the bubble every output int
   the vertical through the bubble's centre when it broke (here interpolated in time between the
   rows of bubbles.csv) and through its start, + to the right, in 30° bins above the centre.
 
-Python 3 standard library only. Usage: python3 docs/tools/run_checks.py OUT [R_MAX]
+Python 3 standard library only. Usage: python3 docs/tools/run_checks.py OUT [R_MAX] [--svg FILE]
 (R_MAX, m, the packing's largest grain radius: 2.5e-3 for the sand presets, the default,
-2.5e-5 for silt's).
+2.5e-5 for silt's). `--svg FILE` also draws where the bonds broke: the domain, the bubble's path
+and its start and end, the rays 30° and 60° from the vertical through the start (the bins'
+edges), and a dot per broken bond, coloured by when it broke (blue first, red last).
 """
 
 import csv
@@ -81,15 +83,50 @@ def deepest_overlap(grains):
     return best
 
 
+def broken_bonds_svg(path, width, height, rows, broken):
+    """Writes the map of `--svg` (module docs) to `path`."""
+    scale = 400.0 / max(width, height)
+    px = lambda x: x * scale
+    py = lambda y: (height - y) * scale
+    x0, y0, r0 = (float(rows[0][k]) for k in ("x", "y", "radius"))
+    x1, y1 = float(rows[-1]["x"]), float(rows[-1]["y"])
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{px(width):.0f}" height="{py(0):.0f}">',
+             f'<rect width="{px(width):.1f}" height="{py(0):.1f}" fill="white" stroke="black"/>']
+    reach = max(width, height)
+    for deg in (-60, -30, 30, 60):
+        a = math.radians(deg)
+        parts.append(f'<line x1="{px(x0):.1f}" y1="{py(y0):.1f}" x2="{px(x0 + reach * math.sin(a)):.1f}" '
+                     f'y2="{py(y0 + reach * math.cos(a)):.1f}" stroke="#bbb" stroke-dasharray="4 3"/>')
+    for x, y in ((x0, y0), (x1, y1)):
+        parts.append(f'<circle cx="{px(x):.1f}" cy="{py(y):.1f}" r="{r0 * scale:.1f}" fill="none" stroke="#f0c000" stroke-width="2"/>')
+    path_points = " ".join(f'{px(float(r["x"])):.1f},{py(float(r["y"])):.1f}' for r in rows)
+    parts.append(f'<polyline points="{path_points}" fill="none" stroke="#f0c000" stroke-width="1.5"/>')
+    t_end = max(float(r["t"]) for r in broken)
+    for r in broken:
+        c = float(r["t"]) / t_end if t_end > 0 else 0.0
+        parts.append(f'<circle cx="{px(float(r["x"])):.1f}" cy="{py(float(r["y"])):.1f}" r="2.2" '
+                     f'fill="rgb({255 * c:.0f},0,{255 * (1 - c):.0f})"/>')
+    parts.append("</svg>")
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(parts) + "\n")
+    os.replace(path + ".tmp", path)
+
+
 def main():
-    out = sys.argv[1]
-    r_max = float(sys.argv[2]) if len(sys.argv) > 2 else 2.5e-3
+    args = sys.argv[1:]
+    svg = None
+    if "--svg" in args:
+        k = args.index("--svg")
+        svg = args[k + 1]
+        del args[k:k + 2]
+    out = args[0]
+    r_max = float(args[1]) if len(args) > 1 else 2.5e-3
     scene = open(os.path.join(out, "scene.toml")).read()
 
     def key(name):
         return float(re.search(r"^" + name + r"\s*=\s*([0-9.eE+-]+)", scene, re.M).group(1))
 
-    width, dt = key("width"), key("dt")
+    width, height, dt = key("width"), key("height"), key("dt")
     rows = list(csv.DictReader(open(os.path.join(out, "bubbles.csv"))))
     b0 = rows[0]
     xb, yb, rb = float(b0["x"]), float(b0["y"]), float(b0["radius"])
@@ -150,6 +187,9 @@ def main():
               f" ({len(above)} above its centre, mean |theta| {mean:.1f} deg)")
         below, counts, _ = bins(lambda t: (xb, yb))
         print(f"  about its start:  {below} | {counts[0]}, {counts[1]}, {counts[2]} | {counts[3]}, {counts[4]}, {counts[5]}")
+        if svg:
+            broken_bonds_svg(svg, width, height, rows, broken)
+            print(f"broken bonds drawn in {svg}")
     last = rows[-1]
     print(f"bubble: y {yb*1e3:.2f} -> {float(last['y'])*1e3:.2f} mm at t = {float(last['t']):.4f} s,"
           f" x {xb*1e3:.2f} -> {float(last['x'])*1e3:.2f} mm, radius {rb:.6e} -> {float(last['radius']):.6e} m")
