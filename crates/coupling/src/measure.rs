@@ -147,6 +147,16 @@ pub struct Overlap {
 /// grains overlap. A sweep along x, so O(N log N + N k) for k neighbours within the largest
 /// diameter.
 pub fn deepest_overlap(grains: &[GrainRecord]) -> Option<Overlap> {
+    deepest_overlap_where(grains, |_, _| true)
+}
+
+/// [`deepest_overlap`] over the pairs (i < j) for which `counts(i, j)` holds: e.g. the unbonded
+/// ones, whose overlap is a contact's penetration, where a bonded pair's is its bond's
+/// compression (bonds are softer than contacts in silt).
+pub fn deepest_overlap_where(
+    grains: &[GrainRecord],
+    counts: impl Fn(usize, usize) -> bool,
+) -> Option<Overlap> {
     let r_max = grains.iter().map(|g| g.radius).fold(0.0, f64::max);
     let mut order: Vec<usize> = (0..grains.len()).collect();
     order.sort_by(|&a, &b| grains[a].x.total_cmp(&grains[b].x).then(a.cmp(&b)));
@@ -160,7 +170,7 @@ pub fn deepest_overlap(grains: &[GrainRecord]) -> Option<Overlap> {
             }
             let d = ((gb.x - ga.x).powi(2) + (gb.y - ga.y).powi(2)).sqrt();
             let depth = ga.radius + gb.radius - d;
-            if depth <= 0.0 {
+            if depth <= 0.0 || !counts(a.min(b), a.max(b)) {
                 continue;
             }
             let relative = depth / ga.radius.min(gb.radius);
@@ -277,6 +287,12 @@ mod tests {
         assert_eq!((o.i, o.j), (0, 1));
         assert!((o.depth_m - 0.1).abs() < 1e-12 && (o.relative - 0.1).abs() < 1e-12);
         assert!(deepest_overlap(&[g(0.0, 1.0), g(2.5, 1.0)]).is_none());
+        // Leaving out the deepest pair finds the next (0 and 3: depth 0.05 of radius 1).
+        let grains = [g(0.0, 2.0), g(2.9, 1.0), g(10.0, 1.0), g(-2.95, 1.0)];
+        let o = deepest_overlap_where(&grains, |i, j| (i, j) != (0, 1)).unwrap();
+        assert_eq!((o.i, o.j), (0, 3));
+        assert!((o.relative - 0.05).abs() < 1e-12);
+        assert!(deepest_overlap_where(&grains, |_, _| false).is_none());
     }
 
     #[test]
