@@ -1,5 +1,6 @@
 //! The paper's scenarios (docs/scenarios.md) as measured checks, on short or coarse forms of the
-//! `tube-fast`, `sand-fast` and `silt-fast` presets (each test a few seconds on 2 cores).
+//! `tube-fast`, `sand-fast`, `silt-fast` and `silt-bed` presets (each test a few seconds on 2
+//! cores, `silt-bed`'s 480 000 steps about four minutes).
 //!
 //! The same measurements on the whole presets are the ignored tests `full_*`, which print
 //! their figures (the ones docs/scenarios.md quotes):
@@ -9,7 +10,8 @@
 //! ```
 
 use ebullition_coupling::measure::{
-    Band, deepest_overlap, hydrostatic_pressure, isothermal_radius, mirror_error, solid_fraction,
+    Band, deepest_overlap, deepest_overlap_where, hydrostatic_pressure, isothermal_radius,
+    mirror_error, solid_fraction,
 };
 use ebullition_coupling::scene::Scene;
 use ebullition_coupling::{BubbleRecord, GrainRecord, Simulation, SimulationError};
@@ -425,7 +427,9 @@ fn full_sand_hydrostatic_start() {
 }
 
 /// A preset on a box of `nx` × `ny` of its cells with its packing density (the grain count
-/// scaled by the area), the bubble at mid-width and `bubble_y` (m), run to `end_time` (s).
+/// scaled by the area), the bubble at mid-width and `bubble_y` (m), run to `end_time` (s). A
+/// packing confined to a bed (a region from the bottom, across the width) keeps its area
+/// fraction about the bubble instead: its top moves to hold the scaled count.
 fn shrunk(
     name: &str,
     nx: f64,
@@ -439,8 +443,19 @@ fn shrunk(
     let full = scene.domain.width * scene.domain.height;
     scene.domain.width = w;
     scene.domain.height = t;
+    let hole = std::f64::consts::PI * scene.bubble[0].radius.powi(2);
     let packing = scene.packing.as_mut().expect("a packing");
-    packing.count = (f64::from(packing.count) * w * t / full).round() as u32;
+    let count = (f64::from(packing.count) * w * t / full).round() as u32;
+    if let Some([x0, y0, x1, y1]) = packing.region {
+        let (r0, r1) = (packing.radius_min, packing.radius_max);
+        // The mean disk area of radii uniform in [r0, r1], and the bubble's hole with its gap.
+        let disk = std::f64::consts::PI * (r0 * r0 + r0 * r1 + r1 * r1) / 3.0;
+        let hole = hole * (1.0 + packing.gap).powi(2);
+        let fraction = f64::from(packing.count) * disk / ((x1 - x0) * (y1 - y0) - hole);
+        let top = y0 + (f64::from(count) * disk / fraction + hole) / w;
+        packing.region = Some([0.0, y0, w, top]);
+    }
+    packing.count = count;
     scene.bubble[0].x = 0.5 * w;
     scene.bubble[0].y = bubble_y(w, t);
     scene.run.end_time = end_time;
@@ -490,9 +505,15 @@ struct SiltMeasures {
     band: Option<Band>,
     phi: [f64; 3],
     control: [f64; 3],
-    /// Deepest grain–grain overlap over the run, relative to the smaller radius.
+    /// Deepest overlap of an unbonded pair of grains (a contact's penetration) over the run,
+    /// relative to the smaller radius (sampled as the band, every step in runs of up to 10 000
+    /// steps).
     overlap: f64,
-    /// Fluid density range (kg/m³) and largest speed (m/s), sampled every 50 steps and at the end.
+    /// The same for the pairs whose bond is intact: the bond's compression (silt's bonds are
+    /// 10× softer than its contacts).
+    bond_compression: f64,
+    /// Fluid density range (kg/m³) and largest speed (m/s), sampled every 50 grain samples and at
+    /// the end.
     rho_range: [f64; 2],
     speed_max: f64,
 }
@@ -519,10 +540,23 @@ fn measure_silt(scene: &Scene, steps: u64) -> Result<SiltMeasures, SimulationErr
         band: Some(band),
         phi: [solid_fraction(&grains0, &band), f64::INFINITY, f64::NAN],
         control: [solid_fraction(&grains0, &control), f64::NAN, f64::NAN],
-        overlap: deepest_overlap(&grains0).map_or(0.0, |o| o.relative),
         rho_range: [f64::INFINITY, 0.0],
         ..SiltMeasures::default()
     };
+    let overlaps = |sim: &Simulation, grains: &[GrainRecord], m: &mut SiltMeasures| {
+        let bonded: std::collections::HashSet<(usize, usize)> = sim
+            .intact_bonds()
+            .into_iter()
+            .map(|(i, j)| (i.min(j), i.max(j)))
+            .collect();
+        let depth = |bond: bool| {
+            deepest_overlap_where(grains, |i, j| bonded.contains(&(i, j)) == bond)
+                .map_or(0.0, |o| o.relative)
+        };
+        m.overlap = m.overlap.max(depth(false));
+        m.bond_compression = m.bond_compression.max(depth(true));
+    };
+    overlaps(&sim, &grains0, &mut m);
     let mut path = vec![(b0.x, b0.y)];
     let sample = |sim: &Simulation, m: &mut SiltMeasures| {
         if let Some(f) = sim.fluid_fields() {
@@ -532,6 +566,10 @@ fn measure_silt(scene: &Scene, steps: u64) -> Result<SiltMeasures, SimulationErr
             }
         }
     };
+    // The grains are measured every `stride` steps, about 10 000 times a run (the stiff-fluid
+    // scenes take hundreds of thousands of steps; the bubble moves 0.01 of a grain radius
+    // between samples), and at the last step.
+    let stride = (steps / 10_000).max(1);
     for _ in 0..steps {
         if let Err(e) = sim.step() {
             m.stopped = Some(e.to_string());
@@ -540,10 +578,12 @@ fn measure_silt(scene: &Scene, steps: u64) -> Result<SiltMeasures, SimulationErr
         m.steps += 1;
         let b = sim.bubble_records()[0];
         path.push((b.x, b.y));
-        let grains = sim.grain_records();
-        if let Some(o) = deepest_overlap(&grains) {
-            m.overlap = m.overlap.max(o.relative);
+        m.y_end = b.y;
+        if !(m.steps.is_multiple_of(stride) || m.steps == steps) {
+            continue;
         }
+        let grains = sim.grain_records();
+        overlaps(&sim, &grains, &mut m);
         if path_band.spans(b.y) {
             let phi = solid_fraction(&grains, &band);
             if phi < m.phi[1] {
@@ -555,8 +595,7 @@ fn measure_silt(scene: &Scene, steps: u64) -> Result<SiltMeasures, SimulationErr
             m.phi[2] = solid_fraction(&grains, &band);
             m.control[2] = solid_fraction(&grains, &control);
         }
-        m.y_end = b.y;
-        if m.steps.is_multiple_of(50) {
+        if m.steps.is_multiple_of(50 * stride) {
             sample(&sim, &mut m);
         }
     }
@@ -583,7 +622,7 @@ fn print_silt(label: &str, m: &SiltMeasures) {
          below {} | −90…−60 {} −60…−30 {} −30…0 {} | 0…30 {} 30…60 {} 60…90 {}; about its start \
          below {} | {} {} {} | {} {} {}; above the bubble {} (mean |θ| {:.1}°); path band {:?}: \
          solid fraction {:.3} before, {:.3} passing, {:.3} after (beside the path {:.3}, {:.3}, \
-         {:.3}); deepest overlap {:.2e} R; fluid density {:.1}–{:.1} kg/m³, speed ≤ {:.3e} m/s",
+         {:.3}); deepest contact overlap {:.2e} R, bond compression {:.2e} R; fluid density {:.1}–{:.1} kg/m³, speed ≤ {:.3e} m/s",
         m.steps,
         m.stopped
             .as_ref()
@@ -616,28 +655,44 @@ fn print_silt(label: &str, m: &SiltMeasures) {
         m.control[1],
         m.control[2],
         m.overlap,
+        m.bond_compression,
         m.rho_range[0],
         m.rho_range[1],
         m.speed_max,
     );
 }
 
-/// The whole `silt-fast` preset, as far as it runs: where it stops, the bubble's rise, the
-/// broken bonds and where they lie relative to the bubble (the paper's cracks run up-left and
-/// up-right), and the path band's solid fraction.
-#[test]
-#[ignore = "the whole preset, as far as it runs"]
-fn full_silt_fast() {
-    let scene = preset("silt-fast");
+/// A whole silt preset, as far as it runs: where it stops, the bubble's rise, the broken bonds
+/// and where they lie relative to the bubble (the paper's cracks run up-left and up-right), and
+/// the path band's solid fraction.
+fn full_silt(name: &str) {
+    let scene = preset(name);
     let t0 = std::time::Instant::now();
     let m = measure_silt(&scene, fluid_steps(&scene, scene.run.end_time)).expect("builds");
-    print_silt("silt-fast", &m);
+    print_silt(name, &m);
     println!("wall {:.1} s", t0.elapsed().as_secs_f64());
     assert!(
         m.steps > 0 && m.y_end > m.y_start,
         "the bubble moves up while it runs"
     );
-    assert!(m.overlap <= 0.02, "grain overlap {} R", m.overlap);
+    assert!(
+        m.overlap <= 0.02,
+        "contact overlap {} R (bond compression {} R)",
+        m.overlap,
+        m.bond_compression
+    );
+}
+
+#[test]
+#[ignore = "the whole preset, as far as it runs: a few minutes"]
+fn full_silt_fast() {
+    full_silt("silt-fast");
+}
+
+#[test]
+#[ignore = "the whole preset: 1.6 M steps, about 40 minutes on one core"]
+fn full_silt_bed() {
+    full_silt("silt-bed");
 }
 
 /// `silt-fast` on a 0.8 × 0.8 mm box (80 × 80 cells) with the preset's packing density (263
@@ -655,7 +710,12 @@ fn silt_bubble_breaks_bonds_above_it_and_opens_its_path() {
     print_silt("silt, 80 × 80", &m);
     assert!(m.stopped.is_none(), "{:?}", m.stopped);
     assert!(m.y_end > m.y_start, "the bubble rises");
-    assert!(m.overlap <= 0.02, "grain overlap {} R", m.overlap);
+    assert!(
+        m.overlap <= 0.02,
+        "contact overlap {} R (bond compression {} R)",
+        m.overlap,
+        m.bond_compression
+    );
     // Bonds break, most of them above the bubble, on both sides of its path.
     let (left, right) = (
         m.at_bubble[1] + m.at_bubble[2] + m.at_bubble[3],
@@ -674,6 +734,71 @@ fn silt_bubble_breaks_bonds_above_it_and_opens_its_path() {
         "passing {} before {}",
         m.phi[1],
         m.phi[0]
+    );
+}
+
+/// `silt-bed` on the same 0.8 × 0.8 mm box (80 × 80 cells; 263 grains in a bed 0.57 mm deep at
+/// the preset's area fraction, 0.78), the bubble from (0.4, 0.2) mm driven up at 5 mm/s for
+/// 0.08 s (480 000 steps of its stiff fluid): it rises 0.4 mm, through the path band and a bubble
+/// radius past it.
+fn coarse_silt_bed() -> Scene {
+    shrunk("silt-bed", 80.0, 80.0, |_, t| 0.25 * t, 0.08)
+}
+
+#[test]
+fn silt_bed_cracks_up_left_and_up_right_and_leaves_its_path_open() {
+    let scene = coarse_silt_bed();
+    let m = measure_silt(&scene, fluid_steps(&scene, scene.run.end_time)).expect("builds");
+    print_silt("silt-bed, 80 × 80", &m);
+    assert!(m.stopped.is_none(), "{:?}", m.stopped);
+    assert!(
+        m.overlap <= 0.02,
+        "contact overlap {} R (bond compression {} R)",
+        m.overlap,
+        m.bond_compression
+    );
+    // The bed is not lifted as a piston: the bubble rises through it, breaking its bonds.
+    assert!(m.y_end > m.y_start + 0.35e-3, "the bubble rises 0.4 mm");
+    assert!(
+        m.broken > m.bonds / 10,
+        "{} of {} bonds broken",
+        m.broken,
+        m.bonds
+    );
+    // 1. Most break above the bubble's centre.
+    assert!(
+        m.above > 2 * m.at_bubble[0],
+        "above {}, below {}",
+        m.above,
+        m.at_bubble[0]
+    );
+    // 2. Two bands, up-left and up-right: on each side more broken bonds lie 30–60° from the
+    // vertical than within 30° of it, about the bubble's centre when they broke and about its
+    // start (a channel cut straight up the path, as in silt-fast, puts them within 30°).
+    for (about, bins) in [("bubble", m.at_bubble), ("start", m.at_start)] {
+        let (up_left, near_left) = (bins[2], bins[3]);
+        let (near_right, up_right) = (bins[4], bins[5]);
+        assert!(
+            up_left > near_left && up_right > near_right,
+            "about the {about}: left {up_left} at 30–60° against {near_left} within 30°, \
+             right {up_right} against {near_right}"
+        );
+    }
+    // 3. The path stays open: the band the bubble passed regains less than half of what its
+    // passage took (sand's criterion for a refilled path is more than half) and ends below the
+    // bed beside it, where sand's paths end at 1.00–1.03 of theirs (docs/scenarios.md).
+    assert!(
+        m.phi[1] < 0.85 * m.phi[0],
+        "passing {} before {}",
+        m.phi[1],
+        m.phi[0]
+    );
+    let regained = (m.phi[2] - m.phi[1]) / (m.phi[0] - m.phi[1]);
+    assert!(
+        regained < 0.5 && m.phi[2] < 0.9 * m.control[2],
+        "after {} (regained {regained:.2} of the passage) beside {}",
+        m.phi[2],
+        m.control[2]
     );
 }
 

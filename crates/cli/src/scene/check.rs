@@ -92,8 +92,12 @@ pub const DERIVED_KEYS: &[&str] = &[
 ];
 
 /// The largest bond stress over the lattice fluid's pressure scale that `check` accepts without
-/// `fluid-softer-than-bonds`: a 10 % density change where water would change by nothing.
-pub const BOND_STRESS_LIMIT: f64 = 0.1;
+/// `fluid-softer-than-bonds`. The fluid carries only part of what the bonds carry: over the
+/// silt runs of docs/scenarios.md its density swung ±0.9 % at a ratio of 0.14 (`silt-bed`'s
+/// bed with 5 N bonds), ±7 % at 0.56 (silt-fast's packing, 0.05 N, τ = 0.6), ±25 % at 2.8
+/// (`silt-fast`) and ±40 % at 14 (0.05 N, τ = 1), the last three with their paths refilled or
+/// the packing lifted.
+pub const BOND_STRESS_LIMIT: f64 = 0.25;
 
 /// Bytes of lattice state per cell: two population buffers (2 × 9 f64), ρ and u (3 f64), the
 /// force field (2 f64) and the solid mask (1 byte).
@@ -586,14 +590,15 @@ mod tests {
     fn bonds_stronger_than_the_lattice_fluid_are_found() {
         // silt-fast: 0.01 N over 2 R_min = 30 µm is 333 Pa, against ρ c_s² = 1000 (h/Δt)²/3 =
         // 120 Pa (docs/scenarios.md: its bonded packing lifts as a piston at 5 N, 0.05 N and
-        // 0.1 N); sand's 5 N over 3 mm against the fluid's 7.5e8 Pa (sand-fast: 0.09 of it).
+        // 0.1 N); sand's 5 N over 3 mm against the fluid's 7.5e8 Pa (sand-fast: 0.09 of it);
+        // silt-bed's 1 N, 33 kPa, against 1.2 MPa.
         let fast = report("silt-fast");
         assert!(fast.has("fluid-softer-than-bonds"), "{:#?}", fast.findings);
         let ratio = fast.derived["bond_stress_over_fluid_pressure"]
             .as_f64()
             .unwrap();
         assert!((ratio / (1000.0 / 360.0) - 1.0).abs() < 1e-3, "{ratio}");
-        for name in ["sand", "sand-fast"] {
+        for name in ["silt-bed", "sand", "sand-fast"] {
             let r = report(name);
             assert!(
                 !r.has("fluid-softer-than-bonds"),

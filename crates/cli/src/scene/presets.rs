@@ -1,5 +1,7 @@
 //! The built-in scenes: the paper's three scenarios as printed (`tube`, `sand`, `silt`) and a
-//! fast variant of each with consistent parameters (`tube-fast`, `sand-fast`, `silt-fast`).
+//! fast variant of each with consistent parameters (`tube-fast`, `sand-fast`, `silt-fast`), and
+//! `silt-bed`, silt's grains as a dense bonded bed under a stiff lattice fluid, the form in
+//! which its cracks appear (docs/scenarios.md).
 //!
 //! Each preset is a commented TOML file (`crates/cli/presets/*.toml`) compiled into the binary;
 //! the comments say which values are the paper's and which we chose (PHYSICS.md §5).
@@ -38,6 +40,10 @@ pub const PRESETS: &[Preset] = &[
     Preset {
         name: "silt-fast",
         toml: include_str!("../../presets/silt-fast.toml"),
+    },
+    Preset {
+        name: "silt-bed",
+        toml: include_str!("../../presets/silt-bed.toml"),
     },
 ];
 
