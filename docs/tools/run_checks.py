@@ -12,6 +12,8 @@ wrote: the grains at each snapshot (`grains_*.vtp`), the bubble every output int
   integrating each disk's chord over x, to 1e-9 relative);
 - the deepest grain-grain overlap over the smaller radius (here: at the snapshots only);
 - the grains that start in the path band: their mean distance from the path's vertical;
+- for a packing confined to a bed (`packing.region`): the column along the whole path, the path
+  band's width from its bottom to the bed's top, and the control column beside it;
 - where bonds broke (`bonds_broken.csv`, silt): the angle of each broken bond's position from
   the vertical through the bubble's centre when it broke (here interpolated in time between the
   rows of bubbles.csv) and through its start, + to the right, in 30° bins above the centre.
@@ -137,6 +139,8 @@ def main():
     xc = xb + side * 0.25 * width
     control = (xc - half, xc + half, y_lo, y_hi)
 
+    region = re.search(r"^region\s*=\s*\[([^\]]*)\]", scene, re.M)
+    bed_top = float(region.group(1).split(",")[3]) if region else None
     snaps = sorted(read_vtp(p) for p in glob.glob(os.path.join(out, "grains_*.vtp")))
     tracked = [i for i, (x, y, _) in enumerate(snaps[0][1]) if abs(x - xb) < half and y_lo < y < y_hi]
     print(f"path band x {band[0]*1e3:.2f}..{band[1]*1e3:.2f} mm, y {y_lo*1e3:.2f}..{y_hi*1e3:.2f} mm;"
@@ -147,6 +151,12 @@ def main():
         bubble = read_vtp(os.path.join(out, f"bubbles_{step:08}.vtp"))[1][0]
         print(f"{step:<10} {step * dt:8.4f}  {bubble[1]*1e3:13.2f}  {solid_fraction(grains, band):8.3f}  "
               f"{solid_fraction(grains, control):11.3f}  {aside*1e3:10.2f}  {deepest_overlap(grains):11.2e}")
+    if bed_top is not None and bed_top > y_lo:
+        print(f"column along the path, y {y_lo*1e3:.2f}..{bed_top*1e3:.2f} mm (the bed's top): path / control")
+        for step, grains in snaps:
+            column = (band[0], band[1], y_lo, bed_top)
+            beside = (control[0], control[1], y_lo, bed_top)
+            print(f"  {step:<10} {step * dt:8.4f}  {solid_fraction(grains, column):.3f} / {solid_fraction(grains, beside):.3f}")
 
     fy = [float(r["fy_hydro"]) for r in rows[1:]]
     if fy:
