@@ -695,6 +695,21 @@ fn full_silt_bed() {
     full_silt("silt-bed");
 }
 
+/// A coarse silt scene measured to its end and printed, checked to have run every step with its
+/// contacts less than 2 % of a radius deep.
+fn coarse_silt_run(label: &str, scene: &Scene) -> SiltMeasures {
+    let m = measure_silt(scene, fluid_steps(scene, scene.run.end_time)).expect("builds");
+    print_silt(label, &m);
+    assert!(m.stopped.is_none(), "{:?}", m.stopped);
+    assert!(
+        m.overlap <= 0.02,
+        "contact overlap {} R (bond compression {} R)",
+        m.overlap,
+        m.bond_compression
+    );
+    m
+}
+
 /// `silt-fast` on a 0.8 × 0.8 mm box (80 × 80 cells) with the preset's packing density (263
 /// grains for 823 on 1 × 2 mm), the bubble at (0.4, 0.2) mm driven up at 5 mm/s for 0.045 s:
 /// it rises 0.225 mm, its centre through the path band above its start (the band's "after"
@@ -705,17 +720,8 @@ fn coarse_silt() -> Scene {
 
 #[test]
 fn silt_bubble_breaks_bonds_above_it_and_opens_its_path() {
-    let scene = coarse_silt();
-    let m = measure_silt(&scene, fluid_steps(&scene, scene.run.end_time)).expect("builds");
-    print_silt("silt, 80 × 80", &m);
-    assert!(m.stopped.is_none(), "{:?}", m.stopped);
+    let m = coarse_silt_run("silt, 80 × 80", &coarse_silt());
     assert!(m.y_end > m.y_start, "the bubble rises");
-    assert!(
-        m.overlap <= 0.02,
-        "contact overlap {} R (bond compression {} R)",
-        m.overlap,
-        m.bond_compression
-    );
     // Bonds break, most of them above the bubble, on both sides of its path.
     let (left, right) = (
         m.at_bubble[1] + m.at_bubble[2] + m.at_bubble[3],
@@ -747,16 +753,7 @@ fn coarse_silt_bed() -> Scene {
 
 #[test]
 fn silt_bed_cracks_up_left_and_up_right_and_leaves_its_path_open() {
-    let scene = coarse_silt_bed();
-    let m = measure_silt(&scene, fluid_steps(&scene, scene.run.end_time)).expect("builds");
-    print_silt("silt-bed, 80 × 80", &m);
-    assert!(m.stopped.is_none(), "{:?}", m.stopped);
-    assert!(
-        m.overlap <= 0.02,
-        "contact overlap {} R (bond compression {} R)",
-        m.overlap,
-        m.bond_compression
-    );
+    let m = coarse_silt_run("silt-bed, 80 × 80", &coarse_silt_bed());
     // The bed is not lifted as a piston: the bubble rises through it, breaking its bonds.
     assert!(m.y_end > m.y_start + 0.35e-3, "the bubble rises 0.4 mm");
     assert!(
