@@ -316,9 +316,9 @@ impl Checker<'_> {
         }
     }
 
-    /// The stress a bond carries before it fails against the lattice fluid's pressure scale
-    /// ρ c_s² = ρ (h/Δt)²/3. The lattice fluid is weakly compressible: a pressure difference Δp
-    /// changes its density by Δp/(ρ c_s²). Water holds a pushed, pore-sealed packing in place
+    /// Compares the stress a bond carries before it fails with the lattice fluid's pressure
+    /// scale ρ c_s² = ρ (h/Δt)²/3. The lattice fluid is weakly compressible: a pressure
+    /// difference Δp changes its density by Δp/(ρ c_s²). Water holds a pushed, pore-sealed packing in place
     /// (lifting it would need a vacuum under it), so its bonds fail first; a lattice fluid whose
     /// pressure scale is below the bonds' stress thins instead, and a driven bubble lifts the
     /// whole bonded packing as a piston (docs/scenarios.md, Silt).
