@@ -666,20 +666,12 @@ fn print_silt(label: &str, m: &SiltMeasures) {
 /// and where they lie relative to the bubble (the paper's cracks run up-left and up-right), and
 /// the path band's solid fraction.
 fn full_silt(name: &str) {
-    let scene = preset(name);
     let t0 = std::time::Instant::now();
-    let m = measure_silt(&scene, fluid_steps(&scene, scene.run.end_time)).expect("builds");
-    print_silt(name, &m);
+    let m = silt_run(name, &preset(name));
     println!("wall {:.1} s", t0.elapsed().as_secs_f64());
     assert!(
         m.steps > 0 && m.y_end > m.y_start,
         "the bubble moves up while it runs"
-    );
-    assert!(
-        m.overlap <= 0.02,
-        "contact overlap {} R (bond compression {} R)",
-        m.overlap,
-        m.bond_compression
     );
 }
 
@@ -695,18 +687,24 @@ fn full_silt_bed() {
     full_silt("silt-bed");
 }
 
-/// A coarse silt scene measured to its end and printed, checked to have run every step with its
+/// A silt scene measured to its end (or its stop) and printed, checked to have kept its
 /// contacts less than 2 % of a radius deep.
-fn coarse_silt_run(label: &str, scene: &Scene) -> SiltMeasures {
+fn silt_run(label: &str, scene: &Scene) -> SiltMeasures {
     let m = measure_silt(scene, fluid_steps(scene, scene.run.end_time)).expect("builds");
     print_silt(label, &m);
-    assert!(m.stopped.is_none(), "{:?}", m.stopped);
     assert!(
         m.overlap <= 0.02,
         "contact overlap {} R (bond compression {} R)",
         m.overlap,
         m.bond_compression
     );
+    m
+}
+
+/// [`silt_run`] on a coarse scene, which must run every step.
+fn coarse_silt_run(label: &str, scene: &Scene) -> SiltMeasures {
+    let m = silt_run(label, scene);
+    assert!(m.stopped.is_none(), "{:?}", m.stopped);
     m
 }
 

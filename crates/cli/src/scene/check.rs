@@ -318,10 +318,10 @@ impl Checker<'_> {
 
     /// Compares the stress a bond carries before it fails with the lattice fluid's pressure
     /// scale ρ c_s² = ρ (h/Δt)²/3. The lattice fluid is weakly compressible: a pressure
-    /// difference Δp changes its density by Δp/(ρ c_s²). Water holds a pushed, pore-sealed packing in place
-    /// (lifting it would need a vacuum under it), so its bonds fail first; a lattice fluid whose
-    /// pressure scale is below the bonds' stress thins instead, and a driven bubble lifts the
-    /// whole bonded packing as a piston (docs/scenarios.md, Silt).
+    /// difference Δp changes its density by Δp/(ρ c_s²). Water holds a pushed, pore-sealed
+    /// packing in place (lifting it would need a vacuum under it), so its bonds fail first; a
+    /// lattice fluid whose pressure scale is below the bonds' stress thins instead, and a driven
+    /// bubble lifts the whole bonded packing as a piston (docs/scenarios.md, Silt).
     fn check_bond_stress(&mut self, h: f64, dt: f64) {
         let s = self.scene;
         let (r_min, r_max) = grain_radius_range(s);
