@@ -101,11 +101,12 @@ pub fn equilibrium_d2q9(rho: f64, ux: f64, uy: f64) -> [f64; 9] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn weights_sum_to_one_and_opposites_reverse() {
         let s: f64 = D2Q9::W.iter().sum();
-        assert!((s - 1.0).abs() < 1e-15);
+        assert_abs_diff_eq!(s, 1.0, epsilon = 1e-15);
         for q in 0..9 {
             let o = D2Q9::OPPOSITE[q];
             assert_eq!(D2Q9::C[o][0], -D2Q9::C[q][0]);
@@ -120,8 +121,6 @@ mod tests {
         let mut g = [0.0; 9];
         equilibrium::<D2Q9>(1.1, [0.03, -0.02, 0.0], &mut g);
         let f = equilibrium_d2q9(1.1, 0.03, -0.02);
-        for q in 0..9 {
-            assert!((g[q] - f[q]).abs() < 1e-15);
-        }
+        assert_abs_diff_eq!(g[..], f[..], epsilon = 1e-15);
     }
 }

@@ -188,18 +188,23 @@ impl Units {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn round_trips_and_paper_numbers() {
         // Sand scene: h = 0.2 mm, Δt = 0.1333 µs, τ = 0.50001 gives ν = 1e-6 (PHYSICS.md §5).
         let u = Units::from_tau(2e-4, 1e-6, 0.50001, 1000.0).unwrap();
-        assert!((u.dt_si() - 1.3333e-7).abs() < 1e-10);
-        assert!((u.nu_si_from_tau(0.50001) - 1e-6).abs() < 1e-18);
-        assert!((u.tau_for(1e-6) - 0.50001).abs() < 1e-14);
+        assert_abs_diff_eq!(u.dt_si(), 1.3333e-7, epsilon = 1e-10);
+        assert_abs_diff_eq!(u.nu_si_from_tau(0.50001), 1e-6, epsilon = 1e-18);
+        assert_abs_diff_eq!(u.tau_for(1e-6), 0.50001, epsilon = 1e-14);
         let v = 0.123;
-        assert!((u.velocity_si(u.velocity_lattice(v)) - v).abs() < 1e-15);
-        assert!((u.force_density_si(u.force_density_lattice(9810.0)) - 9810.0).abs() < 1e-9);
-        assert!((u.grid_reynolds(0.2, 1e-6) - 40.0).abs() < 1e-12);
+        assert_abs_diff_eq!(u.velocity_si(u.velocity_lattice(v)), v, epsilon = 1e-15);
+        assert_abs_diff_eq!(
+            u.force_density_si(u.force_density_lattice(9810.0)),
+            9810.0,
+            epsilon = 1e-9
+        );
+        assert_abs_diff_eq!(u.grid_reynolds(0.2, 1e-6), 40.0, epsilon = 1e-12);
         assert!(u.check(1e-6, 0.2, 0.1).is_ok());
         assert!(matches!(
             u.check(1e-6, 1e3, 0.1),

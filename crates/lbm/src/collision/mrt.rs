@@ -127,6 +127,7 @@ impl CollisionOperator for Mrt {
 mod tests {
     use super::super::{Bgk, Trt};
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn rows_are_orthogonal_with_the_stated_norms() {
@@ -168,9 +169,7 @@ mod tests {
         let mut b = f0;
         op.collide::<true>(&mut a, 2e-3, -1e-3);
         by_matrices(op.rates, &mut b, 2e-3, -1e-3);
-        for q in 0..9 {
-            assert!((a[q] - b[q]).abs() < 1e-15, "q {q}: {} vs {}", a[q], b[q]);
-        }
+        assert_abs_diff_eq!(a[..], b[..], epsilon = 1e-15);
     }
 
     #[test]
@@ -181,16 +180,12 @@ mod tests {
         let mut b = f0;
         Mrt::new(tp, tm, 1.0 / tp, 1.0 / tp).collide::<true>(&mut a, 1e-3, -2e-3);
         Trt::new(tp, tm).collide::<true>(&mut b, 1e-3, -2e-3);
-        for q in 0..9 {
-            assert!((a[q] - b[q]).abs() < 1e-15, "q {q}: {} vs {}", a[q], b[q]);
-        }
+        assert_abs_diff_eq!(a[..], b[..], epsilon = 1e-15);
         let mut c = f0;
         Mrt::new(tp, tp, 1.0 / tp, 1.0 / tp).collide::<true>(&mut a.clone(), 0.0, 0.0);
         let mut a2 = f0;
         Mrt::new(tp, tp, 1.0 / tp, 1.0 / tp).collide::<true>(&mut a2, 1e-3, 0.0);
         Bgk::new(tp).collide::<true>(&mut c, 1e-3, 0.0);
-        for q in 0..9 {
-            assert!((a2[q] - c[q]).abs() < 1e-15);
-        }
+        assert_abs_diff_eq!(a2[..], c[..], epsilon = 1e-15);
     }
 }

@@ -50,6 +50,7 @@ pub fn source_d2q9(
 mod tests {
     use super::*;
     use crate::stencil::{CX, CY};
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn moments_of_the_source() {
@@ -59,8 +60,8 @@ mod tests {
         let m0: f64 = s.iter().sum();
         let mx: f64 = (0..9).map(|q| s[q] * f64::from(CX[q])).sum();
         let my: f64 = (0..9).map(|q| s[q] * f64::from(CY[q])).sum();
-        assert!(m0.abs() < 1e-18);
-        assert!((mx - (1.0 - 0.5 * om_m) * 1e-3).abs() < 1e-17);
-        assert!((my - (1.0 - 0.5 * om_m) * 2e-3).abs() < 1e-17);
+        assert_abs_diff_eq!(m0, 0.0, epsilon = 1e-18);
+        assert_abs_diff_eq!(mx, (1.0 - 0.5 * om_m) * 1e-3, epsilon = 1e-17);
+        assert_abs_diff_eq!(my, (1.0 - 0.5 * om_m) * 2e-3, epsilon = 1e-17);
     }
 }
