@@ -5,7 +5,7 @@
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use ebullition_ibm::scenarios::{SyntheticFluid, sand_like_bodies};
+use ebullition_ibm::setup::{SyntheticFluid, sand_like_bodies};
 use ebullition_ibm::{
     BodyKinematics, DeltaKernel, Forcing, Grid, IbmConfig, ImmersedBoundary, MarkerSpacing,
 };

@@ -11,7 +11,7 @@
 #![allow(missing_docs)]
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use ebullition_lbm::scenarios::benchmark_lattice;
+use ebullition_lbm::setup::benchmark_lattice;
 use ebullition_lbm::{Collision, Edges, Lattice, LatticeConfig};
 use std::time::Duration;
 

@@ -1,8 +1,8 @@
 //! `ebullition run` end to end on a short form of a preset: the files exist and parse, the
 //! headers are the documented ones, and the CSVs do not depend on the thread count.
 
-use ebullition::output::csv::{BUBBLES_HEADER, BubbleRow, read_rows};
 use ebullition::run::{RunOptions, command};
+use ebullition_io::output::csv::{BUBBLES_HEADER, BubbleRow, read_rows};
 use std::path::{Path, PathBuf};
 
 fn temp_dir(name: &str) -> PathBuf {
@@ -76,7 +76,7 @@ fn tube_fast_writes_its_outputs_and_they_do_not_depend_on_threads() {
         assert_eq!(values.len(), points * components, "bubble array {name}");
     }
     // The scene written beside the outputs reads back as the preset.
-    let again = ebullition::scene::read(&one.join("scene.toml")).unwrap();
+    let again = ebullition_io::scene::read(&one.join("scene.toml")).unwrap();
     assert_eq!(again.name, "tube-fast");
     let _ = std::fs::remove_dir_all(&one);
     let _ = std::fs::remove_dir_all(&two);

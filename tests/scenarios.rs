@@ -17,7 +17,7 @@ use ebullition_coupling::scene::Scene;
 use ebullition_coupling::{BubbleRecord, GrainRecord, Simulation, SimulationError};
 
 fn preset(name: &str) -> Scene {
-    ebullition::scene::load(name).expect("a built-in preset")
+    ebullition_io::scene::load(name).expect("a built-in preset")
 }
 
 fn fluid_steps(scene: &Scene, seconds: f64) -> u64 {
@@ -926,7 +926,7 @@ fn docs_scene_files_are_silt_fast_at_a_quarter_of_its_spacing() {
         if path.extension().is_none_or(|e| e != "toml") {
             continue;
         }
-        let scene = ebullition::scene::read(&path).unwrap_or_else(|e| panic!("{e}"));
+        let scene = ebullition_io::scene::read(&path).unwrap_or_else(|e| panic!("{e}"));
         let l = scene.lattice.as_ref().expect("a lattice");
         let name = path.display();
         assert!(

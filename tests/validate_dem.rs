@@ -1,8 +1,8 @@
 //! The `dem/*` validation cases at `Mode::Quick`, through the same code path as
 //! `ebullition validate`.
 
-use ebullition::Mode;
-use ebullition::validate::assert_passes;
+use ebullition_validation::Mode;
+use ebullition_validation::validate::assert_passes;
 
 #[test]
 fn restitution() {

@@ -1,7 +1,7 @@
 //! The `lbm/*` validation cases at `Mode::Quick`: the same code path as `ebullition validate`.
 
-use ebullition::Mode;
-use ebullition::validate::assert_passes;
+use ebullition_validation::Mode;
+use ebullition_validation::validate::assert_passes;
 
 #[test]
 fn couette() {

@@ -32,7 +32,6 @@
 //! | [`detachment`] | eqs. 24–25 (inner-pressure detachment force) |
 //! | [`contact`] | bubble–grain interaction (eq. 26 + capillary), bubble–wall and bubble–bubble contact |
 //! | [`integrator`] | Newton's law with added mass, extra force and drives |
-//! | [`scenarios`] | the set-ups of the validation cases, as library functions |
 //! | [`error`] | [`BubbleError`], [`BubbleWarning`] |
 //!
 //! A bubble rising freely (no fluid coupling) while it grows:
@@ -73,7 +72,6 @@ pub mod detachment;
 pub mod error;
 pub mod growth;
 pub mod integrator;
-pub mod scenarios;
 
 pub use bubble::{BubbleSpec, BubbleState, Bubbles, Drive};
 pub use capillary::{Capillary, CapillaryConfig};

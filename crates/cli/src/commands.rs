@@ -3,8 +3,8 @@
 //! Exit codes: 0 success; 1 a scene with error findings; 2 a scene that cannot be read (missing
 //! file, bad TOML, unknown or missing key, a value outside its domain).
 
-use crate::scene::check::{self, BUILT_IN_THROUGHPUT, Severity, Throughput};
-use crate::scene::{self, presets};
+use ebullition_io::scene::check::{self, BUILT_IN_THROUGHPUT, Severity, Throughput};
+use ebullition_io::scene::{self, presets};
 
 /// `ebullition scenes`: one line per preset.
 pub fn scenes_list() -> i32 {
@@ -72,7 +72,7 @@ pub fn check(scene: &str, json: bool) -> i32 {
 /// This machine's throughput from the last `bench` run (cached under the user's cache
 /// directory), or the built-in figure; with a description of which.
 pub fn throughput() -> (Throughput, String) {
-    let Some(path) = crate::bench::cache_path() else {
+    let Some(path) = ebullition_validation::bench::cache_path() else {
         return (
             BUILT_IN_THROUGHPUT,
             "the built-in figure (no cache directory)".into(),

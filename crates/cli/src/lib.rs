@@ -1,36 +1,27 @@
 //! The `ebullition` command line, as a library: every command is a function here, so that tests
-//! and scripts can call what the binary calls.
+//! and scripts can call what the binary calls. Each command calls into the libraries and
+//! prints; nothing else lives here:
 //!
-//! - [`validate`]: the validation suite (`ebullition validate [--json] [--quick]`): each case, its
-//!   error, its tolerance, pass or fail.
-//! - [`bench`](mod@bench): the benchmarks (`ebullition bench [--json] [--quick]`): cell updates per second,
-//!   particle steps per second.
-//! - [`scene`]: scene files (TOML, SI units), the built-in presets, and `check`'s verdicts
-//!   (`ebullition scenes`, `ebullition scenes show NAME`, `ebullition check SCENE [--json]`).
-//! - [`run`](mod@run): `ebullition run SCENE` (or `--resume DIR/checkpoint.bin`): steps a scene with
-//!   progress, writes its outputs and checkpoints, and continues from a checkpoint.
-//! - [`study`]: `ebullition study SCENE [--quick]`: runs a scene over a set of settings and
-//!   measures error against wall time (table, plot, Pareto front).
-//! - [`output`]: the files `ebullition run` writes (CSV series, PNG snapshots and plots, VTK),
-//!   as pure writers over plain data.
+//! - scenes, presets, `check` and every writer: `ebullition_io`;
+//! - the stepper: `ebullition_coupling::Simulation`;
+//! - the validation suite, the benchmarks and the studies: `ebullition_validation`.
 //!
-//! `validate` and `bench` collect their cases from one registry each ([`validate::registry`],
-//! [`bench::registry`]); a new case is one entry in the module of the crate it measures.
+//! [`run`](mod@run) steps a scene with progress and signal handling, writes its outputs and
+//! checkpoints, and continues from a checkpoint; [`commands`] holds `scenes` and `check`.
 //!
 //! ```
-//! use ebullition::validate::{registry, Mode};
-//! let ids: Vec<&str> = registry().iter().map(|c| c.id).collect();
-//! assert!(ids.iter().all(|id| id.contains('/')));
-//! # let _ = Mode::Quick;
+//! use clap::Parser;
+//! let cli = ebullition::Cli::parse_from(["ebullition", "check", "tube-fast"]);
+//! assert!(matches!(cli.command, ebullition::Command::Check { .. }));
 //! ```
 
-pub mod bench;
 pub mod commands;
-pub mod output;
+pub mod progress;
 pub mod run;
-pub mod scene;
 pub mod study;
-pub mod validate;
+
+pub use ebullition_validation::Mode;
+use ebullition_validation::{bench, validate};
 
 use clap::{Parser, Subcommand};
 
@@ -195,33 +186,4 @@ pub fn run(cli: Cli) -> i32 {
             force,
         }),
     }
-}
-
-/// How thorough a validation or benchmark run is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Mode {
-    /// Coarse settings, the same ids: the test suite and `--quick`.
-    Quick,
-    /// The settings the tolerances were written for.
-    Full,
-}
-
-impl Mode {
-    /// `Quick` when `quick` is set, else `Full`.
-    pub fn from_quick(quick: bool) -> Self {
-        if quick { Mode::Quick } else { Mode::Full }
-    }
-
-    /// Picks `quick` or `full` by mode.
-    pub fn pick<T>(self, quick: T, full: T) -> T {
-        match self {
-            Mode::Quick => quick,
-            Mode::Full => full,
-        }
-    }
-}
-
-/// True when `id` is selected by the prefix filter (an empty filter selects everything).
-pub(crate) fn selected(id: &str, prefixes: &[String]) -> bool {
-    prefixes.is_empty() || prefixes.iter().any(|p| id.starts_with(p.as_str()))
 }

@@ -21,18 +21,19 @@
 //! and the outputs up to it are kept).
 
 use crate::commands;
-use crate::output::csv::{self as csv_out, BondMode, BrokenBondRow, BubbleRow, CsvWriter};
-use crate::output::vtk::{self, FluidFrame, PvdSeries};
-use crate::output::{self, frame_file_name, snapshot};
-use crate::scene::{self, Scene, check};
+use crate::progress::Progress;
+use ebullition_coupling::BreakMode;
 use ebullition_coupling::checkpoint::Checkpoint;
 use ebullition_coupling::{Simulation, SimulationError};
-use ebullition_dem::BreakMode;
-use std::io::IsTerminal;
+use ebullition_io::output::csv::{self as csv_out, BondMode, BrokenBondRow, BubbleRow, CsvWriter};
+use ebullition_io::output::vtk::{self, FluidFrame, PvdSeries};
+use ebullition_io::output::{self, frame_file_name, snapshot};
+use ebullition_io::scene::{self, Scene, check};
+use ebullition_validation::thread_pool;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// What `run` was asked to do.
 #[derive(Clone, Debug, Default)]
@@ -139,17 +140,6 @@ pub fn command(opts: &RunOptions) -> i32 {
 }
 
 /// Reads a checkpoint and the scene inside it.
-/// A pool of `threads` threads (`None`: all cores) and its size; the error says what failed.
-pub(crate) fn thread_pool(threads: Option<usize>) -> Result<(rayon::ThreadPool, usize), String> {
-    let threads =
-        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map(|pool| (pool, threads))
-        .map_err(|e| format!("cannot start {threads} threads: {e}"))
-}
-
 fn read_checkpoint(path: &Path) -> Result<(Scene, Checkpoint), String> {
     let ck = Checkpoint::read(path).map_err(|e| e.to_string())?;
     let scene = scene::parse(&ck.scene, &format!("{} (its scene)", path.display()))
@@ -279,7 +269,10 @@ fn run_scene(
             // checkpoint was taken.
             out.record(&sim, snapshot_steps.contains(&start), true)?;
         }
-        let progress = Progress::new(start, end);
+        let progress = Progress::new(
+            end.saturating_sub(start) as f64,
+            "{bar:40} {pos}/{len} steps  {msg}  elapsed {elapsed}  ETA {eta}",
+        );
         let t0 = Instant::now();
         while sim.step_count() < end {
             if interrupted.load(Ordering::SeqCst) {
@@ -296,7 +289,14 @@ fn run_scene(
             {
                 checkpoint(&sim)?;
             }
-            progress.update(step, sim.time_s());
+            let t = sim.time_s();
+            let message = step.is_multiple_of(64).then(|| format!("t = {t:.4} s"));
+            progress.update((step - start) as f64, message, step == end, |done, el, eta| {
+                format!(
+                    "step {step}/{end} ({:.1} %), t = {t:.4} s, elapsed {el:.0} s, ETA {eta:.0} s",
+                    100.0 * done
+                )
+            });
         }
         checkpoint(&sim)?;
         progress.finish();
@@ -594,64 +594,4 @@ fn domain_raster((w, h): (f64, f64)) -> (usize, usize, f64) {
         (h / cell).round() as usize,
         cell,
     )
-}
-
-/// Progress on stderr: a bar with ETA on a terminal, plain lines every 10 s otherwise.
-struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-    start: u64,
-    end: u64,
-    t0: Instant,
-    last_line: std::cell::Cell<Instant>,
-}
-
-impl Progress {
-    fn new(start: u64, end: u64) -> Self {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let bar = indicatif::ProgressBar::new(end.saturating_sub(start));
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{bar:40} {pos}/{len} steps  {msg}  elapsed {elapsed}  ETA {eta}",
-                )
-                .expect("a valid template"),
-            );
-            bar
-        });
-        Progress {
-            bar,
-            start,
-            end,
-            t0: Instant::now(),
-            last_line: std::cell::Cell::new(Instant::now()),
-        }
-    }
-
-    fn update(&self, step: u64, t: f64) {
-        if let Some(bar) = &self.bar {
-            bar.set_position(step - self.start);
-            if step.is_multiple_of(64) {
-                bar.set_message(format!("t = {t:.4} s"));
-            }
-        } else if self.last_line.get().elapsed() >= Duration::from_secs(10) || step == self.end {
-            self.last_line.set(Instant::now());
-            let done = (step - self.start) as f64 / (self.end - self.start).max(1) as f64;
-            let elapsed = self.t0.elapsed().as_secs_f64();
-            let eta = if done > 0.0 {
-                elapsed * (1.0 - done) / done
-            } else {
-                f64::NAN
-            };
-            eprintln!(
-                "step {step}/{} ({:.1} %), t = {t:.4} s, elapsed {elapsed:.0} s, ETA {eta:.0} s",
-                self.end,
-                100.0 * done
-            );
-        }
-    }
-
-    fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish();
-        }
-    }
 }

@@ -3,7 +3,7 @@
 //! `error X.X %` and `N× cheaper` (issue 9; the figures come from `ebullition study`,
 //! docs/accuracy.md).
 
-use ebullition::scene::{self, presets};
+use ebullition_io::scene::{self, presets};
 use std::process::Command;
 
 /// The number between `error ` and ` %` (`error 18.4 %` → 18.4), if the text has one with

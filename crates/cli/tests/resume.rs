@@ -4,9 +4,9 @@
 //! cleanly, Ctrl-C leaves a checkpoint and exit code 130, and damaged or foreign checkpoints and
 //! bad argument combinations exit with 2.
 
-use ebullition::output::csv::{BrokenBondRow, BubbleRow, read_rows};
 use ebullition::run::{CHECKPOINT_FILE, RunOptions, command};
 use ebullition_coupling::checkpoint::{Checkpoint, FORMAT_VERSION};
+use ebullition_io::output::csv::{BrokenBondRow, BubbleRow, read_rows};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -25,7 +25,7 @@ fn temp_dir(name: &str) -> PathBuf {
 /// this size (docs/coupling.md, "Known limits"), and the killed runs below must outlive
 /// their polling. Written to `dir`.
 fn small_sand(dir: &Path) -> PathBuf {
-    let mut s = ebullition::scene::load("sand-fast").unwrap();
+    let mut s = ebullition_io::scene::load("sand-fast").unwrap();
     s.name = "sand-small".into();
     s.domain.width = 0.016;
     s.domain.height = 0.016;
@@ -37,7 +37,7 @@ fn small_sand(dir: &Path) -> PathBuf {
     let dt = s.dt();
     s.run.snapshot_times = vec![0.0, 40.0 * dt, 80.0 * dt];
     let path = dir.join("small.toml");
-    std::fs::write(&path, ebullition::scene::to_toml(&s)).unwrap();
+    std::fs::write(&path, ebullition_io::scene::to_toml(&s)).unwrap();
     path
 }
 

@@ -35,8 +35,6 @@
 //! - [`stepper`]: [`ImmersedStep`], the fluid–rigid-disk step.
 //! - [`bodies`]: the [`BodySet`] seam, [`RigidDisks`] with the virtual mass.
 //! - [`scene`]: the scene description (SI units, serde), as read by the CLI from TOML.
-//! - [`scenarios`]: the fluid-coupled validation set-ups (moving cylinder, Schäfer–Turek 2D-1,
-//!   settling disk, light bodies).
 //!
 //! # Three phases
 //!
@@ -121,7 +119,6 @@ mod error;
 pub mod measure;
 pub mod phases;
 pub mod readout;
-pub mod scenarios;
 pub mod scene;
 pub mod simulation;
 pub mod stepper;
@@ -129,6 +126,7 @@ pub mod units;
 
 pub use bodies::{BodySet, FluidLoad, LoadFilter, Motion, RigidDisk, RigidDisks};
 pub use divergence::{Place, SimulationError};
+pub use ebullition_dem::BreakMode;
 pub use error::CouplingError;
 pub use readout::{BreakageRecord, BubbleRecord, FluidFields, GrainRecord, Half};
 pub use simulation::Simulation;

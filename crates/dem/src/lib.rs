@@ -22,8 +22,6 @@
 //!   sub-cycling ([`Dem`]).
 //! - [`packing`]: seeded packing generation, deposition under gravity, the paper's sand and
 //!   silt skeletons and the benchmark bed.
-//! - [`scenarios`]: the validation set-ups (restitution, incline, bonds, cantilever, …) as
-//!   library functions shared by tests, benches and the CLI.
 //!
 //! # Choices made here (where the paper is silent)
 //!
@@ -83,7 +81,6 @@ pub mod force;
 pub mod neighbour;
 pub mod packing;
 pub mod particles;
-pub mod scenarios;
 pub mod system;
 pub mod wall;
 

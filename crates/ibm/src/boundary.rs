@@ -479,7 +479,7 @@ fn check_radius(body: usize, radius: f64) -> Result<(), IbmError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenarios::{SyntheticFluid, sand_like_bodies};
+    use crate::setup::{SyntheticFluid, sand_like_bodies};
     use glam::DVec2;
 
     /// u_x, u_y, f_x, f_y, the loads and the report.

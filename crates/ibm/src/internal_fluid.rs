@@ -193,7 +193,7 @@ mod tests {
     #[test]
     fn all_bodies_at_once_equal_one_at_a_time() {
         let grid = Grid::new(64, 48, [true, false]);
-        let fluid = crate::scenarios::SyntheticFluid::new(grid, 0.02, true);
+        let fluid = crate::setup::SyntheticFluid::new(grid, 0.02, true);
         let view = FluidView {
             grid,
             density: &fluid.density,

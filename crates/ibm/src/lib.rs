@@ -25,9 +25,10 @@
 //! - [`boundary`]: [`ImmersedBoundary`], the bodies' markers and one forcing step.
 //! - [`body`]: [`BoundaryBody`], [`RigidCircle`], [`BodyKinematics`], [`HydroLoad`].
 //! - [`internal_fluid`]: the internal-fluid term (cell fractions α_c inside a body).
+//! - [`setup`]: a synthetic fluid state on a hand-made grid and a sand-like set of bodies, to run
+//!   the forcing on without a fluid solver.
 //! - [`virtual_mass`]: the virtual-mass scheme of Schwarz, Kempe & Fröhlich (2015) for light
 //!   bodies.
-//! - [`scenarios`]: set-ups on synthetic fields shared by tests, benchmarks and validation.
 //!
 //! # Example
 //!
@@ -74,7 +75,7 @@ pub mod internal_fluid;
 pub mod kernel;
 pub mod markers;
 pub mod response;
-pub mod scenarios;
+pub mod setup;
 pub mod stencil;
 pub mod virtual_mass;
 

@@ -292,7 +292,7 @@ mod tests {
     use crate::internal_fluid::internal_moments;
     use crate::kernel::DeltaKernel;
     use crate::markers::MarkerSpacing;
-    use crate::scenarios::SyntheticFluid;
+    use crate::setup::SyntheticFluid;
 
     fn view_of(f: &SyntheticFluid) -> FluidView<'_> {
         FluidView {

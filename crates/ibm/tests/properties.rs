@@ -1,6 +1,6 @@
 //! Invariant and property tests of the immersed boundary on synthetic fields.
 
-use ebullition_ibm::scenarios::{SyntheticFluid, momentum_balance};
+use ebullition_ibm::setup::SyntheticFluid;
 use ebullition_ibm::*;
 use glam::DVec2;
 use proptest::prelude::*;
@@ -108,24 +108,6 @@ proptest! {
 }
 
 #[test]
-fn momentum_balance_to_round_off_for_every_kernel_and_scheme() {
-    for k in DeltaKernel::ALL {
-        for forcing in [
-            Forcing::Passes { passes: 3 },
-            Forcing::Implicit {
-                tolerance: 1e-8,
-                reference_speed: 0.02,
-                max_iterations: 300,
-            },
-        ] {
-            let mb = momentum_balance(k, forcing).unwrap();
-            // Both sums are the same products Σ_k 2 ρ_k g_k in different orders.
-            assert!(mb.relative_error < 1e-12, "{k:?} {forcing:?}: {mb:?}");
-        }
-    }
-}
-
-#[test]
 fn implicit_correction_reaches_its_tolerance_and_passes_contract() {
     let grid = Grid::new(64, 64, [true, true]);
     let body = BodyKinematics {
@@ -224,7 +206,7 @@ fn sand_scene_does_not_depend_on_the_thread_count() {
                 thickness_lattice: 1.0,
             };
             let mut ibm = ImmersedBoundary::new(config, grid).unwrap();
-            let bodies = ebullition_ibm::scenarios::sand_like_bodies(200, 90, 0.65);
+            let bodies = ebullition_ibm::setup::sand_like_bodies(200, 90, 0.65);
             for b in &bodies {
                 ibm.add_body(b, MarkerSpacing::Target { spacing: 0.7 })
                     .unwrap();

@@ -736,16 +736,6 @@ impl Lattice {
         }
         Ok(())
     }
-
-    /// The stored post-collision buffer (crate-internal: steady-state solvers work on it).
-    pub(crate) fn state(&self) -> &[f64] {
-        &self.f
-    }
-
-    /// Replaces the stored post-collision buffer (crate-internal).
-    pub(crate) fn set_state(&mut self, f: &[f64]) {
-        self.f.copy_from_slice(f);
-    }
 }
 
 /// How often and how strictly [`Lattice::advance`] checks for divergence.

@@ -49,8 +49,7 @@
 //!   [`collision::Trt`], [`collision::Mrt`];
 //! - [`forcing`]: Guo forcing, split by parity;
 //! - [`boundary`]: edge kinds and link rules (bounce-back, moving wall, velocity, pressure);
-//! - [`scenarios`]: reusable set-ups (Couette, Poiseuille, Taylor–Green, shear layer,
-//!   hydrostatic box) that the validation suite, tests and benchmarks share;
+//! - [`setup`]: set-ups that return a lattice to run (the benchmark problem);
 //! - [`units`]: SI ↔ lattice conversion with derived checks;
 //! - [`error`]: the error type, [`LbmError`].
 
@@ -60,7 +59,7 @@ pub mod error;
 pub mod forcing;
 mod kernel;
 pub mod lattice;
-pub mod scenarios;
+pub mod setup;
 pub mod stencil;
 pub mod units;
 

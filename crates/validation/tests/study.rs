@@ -2,8 +2,8 @@
 //! steps in all) writes a CSV, a Markdown table, JSON and a PNG that parse; its Pareto front is
 //! non-dominated and complete; a setting that diverges is reported as diverged, with its step.
 
-use ebullition::scene::{self, Scene};
-use ebullition::study::{self, Axis, Plan, Samples, Setting, report};
+use ebullition_io::scene::{self, Scene};
+use ebullition_validation::study::{self, Axis, Plan, Samples, Setting, report};
 use std::path::Path;
 
 /// A shrunk tube: 8 × 16 mm of water, h = 0.4 mm, one light bubble of R = 1 mm.
@@ -122,7 +122,7 @@ fn read_csv(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
 #[test]
 fn a_tiny_study_writes_its_table_and_plot() {
     let plan = small_plan();
-    let result = study::run_plan(&plan, false);
+    let result = study::run_plan(&plan, &());
     let dir = std::env::temp_dir().join(format!("ebullition-study-test-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -426,7 +426,7 @@ fn a_sand_box_has_the_same_grains_at_every_spacing_and_measures_them() {
         ["h=0.5mm", "h=0.125mm"],
         vec![],
     );
-    let result = study::run_plan(&plan, false);
+    let result = study::run_plan(&plan, &());
     let samples: Vec<&Samples> = result
         .rows
         .iter()

@@ -22,7 +22,7 @@
 //! Coordinates are metres from the domain's lower-left corner, y up, as in the scene file.
 //!
 //! ```
-//! use ebullition::output::raster::{Canvas, WHITE};
+//! use ebullition_io::output::raster::{Canvas, WHITE};
 //! let canvas = Canvas::new(4, 3, WHITE);
 //! let png = canvas.encode_png().unwrap();
 //! assert_eq!(&png[1..4], b"PNG");

@@ -13,7 +13,7 @@
 //! and writes them as TOML and locates errors in the file.
 //!
 //! ```
-//! use ebullition::scene::{self, presets};
+//! use ebullition_io::scene::{self, presets};
 //! let text = presets::find("tube").unwrap().toml;
 //! let scene = scene::parse(text, "tube").unwrap();
 //! assert_eq!(scene.lattice.as_ref().unwrap().tau, 0.5001);

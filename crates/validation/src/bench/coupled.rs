@@ -32,11 +32,11 @@
 //!   least.
 
 use super::{Bench, Mode, median_seconds, with_threads};
-use crate::output::vtk::{self, FluidFrame};
-use crate::output::{self, snapshot};
 use ebullition_coupling::Simulation;
 use ebullition_coupling::scene::Scene;
 use ebullition_ibm::RigidResponse;
+use ebullition_io::output::vtk::{self, FluidFrame};
+use ebullition_io::output::{self, snapshot};
 use glam::DVec2;
 use rayon::prelude::*;
 use serde_json::{Value, json};
@@ -237,7 +237,7 @@ fn fluid_only(scene: &Scene) -> Scene {
 }
 
 fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
-    let scene = crate::scene::load("sand-fast").map_err(|e| anyhow::anyhow!("{e}"))?;
+    let scene = ebullition_io::scene::load("sand-fast").map_err(|e| anyhow::anyhow!("{e}"))?;
     let (nx, ny) = scene
         .lattice_size()
         .ok_or_else(|| anyhow::anyhow!("sand-fast has no lattice"))?;

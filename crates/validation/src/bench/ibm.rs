@@ -18,7 +18,7 @@
 
 use super::{Bench, median_seconds, with_threads};
 use ebullition_coupling::adapter::rows_near_bodies;
-use ebullition_ibm::scenarios::{SyntheticFluid, sand_like_bodies};
+use ebullition_ibm::setup::{SyntheticFluid, sand_like_bodies};
 use ebullition_ibm::{
     DeltaKernel, Forcing, Grid, IbmConfig, ImmersedBoundary, InternalMoments, MarkerSpacing,
     internal_moments, internal_moments_all,

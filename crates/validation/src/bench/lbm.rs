@@ -3,7 +3,7 @@
 //! problem as the plain C yardstick kernel.
 
 use super::{Bench, Mode, median_seconds, with_threads};
-use ebullition_lbm::scenarios::benchmark_lattice;
+use ebullition_lbm::setup::benchmark_lattice;
 use serde_json::{Value, json};
 
 /// The `lbm/*` benchmarks.

@@ -114,7 +114,7 @@ pub fn command(json_out: bool, mode: Mode, prefixes: &[String]) -> i32 {
     if prefixes.is_empty() && mode == Mode::Full {
         // The whole bench: keep it for `check`'s wall-time estimate.
         if let Some(path) = cache_path() {
-            match crate::output::write_atomically(&path, text.as_bytes()) {
+            match ebullition_io::output::write_atomically(&path, text.as_bytes()) {
                 Ok(()) => eprintln!("bench results saved to {}", path.display()),
                 Err(e) => eprintln!("could not save bench results to {}: {e}", path.display()),
             }

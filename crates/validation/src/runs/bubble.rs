@@ -10,12 +10,16 @@
 //! | [`contact_momentum`] | `bubble/contact-momentum` | bubble–grain contact conserves momentum |
 //! | [`free_rise`] | `bubble/free-rise` | without fluid, a = g (ρ_f/ρ_b − 1) |
 
-use crate::bubble::{BubbleSpec, Bubbles};
-use crate::capillary::{Capillary, CapillaryConfig, contact_line_angle, distance_at_angle};
-use crate::contact::{GrainContact, GrainInteraction, GrainInteractionConfig, LinearContact};
-use crate::error::BubbleError;
-use crate::growth::{Hydrostatic, HydrostaticConfig, dimension};
-use crate::integrator::Integrator;
+use ebullition_bubble::bubble::{BubbleSpec, Bubbles};
+use ebullition_bubble::capillary::{
+    Capillary, CapillaryConfig, contact_line_angle, distance_at_angle,
+};
+use ebullition_bubble::contact::{
+    GrainContact, GrainInteraction, GrainInteractionConfig, LinearContact,
+};
+use ebullition_bubble::error::BubbleError;
+use ebullition_bubble::growth::{Hydrostatic, HydrostaticConfig, dimension};
+use ebullition_bubble::integrator::Integrator;
 use ebullition_dem::force::{BodyView, ConstantForce, ForceSource, Loads, Volume};
 use glam::DVec2;
 
@@ -491,7 +495,7 @@ pub fn contact_momentum(steps: usize) -> Result<MomentumOutcome, BubbleError> {
     })?;
     let (rb, rg) = (1.0e-3, 1.5e-3);
     let spec = BubbleSpec {
-        drive: crate::Drive::InitialVelocity {
+        drive: ebullition_bubble::Drive::InitialVelocity {
             velocity: DVec2::new(0.1, 0.03),
         },
         ..BubbleSpec::new(DVec2::new(0.5 - rb - rg - 2e-5, 0.5 - 0.6e-3), rb)

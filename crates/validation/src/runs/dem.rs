@@ -3,15 +3,15 @@
 //! Each function builds a small system, runs it and returns what was measured next to the
 //! closed form it is compared with; tolerances are the caller's.
 
-use crate::bond::{BondLaw, BreakMode, Softening};
-use crate::contact::ContactLaw;
-use crate::contact::linear_spring_dashpot::restitution_from_damping_ratio;
-use crate::error::DemError;
-use crate::force::{GravityBuoyancy, Loads};
-use crate::packing::{PackingSpec, PackingTarget, deposit, generate};
-use crate::particles::Particles;
-use crate::system::{BondCreation, Dem, DemConfig, Domain, TimeStep};
-use crate::wall::Wall;
+use ebullition_dem::bond::{BondLaw, BreakMode, Softening};
+use ebullition_dem::contact::ContactLaw;
+use ebullition_dem::contact::linear_spring_dashpot::restitution_from_damping_ratio;
+use ebullition_dem::error::DemError;
+use ebullition_dem::force::{GravityBuoyancy, Loads};
+use ebullition_dem::packing::{PackingSpec, PackingTarget, deposit, generate};
+use ebullition_dem::particles::Particles;
+use ebullition_dem::system::{BondCreation, Dem, DemConfig, Domain, TimeStep};
+use ebullition_dem::wall::Wall;
 use glam::DVec2;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
@@ -425,7 +425,7 @@ pub fn random_cluster(seed: u64, n: usize) -> Result<Dem, DemError> {
         tangential_stiffness_n_per_m: 3e5,
         restitution: rng.random_range(0.3..1.0),
         friction: rng.random_range(0.0..0.8),
-        rolling: crate::contact::RollingResistance::ElasticPlastic {
+        rolling: ebullition_dem::contact::RollingResistance::ElasticPlastic {
             coefficient: rng.random_range(0.0..0.2),
         },
     };

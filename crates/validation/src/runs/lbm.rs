@@ -1,12 +1,10 @@
-//! Reusable set-ups (lbmpy's `scenarios`): the validation suite, the tests and the benchmarks
-//! build their lattices and measure their results here, so that all three share one code path.
-//! Each function returns the measured figures together with the reference they are compared
-//! with; tolerances are the caller's.
+//! The lattice Boltzmann validation runs: each builds a lattice, runs it and returns the measured
+//! figures together with the reference they are compared with; tolerances are the caller's.
 
-use crate::boundary::{EdgeKind, Edges, InflowProfile};
-use crate::collision::Collision;
-use crate::error::LbmError;
-use crate::lattice::{Guard, Lattice, LatticeConfig, NonEquilibrium};
+use ebullition_lbm::boundary::{EdgeKind, Edges, InflowProfile};
+use ebullition_lbm::collision::Collision;
+use ebullition_lbm::error::LbmError;
+use ebullition_lbm::lattice::{Guard, Lattice, LatticeConfig, NonEquilibrium};
 use std::f64::consts::PI;
 
 /// Steps for the slowest diffusive mode of a channel of `n` cells across to decay by e^{−40}
@@ -153,16 +151,19 @@ pub fn poiseuille(
 ///
 /// Meant for lattices of at most a few hundred cells (the system is dense, 9n unknowns).
 pub fn solve_stationary(lattice: &mut Lattice) -> Result<f64, LbmError> {
-    let m = lattice.state().len();
-    let phi = |lat: &mut Lattice, x: &[f64]| -> Vec<f64> {
-        lat.set_state(x);
+    let m = lattice.stored_populations().len();
+    let step = lattice.step_count();
+    // One fused step from the stored populations `x`, the step counter held (a non-finite
+    // iterate is refused: the solve diverged).
+    let phi = |lat: &mut Lattice, x: &[f64]| -> Result<Vec<f64>, LbmError> {
+        lat.restore_populations(x, step)?;
         lat.step();
-        lat.state().to_vec()
+        Ok(lat.stored_populations().to_vec())
     };
-    let mut x = lattice.state().to_vec();
+    let mut x = lattice.stored_populations().to_vec();
     let mut residual = f64::INFINITY;
     for _ in 0..12 {
-        let fx = phi(lattice, &x);
+        let fx = phi(lattice, &x)?;
         let r: Vec<f64> = fx.iter().zip(&x).map(|(a, b)| a - b).collect();
         residual = r.iter().fold(0.0, |a, v| a.max(v.abs()));
         if residual < 1e-17 {
@@ -175,9 +176,9 @@ pub fn solve_stationary(lattice: &mut Lattice) -> Result<f64, LbmError> {
         let mut xp = x.clone();
         for c in 0..m {
             xp[c] = x[c] + eps;
-            let plus = phi(lattice, &xp);
+            let plus = phi(lattice, &xp)?;
             xp[c] = x[c] - eps;
-            let minus = phi(lattice, &xp);
+            let minus = phi(lattice, &xp)?;
             xp[c] = x[c];
             for row in 0..m {
                 let jac = (plus[row] - minus[row]) / (2.0 * eps);
@@ -195,15 +196,15 @@ pub fn solve_stationary(lattice: &mut Lattice) -> Result<f64, LbmError> {
             x[k] += b[k];
         }
     }
-    lattice.set_state(&x);
     if !residual.is_finite() {
         return Err(LbmError::Unstable {
             step: lattice.step_count(),
             i: 0,
             j: 0,
-            quantity: crate::error::Quantity::NotFinite,
+            quantity: ebullition_lbm::error::Quantity::NotFinite,
         });
     }
+    lattice.restore_populations(&x, step)?;
     Ok(residual)
 }
 
@@ -355,7 +356,7 @@ pub fn taylor_green(s: TaylorGreen) -> Result<DecayResult, LbmError> {
                 step: lattice.step_count(),
                 i: 0,
                 j: 0,
-                quantity: crate::error::Quantity::NotFinite,
+                quantity: ebullition_lbm::error::Quantity::NotFinite,
             });
             break;
         }
@@ -607,7 +608,11 @@ pub fn inflow_outflow_channel(
     let i = nx / 2;
     let measured: Vec<f64> = (0..ny).map(|j| ux[i + nx * j]).collect();
     let reference: Vec<f64> = (0..ny)
-        .map(|j| lattice.edges().velocity_at(crate::Edge::Left, j, ny)[0])
+        .map(|j| {
+            lattice
+                .edges()
+                .velocity_at(ebullition_lbm::Edge::Left, j, ny)[0]
+        })
         .collect();
     let flux: f64 = (0..ny).map(|j| rho[i + nx * j] * ux[i + nx * j]).sum();
     let flux_in: f64 = reference.iter().sum();
@@ -617,18 +622,4 @@ pub fn inflow_outflow_channel(
         u_max,
         flux_ratio: flux / flux_in,
     })
-}
-
-/// The benchmark problem of `lbm/trt-f64` (the same as the plain C yardstick kernel): TRT
-/// (Λ = 3/16, τ = 0.6), f64, fully periodic, no force field, no solid cells, started from a
-/// density perturbation 1 + 0.01 sin(0.1 x + 0.2 y) at rest.
-pub fn benchmark_lattice(nx: usize, ny: usize) -> Result<Lattice, LbmError> {
-    let mut lattice = Lattice::new(LatticeConfig::new(nx, ny, 0.6))?;
-    let n = nx * ny;
-    let rho: Vec<f64> = (0..n)
-        .map(|c| 1.0 + 0.01 * (0.1 * (c % nx) as f64 + 0.2 * (c / nx) as f64).sin())
-        .collect();
-    let zero = vec![0.0; n];
-    lattice.initialise(&rho, &zero, &zero, NonEquilibrium::None)?;
-    Ok(lattice)
 }

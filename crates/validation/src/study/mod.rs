@@ -72,27 +72,10 @@
 pub mod plot;
 pub mod report;
 
-use crate::scene::{self, IbmMethod, KernelChoice, Operator, Scene, presets};
 use ebullition_coupling::{BubbleRecord, GrainRecord, Simulation, SimulationError, measure};
+use ebullition_io::scene::{self, IbmMethod, KernelChoice, Operator, Scene, presets};
 use std::f64::consts::PI;
-use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
-
-/// What `study` was asked to do.
-#[derive(Clone, Debug, Default)]
-pub struct StudyOptions {
-    /// A preset name or a scene file.
-    pub scene: String,
-    /// The small set and the short window (a few minutes).
-    pub quick: bool,
-    /// Output folder; `None`: `study-NAME` (or `study-NAME-2`, …) in the working directory.
-    pub out: Option<PathBuf>,
-    /// Print the result as JSON on stdout.
-    pub json: bool,
-    /// Worker threads; `None`: all cores.
-    pub threads: Option<usize>,
-}
+use std::time::Instant;
 
 /// Which setting of the base point a study setting changes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -372,105 +355,6 @@ pub struct StudyResult {
     pub rows: Vec<Row>,
 }
 
-/// The `study` command; returns the exit code.
-pub fn command(opts: &StudyOptions) -> i32 {
-    let plan = match plan_for(&opts.scene, opts.quick) {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return 2;
-        }
-    };
-    let dir = match prepare_folder(opts.out.as_deref(), &plan.scene_name) {
-        Ok(d) => d,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return 2;
-        }
-    };
-    let (pool, threads) = match crate::run::thread_pool(opts.threads) {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return 2;
-        }
-    };
-    eprintln!(
-        "study of {}: {} settings to t = {} s on {threads} thread(s); writing to {}",
-        plan.scene_name,
-        plan.settings.len(),
-        plan.window,
-        dir.display()
-    );
-    eprintln!("{}", plan.description);
-    // Each finished setting is appended to `runs.jsonl` at once, so a study cut short keeps
-    // what it measured.
-    let log_path = dir.join("runs.jsonl");
-    let _ = std::fs::remove_file(&log_path);
-    let result = pool.install(|| {
-        run_plan_with(&plan, true, |_, row| {
-            use std::io::Write as _;
-            let line = serde_json::to_string(row).expect("a row serialises");
-            let written = std::fs::OpenOptions::new()
-                .create(true)
-                .append(true)
-                .open(&log_path)
-                .and_then(|mut f| writeln!(f, "{line}"));
-            if let Err(e) = written {
-                eprintln!("warning: cannot append to {}: {e}", log_path.display());
-            }
-        })
-    });
-    if let Err(e) = report::write_all(&dir, &result) {
-        eprintln!("error: {e}");
-        return 2;
-    }
-    if opts.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&result).expect("a study result serialises")
-        );
-    } else {
-        print!("{}", report::markdown(&result));
-    }
-    eprintln!(
-        "wrote study.csv, study.md, study.json and study.png to {}",
-        dir.display()
-    );
-    match &result.rows[plan.reference].outcome {
-        Outcome::Ok { .. } => 0,
-        _ => {
-            eprintln!("error: the reference did not finish: no errors could be measured");
-            1
-        }
-    }
-}
-
-/// Creates the output folder (the given one, or `study-NAME`, `study-NAME-2`, …).
-fn prepare_folder(out: Option<&Path>, name: &str) -> Result<PathBuf, String> {
-    let stem = Path::new(name)
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("scene")
-        .to_string();
-    let dir = match out {
-        Some(d) => d.to_path_buf(),
-        None => (1..)
-            .map(|k| {
-                if k == 1 {
-                    PathBuf::from(format!("study-{stem}"))
-                } else {
-                    PathBuf::from(format!("study-{stem}-{k}"))
-                }
-            })
-            .find(|p| !p.exists())
-            .expect("an unused folder name exists"),
-    };
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| format!("cannot create the output folder {}: {e}", dir.display()))?;
-    Ok(dir)
-}
-
 /// The τ of the tube study's base point (tube-fast's before the study chose 0.502 for it).
 pub const TUBE_BASE_TAU: f64 = 0.505;
 
@@ -584,7 +468,7 @@ pub fn standard_plan(
     }
 
     // h: 2h, (h = base), h/2 = the reference.
-    let mm = |h: f64| crate::output::plot::format_sig(h * 1e3, 3);
+    let mm = |h: f64| ebullition_io::output::plot::format_sig(h * 1e3, 3);
     let coarse = push(
         format!("h={}mm", mm(2.0 * h)),
         Axis::Spacing,
@@ -613,7 +497,7 @@ pub fn standard_plan(
             s.ibm.marker_spacing = spacing;
             format!(
                 "markers={count:.0}(spacing {}h)",
-                crate::output::plot::format_sig(spacing, 3)
+                ebullition_io::output::plot::format_sig(spacing, 3)
             )
         } else {
             s.ibm.markers = Some(count as u32);
@@ -714,7 +598,7 @@ pub fn standard_plan(
         window,
         times
             .iter()
-            .map(|t| crate::output::plot::format_sig(*t, 3))
+            .map(|t| ebullition_io::output::plot::format_sig(*t, 3))
             .collect::<Vec<_>>()
             .join(", ")
     );
@@ -784,7 +668,7 @@ fn markers_text(s: &Scene) -> String {
         Some(n) => format!("{n} markers"),
         None => format!(
             "markers {}h apart",
-            crate::output::plot::format_sig(s.ibm.marker_spacing, 3)
+            ebullition_io::output::plot::format_sig(s.ibm.marker_spacing, 3)
         ),
     }
 }
@@ -797,10 +681,10 @@ fn ibm_text(s: &Scene) -> String {
     }
 }
 
-/// Runs every setting of `plan` (on the current rayon pool) and measures them; `progress`
-/// shows a bar (or plain lines) on stderr. The settings run cheapest first (by cell updates
+/// Runs every setting of `plan` (on the current rayon pool) and measures them, telling
+/// `progress` how far it is. The settings run cheapest first (by cell updates
 /// to the window's end), so a study cut short has its cheap settings; the rows keep plan order.
-pub fn run_plan(plan: &Plan, progress: bool) -> StudyResult {
+pub fn run_plan(plan: &Plan, progress: &dyn StudyObserver) -> StudyResult {
     run_plan_with(plan, progress, |_, _| {})
 }
 
@@ -808,7 +692,7 @@ pub fn run_plan(plan: &Plan, progress: bool) -> StudyResult {
 /// and front, which need the other runs) of each setting as soon as it has run.
 pub fn run_plan_with(
     plan: &Plan,
-    progress: bool,
+    bar: &dyn StudyObserver,
     mut done_one: impl FnMut(usize, &Row),
 ) -> StudyResult {
     let work: Vec<f64> = plan
@@ -819,32 +703,22 @@ pub fn run_plan_with(
     let total: f64 = work.iter().sum();
     let mut order: Vec<usize> = (0..plan.settings.len()).collect();
     order.sort_by(|&a, &b| work[a].total_cmp(&work[b]));
-    let bar = progress.then(|| StudyProgress::new(total));
     let mut done = 0.0;
     let mut runs: Vec<Option<Run>> = vec![None; plan.settings.len()];
     for (n, &k) in order.iter().enumerate() {
         let s = &plan.settings[k];
-        if let Some(b) = &bar {
-            b.start(n, plan.settings.len(), &s.label);
-        }
+        bar.start(n, plan.settings.len(), &s.label);
         let cpu0 = process_cpu_s();
         let (outcome, wall) = run_setting(s, plan, |fraction| {
-            if let Some(b) = &bar {
-                b.update(done + fraction * work[k]);
-            }
+            bar.update(done + fraction * work[k], total);
         });
         let cpu = process_cpu_s().zip(cpu0).map(|(b, a)| b - a);
         done += work[k];
-        if let Some(b) = &bar {
-            b.update(done);
-            b.finished(n, plan.settings.len(), &s.label, &outcome, wall);
-        }
+        bar.update(done, total);
+        bar.finished(n, plan.settings.len(), &s.label, &outcome, wall);
         let run = (outcome, wall, cpu);
         done_one(k, &row(plan, k, &run, None, None));
         runs[k] = Some(run);
-    }
-    if let Some(b) = &bar {
-        b.finish();
     }
     assemble(
         plan,
@@ -1381,7 +1255,7 @@ fn row(
             Some(n) => n.to_string(),
             None => format!(
                 "{}h",
-                crate::output::plot::format_sig(s.scene.ibm.marker_spacing, 3)
+                ebullition_io::output::plot::format_sig(s.scene.ibm.marker_spacing, 3)
             ),
         },
         ibm: ibm_text(&s.scene),
@@ -1461,78 +1335,14 @@ fn assemble(plan: &Plan, runs: Vec<Run>) -> StudyResult {
     }
 }
 
-/// Progress over the whole study: a bar in cell updates with ETA on a terminal, plain lines
-/// (every 10 s and at each setting's end) otherwise.
-struct StudyProgress {
-    bar: Option<indicatif::ProgressBar>,
-    total: f64,
-    t0: Instant,
-    last_line: std::cell::Cell<Instant>,
+/// What a study reports while it runs: a front end's progress display (`()` shows nothing).
+pub trait StudyObserver {
+    /// Setting `k` of `n` (counted in run order) starts.
+    fn start(&self, _k: usize, _n: usize, _label: &str) {}
+    /// `done` of `total` work units (cell updates to the window's end) are done.
+    fn update(&self, _done: f64, _total: f64) {}
+    /// Setting `k` of `n` finished with `outcome` after `wall_s` seconds.
+    fn finished(&self, _k: usize, _n: usize, _label: &str, _outcome: &Outcome, _wall_s: f64) {}
 }
 
-impl StudyProgress {
-    fn new(total: f64) -> Self {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let bar = indicatif::ProgressBar::new(total.max(1.0) as u64);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{bar:40} {percent:>3}%  {msg}  elapsed {elapsed}  ETA {eta}",
-                )
-                .expect("a valid template"),
-            );
-            bar
-        });
-        StudyProgress {
-            bar,
-            total: total.max(1.0),
-            t0: Instant::now(),
-            last_line: std::cell::Cell::new(Instant::now()),
-        }
-    }
-
-    fn start(&self, k: usize, n: usize, label: &str) {
-        if let Some(bar) = &self.bar {
-            bar.set_message(format!("[{}/{n}] {label}", k + 1));
-        }
-    }
-
-    fn update(&self, done: f64) {
-        if let Some(bar) = &self.bar {
-            bar.set_position(done as u64);
-        } else if self.last_line.get().elapsed() >= Duration::from_secs(10) {
-            self.last_line.set(Instant::now());
-            let fraction = done / self.total;
-            let elapsed = self.t0.elapsed().as_secs_f64();
-            let eta = if fraction > 0.0 {
-                elapsed * (1.0 - fraction) / fraction
-            } else {
-                f64::NAN
-            };
-            eprintln!(
-                "study {:.1} % of the cell updates, elapsed {elapsed:.0} s, ETA {eta:.0} s",
-                100.0 * fraction
-            );
-        }
-    }
-
-    fn finished(&self, k: usize, n: usize, label: &str, outcome: &Outcome, wall: f64) {
-        let what = match outcome {
-            Outcome::Ok { .. } => "done".to_string(),
-            Outcome::Diverged { step, time_s, .. } => {
-                format!("diverged at step {step} (t = {time_s:.4} s)")
-            }
-            Outcome::Failed { message } => format!("failed: {message}"),
-        };
-        let line = format!("[{}/{n}] {label}: {what} in {wall:.1} s", k + 1);
-        match &self.bar {
-            Some(bar) => bar.println(line),
-            None => eprintln!("{line}"),
-        }
-    }
-
-    fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
-    }
-}
+impl StudyObserver for () {}

@@ -5,10 +5,10 @@
 //! itself has no error to plot and is left out.
 
 use super::{Axis, Outcome, StudyResult};
-use crate::output::OutputError;
-use crate::output::font;
-use crate::output::plot::{PALETTE, format_sig};
-use crate::output::raster::{BLACK, Canvas, Edge, Rgb, WHITE};
+use ebullition_io::output::OutputError;
+use ebullition_io::output::font;
+use ebullition_io::output::plot::{PALETTE, format_sig};
+use ebullition_io::output::raster::{BLACK, Canvas, Edge, Rgb, WHITE};
 use std::path::Path;
 
 /// Width of the plot (px).

@@ -21,7 +21,7 @@
 //! time), and `cost_vs_paper_cpu` (as `cost_vs_paper`, from CPU times).
 
 use super::{Outcome, Row, StudyResult};
-use crate::output::plot::format_sig;
+use ebullition_io::output::plot::format_sig;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -327,7 +327,7 @@ fn body_table(out: &mut String, result: &StudyResult) {
 /// Writes `study.csv`, `study.md`, `study.json` and `study.png` into `dir`.
 pub fn write_all(dir: &Path, result: &StudyResult) -> Result<(), String> {
     let write = |name: &str, bytes: &[u8]| {
-        crate::output::write_atomically(&dir.join(name), bytes)
+        ebullition_io::output::write_atomically(&dir.join(name), bytes)
             .map_err(|e| format!("cannot write {}: {e}", dir.join(name).display()))
     };
     write("study.csv", csv(result).as_bytes())?;

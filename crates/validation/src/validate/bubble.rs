@@ -1,8 +1,8 @@
 //! Validation cases of the `ebullition-bubble` crate. The set-ups live in
-//! `ebullition_bubble::scenarios`; this module only compares their results with the references.
+//! `crate::runs::bubble`; this module only compares their results with the references.
 
 use super::{Case, Check, ErrorKind, Mode};
-use ebullition_bubble::scenarios::{
+use crate::runs::bubble::{
     DetachmentSetup, capillary_curve, contact_momentum, free_rise, growth_along_path,
 };
 use ebullition_bubble::{CapillaryConfig, HydrostaticConfig, LinearContact, Volume};

@@ -2,8 +2,8 @@
 //! `ebullition_dem::scenarios`; this file only turns their results into checks.
 
 use super::{Case, Check, ErrorKind, Mode};
+use crate::runs::dem as scenarios;
 use ebullition_dem::DemError;
-use ebullition_dem::scenarios;
 
 /// The `dem/*` cases.
 pub(crate) fn cases() -> Vec<Case> {

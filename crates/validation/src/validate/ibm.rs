@@ -1,22 +1,22 @@
 //! Validation cases of the `ebullition-ibm` crate, and the fluid-coupled ones that live in the
 //! first slice of `ebullition-coupling`. The physics is in the library set-ups
-//! (`ebullition_ibm::scenarios`, `ebullition_coupling::scenarios`); this file turns their
+//! (`ebullition_ibm::scenarios`, `crate::runs::coupled`); this file turns their
 //! results into checks.
 
 use super::{Case, Check, ErrorKind, Mode};
-use ebullition_coupling::InternalFluidTerm;
-use ebullition_coupling::scenarios::light_body::{
+use crate::runs::coupled::light_body::{
     AcceleratedCylinder, AcceleratedCylinderResult, AddedMass, LightBody, LightBodyResult,
     SteadyStop, accelerated_cylinder, light_body,
 };
-use ebullition_coupling::scenarios::moving_cylinder::{MovingCylinder, moving_cylinder};
-use ebullition_coupling::scenarios::schafer_turek::{
+use crate::runs::coupled::moving_cylinder::{MovingCylinder, moving_cylinder};
+use crate::runs::coupled::schafer_turek::{
     DRAG_REFERENCE, SchaferTurek, effective_diameter_offset, schafer_turek_2d1,
 };
-use ebullition_coupling::scenarios::settling_disk::{
+use crate::runs::coupled::settling_disk::{
     SettlingDisk, TERMINAL_REYNOLDS_FLUID_REFERENCE, TERMINAL_REYNOLDS_REFERENCE, settling_disk,
 };
-use ebullition_ibm::scenarios::momentum_balance;
+use crate::runs::ibm::momentum_balance;
+use ebullition_coupling::InternalFluidTerm;
 use ebullition_ibm::{DeltaKernel, Forcing, VirtualMass};
 use ebullition_lbm::Collision;
 

@@ -2,7 +2,7 @@
 //! `ebullition_lbm::scenarios`; this module turns its results into checks.
 
 use super::{Case, Check, ErrorKind, Mode};
-use ebullition_lbm::scenarios::{self, SteadyMethod, TaylorGreen};
+use crate::runs::lbm::{self as scenarios, SteadyMethod, TaylorGreen};
 use ebullition_lbm::{Collision, NonEquilibrium};
 
 /// The `lbm/*` cases.

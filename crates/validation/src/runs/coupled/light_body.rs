@@ -16,7 +16,7 @@
 //!
 //! Two couplings of the body ([`AddedMass`]): the explicit virtual mass with the rigid-disk
 //! update of [`RigidDisks`] through [`ImmersedStep`], or the implicit added mass of the coupled
-//! simulator ([`crate::Simulation`]'s bubbles): the body integrates with K = −J Δt from
+//! simulator ([`ebullition_coupling::Simulation`]'s bubbles): the body integrates with K = −J Δt from
 //! [`RigidResponse`] as added mass, and the correction [`FluidPhase::correct`] moves the fluid
 //! at the markers to the new velocity before collide-and-stream.
 //!
@@ -35,10 +35,10 @@
 //! the speed is steady ([`SteadyStop`]), so that a time defined by the terminal velocity U_T
 //! (3 D/U_T for `ibm/light-body-convergence`) is read from the history after the run.
 
-use crate::adapter::FluidBuffers;
-use crate::phases::fluid::{FluidPhase, Immersed, LatticeLoad};
-use crate::phases::sub_cycle_added_mass;
-use crate::{CouplingError, ImmersedStep, InternalFluidTerm, RigidDisk, RigidDisks};
+use ebullition_coupling::adapter::FluidBuffers;
+use ebullition_coupling::phases::fluid::{FluidPhase, Immersed, LatticeLoad};
+use ebullition_coupling::phases::sub_cycle_added_mass;
+use ebullition_coupling::{CouplingError, ImmersedStep, InternalFluidTerm, RigidDisk, RigidDisks};
 use ebullition_ibm::{
     BodyKinematics, DeltaKernel, Forcing, IbmConfig, MarkerSpacing, RigidResponse, VirtualMass,
 };
@@ -636,10 +636,11 @@ pub fn accelerated_cylinder(
     )?;
     let marker_radius = retracted(r, s.marker_retraction)?;
     let centre = DVec2::new(0.5 * nx as f64, 0.5 * ny as f64);
-    let mut disk = RigidDisk::new(centre, r, 1.0).with_motion(crate::Motion::Prescribed {
-        velocity: DVec2::ZERO,
-        angular_velocity: 0.0,
-    });
+    let mut disk =
+        RigidDisk::new(centre, r, 1.0).with_motion(ebullition_coupling::Motion::Prescribed {
+            velocity: DVec2::ZERO,
+            angular_velocity: 0.0,
+        });
     disk.kappa = marker_radius / r;
     let mut bodies = RigidDisks::new(vec![disk]);
     let config = IbmConfig {
@@ -656,7 +657,7 @@ pub fn accelerated_cylinder(
     let mut reaction = 0.0;
     for n in 1..=t1 {
         // The markers move at a (n − 1) during step n; the body update sets a n.
-        bodies.disks[0].motion = crate::Motion::Prescribed {
+        bodies.disks[0].motion = ebullition_coupling::Motion::Prescribed {
             velocity: DVec2::new(0.0, a * n as f64),
             angular_velocity: 0.0,
         };

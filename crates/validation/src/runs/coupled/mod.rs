@@ -1,6 +1,5 @@
-//! The fluid-coupled validation set-ups, as library functions that the tests, benchmarks and
-//! `ebullition validate` share. Each states its physical set-up and converts it to lattice
-//! units once.
+//! The fluid-coupled validation runs (moving cylinder, Schäfer–Turek 2D-1, settling disk,
+//! light bodies). Each states its physical set-up and converts it to lattice units once.
 
 pub mod light_body;
 pub mod moving_cylinder;

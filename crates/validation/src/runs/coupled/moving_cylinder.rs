@@ -1,7 +1,9 @@
 //! A cylinder dragged at constant speed through a periodic box of fluid initially at rest: the
 //! slip the forcing leaves at its markers.
 
-use crate::{CouplingError, ImmersedStep, InternalFluidTerm, Motion, RigidDisk, RigidDisks};
+use ebullition_coupling::{
+    CouplingError, ImmersedStep, InternalFluidTerm, Motion, RigidDisk, RigidDisks,
+};
 use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig};
 use ebullition_lbm::{Lattice, LatticeConfig};
 use glam::DVec2;

@@ -8,7 +8,9 @@
 //! (centre 0.3), ν = 1e-3, pressure outlet, walls above and below. In lattice units the
 //! diameter is `diameter_cells`, the mean inflow 0.05, so ν_lb = 0.05 D / 20.
 
-use crate::{CouplingError, ImmersedStep, InternalFluidTerm, Motion, RigidDisk, RigidDisks};
+use ebullition_coupling::{
+    CouplingError, ImmersedStep, InternalFluidTerm, Motion, RigidDisk, RigidDisks,
+};
 use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig};
 use ebullition_lbm::{
     Collision, EdgeKind, Edges, InflowProfile, Lattice, LatticeConfig, NonEquilibrium,

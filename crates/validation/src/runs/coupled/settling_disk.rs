@@ -18,7 +18,7 @@
 //! Lattice units: d = `diameter_cells`, h = d / cells; the time step follows from the lattice
 //! speed `terminal_speed_lattice` chosen for the expected terminal speed 13.84 ν/d (Mach ≈ 0.07–0.09).
 
-use crate::{CouplingError, ImmersedStep, InternalFluidTerm, RigidDisk, RigidDisks};
+use ebullition_coupling::{CouplingError, ImmersedStep, InternalFluidTerm, RigidDisk, RigidDisks};
 use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig, VirtualMass};
 use ebullition_lbm::{Collision, Edges, Lattice, LatticeConfig};
 use glam::DVec2;

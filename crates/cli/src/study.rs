@@ -1,0 +1,127 @@
+//! `ebullition study SCENE`: runs a study plan of `ebullition_validation::study` with progress,
+//! writes its table, plot and JSON, and prints the result.
+
+use crate::progress::{Progress, STUDY_UNITS};
+use ebullition_validation::study::{Outcome, plan_for, run_plan_with};
+use std::path::{Path, PathBuf};
+
+/// What `study` was asked to do.
+#[derive(Clone, Debug, Default)]
+pub struct StudyOptions {
+    /// A preset name or a scene file.
+    pub scene: String,
+    /// The small set and the short window (a few minutes).
+    pub quick: bool,
+    /// Output folder; `None`: `study-NAME` (or `study-NAME-2`, …) in the working directory.
+    pub out: Option<PathBuf>,
+    /// Print the result as JSON on stdout.
+    pub json: bool,
+    /// Worker threads; `None`: all cores.
+    pub threads: Option<usize>,
+}
+
+/// The `study` command; returns the exit code.
+pub fn command(opts: &StudyOptions) -> i32 {
+    let plan = match plan_for(&opts.scene, opts.quick) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    let dir = match prepare_folder(opts.out.as_deref(), &plan.scene_name) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    let (pool, threads) = match ebullition_validation::thread_pool(opts.threads) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    eprintln!(
+        "study of {}: {} settings to t = {} s on {threads} thread(s); writing to {}",
+        plan.scene_name,
+        plan.settings.len(),
+        plan.window,
+        dir.display()
+    );
+    eprintln!("{}", plan.description);
+    // Each finished setting is appended to `runs.jsonl` at once, so a study cut short keeps
+    // what it measured.
+    let log_path = dir.join("runs.jsonl");
+    let _ = std::fs::remove_file(&log_path);
+    let progress = Progress::new(
+        STUDY_UNITS,
+        "{bar:40} {percent:>3}%  {msg}  elapsed {elapsed}  ETA {eta}",
+    );
+    let result = pool.install(|| {
+        run_plan_with(&plan, &progress, |_, row| {
+            use std::io::Write as _;
+            let line = serde_json::to_string(row).expect("a row serialises");
+            let written = std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(&log_path)
+                .and_then(|mut f| writeln!(f, "{line}"));
+            if let Err(e) = written {
+                eprintln!("warning: cannot append to {}: {e}", log_path.display());
+            }
+        })
+    });
+    if let Err(e) = ebullition_validation::study::report::write_all(&dir, &result) {
+        eprintln!("error: {e}");
+        return 2;
+    }
+    if opts.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&result).expect("a study result serialises")
+        );
+    } else {
+        print!(
+            "{}",
+            ebullition_validation::study::report::markdown(&result)
+        );
+    }
+    eprintln!(
+        "wrote study.csv, study.md, study.json and study.png to {}",
+        dir.display()
+    );
+    match &result.rows[plan.reference].outcome {
+        Outcome::Ok { .. } => 0,
+        _ => {
+            eprintln!("error: the reference did not finish: no errors could be measured");
+            1
+        }
+    }
+}
+
+/// Creates the output folder (the given one, or `study-NAME`, `study-NAME-2`, …).
+fn prepare_folder(out: Option<&Path>, name: &str) -> Result<PathBuf, String> {
+    let stem = Path::new(name)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scene")
+        .to_string();
+    let dir = match out {
+        Some(d) => d.to_path_buf(),
+        None => (1..)
+            .map(|k| {
+                if k == 1 {
+                    PathBuf::from(format!("study-{stem}"))
+                } else {
+                    PathBuf::from(format!("study-{stem}-{k}"))
+                }
+            })
+            .find(|p| !p.exists())
+            .expect("an unused folder name exists"),
+    };
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| format!("cannot create the output folder {}: {e}", dir.display()))?;
+    Ok(dir)
+}
