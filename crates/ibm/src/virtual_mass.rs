@@ -119,6 +119,7 @@ impl AccelerationHistory {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn steady_acceleration_is_reproduced() {
@@ -129,6 +130,6 @@ mod tests {
         let vm = VirtualMass::default();
         let (f, t) = vm.explicit_load(&h, 1.0, 100.0, 5.0);
         assert_eq!(f, 100.0 * a);
-        assert!((t - 0.5 * 100.0 * 25.0 * 1e-6).abs() < 1e-15);
+        assert_abs_diff_eq!(t, 0.5 * 100.0 * 25.0 * 1e-6, epsilon = 1e-15);
     }
 }

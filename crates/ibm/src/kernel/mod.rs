@@ -127,6 +127,7 @@ impl DeltaKernel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::abs_diff_eq;
 
     #[test]
     fn kernels_vanish_outside_their_support_and_are_even() {
@@ -135,7 +136,10 @@ mod tests {
             assert_eq!(k.weight(w), 0.0);
             assert_eq!(k.weight(-w - 0.3), 0.0);
             for r in [0.0, 0.1, 0.5, 0.9, 1.2, 1.7] {
-                assert!((k.weight(r) - k.weight(-r)).abs() < 1e-15, "{k:?} at {r}");
+                assert!(
+                    abs_diff_eq!(k.weight(r), k.weight(-r), epsilon = 1e-15),
+                    "{k:?} at {r}"
+                );
                 assert!(k.weight(r) >= 0.0);
             }
         }
@@ -146,7 +150,7 @@ mod tests {
         for (k, b) in [(DeltaKernel::Peskin4, 1.0), (DeltaKernel::Roma3, 0.5)] {
             let eps = 1e-9;
             assert!(
-                (k.weight(b - eps) - k.weight(b + eps)).abs() < 1e-7,
+                abs_diff_eq!(k.weight(b - eps), k.weight(b + eps), epsilon = 1e-7),
                 "{k:?}"
             );
         }
@@ -160,7 +164,10 @@ mod tests {
                 let (first, w) = k.axis_weights(s);
                 for (a, &wa) in w.iter().enumerate().take(k.support()) {
                     let direct = k.weight(s - (first + a as i64) as f64);
-                    assert!((wa - direct).abs() < 1e-14, "{k:?} s={s} node {a}");
+                    assert!(
+                        abs_diff_eq!(wa, direct, epsilon = 1e-14),
+                        "{k:?} s={s} node {a}"
+                    );
                 }
             }
         }
@@ -172,7 +179,10 @@ mod tests {
             for s in [3.0, 3.2, 3.5, 3.999] {
                 let (first, w) = k.axis_weights(s);
                 let sum: f64 = w.iter().sum();
-                assert!((sum - 1.0).abs() < 1e-14, "{k:?} s={s} sum={sum}");
+                assert!(
+                    abs_diff_eq!(sum, 1.0, epsilon = 1e-14),
+                    "{k:?} s={s} sum={sum}"
+                );
                 assert!(first as f64 <= s + 1.0 && first as f64 >= s - k.half_width());
             }
         }
