@@ -446,6 +446,7 @@ pub(crate) struct KinematicsMut<'a> {
 mod tests {
     use super::*;
     use crate::growth::HydrostaticConfig;
+    use approx::assert_abs_diff_eq;
 
     fn water() -> Hydrostatic {
         Hydrostatic::new(&HydrostaticConfig::default()).unwrap()
@@ -512,6 +513,6 @@ mod tests {
         assert_eq!(b.velocities()[0], DVec2::new(0.0, 0.2));
         let back = Bubbles::from_states(Volume::Sphere, &b.states()).unwrap();
         assert_eq!(back, b);
-        assert!((b.density(0) - 100.0).abs() < 1e-12);
+        assert_abs_diff_eq!(b.density(0), 100.0, epsilon = 1e-12);
     }
 }

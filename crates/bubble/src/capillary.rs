@@ -190,21 +190,22 @@ pub fn negligible_capillary_warnings(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::{abs_diff_eq, assert_abs_diff_eq, assert_relative_eq};
 
     #[test]
     fn angle_from_the_law_of_cosines() {
         // R_p = 3, R_b = 4, d = 5: the contact line meets the grain at a right angle to the
         // bubble's radius, cos φ = (9 + 25 − 16) / 30 = 3/5.
         let phi = contact_line_angle(3.0, 4.0, 5.0).unwrap();
-        assert!((phi - (0.6f64).acos()).abs() < 1e-15);
+        assert_abs_diff_eq!(phi, (0.6f64).acos(), epsilon = 1e-15);
         // d = 4: cos φ = (9 + 16 − 16) / 24 = 3/8.
         let phi = contact_line_angle(3.0, 4.0, 4.0).unwrap();
-        assert!((phi - (0.375f64).acos()).abs() < 1e-15);
+        assert_abs_diff_eq!(phi, (0.375f64).acos(), epsilon = 1e-15);
         // A shallow overlap: φ ≈ √(2 δ R_b / (R_p (R_p + R_b))) to leading order.
         let delta = 1e-10;
         let phi = contact_line_angle(1.0, 1.0, 2.0 - delta).unwrap();
         let approx = (delta).sqrt();
-        assert!((phi - approx).abs() < 1e-3 * approx, "{phi} {approx}");
+        assert_relative_eq!(phi, approx, epsilon = 0.0, max_relative = 1e-3);
     }
 
     #[test]
@@ -222,7 +223,10 @@ mod tests {
                 let phi = 0.1 * k as f64;
                 if let Some(d) = distance_at_angle(p, b, phi) {
                     let back = contact_line_angle(p, b, d).unwrap();
-                    assert!((back - phi).abs() < 1e-12, "{p} {b} {phi} {back}");
+                    assert!(
+                        abs_diff_eq!(back, phi, epsilon = 1e-12),
+                        "{p} {b} {phi} {back}"
+                    );
                 }
             }
         }

@@ -424,6 +424,7 @@ impl ForceSource for BubblePairs {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn walls_push_inwards_by_alpha_k_delta() {
@@ -438,8 +439,8 @@ mod tests {
         .unwrap();
         assert_eq!(w.force(DVec2::new(0.5, 1.0), 0.1), DVec2::ZERO);
         let f = w.force(DVec2::new(0.05, 1.97), 0.1);
-        assert!((f.x - 5.0 * 0.05).abs() < 1e-15);
-        assert!((f.y + 5.0 * 0.07).abs() < 1e-14);
+        assert_abs_diff_eq!(f.x, 5.0 * 0.05, epsilon = 1e-15);
+        assert_abs_diff_eq!(f.y, -5.0 * 0.07, epsilon = 1e-14);
     }
 
     #[test]
@@ -493,7 +494,7 @@ mod tests {
         let p = lin
             .pair(DVec2::new(1.9e-3, 0.0), 1e-3, DVec2::ZERO, 1e-3)
             .unwrap();
-        assert!((p.on_bubble.x - 0.1 * 5e7 * 1e-4).abs() < 1e-9);
+        assert_abs_diff_eq!(p.on_bubble.x, 0.1 * 5e7 * 1e-4, epsilon = 1e-9);
         assert!(
             lin.pair(DVec2::new(2.1e-3, 0.0), 1e-3, DVec2::ZERO, 1e-3)
                 .is_none()

@@ -40,20 +40,21 @@ pub fn laplace_detachment_force(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_relative_eq;
 
     #[test]
     fn sphere_form_is_laplace_pressure_times_contact_area() {
         let (t, rb, rp, phi) = (0.0756, 1e-3, 2e-3, 0.4);
         let f = laplace_detachment_force(Volume::Sphere, t, rb, rp, phi);
         let area = PI * (rp * phi.sin()).powi(2);
-        assert!((f - 2.0 * t / rb * area).abs() <= 1e-15 * f);
+        assert_relative_eq!(f, 2.0 * t / rb * area, epsilon = 0.0, max_relative = 1e-15);
     }
 
     #[test]
     fn disk_form_scales_with_thickness() {
         let f1 = laplace_detachment_force(Volume::Disk { thickness_m: 1.0 }, 0.07, 1e-3, 1e-3, 0.3);
         let f2 = laplace_detachment_force(Volume::Disk { thickness_m: 0.5 }, 0.07, 1e-3, 1e-3, 0.3);
-        assert!((f1 - 2.0 * f2).abs() <= 1e-15 * f1);
+        assert_relative_eq!(f1, 2.0 * f2, epsilon = 0.0, max_relative = 1e-15);
         assert!(f1 > 0.0);
     }
 }

@@ -200,6 +200,7 @@ pub fn growth_rate(hydro: &Hydrostatic, volume: Volume, r: f64, y: f64, v_y: f64
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::{assert_relative_eq, relative_eq};
 
     #[test]
     fn radius_of_volume_inverts_volume_of_radius() {
@@ -207,7 +208,10 @@ mod tests {
             for r in [1e-5, 1e-3, 0.7] {
                 let back = radius_of_volume(volume, volume.of_radius(r));
                 // A square or cube root after a product: a few ulps.
-                assert!((back - r).abs() <= 4.0 * f64::EPSILON * r, "{volume:?} {r}");
+                assert!(
+                    relative_eq!(back, r, epsilon = 0.0, max_relative = 4.0 * f64::EPSILON),
+                    "{volume:?} {r}"
+                );
             }
         }
     }
@@ -252,7 +256,7 @@ mod tests {
             let fd = (r(y + vy * dt) - r(y - vy * dt)) / (2.0 * dt);
             let exact = growth_rate(&h, volume, 1e-3, y, vy);
             // Central difference: error O((v dt / L)²) with L = P/(ρ g) ≈ 7 m, far below 1e-8.
-            assert!((fd - exact).abs() <= 1e-8 * exact.abs(), "{fd} {exact}");
+            assert_relative_eq!(fd, exact, epsilon = 0.0, max_relative = 1e-8);
         }
     }
 }

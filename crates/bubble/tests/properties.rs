@@ -68,7 +68,7 @@ proptest! {
             Some(p) => {
                 // Along the line of centres: the cross product vanishes to round-off.
                 let sep = xg - xb;
-                prop_assert!(p.on_bubble.perp_dot(sep).abs() <= 1e-12 * p.on_bubble.length() * sep.length() + 1e-300);
+                prop_assert!(approx::abs_diff_eq!(p.on_bubble.perp_dot(sep), 0.0, epsilon = 1e-12 * p.on_bubble.length() * sep.length() + 1e-300));
                 // Never above 2 R_p T_s sin²(θ/2) (× π in 3D), to a few ulps.
                 prop_assert!(p.capillary <= cap.max_force(rg) * (1.0 + 8.0 * f64::EPSILON));
                 // Positive capillary pulls the bubble towards the grain.
@@ -170,7 +170,7 @@ proptest! {
         }
         b.set_position(0, DVec2::new(0.0, y0));
         b.grow(&hydro, 1.0);
-        prop_assert!((b.radii()[0] - r0).abs() <= 4.0 * f64::EPSILON * r0);
+        prop_assert!(approx::relative_eq!(b.radii()[0], r0, epsilon = 0.0, max_relative = 4.0 * f64::EPSILON));
     }
 
     #[test]
