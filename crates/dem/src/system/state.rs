@@ -12,7 +12,8 @@
 //! inverse masses are recomputed on restore; the cell list and per-step scratch are rebuilt
 //! before they are read.
 
-use super::{Dem, NO_BOND, PairSlot, WallSlot};
+use super::Dem;
+use super::verlet::{NO_BOND, PairSlot, WallSlot};
 use crate::bond::{Bond, Breakage};
 use crate::contact::linear_spring_dashpot::History;
 use crate::error::DemError;
@@ -106,23 +107,23 @@ impl Dem {
         };
         DemState {
             particles: self.particles.clone(),
-            time_s: self.time,
-            steps: self.steps,
-            rebuilds: self.rebuilds,
-            force: self.force.clone(),
-            torque: self.torque.clone(),
-            predicted_velocity: self.vel_pred.clone(),
-            predicted_angular_velocity: self.angvel_pred.clone(),
-            reference_positions: self.x_ref.clone(),
-            pair_start: self.nb_start.clone(),
-            pairs: self.nb.iter().map(pair).collect(),
-            wall_start: self.wl_start.clone(),
-            wall_contacts: self.wl.iter().map(wall).collect(),
-            bonds: self.bonds.clone(),
-            breakages: self.breakages.clone(),
-            external: self.last_ext.clone(),
-            sources_primed: self.sources_primed,
-            refresh_pending: self.dirty,
+            time_s: self.integ.time,
+            steps: self.integ.steps,
+            rebuilds: self.verlet.rebuilds,
+            force: self.integ.force.clone(),
+            torque: self.integ.torque.clone(),
+            predicted_velocity: self.integ.vel_pred.clone(),
+            predicted_angular_velocity: self.integ.angvel_pred.clone(),
+            reference_positions: self.verlet.x_ref.clone(),
+            pair_start: self.verlet.nb_start.clone(),
+            pairs: self.verlet.nb.iter().map(pair).collect(),
+            wall_start: self.verlet.wl_start.clone(),
+            wall_contacts: self.verlet.wl.iter().map(wall).collect(),
+            bonds: self.bonds.list.clone(),
+            breakages: self.bonds.breakages.clone(),
+            external: self.loads.last.clone(),
+            sources_primed: self.loads.primed,
+            refresh_pending: self.integ.dirty,
         }
     }
 
@@ -155,16 +156,16 @@ impl Dem {
             refresh_pending,
         } = state;
         self.particles = particles;
-        self.time = time_s;
-        self.steps = steps;
-        self.rebuilds = rebuilds;
-        self.force = force;
-        self.torque = torque;
-        self.vel_pred = predicted_velocity;
-        self.angvel_pred = predicted_angular_velocity;
-        self.x_ref = reference_positions;
-        self.nb_start = pair_start;
-        self.nb = pairs
+        self.integ.time = time_s;
+        self.integ.steps = steps;
+        self.verlet.rebuilds = rebuilds;
+        self.integ.force = force;
+        self.integ.torque = torque;
+        self.integ.vel_pred = predicted_velocity;
+        self.integ.angvel_pred = predicted_angular_velocity;
+        self.verlet.x_ref = reference_positions;
+        self.verlet.nb_start = pair_start;
+        self.verlet.nb = pairs
             .iter()
             .map(|p| PairSlot {
                 j: p.partner,
@@ -173,8 +174,8 @@ impl Dem {
                 hist: p.history,
             })
             .collect();
-        self.wl_start = wall_start;
-        self.wl = wall_contacts
+        self.verlet.wl_start = wall_start;
+        self.verlet.wl = wall_contacts
             .iter()
             .map(|w| WallSlot {
                 wall: w.wall,
@@ -182,12 +183,12 @@ impl Dem {
                 hist: w.history,
             })
             .collect();
-        self.bonds = bonds;
-        self.breakages = breakages;
-        self.ext.clone_from(&external);
-        self.last_ext = external;
-        self.sources_primed = sources_primed;
-        self.dirty = refresh_pending;
+        self.bonds.list = bonds;
+        self.bonds.breakages = breakages;
+        self.loads.ext.clone_from(&external);
+        self.loads.last = external;
+        self.loads.primed = sources_primed;
+        self.integ.dirty = refresh_pending;
         self.refresh_inverse_masses();
         self.index_pairs();
         Ok(())
@@ -254,30 +255,30 @@ impl Dem {
         if let Some(w) = s
             .wall_contacts
             .iter()
-            .find(|w| w.wall as usize >= self.walls.len())
+            .find(|w| w.wall as usize >= self.settings.walls.len())
         {
             return Err(format!(
                 "a wall contact names wall {} of {}",
                 w.wall,
-                self.walls.len()
+                self.settings.walls.len()
             ));
         }
-        if s.bonds.len() != self.bonds.len() {
+        if s.bonds.len() != self.bonds.list.len() {
             return Err(format!(
                 "{} bonds for a system with {}",
                 s.bonds.len(),
-                self.bonds.len()
+                self.bonds.list.len()
             ));
         }
         if let Some((k, b)) = s
             .bonds
             .iter()
             .enumerate()
-            .find(|(k, b)| (b.i, b.j) != (self.bonds[*k].i, self.bonds[*k].j))
+            .find(|(k, b)| (b.i, b.j) != (self.bonds.list[*k].i, self.bonds.list[*k].j))
         {
             return Err(format!(
                 "bond {k} joins ({}, {}), the system's joins ({}, {})",
-                b.i, b.j, self.bonds[k].i, self.bonds[k].j
+                b.i, b.j, self.bonds.list[k].i, self.bonds.list[k].j
             ));
         }
         if let Some(b) = s
