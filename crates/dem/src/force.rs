@@ -310,7 +310,7 @@ impl Default for Volume {
 }
 
 /// Gravity and buoyancy together: F = (m − ρ_f V) g on each body, i.e. (ρ_b − ρ_f) V g
-/// with ρ_b = m / V (PHYSICS.md: the lattice fluid itself carries no gravity).
+/// with ρ_b = m / V (docs/model.md: the lattice fluid itself carries no gravity).
 ///
 /// The mass comes from the [`BodyView`], the volume from the radius through [`Volume`], so
 /// the same source serves grains (fixed mass and radius) and growing bubbles (fixed gas mass,

@@ -1,6 +1,6 @@
 //! Discrete element method for disks: frictional contacts, strain-softening bonds, cell lists.
 //!
-//! The sediment skeleton of the ebullition model (PHYSICS.md §3): sand grains that a bubble
+//! The sediment skeleton of the ebullition model (docs/model.md §3): sand grains that a bubble
 //! pushes aside and bonded silt that fractures. Independent of the other crates.
 //!
 //! # Units and the out-of-plane convention

@@ -1,4 +1,4 @@
-//! The strain-softening bond of Wang et al. (paper §2.3, eqs. 14–16; PHYSICS.md §3).
+//! The strain-softening bond of Wang et al. (paper §2.3, eqs. 14–16; docs/model.md §3).
 //!
 //! Normal force, with δ the bond's overlap (negative in tension) measured from the distance at
 //! bonding d₀ (δ = d₀ − |x₂ − x₁|; d₀ = R₁ + R₂ for disks bonded while touching, so a bond made
@@ -58,7 +58,7 @@ pub struct BondLaw {
     /// Shear strength F_bt (N). Default: `2.5` (the paper).
     #[serde(default = "default_fbt")]
     pub shear_strength_n: f64,
-    /// Softening branch. Default: linear with k_sf = K_n^b (PHYSICS.md's silt choice).
+    /// Softening branch. Default: linear with k_sf = K_n^b (docs/model.md's silt choice).
     #[serde(default = "default_softening")]
     pub softening: Softening,
     /// Friction coefficient μ added to the shear strength on compression. Default: `0.5`.
