@@ -376,6 +376,7 @@ impl ForceSource for GravityBuoyancy {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn buoyancy_of_a_neutral_body_is_zero() {
@@ -385,7 +386,7 @@ mod tests {
         let b = BodyView::new(&x, &v, &w, &rad, &mass);
         let mut loads = Loads::new(1);
         GravityBuoyancy::default().accumulate(0.0, &b, &mut loads);
-        assert!(loads.force[0].length() < 1e-15);
+        assert_abs_diff_eq!(loads.force[0].length(), 0.0, epsilon = 1e-15);
     }
 
     #[test]

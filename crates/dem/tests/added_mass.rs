@@ -1,5 +1,6 @@
 //! `Dem::set_added_masses`: the added mass takes effect on the next step, without a rebuild.
 
+use approx::{assert_abs_diff_eq, assert_relative_eq};
 use ebullition_dem::{
     BondCreation, ConstantForce, Dem, DemConfig, DemError, Domain, Particles, TimeStep,
 };
@@ -32,17 +33,13 @@ fn added_mass_set_between_steps_scales_the_acceleration() {
     let w = dem.particles().angular_velocity[0];
     // Velocity Verlet is exact for a constant force: only round-off.
     let a = push.force / (4.0 * m);
-    assert!(
-        (v - a * t).length() < 1e-12 * (a * t).length(),
-        "{v:?} vs {:?}",
-        a * t
+    assert_abs_diff_eq!(
+        (v - a * t).length(),
+        0.0,
+        epsilon = 1e-12 * (a * t).length()
     );
     let alpha = push.torque / (4.0 * inertia);
-    assert!(
-        (w - alpha * t).abs() < 1e-12 * (alpha * t).abs(),
-        "{w} vs {}",
-        alpha * t
-    );
+    assert_relative_eq!(w, alpha * t, max_relative = 1e-12);
     assert_eq!(dem.particles().added_mass, vec![3.0 * m]);
 }
 

@@ -2,6 +2,7 @@
 //! mode or counter-rotating, decays by the damped oscillator's logarithmic decrement, and
 //! without dashpots it keeps its amplitude.
 
+use approx::{assert_abs_diff_eq, assert_relative_eq, relative_eq};
 use ebullition_dem::{
     BondCreation, BondLaw, ConstantForce, Dem, DemConfig, Domain, Particles, TimeStep,
 };
@@ -89,7 +90,7 @@ fn assert_decrement(ext: &[f64], zeta: f64) {
     for w in ext.windows(2) {
         let ratio = w[1] / w[0];
         assert!(
-            (ratio / expected - 1.0).abs() < 0.01,
+            relative_eq!(ratio, expected, max_relative = 0.01),
             "{ratio} vs {expected}: {ext:?}"
         );
     }
@@ -109,7 +110,7 @@ fn an_elastic_bond_keeps_its_amplitude() {
     let amplitude = 2.0 * 1e-3 / omega;
     assert!(ext.len() >= 3, "{ext:?}");
     for a in &ext {
-        assert!((a / amplitude - 1.0).abs() < 1e-3, "{a} vs {amplitude}");
+        assert_relative_eq!(*a, amplitude, max_relative = 1e-3);
     }
 }
 
@@ -135,7 +136,7 @@ fn bond_damping_lowers_the_critical_step() {
     };
     let ratio = at(1.0) / at(0.0);
     let expected = 2f64.sqrt() - 1.0;
-    assert!((ratio - expected).abs() < 1e-12, "{ratio} vs {expected}");
+    assert_abs_diff_eq!(ratio, expected, epsilon = 1e-12);
 }
 
 /// The mode the normal and tangential dashpots cannot see: a pair counter-rotating without
@@ -152,6 +153,6 @@ fn a_counter_rotating_bonded_pair_decays_by_the_same_decrement() {
     let amplitude = 2.0 * 1e-3 / (1e-3 * omega);
     assert!(ext.len() >= 3, "{ext:?}");
     for a in &ext {
-        assert!((a / amplitude - 1.0).abs() < 1e-3, "{a} vs {amplitude}");
+        assert_relative_eq!(*a, amplitude, max_relative = 1e-3);
     }
 }

@@ -284,6 +284,7 @@ impl Bond {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn peak_softening_and_secant() {
@@ -295,15 +296,16 @@ mod tests {
         };
         let d1 = law.peak_overlap();
         let d2 = law.breaking_overlap();
-        assert!((d1 + 1e-6).abs() < 1e-18 && (d2 + 3e-6).abs() < 1e-18);
+        assert_abs_diff_eq!(d1, -1e-6, epsilon = 1e-18);
+        assert_abs_diff_eq!(d2, -3e-6, epsilon = 1e-18);
         let mut m = 0.0;
         assert_eq!(law.normal_force(d1, &mut m), Some(-5.0));
         let mid = 0.5 * (d1 + d2);
         let f_mid = law.normal_force(mid, &mut m).unwrap();
-        assert!((f_mid + 2.5).abs() < 1e-9);
+        assert_abs_diff_eq!(f_mid, -2.5, epsilon = 1e-9);
         // Secant back: half way to the origin gives half the force.
         let f_back = law.normal_force(0.5 * mid, &mut m).unwrap();
-        assert!((f_back - 0.5 * f_mid).abs() < 1e-9);
+        assert_abs_diff_eq!(f_back, 0.5 * f_mid, epsilon = 1e-9);
         assert_eq!(law.normal_force(d2, &mut m), None);
     }
 

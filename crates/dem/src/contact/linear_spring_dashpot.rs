@@ -336,12 +336,13 @@ pub(crate) fn evaluate(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::{abs_diff_eq, assert_abs_diff_eq};
 
     #[test]
     fn elastic_limit_is_half_period() {
         let o = restitution_from_damping_ratio(1e-12);
-        assert!((o.restitution - 1.0).abs() < 1e-9);
-        assert!((o.overlap_duration - std::f64::consts::PI).abs() < 1e-6);
+        assert_abs_diff_eq!(o.restitution, 1.0, epsilon = 1e-9);
+        assert_abs_diff_eq!(o.overlap_duration, std::f64::consts::PI, epsilon = 1e-6);
     }
 
     #[test]
@@ -349,7 +350,10 @@ mod tests {
         for e in [0.95, 0.9, 0.5, 0.2, 0.135, 0.1, 0.05] {
             let z = damping_ratio_from_restitution(e);
             let back = restitution_from_damping_ratio(z).restitution;
-            assert!((back - e).abs() < 1e-12, "e {e} zeta {z} back {back}");
+            assert!(
+                abs_diff_eq!(back, e, epsilon = 1e-12),
+                "e {e} zeta {z} back {back}"
+            );
         }
     }
 
@@ -358,6 +362,7 @@ mod tests {
         let a = restitution_from_damping_ratio(1.0 - 1e-7).restitution;
         let b = restitution_from_damping_ratio(1.0).restitution;
         let c = restitution_from_damping_ratio(1.0 + 1e-7).restitution;
-        assert!((a - b).abs() < 1e-6 && (b - c).abs() < 1e-6);
+        assert_abs_diff_eq!(a, b, epsilon = 1e-6);
+        assert_abs_diff_eq!(b, c, epsilon = 1e-6);
     }
 }
