@@ -6,6 +6,7 @@ use glam::DVec2;
 ///
 /// Each variant carries the diagnosis; its message says how to fix it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum DemError {
     /// A parameter that must be positive and finite is not.
     #[error("{what} must be positive and finite, got {value}: {fix}")]

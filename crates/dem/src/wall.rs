@@ -6,6 +6,7 @@ use glam::DVec2;
 /// A wall. Both faces are active; a segment's ends are rounded (the nearest point is used).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Wall {
     /// The segment from `a` to `b` (m).
     Segment {

@@ -26,6 +26,7 @@ use crate::error::DemError;
 /// Rolling resistance between touching disks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum RollingResistance {
     /// None (the paper). The default.
     #[default]

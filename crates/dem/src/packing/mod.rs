@@ -38,6 +38,7 @@ use glam::DVec2;
 /// How many disks a packing has.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum PackingTarget {
     /// Disks are added until their area reaches this fraction of the free region.
     AreaFraction {

@@ -39,6 +39,7 @@ impl Domain {
 /// How the DEM time step is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum TimeStep {
     /// Δt = C · Δt_crit (the default, C = 0.1).
     FractionOfCritical {
@@ -110,6 +111,7 @@ impl DemConfig {
 /// How bonds are created when the system is built.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum BondCreation {
     /// No bonds. The default.
     #[default]
