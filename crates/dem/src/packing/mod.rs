@@ -9,7 +9,7 @@
 //! generated in contact with a wall is an artefact of the generator (the fluid between it and
 //! the wall would be sealed off from the start). It reaches area fractions up to about
 //! 0.8 (2D random close packing of polydisperse disks is ≈ 0.84); beyond that it reports
-//! [`DemError::Packing`].
+//! [`DemError::Packing`](crate::DemError::Packing).
 //!
 //! [`deposit`] lets a packing fall under gravity in a box until it is at rest.
 //!
@@ -26,12 +26,12 @@
 //! ```
 
 mod bed;
-mod deposit;
-mod generate;
+mod deposition;
+mod generator;
 
 pub use bed::{bench_bed, sequential_bed};
-pub use deposit::{Deposition, deposit};
-pub use generate::generate;
+pub use deposition::{Deposition, deposit};
+pub use generator::generate;
 
 use glam::DVec2;
 
