@@ -256,7 +256,7 @@ fn run_scene(
         .iter()
         .map(|t| (t / dt).round() as u64)
         .collect();
-    let cells = sim.fluid().map_or(0, |f| f.lattice.nx() * f.lattice.ny()) as f64;
+    let cells = sim.composition().lattice.map_or(0, |(nx, ny)| nx * ny) as f64;
     let scene_text = scene::to_toml(scene);
     let checkpoint_path = dir.join(CHECKPOINT_FILE);
     let checkpoint = |sim: &Simulation| {
@@ -413,34 +413,33 @@ impl Outputs {
             }
         }
         let at = resume.then_some(step);
-        let (bubbles, rows) = match sim.bubbles() {
-            Some(_) => {
-                let w = csv(&dir.join("bubbles.csv"), at).map_err(e)?;
-                let rows = if resume {
-                    csv_out::read_rows(w.path()).map_err(e)?
-                } else {
-                    Vec::new()
-                };
-                (Some(w), rows)
-            }
-            None => (None, Vec::new()),
+        let (bubbles, rows) = if sim.composition().bubbles > 0 {
+            let w = csv(&dir.join("bubbles.csv"), at).map_err(e)?;
+            let rows = if resume {
+                csv_out::read_rows(w.path()).map_err(e)?
+            } else {
+                Vec::new()
+            };
+            (Some(w), rows)
+        } else {
+            (None, Vec::new())
         };
-        let has_bonds = sim.grains().is_some_and(|g| !g.dem.bonds().is_empty());
+        let has_bonds = sim.composition().bonds > 0;
         let bonds = match has_bonds {
             true => Some(csv(&dir.join("bonds_broken.csv"), at).map_err(e)?),
             false => None,
         };
         let mut names = Vec::new();
-        if sim.fluid().is_some() {
+        if sim.composition().lattice.is_some() {
             names.push("fluid");
         }
-        if sim.grains().is_some() {
+        if sim.composition().grains > 0 {
             names.push("grains");
         }
         if has_bonds {
             names.push("bonds");
         }
-        if sim.bubbles().is_some() {
+        if sim.composition().bubbles > 0 {
             names.push("bubbles");
         }
         let mut series = Vec::new();
@@ -462,7 +461,7 @@ impl Outputs {
             domain: (scene.domain.width, scene.domain.height),
             bubbles,
             bonds,
-            breakages_written: sim.grains().map_or(0, |g| g.dem.breakages().len()),
+            breakages_written: sim.breakage_count(),
             series,
             rows,
         })
@@ -499,7 +498,7 @@ impl Outputs {
             self.rows.extend(rows);
         }
         // Breakages are rare: count them (cheap) before building the records (a copy of all).
-        let broken = sim.grains().map_or(0, |g| g.dem.breakages().len());
+        let broken = sim.breakage_count();
         if let Some(w) = self
             .bonds
             .as_mut()

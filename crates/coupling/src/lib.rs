@@ -44,32 +44,13 @@
 //! use ebullition_coupling::scene::*;
 //! use ebullition_coupling::Simulation;
 //!
-//! let mut scene = Scene {
-//!     name: "three-phase".into(),
-//!     description: String::new(),
-//!     domain: Domain { width: 0.004, height: 0.004, thickness: 1.0, x_edges: EdgePair::Wall, y_edges: EdgePair::Wall },
-//!     fluid: Fluid::default(),
-//!     environment: Environment::default(),
-//!     lattice: Some(LatticeSection {
-//!         spacing: 1e-4, dt: 1e-4 * 1e-4 * 0.01 / 1e-6, tau: 0.53, collision: Operator::Trt,
-//!         trt_magic: 0.1875, tau_minus_max: 10.0, mrt_bulk_rate: 1.0,
-//!         gravity_in_fluid: false, mach_limit: 0.3,
-//!     }),
-//!     ibm: Ibm::default(),
-//!     dem: Some(Dem {
-//!         density: 2650.0, normal_stiffness: 5e7, tangential_stiffness: 2e5, friction: 0.5,
-//!         restitution: 0.5, global_damping: 0.0, safety_factor: 0.1, substepping: true,
-//!     }),
-//!     grain: vec![Grain { x: 0.002, y: 0.0027, radius: 5e-4 }],
-//!     packing: None,
-//!     bonds: None,
-//!     capillary: Capillary::default(),
-//!     bubble: vec![BubbleEntry {
-//!         x: 0.002, y: 0.0015, radius: 5e-4, density: 100.0,
-//!         drive: DriveKind::VerticalVelocity, drive_value: 0.01,
-//!     }],
-//!     run: Run { end_time: 1e-2, output_interval: 10, snapshot_times: vec![], dt: None },
-//! };
+//! let h = 1e-4; // lattice spacing, m
+//! let dt = h * h * 0.01 / 1e-6; // τ = 0.53 for water
+//! let scene = Scene::new("three-phase", Domain::new(0.004, 0.004), Run::new(1e-2))
+//!     .with_lattice(LatticeSection::new(h, dt, 0.53))
+//!     .with_dem(Dem::new(5e7, 2e5))
+//!     .with_grain(Grain::new(0.002, 0.0027, 5e-4))
+//!     .with_bubble(BubbleEntry::new(0.002, 0.0015, 5e-4).driven_up(0.01));
 //! let mut sim = Simulation::from_scene(&scene)?;
 //! assert!(sim.substeps() > 1); // the contacts are stiffer than the fluid step allows
 //! for _ in 0..20 {
@@ -114,6 +95,7 @@
 pub mod adapter;
 pub mod bodies;
 pub mod checkpoint;
+pub mod derived;
 pub mod divergence;
 mod error;
 pub mod measure;
@@ -125,10 +107,11 @@ pub mod stepper;
 pub mod units;
 
 pub use bodies::{BodySet, FluidLoad, LoadFilter, Motion, RigidDisk, RigidDisks};
+pub use derived::{Derived, derived};
 pub use divergence::{Place, SimulationError};
 pub use ebullition_dem::BreakMode;
 pub use error::CouplingError;
-pub use readout::{BreakageRecord, BubbleRecord, FluidFields, GrainRecord, Half};
+pub use readout::{BreakageRecord, BubbleRecord, Composition, FluidFields, GrainRecord, Half};
 pub use simulation::Simulation;
 pub use stepper::{ImmersedStep, InternalFluidTerm};
 pub use units::SceneUnits;

@@ -68,6 +68,19 @@ pub struct BreakageRecord {
     pub mode: BreakMode,
 }
 
+/// The phases a simulation has, and their sizes ([`Simulation::composition`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Composition {
+    /// The lattice's cells (nx, ny); `None` without a fluid.
+    pub lattice: Option<(usize, usize)>,
+    /// Grains (0 without a grain phase).
+    pub grains: usize,
+    /// Bonds, intact or broken, since the start.
+    pub bonds: usize,
+    /// Bubbles (0 without a bubble phase).
+    pub bubbles: usize,
+}
+
 /// The fluid fields on the lattice (SI), index `i + nx * j`, cell centres ((i + ½) h, (j + ½) h).
 #[derive(Clone, Debug, PartialEq)]
 pub struct FluidFields {
@@ -97,6 +110,21 @@ impl FluidFields {
 }
 
 impl Simulation {
+    /// The phases this simulation has, and their sizes.
+    pub fn composition(&self) -> Composition {
+        Composition {
+            lattice: self.fluid().map(|f| (f.lattice.nx(), f.lattice.ny())),
+            grains: self.grains().map_or(0, |g| g.dem.particles().len()),
+            bonds: self.grains().map_or(0, |g| g.dem.bonds().len()),
+            bubbles: self.bubbles().map_or(0, |b| b.bubbles.len()),
+        }
+    }
+
+    /// How many bonds have broken since the start (cheap: no records are built).
+    pub fn breakage_count(&self) -> usize {
+        self.grains().map_or(0, |g| g.dem.breakages().len())
+    }
+
     /// Every bubble, in scene order.
     pub fn bubble_records(&self) -> Vec<BubbleRecord> {
         let Some(b) = self.bubbles() else {
