@@ -900,7 +900,7 @@ fn silt_forcing_passes_contract_the_slip_of_its_small_circles() {
     // below 1, where no mode even changes sign.
     assert!(lambda > 0.0 && lambda < 1.0, "λ_max = {lambda}");
     assert!(own_wall_max < 1.0 && own_max < 1.0);
-    // PHYSICS.md §2: a Roma 3 pass leaves ≈ 0.51 of a large body's rigid slip, 0.13 after three;
+    // docs/model.md §2: a Roma 3 pass leaves ≈ 0.51 of a large body's rigid slip, 0.13 after three;
     // the small circles contract faster (λ ≈ 0.57), so 0.2 bounds every body, the bubble
     // included.
     assert!(

@@ -14,7 +14,7 @@
 //! **Units and the out-of-plane convention.** Eq. 3 is the paper's quasi-3D closure: it is in
 //! newtons *per body* and is **not** multiplied by the thickness b, unlike every other 2D force
 //! in this crate and in `dem` (a strictly two-dimensional meniscus would give 2 b T_s sin(θ − φ)).
-//! With b = 1 m it is about 1e-3 of a millimetre bubble's buoyancy (PHYSICS.md §4), which
+//! With b = 1 m it is about 1e-3 of a millimetre bubble's buoyancy (docs/model.md §4), which
 //! [`negligible_capillary_warnings`] reports.
 //!
 //! **Sign and direction.** F_C > 0 pulls the bubble towards the grain (and the grain towards
@@ -242,7 +242,7 @@ mod tests {
         let disk = Bubbles::new(Volume::default(), &hydro, &spec, &mut w).unwrap();
         let cap = Capillary::new(&CapillaryConfig::default(), Volume::default()).unwrap();
         negligible_capillary_warnings(&disk, &cap, &hydro, 2e-3, &mut w);
-        // Sand (PHYSICS.md §4): 2 R_p T_s sin²(15°) ≈ 2e-5 N against ≈ 0.062 N of buoyancy.
+        // Sand (docs/model.md §4): 2 R_p T_s sin²(15°) ≈ 2e-5 N against ≈ 0.062 N of buoyancy.
         match w[..] {
             [BubbleWarning::CapillaryNegligible { index: 0, ratio }] => {
                 assert!(ratio > 1e-4 && ratio < 1e-3, "{ratio}")

@@ -60,7 +60,7 @@ use glam::DVec2;
 #[serde(deny_unknown_fields)]
 pub struct LinearContact {
     /// Reduction factor α (dimensionless, ≥ 0; 0 switches the contact off). Default: `0.1`
-    /// (the paper gives none; PHYSICS.md §5).
+    /// (the paper gives none; docs/model.md §5).
     #[serde(default = "default_alpha")]
     pub alpha: f64,
     /// The grains' normal stiffness k_n (N/m per disk, ≥ 0). Default: `5.0e7` (the paper's

@@ -137,7 +137,7 @@ pub enum BubbleWarning {
         fluid_density: f64,
     },
     /// The largest capillary force is below 1 % of the bubble's net buoyancy, so surface tension
-    /// cannot hold it on a grain (PHYSICS.md §4: with b = 1 m this is the normal case in 2D).
+    /// cannot hold it on a grain (docs/model.md §4: with b = 1 m this is the normal case in 2D).
     #[error(
         "bubble {index}: the largest capillary force is {ratio:.3e} of its net buoyancy (below 1 %), so grains cannot hold it by surface tension"
     )]

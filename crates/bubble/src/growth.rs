@@ -2,7 +2,7 @@
 //!
 //! The paper's eq. 5, P₁V₁/T₁ = P₂V₂/T₂, at constant temperature: P V = P_ref V_ref, with the
 //! reference pair fixed when the bubble is made. The pressure is the analytic hydrostatic one
-//! (the lattice fluid carries no gravity, PHYSICS.md §1):
+//! (the lattice fluid carries no gravity, docs/model.md §1):
 //!
 //! P(y) = P_top + ρ_f g (H − y),
 //!

@@ -1,7 +1,7 @@
 //! Discrete gas bubbles for gas-charged sediment: rigid circles driven by buoyancy, pushed by
 //! the fluid, held back or pulled by grains through surface tension, and growing as the
 //! pressure falls on their way up (the discrete bubble model of the paper, §2.1 and §3.2,
-//! eqs. 1–5 and 24–26; PHYSICS.md §4).
+//! eqs. 1–5 and 24–26; docs/model.md §4).
 //!
 //! **Units**: SI throughout (m, s, kg, N, Pa). **Out-of-plane convention**, the same as `dem`'s:
 //! in 2D a bubble is a disk of thickness b ([`Volume::Disk`], default b = 1 m); its volume

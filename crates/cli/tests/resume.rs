@@ -22,7 +22,7 @@ fn temp_dir(name: &str) -> PathBuf {
 /// `sand-fast` at 80 × 80 cells of 0.2 mm with 12 grains (bonded where they touch; bonds break
 /// from about step 50) and the bubble driven up at 0.05 m/s; snapshots at steps 0, 40 and 80. The
 /// bubble has the fluid's density here: the preset's light bubble diverges near step 100 at
-/// this size (docs/coupling.md, "Known limits"), and the killed runs below must outlive
+/// this size (docs/journal/2026-12-coupling.md, "Known limits"), and the killed runs below must outlive
 /// their polling. Written to `dir`.
 fn small_sand(dir: &Path) -> PathBuf {
     let mut s = ebullition_io::scene::load("sand-fast").unwrap();

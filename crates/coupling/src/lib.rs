@@ -2,7 +2,7 @@
 //! immersed boundary (`ibm`), the grains (`dem`) and the bubbles (`bubble`) into one model.
 //! [`Simulation::from_scene`] builds exactly the phases a [`scene::Scene`] enables (fluid only,
 //! fluid with bodies, grains only, bubbles only, all three), and [`Simulation::step`] advances
-//! them by one fluid step in the order of DESIGN.md. [`ImmersedStep`] with [`RigidDisks`] is the
+//! them by one fluid step in the order of ARCHITECTURE.md. [`ImmersedStep`] with [`RigidDisks`] is the
 //! fluid–rigid-disk coupling the validation cases use.
 //!
 //! # Units

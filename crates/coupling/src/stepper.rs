@@ -1,4 +1,4 @@
-//! One coupled fluid step, in the order of DESIGN.md: moments → IBM passes → collide and stream
+//! One coupled fluid step, in the order of ARCHITECTURE.md: moments → IBM passes → collide and stream
 //! with the force field → body update.
 
 use crate::CouplingError;
@@ -13,7 +13,7 @@ use ebullition_lbm::Lattice;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum InternalFluidTerm {
     /// ρ_f d/dt Σ α_c u_c h² b (and its torque) on the right-hand side. The default; without
-    /// it the added mass is wrong (PHYSICS.md §2).
+    /// it the added mass is wrong (docs/model.md §2).
     #[default]
     Included,
     /// Left out, as in the paper's step list (for demonstrating the error).

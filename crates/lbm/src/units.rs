@@ -192,7 +192,7 @@ mod tests {
 
     #[test]
     fn round_trips_and_paper_numbers() {
-        // Sand scene: h = 0.2 mm, Δt = 0.1333 µs, τ = 0.50001 gives ν = 1e-6 (PHYSICS.md §5).
+        // Sand scene: h = 0.2 mm, Δt = 0.1333 µs, τ = 0.50001 gives ν = 1e-6 (docs/model.md §5).
         let u = Units::from_tau(2e-4, 1e-6, 0.50001, 1000.0).unwrap();
         assert_abs_diff_eq!(u.dt_si(), 1.3333e-7, epsilon = 1e-10);
         assert_abs_diff_eq!(u.nu_si_from_tau(0.50001), 1e-6, epsilon = 1e-18);

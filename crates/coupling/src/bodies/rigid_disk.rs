@@ -1,4 +1,4 @@
-//! Rigid disks in lattice units, advanced by the body equation of PHYSICS.md §2 with the
+//! Rigid disks in lattice units, advanced by the body equation of docs/model.md §2 with the
 //! virtual-mass scheme of Schwarz, Kempe & Fröhlich (2015):
 //!
 //! (m + m_V)(U^{n+1} − U^n) = F_hydro + F_internal + (ρ_b − ρ_f) V g + F_extra + m_V a_ex,

@@ -85,7 +85,7 @@ pub fn contact_law(scene: &Scene) -> LinearContact {
 }
 
 /// The bubbles' contact with the domain's wall edges: the scene's law α k_n δ, and in a scene
-/// with a lattice two more terms that the coupled light bubble needs (docs/coupling.md, "Light
+/// with a lattice two more terms that the coupled light bubble needs (docs/journal/2026-12-coupling.md, "Light
 /// bubbles at a wall"):
 ///
 /// - the walls act at the immersed boundary's reach: the box is shrunk by the delta kernel's
@@ -285,7 +285,7 @@ impl BubblePhase {
         let n = bubbles.len();
         let implicit = scene.lattice.is_some() && scene.ibm.implicit_added_mass;
         // With the implicit response the bubbles carry no explicit virtual mass: its lagged
-        // term m_V aⁿ feeds a stiff contact's ringing (docs/coupling.md, "Light bubbles").
+        // term m_V aⁿ feeds a stiff contact's ringing (docs/journal/2026-12-coupling.md, "Light bubbles").
         // Without it, constant extrapolation: the marker reaction of step n answers the
         // acceleration aⁿ that put the markers at Uⁿ, so the explicit virtual-mass force that
         // is to cancel it must be m_V aⁿ, not the linear estimate of aⁿ⁺¹.

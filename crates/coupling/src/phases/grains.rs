@@ -12,7 +12,7 @@ use ebullition_dem::{
 use ebullition_ibm::AccelerationHistory;
 use glam::DVec2;
 
-/// Bodies lighter than this many times the fluid are "light" (PHYSICS.md §2: explicit coupling
+/// Bodies lighter than this many times the fluid are "light" (docs/model.md §2: explicit coupling
 /// fails below about 1.2); the divergence check names the virtual mass for them.
 pub const LIGHT_BODY_RATIO: f64 = 1.2;
 
@@ -32,7 +32,7 @@ pub struct GrainPhase {
     /// two-step mean); `None` before the first step.
     pub previous: Option<(Loads, Loads)>,
     /// Whether the grains carry the virtual mass (with a fluid and C_V > 0: every immersed
-    /// grain, heavy ones too; see docs/coupling.md, "Virtual mass on every body").
+    /// grain, heavy ones too; see docs/journal/2026-12-coupling.md, "Virtual mass on every body").
     pub virtual_mass: bool,
     /// The explicit virtual-mass force and torque m_V a_ex, I_V α_ex held over the coming fluid
     /// step (N, N·m).
@@ -51,7 +51,7 @@ pub struct GrainPhase {
     /// Whether the grains take the fluid's instantaneous response implicitly: with a fluid,
     /// `ibm.implicit_added_mass` and grains lighter than [`LIGHT_BODY_RATIO`] ρ_f (heavier
     /// grains are stable with the explicit coupling and the virtual mass, and a packing's
-    /// responses overlap: see docs/coupling.md); see [`ebullition_ibm::RigidResponse`].
+    /// responses overlap: see docs/journal/2026-12-coupling.md); see [`ebullition_ibm::RigidResponse`].
     pub implicit: bool,
     /// The virtual mass's added mass and inertia per grain (kg, kg·m²; zero without it): the
     /// part of the added mass that does not change from step to step.

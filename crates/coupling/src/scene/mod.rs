@@ -58,7 +58,7 @@ pub struct Domain {
     pub width: f64,
     /// Height in y, m.
     pub height: f64,
-    /// Out-of-plane thickness b of every disk, m. Default `1.0` (PHYSICS.md: the paper's forces
+    /// Out-of-plane thickness b of every disk, m. Default `1.0` (docs/model.md: the paper's forces
     /// in newtons only make sense per 1 m of depth).
     #[serde(default = "one")]
     pub thickness: f64,

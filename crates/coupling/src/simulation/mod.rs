@@ -2,7 +2,7 @@
 //!
 //! A bundle of phases, each `Option`al and built only when the scene has it
 //! ([`FluidPhase`], [`GrainPhase`], [`BubblePhase`]), plus the unit scales and the clock. One
-//! [`Simulation::step`] is one fluid step Δt, in the order of DESIGN.md:
+//! [`Simulation::step`] is one fluid step Δt, in the order of ARCHITECTURE.md:
 //!
 //! 1. fluid moments ρ, u* (only on the rows the IBM reads);
 //! 2. immersed boundary, iterated, for every body (grains at κR, then bubbles at R with the
@@ -50,7 +50,7 @@ use rayon::prelude::*;
 
 /// How the grains' virtual mass extrapolates their acceleration: constant (a_ex = aⁿ), not
 /// linear, because contacts make a grain's acceleration jump and 2aⁿ − aⁿ⁻¹ doubles the jump
-/// (docs/coupling.md, "Virtual mass").
+/// (docs/journal/2026-12-coupling.md, "Virtual mass").
 const GRAIN_EXTRAPOLATION: ebullition_ibm::Extrapolation = ebullition_ibm::Extrapolation::Constant;
 
 /// The three-phase model of one scene (see the module docs).

@@ -4,7 +4,7 @@
 //! which its cracks appear (docs/scenarios.md).
 //!
 //! Each preset is a commented TOML file (`crates/cli/presets/*.toml`) compiled into the binary;
-//! the comments say which values are the paper's and which we chose (PHYSICS.md §5).
+//! the comments say which values are the paper's and which we chose (docs/model.md §5).
 
 /// A built-in scene.
 #[derive(Clone, Copy, Debug)]

@@ -2,7 +2,7 @@
 //!
 //! - [`Collision::Trt`] (the default): two relaxation times, as cheap as BGK. With the magic
 //!   parameter Λ = 3/16 half-way bounce-back is exact for Poiseuille flow; τ⁻ is capped at
-//!   `tau_minus_max` (default 10) so that it stays accurate as τ⁺ → ½ (PHYSICS.md §1).
+//!   `tau_minus_max` (default 10) so that it stays accurate as τ⁺ → ½ (docs/model.md §1).
 //! - [`Collision::Mrt`]: Lallemand & Luo (2000) moments; the bulk (energy) rate is free, and
 //!   s_bulk ≈ 1 damps the start-up acoustics that TRT leaves undamped at τ → ½. With its defaults
 //!   (s_bulk = s_ε = 1, τ⁻ ≤ 1) it is the only operator here that keeps the under-resolved
@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 /// Poiseuille flow.
 pub const MAGIC_POISEUILLE: f64 = 3.0 / 16.0;
 
-/// Default cap on τ⁻ of TRT (PHYSICS.md §1).
+/// Default cap on τ⁻ of TRT (docs/model.md §1).
 pub const TAU_MINUS_MAX_DEFAULT: f64 = 10.0;
 
 /// Default cap on τ⁻ of MRT (the q-moment rate s_q = 1/τ⁻ ≥ 1). With the e and ε moments relaxed

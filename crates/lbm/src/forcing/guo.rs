@@ -9,7 +9,7 @@
 //! (1 − 1/(2τ)) w_q [3 (c_q − u) + 9 (c_q·u) c_q]·F. The velocity that enters f^eq and S is
 //! ρu = Σ f c + F/2 (the half-force shift). Using ω⁺ for the odd part too would inject the
 //! wrong momentum ((1 − ω⁺/2) F instead of the (1 − ω⁻/2) F that relaxation leaves out):
-//! PHYSICS.md §1 measures 62 % error on Poiseuille at τ⁺ = 0.6 for that mistake.
+//! docs/model.md §1 measures 62 % error on Poiseuille at τ⁺ = 0.6 for that mistake.
 //! For MRT the source is transformed as (I − S/2) M S_q (see [`crate::collision::mrt`]).
 
 /// Even (symmetric) part of the Guo source, without its relaxation prefactor:

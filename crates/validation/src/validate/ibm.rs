@@ -302,15 +302,15 @@ const RATIOS: [f64; 6] = [1.5, 1.0, 0.5, 0.1, 0.01, 0.001];
 /// drag grows with the displacement s over the window, s/R ≈ 1.2e-4 R/(2 ν) × this speed.
 /// At 0.005 the lightest body moves 0.38 R at R = 16 (0.19 R at R = 8), and the prescribed
 /// cylinder's marker force lies 0.5 % above its low-speed limit (2.354 against 2.342 at 0.00125,
-/// MRT, R = 16); at 0.02 (the earlier setting) it lies 7 % above (docs/ibm.md).
+/// MRT, R = 16); at 0.02 (the earlier setting) it lies 7 % above (docs/journal/2026-12-ibm.md).
 const LIGHT_END_SPEED: f64 = 0.005;
 
 /// The collision operator of the light-body cases: MRT with s_e = s_ε = 1 (bulk viscosity
-/// 1/6, PHYSICS.md §1: the rate that damps the acoustics TRT cannot damp at τ → ½). At
+/// 1/6, docs/model.md §1: the rate that damps the acoustics TRT cannot damp at τ → ½). At
 /// τ = 0.50003 TRT's bulk viscosity is the shear one, 1e-5: the direct forcing's correction
 /// is not solenoidal, its acoustic part is not damped, and the 10-diameter travel runs diverge
 /// after 2–5 D with either coupling (TRT with τ⁻ ≤ 1 after 5.3 D; MRT with s_e = 1 and
-/// τ⁻ ≤ 10 travels 10 D: the bulk rate decides, not the q rate; docs/ibm.md).
+/// τ⁻ ≤ 10 travels 10 D: the bulk rate decides, not the q rate; docs/journal/2026-12-ibm.md).
 fn light_collision() -> Collision {
     Collision::mrt()
 }
@@ -360,7 +360,7 @@ fn light_setup(
 /// case `accelerated_cylinder`; its marker force is (1 + C_A) ρ_f π R_e² a). The steady drag
 /// of `ibm/schafer-turek-2d1` implies a smaller offset, 0.39 cells in radius at D = 20
 /// ([`DRAG_RETRACTION`]): the drag and the added mass see the diffuse boundary differently
-/// (docs/ibm.md), and a₀ needs the added mass's.
+/// (docs/journal/2026-12-ibm.md), and a₀ needs the added mass's.
 fn light_effective_radius(mode: Mode) -> anyhow::Result<AcceleratedCylinderResult> {
     let r = light_radius(mode);
     let t1 = 1.2e-4 * r * r / LIGHT_NU;
@@ -586,7 +586,7 @@ fn light_body_no_virtual_mass(mode: Mode) -> anyhow::Result<Vec<Check>> {
 /// The quick form's bound. Its triple (R = 4, 6, 8) is the full one (8, 12, 16) halved, so under
 /// an error E R^−p its finest change is 2^p times the full form's: a quick change below
 /// 2 % · 2^p is a full one below the 2 %. The observed order is 1.34 on the full triple
-/// and 1.40 on the quick one (reported, `observed_order`; docs/ibm.md); the bound takes p = 1,
+/// and 1.40 on the quick one (reported, `observed_order`; docs/journal/2026-12-ibm.md); the bound takes p = 1,
 /// the diffuse boundary's first order and below both, so 4 % (stricter than the 5.1 % that
 /// p = 1.34 would allow).
 const CONVERGENCE_QUICK_BOUND: f64 = 0.04;
@@ -610,7 +610,7 @@ const CONVERGENCE_HEIGHT_DIAMETERS: usize = 30;
 /// through the probe time 3 D/U_T, and the velocity there responds to it as
 /// (d ln u/d ln t) δU_T/U_T, with d ln u/d ln t = 0.30–0.38 at the probe (reported): the creep
 /// that the stop leaves (the speed 1–1.3 % above U_T at 30 D/U_g in a trial run at R = 8 in a
-/// 40 D box) moves the probed velocity by about 0.4 %, alike at every resolution (docs/ibm.md).
+/// 40 D box) moves the probed velocity by about 0.4 %, alike at every resolution (docs/journal/2026-12-ibm.md).
 /// The stop came after 15.7–16.6 D/U_T, 13.9–14.6 D of travel, at every resolution.
 const CONVERGENCE_STEADY: SteadyStop = SteadyStop {
     tolerance: 0.005,
