@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 #[path = "state.rs"]
 mod state;
+pub use state::LatticeState;
 
 fn one() -> f64 {
     1.0
@@ -554,7 +555,7 @@ impl Lattice {
         ]
     }
 
-    /// The exact discrete hydrostatic state of the gravity-in-fluid mode (PHYSICS.md §1):
+    /// The exact discrete hydrostatic state of the gravity-in-fluid mode (docs/model.md §1):
     /// uniform force F = ρ₀ g, ρ(x) = ρ₀ + 3 ρ₀ g·(x − x̄) with x̄ the centroid of the fluid cells
     /// (so the total mass is ρ₀ per fluid cell), at rest. With BGK, TRT or MRT, Guo forcing and
     /// half-way bounce-back walls this state is stationary to round-off.
