@@ -23,8 +23,20 @@
 
 use glam::DVec2;
 
-/// c_s in lattice units, 1/√3.
-pub const CS_LATTICE: f64 = 0.577_350_269_189_625_8;
+/// c_s in lattice units, 1/√3: the lattice's own constant.
+pub use ebullition_lbm::units::CS_LATTICE;
+
+/// The lattice viscosity (h²/Δt) of relaxation time τ: ν = c_s² (τ − ½) = (τ − ½)/3.
+#[inline]
+pub fn nu_lattice_of_tau(tau: f64) -> f64 {
+    (tau - 0.5) / 3.0
+}
+
+/// The relaxation time of a lattice viscosity (h²/Δt): τ = ½ + 3 ν.
+#[inline]
+pub fn tau_of_nu_lattice(nu_lattice: f64) -> f64 {
+    0.5 + 3.0 * nu_lattice
+}
 
 /// The scales that convert between the lattice and SI (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,6 +80,24 @@ impl SceneUnits {
     #[inline]
     pub fn speed_si(&self, u_lattice: f64) -> f64 {
         u_lattice * self.h_si / self.dt_si
+    }
+
+    /// A speed (m/s) in lattice units (h/Δt).
+    #[inline]
+    pub fn speed_lattice(&self, u_si: f64) -> f64 {
+        u_si * self.dt_si / self.h_si
+    }
+
+    /// A kinematic viscosity (m²/s) in lattice units (h²/Δt).
+    #[inline]
+    pub fn viscosity_lattice(&self, nu_si: f64) -> f64 {
+        nu_si * self.dt_si / (self.h_si * self.h_si)
+    }
+
+    /// A lattice kinematic viscosity (h²/Δt) in m²/s.
+    #[inline]
+    pub fn viscosity_si(&self, nu_lattice: f64) -> f64 {
+        nu_lattice * self.h_si * self.h_si / self.dt_si
     }
 
     /// A rate (1/s: angular velocity, growth rate over a radius) per lattice step.
@@ -177,5 +207,20 @@ mod tests {
         let impulse = u.force_si(f) * u.dt_si;
         let momentum = u.momentum_si(f);
         assert!((impulse - momentum).length() < 1e-12 * momentum.length());
+    }
+
+    /// τ = 0.5001 at h = 0.2 mm and Δt = 1.3333 µs is water's 1e-6 m²/s, both ways.
+    #[test]
+    fn viscosity_round_trips_through_tau() {
+        let u = SceneUnits {
+            dt_si: 1.3333e-6,
+            ..tube()
+        };
+        let nu = u.viscosity_si(nu_lattice_of_tau(0.5001));
+        assert!((nu / 1e-6 - 1.0).abs() < 1e-4, "{nu}");
+        let tau = tau_of_nu_lattice(u.viscosity_lattice(nu));
+        assert!((tau - 0.5001).abs() < 1e-14, "{tau}");
+        assert!((u.speed_si(u.speed_lattice(0.3)) - 0.3).abs() < 1e-15);
+        assert_eq!(CS_LATTICE, ebullition_lbm::units::CS_LATTICE);
     }
 }
