@@ -1,0 +1,666 @@
+//! The quantities a scene implies, computed once: relaxation and viscosity, Mach and grid
+//! Reynolds numbers, the hydrostatic density contrast, the marker spacing, the DEM's critical
+//! step and sub-steps, the memory the build allocates and the work of the run. `ebullition
+//! check` prints and judges these; nothing else re-derives them.
+//!
+//! Every lattice ↔ SI conversion goes through [`crate::units`]. The units are in the field
+//! names: `_si`/`_m2_s`/`_s`/`_m`/`_n`/`_pa` SI, `_lattice` lattice units, `_h` lattice
+//! spacings, `_bytes` bytes.
+//!
+//! ```
+//! use ebullition_coupling::derived;
+//! use ebullition_coupling::scene::*;
+//! let scene = Scene {
+//!     name: "box".into(),
+//!     description: String::new(),
+//!     domain: Domain { width: 0.004, height: 0.002, thickness: 1.0, x_edges: EdgePair::Periodic, y_edges: EdgePair::Wall },
+//!     fluid: Fluid::default(),
+//!     environment: Environment::default(),
+//!     lattice: Some(LatticeSection {
+//!         spacing: 1e-4, dt: 1e-3, tau: 0.53, collision: Operator::Trt,
+//!         trt_magic: 0.1875, tau_minus_max: 10.0, mrt_bulk_rate: 1.0,
+//!         gravity_in_fluid: false, mach_limit: 0.3,
+//!     }),
+//!     ibm: Ibm::default(),
+//!     dem: None,
+//!     grain: vec![],
+//!     packing: None,
+//!     bonds: None,
+//!     capillary: Capillary::default(),
+//!     bubble: vec![],
+//!     run: Run { end_time: 1.0, output_interval: 10, snapshot_times: vec![], dt: None },
+//! };
+//! let d = derived(&scene);
+//! assert_eq!((d.nx, d.ny), (Some(40), Some(20)));
+//! assert!((d.nu_si.unwrap() - 0.01 / 3.0 * 1e-8 / 1e-3).abs() < 1e-18);
+//! assert_eq!(d.cell_updates, 800.0 * 1000.0);
+//! ```
+
+use crate::phases::grains::implicit_grains;
+use crate::scene::{DriveKind, KernelChoice, Scene};
+use crate::units::{self, CS_LATTICE, SceneUnits};
+use std::f64::consts::PI;
+use std::mem::size_of;
+
+/// Every derived quantity of a scene (`None` where the scene lacks the phase it needs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Derived {
+    /// Fluid steps to the end time.
+    pub steps: u64,
+    /// The fluid step Δt (s).
+    pub dt_s: f64,
+    /// The velocity scale of Mach and Reynolds ([`velocity_scale`], m/s).
+    pub velocity_scale_m_s: f64,
+
+    /// Lattice cells in x.
+    pub nx: Option<usize>,
+    /// Lattice cells in y.
+    pub ny: Option<usize>,
+    /// Relaxation time τ.
+    pub tau: Option<f64>,
+    /// Lattice viscosity ν = (τ − ½)/3 (h²/Δt).
+    pub nu_lattice: Option<f64>,
+    /// The viscosity τ, h and Δt imply (m²/s).
+    pub nu_si: Option<f64>,
+    /// The fluid's viscosity (m²/s), as the scene gives it.
+    pub nu_fluid_m2_s: f64,
+    /// `nu_si` over the fluid's viscosity, minus 1.
+    pub viscosity_mismatch: Option<f64>,
+    /// The τ that would give the fluid's viscosity at this h and Δt.
+    pub tau_for_fluid: Option<f64>,
+    /// Mach number of the velocity scale.
+    pub mach: Option<f64>,
+    /// Grid Reynolds number u h/ν of the velocity scale.
+    pub grid_reynolds: Option<f64>,
+    /// g H/c_s², the density contrast over the domain (only with gravity in the fluid).
+    pub hydrostatic_density_contrast: Option<f64>,
+
+    /// Smallest immersed-boundary radius (κR for grains, R for bubbles), in h.
+    pub min_body_radius_h: Option<f64>,
+    /// Largest immersed-boundary radius, in h.
+    pub max_body_radius_h: Option<f64>,
+    /// Marker spacing on the largest body (h).
+    pub marker_spacing_h: Option<f64>,
+    /// Markers of all bodies together.
+    pub markers: Option<usize>,
+    /// Hydraulic radius κR of the smallest grain (h).
+    pub grain_hydraulic_radius_h: Option<f64>,
+    /// Throat between touching smallest grains, 2R(1 − κ) (h).
+    pub pore_throat_h: Option<f64>,
+    /// Two kernel half-widths plus a cell (h): the throat the fluid needs to pass.
+    pub pore_throat_needed_h: Option<f64>,
+
+    /// Largest stress a bond carries before it fails: strength over its width 2 R_min b (Pa).
+    pub bond_stress_pa: Option<f64>,
+    /// The lattice fluid's pressure scale ρ c_s² (Pa).
+    pub fluid_pressure_pa: Option<f64>,
+    /// The lattice's sound speed c_s h/Δt (m/s).
+    pub sound_speed_m_s: Option<f64>,
+    /// `bond_stress_pa` over `fluid_pressure_pa`.
+    pub bond_stress_over_fluid_pressure: Option<f64>,
+
+    /// Solid area fraction of the packing in its region (bubbles excluded).
+    pub packing_area_fraction: Option<f64>,
+
+    /// The DEM's step (only with grains and a `[dem]` section).
+    pub dem: Option<DemStep>,
+    /// Particle steps the DEM takes over the run.
+    pub dem_particle_steps: f64,
+
+    /// The largest capillary force 2 R_p T_s sin²(θ/2) (N per body).
+    pub capillary_force_n: Option<f64>,
+    /// The smallest bubble buoyancy |ρ_f − ρ_b| π R² b g (N).
+    pub bubble_buoyancy_n: Option<f64>,
+    /// `capillary_force_n` over `bubble_buoyancy_n`.
+    pub capillary_to_buoyancy: Option<f64>,
+
+    /// Fluid cell updates over the run.
+    pub cell_updates: f64,
+    /// What the build allocates, buffer by buffer.
+    pub memory: Memory,
+    /// `memory.total_bytes()`.
+    pub memory_bytes: usize,
+}
+
+/// The DEM's critical step and sub-steps (PHYSICS.md §3).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DemStep {
+    /// Critical step 2/ω of the stiffest mode (s).
+    pub critical_step_s: f64,
+    /// Which mode sets it: `normal`, `tangential`, `bond-*`, `bubble-grain`.
+    pub critical_mode: &'static str,
+    /// The step taken, safety factor × critical (s).
+    pub step_s: f64,
+    /// Sub-steps per fluid step the step needs, ⌈Δt/step⌉ ≥ 1.
+    pub substeps_needed: u64,
+    /// Sub-steps per fluid step taken: `substeps_needed`, or 1 without sub-cycling.
+    pub substeps: u64,
+    /// Grains (explicit plus packed).
+    pub grains: usize,
+    /// The smallest grain radius (m).
+    pub smallest_radius_m: f64,
+}
+
+/// The buffers the build allocates (bytes), from the lattice, the fluid phase's buffers, the
+/// immersed boundary and the DEM. Counted: every per-cell, per-marker and per-grain buffer;
+/// not counted: contact and neighbour lists, whose size depends on the state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Memory {
+    /// The lattice's two population buffers, 2 × 9 f64 per cell.
+    pub populations_bytes: usize,
+    /// The lattice's force field, 2 f64 per cell.
+    pub force_field_bytes: usize,
+    /// The lattice's solid mask, 1 byte per cell.
+    pub solid_mask_bytes: usize,
+    /// The lattice's link rules: a u32 code per cell, the row starts, the boundary cells'
+    /// fix-ups and the edge velocities.
+    pub links_bytes: usize,
+    /// The fluid phase's ρ, u_x, u_y buffers (3 f64 per cell).
+    pub moment_buffers_bytes: usize,
+    /// The immersed boundaries' per-cell scratch (2 f64 per cell each) and the implicit
+    /// correction's fields (4 f64 per cell).
+    pub ibm_cells_bytes: usize,
+    /// Markers, their stencils and the forcing's per-marker workspace.
+    pub ibm_markers_bytes: usize,
+    /// The DEM's particle arrays and the grain phase's per-grain state.
+    pub grains_bytes: usize,
+}
+
+impl Memory {
+    /// All buffers together.
+    pub fn total_bytes(&self) -> usize {
+        self.populations_bytes
+            + self.force_field_bytes
+            + self.solid_mask_bytes
+            + self.links_bytes
+            + self.moment_buffers_bytes
+            + self.ibm_cells_bytes
+            + self.ibm_markers_bytes
+            + self.grains_bytes
+    }
+}
+
+/// f64 values per marker in the forcing's workspace (ρ, u, the strengths, the residuals and
+/// the search directions: `ebullition_ibm`'s `Workspace`).
+const WORKSPACE_F64_PER_MARKER: usize = 13;
+/// f64 values per marker in `ebullition_ibm::Markers` (x, y, v, ds, n̂).
+const MARKER_F64: usize = 7;
+
+/// The units of a scene, as [`crate::Simulation::from_scene`] sets them (h = 1 m without a
+/// lattice).
+pub fn scene_units(scene: &Scene) -> SceneUnits {
+    SceneUnits {
+        h_si: scene.lattice.as_ref().map_or(1.0, |l| l.spacing),
+        dt_si: scene.dt(),
+        rho_si: scene.fluid.density,
+        thickness_si: scene.domain.thickness,
+    }
+}
+
+/// Grains of the scene: explicit plus packed.
+pub fn grain_count(scene: &Scene) -> usize {
+    scene.grain.len() + scene.packing.as_ref().map_or(0, |p| p.count as usize)
+}
+
+/// Smallest and largest grain radius of the scene (m; zeros without grains).
+pub fn grain_radius_range(s: &Scene) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = 0.0f64;
+    for g in &s.grain {
+        lo = lo.min(g.radius);
+        hi = hi.max(g.radius);
+    }
+    if let Some(p) = s.packing.as_ref().filter(|p| p.count > 0) {
+        lo = lo.min(p.radius_min);
+        hi = hi.max(p.radius_max);
+    }
+    if hi == 0.0 { (0.0, 0.0) } else { (lo, hi) }
+}
+
+/// A velocity scale for Mach and Reynolds (m/s): the largest over the bubbles of the buoyant
+/// scale √(2 R g |1 − ρ_b/ρ_f|), or of the drive where one sets the speed.
+pub fn velocity_scale(s: &Scene) -> f64 {
+    let g = s.environment.gravity;
+    s.bubble
+        .iter()
+        .map(|b| {
+            let buoyant = (2.0 * b.radius * g * (1.0 - b.density / s.fluid.density).abs()).sqrt();
+            match b.drive {
+                DriveKind::None => buoyant,
+                DriveKind::InitialVelocity => buoyant.max(b.drive_value.abs()),
+                // The vertical velocity is held: the drive, not buoyancy, sets the speed.
+                DriveKind::VerticalVelocity => b.drive_value.abs(),
+                DriveKind::Acceleration => (2.0 * b.radius * (g + b.drive_value.abs()))
+                    .sqrt()
+                    .max(buoyant),
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The derived quantities of `scene` (see [`Derived`]).
+pub fn derived(scene: &Scene) -> Derived {
+    let s = scene;
+    let units = scene_units(s);
+    let steps = s.steps();
+    let u_scale = velocity_scale(s);
+    let mut d = Derived {
+        steps,
+        dt_s: s.dt(),
+        velocity_scale_m_s: u_scale,
+        nx: None,
+        ny: None,
+        tau: None,
+        nu_lattice: None,
+        nu_si: None,
+        nu_fluid_m2_s: s.fluid.viscosity,
+        viscosity_mismatch: None,
+        tau_for_fluid: None,
+        mach: None,
+        grid_reynolds: None,
+        hydrostatic_density_contrast: None,
+        min_body_radius_h: None,
+        max_body_radius_h: None,
+        marker_spacing_h: None,
+        markers: None,
+        grain_hydraulic_radius_h: None,
+        pore_throat_h: None,
+        pore_throat_needed_h: None,
+        bond_stress_pa: None,
+        fluid_pressure_pa: None,
+        sound_speed_m_s: None,
+        bond_stress_over_fluid_pressure: None,
+        packing_area_fraction: packing_area_fraction(s),
+        dem: dem_step(s),
+        dem_particle_steps: 0.0,
+        capillary_force_n: None,
+        bubble_buoyancy_n: None,
+        capillary_to_buoyancy: None,
+        cell_updates: 0.0,
+        memory: Memory::default(),
+        memory_bytes: 0,
+    };
+    if let Some(dem) = &d.dem {
+        d.dem_particle_steps = dem.grains as f64 * dem.substeps as f64 * steps as f64;
+    }
+    if let (Some(l), Some((nx, ny))) = (&s.lattice, s.lattice_size()) {
+        let nu_lattice = units::nu_lattice_of_tau(l.tau);
+        let nu_si = units.viscosity_si(nu_lattice);
+        let u_lattice = units.speed_lattice(u_scale);
+        d.nx = Some(nx);
+        d.ny = Some(ny);
+        d.tau = Some(l.tau);
+        d.nu_lattice = Some(nu_lattice);
+        d.nu_si = Some(nu_si);
+        d.viscosity_mismatch = Some(nu_si / s.fluid.viscosity - 1.0);
+        d.tau_for_fluid = Some(units::tau_of_nu_lattice(
+            units.viscosity_lattice(s.fluid.viscosity),
+        ));
+        d.mach = Some(u_lattice / CS_LATTICE);
+        d.grid_reynolds = Some(u_lattice / nu_lattice);
+        if l.gravity_in_fluid {
+            let g = units.acceleration_lattice(s.environment.gravity);
+            let height = units.length_lattice(s.domain.height);
+            d.hydrostatic_density_contrast = Some(g * height / (CS_LATTICE * CS_LATTICE));
+        }
+        d.cell_updates = (nx * ny) as f64 * steps as f64;
+        immersed_boundary(s, &units, &mut d);
+        bond_stress(s, &units, &mut d);
+    }
+    capillary(s, &mut d);
+    d.memory = memory(s, d.markers.unwrap_or(0));
+    d.memory_bytes = d.memory.total_bytes();
+    d
+}
+
+/// Radii, marker spacing and count, hydraulic radius and pore throat.
+fn immersed_boundary(s: &Scene, units: &SceneUnits, d: &mut Derived) {
+    let ibm = &s.ibm;
+    let kappa = ibm.hydraulic_radius_factor;
+    let (grain_min, grain_max) = grain_radius_range(s);
+    if grain_max == 0.0 && s.bubble.is_empty() {
+        return;
+    }
+    // IBM radii: κR for grains, R for bubbles.
+    let mut radii: Vec<f64> = s.bubble.iter().map(|b| b.radius).collect();
+    if grain_max > 0.0 {
+        radii.push(kappa * grain_min);
+        radii.push(kappa * grain_max);
+    }
+    let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    d.min_body_radius_h = Some(units.length_lattice(r_min));
+    d.max_body_radius_h = Some(units.length_lattice(r_max));
+    d.marker_spacing_h = Some(match ibm.markers {
+        Some(n) => units.length_lattice(2.0 * PI * r_max / n as f64),
+        None => ibm.marker_spacing,
+    });
+    d.markers = Some(marker_count(s, units));
+    if grain_max > 0.0 {
+        d.grain_hydraulic_radius_h = Some(units.length_lattice(kappa * grain_min));
+        d.pore_throat_h = Some(units.length_lattice(2.0 * grain_min * (1.0 - kappa)));
+        d.pore_throat_needed_h = Some(2.0 * (ibm.kernel.support_h() / 2.0 + 1.0));
+    }
+}
+
+/// Markers of every body as the immersed boundary places them (`MarkerSpacing::count` on κR
+/// for grains, R for bubbles; packed grains at the mean of their radius range).
+fn marker_count(s: &Scene, units: &SceneUnits) -> usize {
+    let per_body = |radius_m: f64| match s.ibm.markers {
+        Some(n) => n as usize,
+        None => ((std::f64::consts::TAU * units.length_lattice(radius_m) / s.ibm.marker_spacing)
+            .ceil() as usize)
+            .max(3),
+    };
+    let kappa = s.ibm.hydraulic_radius_factor;
+    let grains: usize = s.grain.iter().map(|g| per_body(kappa * g.radius)).sum();
+    let packed = s.packing.as_ref().map_or(0, |p| {
+        p.count as usize * per_body(kappa * 0.5 * (p.radius_min + p.radius_max))
+    });
+    let bubbles: usize = s.bubble.iter().map(|b| per_body(b.radius)).sum();
+    grains + packed + bubbles
+}
+
+/// The stress a bond carries before it fails against the lattice fluid's pressure scale
+/// ρ c_s² (see `ebullition check`'s `fluid-softer-than-bonds`).
+fn bond_stress(s: &Scene, units: &SceneUnits, d: &mut Derived) {
+    let (r_min, r_max) = grain_radius_range(s);
+    let Some(bonds) = s.bonds.as_ref().filter(|_| r_max > 0.0) else {
+        return;
+    };
+    // The dem crate's bond width, w = 2 min(R₁, R₂) (λ = 1), over the thickness b.
+    let stress =
+        bonds.tensile_strength.max(bonds.shear_strength) / (2.0 * r_min * s.domain.thickness);
+    let c_s = units.speed_si(CS_LATTICE);
+    let pressure = s.fluid.density * c_s * c_s;
+    d.bond_stress_pa = Some(stress);
+    d.sound_speed_m_s = Some(c_s);
+    d.fluid_pressure_pa = Some(pressure);
+    d.bond_stress_over_fluid_pressure = Some(stress / pressure);
+}
+
+/// Solid area fraction of the packing: mean disk area for radii uniform in [a, b],
+/// π (a² + ab + b²)/3, over the region less the bubbles.
+fn packing_area_fraction(s: &Scene) -> Option<f64> {
+    let p = s.packing.as_ref()?;
+    let [x0, y0, x1, y1] = p
+        .region
+        .unwrap_or([0.0, 0.0, s.domain.width, s.domain.height]);
+    let (a, b) = (p.radius_min, p.radius_max);
+    let solid = p.count as f64 * PI * (a * a + a * b + b * b) / 3.0;
+    let bubbles: f64 = s.bubble.iter().map(|b| PI * b.radius * b.radius).sum();
+    Some(solid / ((x1 - x0) * (y1 - y0) - bubbles))
+}
+
+/// DEM critical step and sub-steps (PHYSICS.md §3), bounding those of the simulation from
+/// above: grains of the smallest radius everywhere.
+fn dem_step(s: &Scene) -> Option<DemStep> {
+    let dem = s.dem.as_ref()?;
+    let (r_min, r_max) = grain_radius_range(s);
+    if r_max == 0.0 {
+        return None;
+    }
+    let dt = s.dt();
+    let b = s.domain.thickness;
+    let m_min = dem.density * PI * r_min * r_min * b;
+    let i_min = 0.5 * m_min * r_min * r_min;
+    // Two of the smallest grains bound m* of a pair (m/2); a lone grain meets only walls (m).
+    let grains = grain_count(s);
+    let m_star = if grains >= 2 { 0.5 * m_min } else { m_min };
+    let mut w2 = vec![
+        (dem.normal_stiffness / m_star, "normal"),
+        (3.0 * dem.tangential_stiffness / m_star, "tangential"),
+    ];
+    if let Some(bonds) = &s.bonds {
+        let pair = 0.5 * m_min;
+        // k_r = K_n^b w²/12 with w = 2 min(R₁, R₂) (the dem crate's bond width, λ = 1).
+        let k_r = bonds.normal_stiffness * (2.0 * r_min).powi(2) / 12.0;
+        // A dashpot of ratio ζ lowers the limit to 2(√(1 + ζ²) − ζ)/ω (as the dem crate).
+        let z = bonds.damping_ratio;
+        let damped = ((1.0 + z * z).sqrt() - z).powi(-2);
+        w2.push((bonds.normal_stiffness / pair * damped, "bond-normal"));
+        w2.push((
+            3.0 * bonds.tangential_stiffness / pair * damped,
+            "bond-tangential",
+        ));
+        w2.push((k_r * 2.0 / i_min, "bond-rotation"));
+    }
+    for bub in &s.bubble {
+        // Bubble–grain contact α k_n against the bubble's mass with its virtual mass (none
+        // with the implicit added mass, whose mass is known only once the solver runs: the
+        // gas mass alone bounds it, as the simulation's sub-step does).
+        let v = PI * bub.radius * bub.radius * b;
+        let c_v = if s.ibm.implicit_added_mass {
+            0.0
+        } else {
+            s.ibm.virtual_mass
+        };
+        let m_b = bub.density * v + c_v * s.fluid.density * v;
+        let m = m_b * m_min / (m_b + m_min);
+        w2.push((
+            s.capillary.contact_reduction * dem.normal_stiffness / m,
+            "bubble-grain",
+        ));
+    }
+    let (omega2, mode) = w2
+        .into_iter()
+        .fold((0.0, "normal"), |a, b| if b.0 > a.0 { b } else { a });
+    let critical = 2.0 / omega2.sqrt();
+    let step = dem.safety_factor * critical;
+    let needed = (dt / step).ceil().max(1.0) as u64;
+    Some(DemStep {
+        critical_step_s: critical,
+        critical_mode: mode,
+        step_s: step,
+        substeps_needed: needed,
+        substeps: if dem.substepping { needed } else { 1 },
+        grains,
+        smallest_radius_m: r_min,
+    })
+}
+
+/// The largest capillary force against the smallest bubble buoyancy (only with grains and
+/// bubbles).
+fn capillary(s: &Scene, d: &mut Derived) {
+    let (_, r_max) = grain_radius_range(s);
+    if r_max == 0.0 || s.bubble.is_empty() {
+        return;
+    }
+    let c = &s.capillary;
+    let theta = c.contact_angle_deg.to_radians();
+    // 2D closure (eq. 3): max 2 R_p T_s sin²(θ/2), per body (not scaled by thickness).
+    let f_cap = 2.0 * r_max * c.surface_tension * (theta / 2.0).sin().powi(2);
+    let buoyancy = s
+        .bubble
+        .iter()
+        .map(|b| {
+            (s.fluid.density - b.density).abs()
+                * PI
+                * b.radius
+                * b.radius
+                * s.domain.thickness
+                * s.environment.gravity
+        })
+        .fold(f64::INFINITY, f64::min);
+    d.capillary_force_n = Some(f_cap);
+    d.bubble_buoyancy_n = Some(buoyancy);
+    d.capillary_to_buoyancy = Some(f_cap / buoyancy);
+}
+
+/// The buffers [`crate::Simulation::from_scene`] allocates for `scene` (see [`Memory`]).
+fn memory(s: &Scene, markers: usize) -> Memory {
+    let f64s = size_of::<f64>();
+    let grains = grain_count(s);
+    // The DEM's particle arrays (`ebullition_dem::Particles`): position, velocity, extra force
+    // (DVec2); angle, ω, R, m, I, added mass and inertia, extra torque (f64); material (u16);
+    // fixed (bool). The grain phase: acceleration history, response mass, start velocity,
+    // base added mass, breakage step, initial half.
+    let particle = 3 * size_of::<glam::DVec2>() + 8 * f64s + size_of::<u16>() + size_of::<bool>();
+    let phase = size_of::<ebullition_ibm::AccelerationHistory>()
+        + size_of::<[[f64; 3]; 3]>()
+        + size_of::<(glam::DVec2, f64)>()
+        + size_of::<(f64, f64)>()
+        + size_of::<u64>()
+        + size_of::<bool>();
+    let mut m = Memory {
+        grains_bytes: if s.dem.is_some() {
+            grains * (particle + phase)
+        } else {
+            0
+        },
+        ..Memory::default()
+    };
+    let Some((nx, ny)) = s.lattice_size() else {
+        return m;
+    };
+    let n = nx * ny;
+    m.populations_bytes = 2 * 9 * n * f64s;
+    m.force_field_bytes = 2 * n * f64s;
+    m.solid_mask_bytes = n * size_of::<bool>();
+    // Codes (u32 per cell), row starts (ny + 1), one (cell, code) fix-up per cell next to a
+    // wall, the edge velocities ([f64; 2] per cell along each of the four edges).
+    let walls_x = s.domain.x_edges == crate::scene::EdgePair::Wall;
+    let walls_y = s.domain.y_edges == crate::scene::EdgePair::Wall;
+    let boundary_cells = match (walls_x, walls_y) {
+        (true, true) => 2 * (nx + ny) - 4,
+        (true, false) => 2 * ny,
+        (false, true) => 2 * nx,
+        (false, false) => 0,
+    };
+    let u32s = size_of::<u32>();
+    m.links_bytes = n * u32s
+        + (ny + 1) * u32s
+        + boundary_cells * 2 * u32s
+        + 2 * (nx + ny) * size_of::<[f64; 2]>();
+    m.moment_buffers_bytes = 3 * n * f64s;
+    if markers > 0 {
+        let implicit = implicit_grains(s) || (s.ibm.implicit_added_mass && !s.bubble.is_empty());
+        // One immersed boundary (2 f64 scratch per cell); with implicit bodies a second one
+        // and the correction's four fields.
+        m.ibm_cells_bytes = if implicit { (2 + 2 + 4) * n } else { 2 * n } * f64s;
+        let support = match s.ibm.kernel {
+            KernelChoice::Peskin4 => 4,
+            KernelChoice::Roma3 => 3,
+            KernelChoice::Hat2 => 2,
+        };
+        // Markers (7 f64), stencil (base and row u32, support weights in x and y), the
+        // forcing's workspace and the marker's band entry (u32).
+        let per_marker = (MARKER_F64 + WORKSPACE_F64_PER_MARKER + 2 * support) * f64s + 3 * u32s;
+        m.ibm_markers_bytes = markers * per_marker;
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Simulation;
+    use crate::scene::*;
+
+    fn tube_like(lattice: bool) -> Scene {
+        Scene {
+            name: "small".into(),
+            description: String::new(),
+            domain: Domain {
+                width: 0.003,
+                height: 0.004,
+                thickness: 1.0,
+                x_edges: EdgePair::Wall,
+                y_edges: EdgePair::Wall,
+            },
+            fluid: Fluid::default(),
+            environment: Environment::default(),
+            lattice: lattice.then_some(LatticeSection {
+                spacing: 1e-4,
+                dt: 2e-4,
+                tau: 0.56,
+                collision: Operator::Trt,
+                trt_magic: 0.1875,
+                tau_minus_max: 10.0,
+                mrt_bulk_rate: 1.0,
+                gravity_in_fluid: false,
+                mach_limit: 0.3,
+            }),
+            ibm: Ibm::default(),
+            dem: None,
+            grain: vec![],
+            packing: None,
+            bonds: None,
+            capillary: Capillary::default(),
+            bubble: vec![BubbleEntry {
+                x: 0.0015,
+                y: 0.0015,
+                radius: 5e-4,
+                density: 100.0,
+                drive: DriveKind::VerticalVelocity,
+                drive_value: 0.01,
+            }],
+            run: Run {
+                end_time: 1e-2,
+                output_interval: 10,
+                snapshot_times: vec![],
+                dt: if lattice { None } else { Some(1e-4) },
+            },
+        }
+    }
+
+    /// h = 0.1 mm, Δt = 0.2 ms, τ = 0.56: ν = 0.02 h²/Δt = 1e-6 m²/s, the fluid's.
+    #[test]
+    fn viscosity_mach_and_reynolds_of_a_small_scene() {
+        let d = derived(&tube_like(true));
+        let nu = d.nu_si.unwrap();
+        assert!((nu / 1e-6 - 1.0).abs() < 1e-12, "{nu}");
+        assert!(d.viscosity_mismatch.unwrap().abs() < 1e-12);
+        assert!((d.tau_for_fluid.unwrap() - 0.56).abs() < 1e-12);
+        // u = 0.01 m/s is 0.02 h/Δt: Ma = 0.02 √3, Re_h = 0.02/0.02 = 1.
+        assert!((d.mach.unwrap() - 0.02 * 3f64.sqrt()).abs() < 1e-12);
+        assert!((d.grid_reynolds.unwrap() - 1.0).abs() < 1e-12);
+        assert_eq!(d.steps, 50);
+        assert_eq!(d.cell_updates, 30.0 * 40.0 * 50.0);
+        assert_eq!(d.hydrostatic_density_contrast, None);
+        // 2π · 5 h at 1 h: 32 markers.
+        assert_eq!(d.markers, Some(32));
+    }
+
+    /// The memory `derived` counts is what the simulation's lattice, buffers and immersed
+    /// boundary hold.
+    #[test]
+    fn memory_matches_the_buffers_the_build_allocates() {
+        let scene = tube_like(true);
+        let d = derived(&scene);
+        let sim = Simulation::from_scene(&scene).unwrap();
+        let fluid = sim.fluid().unwrap();
+        let l = &fluid.lattice;
+        let f64s = size_of::<f64>();
+        // Two population buffers of the stored size.
+        assert_eq!(
+            d.memory.populations_bytes,
+            2 * l.stored_populations().len() * f64s
+        );
+        let (fx, fy) = l.force_field();
+        assert_eq!(d.memory.force_field_bytes, (fx.len() + fy.len()) * f64s);
+        assert_eq!(d.memory.solid_mask_bytes, l.solid_mask().len());
+        let b = &fluid.buffers;
+        assert_eq!(
+            d.memory.moment_buffers_bytes,
+            (b.rho.len() + b.ux.len() + b.uy.len()) * f64s
+        );
+        let immersed = fluid.immersed.as_ref().unwrap();
+        assert_eq!(d.markers, Some(immersed.ibm.markers().x.len()));
+        let correction = immersed.correction.as_ref().unwrap();
+        let fields = correction.ux.len() + correction.uy.len();
+        let fields = fields + correction.fx.len() + correction.fy.len();
+        assert_eq!(d.memory.ibm_cells_bytes, (2 * 2 * l.len() + fields) * f64s);
+        assert_eq!(d.memory_bytes, d.memory.total_bytes());
+        assert!(d.memory_bytes > 30 * 40 * 200);
+    }
+
+    /// Without a lattice nothing fluid is derived and nothing fluid is allocated.
+    #[test]
+    fn no_lattice_no_fluid_quantities() {
+        let d = derived(&tube_like(false));
+        assert_eq!((d.nu_si, d.mach, d.markers), (None, None, None));
+        assert_eq!(d.cell_updates, 0.0);
+        assert_eq!(d.memory_bytes, 0);
+    }
+}
