@@ -8,7 +8,7 @@
 use glam::DVec2;
 
 /// The state of a body's surface as the immersed boundary sees it (lattice units).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BodyKinematics {
     /// Centre X_c.
     pub centre: DVec2,

@@ -16,7 +16,7 @@ use rayon::prelude::*;
 
 /// Σ α_c u_c h² b and Σ α_c (x_c − X_c) × u_c h² b over one body (lattice units), and the
 /// volume Σ α_c h² b they were taken over.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct InternalMoments {
     /// Σ α u h² b: the volume integral of the velocity.
     pub linear: DVec2,

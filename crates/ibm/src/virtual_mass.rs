@@ -81,8 +81,9 @@ impl VirtualMass {
     }
 }
 
-/// The last two accelerations of a body (linear and angular), for extrapolation.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// The last two accelerations of a body (linear and angular), for extrapolation. Serialised
+/// as it is (both entries and the record count), so a checkpoint restores it exactly.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct AccelerationHistory {
     linear: [DVec2; 2],
     angular: [f64; 2],

@@ -62,7 +62,7 @@ impl Default for Forcing {
 }
 
 /// What one forcing step did and how much slip is left (lattice units).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ForcingReport {
     /// Spreads applied to the fluid (the passes; 1 for the implicit form).
     pub passes: usize,
