@@ -296,7 +296,9 @@ pub fn derived(scene: &Scene) -> Derived {
         d.tau_for_fluid = Some(units::tau_of_nu_lattice(
             units.viscosity_lattice(s.fluid.viscosity),
         ));
-        d.mach = Some(u_lattice / CS_LATTICE);
+        // u/c_s with c_s = CS_LATTICE = 1/√3, as u √3: the figures `check` has always printed,
+        // bit for bit.
+        d.mach = Some(u_lattice * 3f64.sqrt());
         d.grid_reynolds = Some(u_lattice / nu_lattice);
         if l.gravity_in_fluid {
             let g = units.acceleration_lattice(s.environment.gravity);
@@ -371,7 +373,8 @@ fn bond_stress(s: &Scene, units: &SceneUnits, d: &mut Derived) {
     // The dem crate's bond width, w = 2 min(R₁, R₂) (λ = 1), over the thickness b.
     let stress =
         bonds.tensile_strength.max(bonds.shear_strength) / (2.0 * r_min * s.domain.thickness);
-    let c_s = units.speed_si(CS_LATTICE);
+    // c_s = CS_LATTICE h/Δt, as (h/Δt)/√3 (bit for bit what `check` has always printed).
+    let c_s = units.speed_si(1.0) / 3f64.sqrt();
     let pressure = s.fluid.density * c_s * c_s;
     d.bond_stress_pa = Some(stress);
     d.sound_speed_m_s = Some(c_s);

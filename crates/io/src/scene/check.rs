@@ -6,7 +6,8 @@
 //! `dem-unstable`, `overlap`, `outside-domain`, `pore-sealed`, `capillary-negligible`,
 //! `hydrostatic-compressibility`, `packing-infeasible`, `fluid-softer-than-bonds`.
 
-use super::{DriveKind, EdgePair, Scene};
+use super::{EdgePair, Scene};
+use ebullition_coupling::derived::{Derived, derived};
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::PI;
@@ -99,14 +100,11 @@ pub const DERIVED_KEYS: &[&str] = &[
 /// the packing lifted.
 pub const BOND_STRESS_LIMIT: f64 = 0.25;
 
-/// Bytes of lattice state per cell: two population buffers (2 × 9 f64), ρ and u (3 f64), the
-/// force field (2 f64) and the solid mask (1 byte).
-pub const LATTICE_BYTES_PER_CELL: usize = 2 * 9 * 8 + 3 * 8 + 2 * 8 + 1;
-
 /// Checks a scene; `throughput` (and its description) sets the wall-time estimate.
 pub fn check(scene: &Scene, throughput: Throughput, estimate_source: &str) -> Report {
     let mut c = Checker {
         scene,
+        d: derived(scene),
         derived: Map::new(),
         findings: Vec::new(),
     };
@@ -123,6 +121,8 @@ pub fn check(scene: &Scene, throughput: Throughput, estimate_source: &str) -> Re
 
 struct Checker<'a> {
     scene: &'a Scene,
+    /// Every derived number; the checks only print and judge them.
+    d: Derived,
     derived: Map<String, Value>,
     findings: Vec<Finding>,
 }
@@ -148,42 +148,43 @@ impl Checker<'_> {
         });
     }
 
+    fn put_some(&mut self, key: &str, v: Option<impl Into<Value>>) {
+        if let Some(v) = v {
+            self.put(key, v);
+        }
+    }
+
     fn run(&mut self, throughput: Throughput) {
         let s = self.scene;
-        let dt = s.dt();
-        let steps = s.steps();
-        self.put("steps", steps);
-        self.put("dt_s", dt);
-        let u_scale = self.velocity_scale();
+        let d = self.d.clone();
+        self.put("steps", d.steps);
+        self.put("dt_s", d.dt_s);
+        let u_scale = d.velocity_scale_m_s;
         self.put("velocity_scale_m_s", u_scale);
-        let mut cell_updates = 0.0;
-        let mut memory = 0usize;
-        if let (Some(l), Some((nx, ny))) = (&s.lattice, s.lattice_size()) {
-            let nu_lattice = (l.tau - 0.5) / 3.0;
-            let nu_implied = nu_lattice * l.spacing * l.spacing / l.dt;
-            let u_lattice = u_scale * l.dt / l.spacing;
-            let mach = u_lattice * 3f64.sqrt();
-            let grid_re = u_lattice / nu_lattice;
-            self.put("nx", nx);
-            self.put("ny", ny);
-            self.put("tau", l.tau);
-            self.put("nu_lattice", nu_lattice);
-            self.put("nu_implied_m2_s", nu_implied);
-            self.put("nu_fluid_m2_s", s.fluid.viscosity);
-            self.put("mach", mach);
-            self.put("grid_reynolds", grid_re);
-            cell_updates = (nx * ny) as f64 * steps as f64;
-            memory += nx * ny * LATTICE_BYTES_PER_CELL;
-
-            let mismatch = nu_implied / s.fluid.viscosity - 1.0;
+        if let Some(l) = &s.lattice {
+            self.put_some("nx", d.nx);
+            self.put_some("ny", d.ny);
+            self.put_some("tau", d.tau);
+            self.put_some("nu_lattice", d.nu_lattice);
+            self.put_some("nu_implied_m2_s", d.nu_si);
+            self.put("nu_fluid_m2_s", d.nu_fluid_m2_s);
+            self.put_some("mach", d.mach);
+            self.put_some("grid_reynolds", d.grid_reynolds);
+            self.put_some("tau_for_fluid", d.tau_for_fluid);
+            let (nu_implied, nu_lattice, mach) = (
+                d.nu_si.unwrap_or(f64::NAN),
+                d.nu_lattice.unwrap_or(f64::NAN),
+                d.mach.unwrap_or(f64::NAN),
+            );
+            let mismatch = d.viscosity_mismatch.unwrap_or(f64::NAN);
             let msg = format!(
                 "τ = {}, h = {} m and Δt = {} s imply ν = {nu_implied:.4e} m²/s, but the fluid's ν is {:.4e} m²/s ({:+.1} %); for this fluid at this h and Δt, τ = {:.6}",
                 l.tau,
                 l.spacing,
                 l.dt,
-                s.fluid.viscosity,
+                d.nu_fluid_m2_s,
                 100.0 * mismatch,
-                0.5 + 3.0 * s.fluid.viscosity * l.dt / (l.spacing * l.spacing)
+                d.tau_for_fluid.unwrap_or(f64::NAN)
             );
             if mismatch.abs() > 0.10 {
                 self.find(Severity::Error, "viscosity-mismatch", msg);
@@ -206,24 +207,21 @@ impl Checker<'_> {
             } else if mach > 0.1 {
                 self.find(Severity::Warning, "mach-high", format!("Mach ≈ {mach:.3} at the velocity scale {u_scale:.3e} m/s: compressibility error of order Ma² = {:.1} %", 100.0 * mach * mach));
             }
-            if l.gravity_in_fluid {
-                let ratio = 3.0 * s.environment.gravity * s.domain.height * l.dt * l.dt
-                    / (l.spacing * l.spacing);
+            if let Some(ratio) = d.hydrostatic_density_contrast {
                 self.put("hydrostatic_density_contrast", ratio);
                 if ratio > 0.01 {
                     self.find(Severity::Error, "hydrostatic-compressibility", format!("gravity in the fluid gives a density contrast g H/c_s² = {ratio:.3} > 0.01 over the domain: the weakly compressible lattice cannot carry it; set lattice.gravity_in_fluid = false (bodies get (ρ − ρ_f) V g)"));
                 }
             }
-            self.check_ibm(l.spacing);
-            self.check_bond_stress(l.spacing, l.dt);
+            self.check_ibm();
+            self.check_bond_stress();
         }
         self.check_bodies();
-        let dem_particle_steps = self.check_dem(dt, steps);
-        memory += self.body_count() * 512;
-        self.put("memory_bytes", memory);
-        self.put("cell_updates", cell_updates);
-        let wall = cell_updates / (throughput.mlups * 1e6)
-            + dem_particle_steps / throughput.particle_steps_per_s;
+        self.check_dem();
+        self.put("memory_bytes", d.memory_bytes);
+        self.put("cell_updates", d.cell_updates);
+        let wall = d.cell_updates / (throughput.mlups * 1e6)
+            + d.dem_particle_steps / throughput.particle_steps_per_s;
         self.put("estimated_wall_s", wall);
         self.check_capillary();
         // The documented keys are always present; null where the scene has no such phase.
@@ -232,69 +230,28 @@ impl Checker<'_> {
         }
     }
 
-    fn body_count(&self) -> usize {
-        self.scene.grain.len()
-            + self.scene.packing.as_ref().map_or(0, |p| p.count as usize)
-            + self.scene.bubble.len()
-    }
-
-    /// A velocity scale for Mach and Reynolds: the largest over the bubbles of the buoyant scale
-    /// √(2 R g |1 − ρ_b/ρ_f|), or of the drive where one sets the speed.
-    fn velocity_scale(&self) -> f64 {
-        let s = self.scene;
-        let g = s.environment.gravity;
-        s.bubble
-            .iter()
-            .map(|b| {
-                let buoyant =
-                    (2.0 * b.radius * g * (1.0 - b.density / s.fluid.density).abs()).sqrt();
-                match b.drive {
-                    DriveKind::None => buoyant,
-                    DriveKind::InitialVelocity => buoyant.max(b.drive_value.abs()),
-                    // The vertical velocity is held: the drive, not buoyancy, sets the speed.
-                    DriveKind::VerticalVelocity => b.drive_value.abs(),
-                    DriveKind::Acceleration => (2.0 * b.radius * (g + b.drive_value.abs()))
-                        .sqrt()
-                        .max(buoyant),
-                }
-            })
-            .fold(0.0, f64::max)
-    }
-
-    fn check_ibm(&mut self, h: f64) {
+    fn check_ibm(&mut self) {
         let s = self.scene;
         let ibm = &s.ibm;
-        let kappa = ibm.hydraulic_radius_factor;
-        let (grain_min, grain_max) = grain_radius_range(s);
-        let has_bodies = grain_max > 0.0 || !s.bubble.is_empty();
-        if !has_bodies {
+        let (Some(r_min_h), Some(r_max_h), Some(spacing_h)) = (
+            self.d.min_body_radius_h,
+            self.d.max_body_radius_h,
+            self.d.marker_spacing_h,
+        ) else {
             return;
-        }
-        // IBM radii: κR for grains, R for bubbles.
-        let mut ibm_radii: Vec<f64> = s.bubble.iter().map(|b| b.radius).collect();
-        if grain_max > 0.0 {
-            ibm_radii.push(kappa * grain_min);
-            ibm_radii.push(kappa * grain_max);
-        }
-        let r_min = ibm_radii.iter().copied().fold(f64::INFINITY, f64::min);
-        let r_max = ibm_radii.iter().copied().fold(0.0, f64::max);
-        self.put("min_body_radius_h", r_min / h);
-        let spacing_h = match ibm.markers {
-            Some(n) => 2.0 * PI * r_max / (n as f64 * h),
-            None => ibm.marker_spacing,
         };
+        self.put("min_body_radius_h", r_min_h);
         self.put("marker_spacing_h", spacing_h);
+        self.put_some("markers", self.d.markers);
         if spacing_h > 1.0 {
-            self.find(Severity::Warning, "marker-spacing", format!("markers lie {spacing_h:.2} h apart on the largest body (R = {:.2} h): above 1 h the fluid leaks through the boundary; use ibm.marker_spacing = 1 or ≥ {} markers", r_max / h, (2.0 * PI * r_max / h).ceil()));
+            self.find(Severity::Warning, "marker-spacing", format!("markers lie {spacing_h:.2} h apart on the largest body (R = {r_max_h:.2} h): above 1 h the fluid leaks through the boundary; use ibm.marker_spacing = 1 or ≥ {} markers", (2.0 * PI * r_max_h).ceil()));
         }
-        if grain_max > 0.0 {
-            let hydraulic = kappa * grain_min / h;
-            if hydraulic < 3.0 {
-                self.find(Severity::Warning, "grain-underresolved", format!("the smallest grain's hydraulic radius κR = {hydraulic:.2} h is below 3 h: the fluid cannot resolve the flow around it (refine the lattice)"));
-            }
-            let w = ibm.kernel.support_h();
-            let throat = 2.0 * grain_min * (1.0 - kappa) / h;
-            let needed = 2.0 * (w / 2.0 + 1.0);
+        if let Some(hydraulic) = self.d.grain_hydraulic_radius_h
+            && hydraulic < 3.0
+        {
+            self.find(Severity::Warning, "grain-underresolved", format!("the smallest grain's hydraulic radius κR = {hydraulic:.2} h is below 3 h: the fluid cannot resolve the flow around it (refine the lattice)"));
+        }
+        if let (Some(throat), Some(needed)) = (self.d.pore_throat_h, self.d.pore_throat_needed_h) {
             self.put("pore_throat_h", throat);
             if throat < needed {
                 self.find(Severity::Warning, "pore-sealed", format!("the throat between touching grains, 2R(1 − κ) = {throat:.2} h, is narrower than two {:?} kernel half-widths plus a cell ({needed:.1} h): the pores stay sealed to the fluid; lower ibm.hydraulic_radius_factor or use a narrower kernel", ibm.kernel));
@@ -316,24 +273,23 @@ impl Checker<'_> {
         }
     }
 
-    /// Compares the stress a bond carries before it fails with the lattice fluid's pressure
+    /// Judges the stress a bond carries before it fails against the lattice fluid's pressure
     /// scale ρ c_s² = ρ (h/Δt)²/3. The lattice fluid is weakly compressible: a pressure
     /// difference Δp changes its density by Δp/(ρ c_s²). Water holds a pushed, pore-sealed
     /// packing in place (lifting it would need a vacuum under it), so its bonds fail first; a
     /// lattice fluid whose pressure scale is below the bonds' stress thins instead, and a driven
     /// bubble lifts the whole bonded packing as a piston (docs/scenarios.md, Silt).
-    fn check_bond_stress(&mut self, h: f64, dt: f64) {
-        let s = self.scene;
-        let (r_min, r_max) = grain_radius_range(s);
-        let Some(bonds) = s.bonds.as_ref().filter(|_| r_max > 0.0) else {
+    fn check_bond_stress(&mut self) {
+        let d = &self.d;
+        let (Some(stress), Some(pressure), Some(c_s), Some(ratio)) = (
+            d.bond_stress_pa,
+            d.fluid_pressure_pa,
+            d.sound_speed_m_s,
+            d.bond_stress_over_fluid_pressure,
+        ) else {
             return;
         };
-        // The dem crate's bond width, w = 2 min(R₁, R₂) (λ = 1), over the thickness b.
-        let stress =
-            bonds.tensile_strength.max(bonds.shear_strength) / (2.0 * r_min * s.domain.thickness);
-        let c_s = h / dt / 3f64.sqrt();
-        let pressure = s.fluid.density * c_s * c_s;
-        let ratio = stress / pressure;
+        let dt = d.dt_s;
         self.put("bond_stress_over_fluid_pressure", ratio);
         if ratio > BOND_STRESS_LIMIT {
             self.find(Severity::Warning, "fluid-softer-than-bonds", format!("a bond carries up to {stress:.3e} Pa (strength over its width 2 R_min b), {ratio:.3} × the lattice fluid's pressure scale ρ c_s² = {pressure:.3e} Pa (c_s = h/(√3 Δt) = {c_s:.3} m/s): a pressure difference of that size changes this fluid's density by {:.0} %, so where water would hold a pushed packing in place and let its bonds fail, this fluid gives way and a driven bubble lifts the bonded packing as a piston; lower lattice.dt below {:.3e} s (τ closer to ½ at this h)", 100.0 * ratio, dt * (ratio / BOND_STRESS_LIMIT).sqrt().recip()));
@@ -420,11 +376,8 @@ impl Checker<'_> {
             if x0 < 0.0 || y0 < 0.0 || x1 > w || y1 > h {
                 self.find(Severity::Error, "outside-domain", format!("the packing region [{x0}, {y0}, {x1}, {y1}] m reaches outside the {w} × {h} m domain"));
             }
-            // Mean disk area for radii uniform in [a, b]: π (a² + ab + b²)/3.
             let (a, b) = (p.radius_min, p.radius_max);
-            let solid = p.count as f64 * PI * (a * a + a * b + b * b) / 3.0;
-            let bubbles: f64 = s.bubble.iter().map(|b| PI * b.radius * b.radius).sum();
-            let fraction = solid / ((x1 - x0) * (y1 - y0) - bubbles);
+            let fraction = self.d.packing_area_fraction.unwrap_or(f64::NAN);
             self.put("packing_area_fraction", fraction);
             // Random disk packings jam at ≈ 0.82–0.84 in 2D; above that no packing exists.
             if fraction > 0.82 {
@@ -433,122 +386,41 @@ impl Checker<'_> {
         }
     }
 
-    /// DEM critical step and sub-steps (PHYSICS.md §3); returns the particle steps of the run.
-    fn check_dem(&mut self, dt: f64, steps: u64) -> f64 {
+    /// Judges the DEM's critical step and sub-steps (PHYSICS.md §3).
+    fn check_dem(&mut self) {
         let s = self.scene;
-        let Some(dem) = &s.dem else { return 0.0 };
-        let (r_min, r_max) = grain_radius_range(s);
-        if r_max == 0.0 {
-            return 0.0;
-        }
-        let b = s.domain.thickness;
-        let m_min = dem.density * PI * r_min * r_min * b;
-        let i_min = 0.5 * m_min * r_min * r_min;
-        // Two of the smallest grains bound m* of a pair (m/2); a lone grain meets only walls (m).
-        let grains = s.grain.len() as f64 + s.packing.as_ref().map_or(0.0, |p| p.count as f64);
-        let m_star = if grains >= 2.0 { 0.5 * m_min } else { m_min };
-        let mut w2 = [
-            (dem.normal_stiffness / m_star, "normal"),
-            (3.0 * dem.tangential_stiffness / m_star, "tangential"),
-        ]
-        .to_vec();
-        if let Some(bonds) = &s.bonds {
-            let pair = 0.5 * m_min;
-            // k_r = K_n^b w²/12 with w = 2 min(R₁, R₂) (the dem crate's bond width, λ = 1).
-            let k_r = bonds.normal_stiffness * (2.0 * r_min).powi(2) / 12.0;
-            // A dashpot of ratio ζ lowers the limit to 2(√(1 + ζ²) − ζ)/ω (as the dem crate).
-            let z = bonds.damping_ratio;
-            let damped = ((1.0 + z * z).sqrt() - z).powi(-2);
-            w2.push((bonds.normal_stiffness / pair * damped, "bond-normal"));
-            w2.push((
-                3.0 * bonds.tangential_stiffness / pair * damped,
-                "bond-tangential",
-            ));
-            w2.push((k_r * 2.0 / i_min, "bond-rotation"));
-        }
-        for bub in &s.bubble {
-            // Bubble–grain contact α k_n against the bubble's mass with its virtual mass (none
-            // with the implicit added mass, whose mass is known only once the solver runs: the
-            // gas mass alone bounds it, as the simulation's sub-step does).
-            let v = PI * bub.radius * bub.radius * b;
-            let c_v = if s.ibm.implicit_added_mass {
-                0.0
-            } else {
-                s.ibm.virtual_mass
-            };
-            let m_b = bub.density * v + c_v * s.fluid.density * v;
-            let m = m_b * m_min / (m_b + m_min);
-            w2.push((
-                s.capillary.contact_reduction * dem.normal_stiffness / m,
-                "bubble-grain",
-            ));
-        }
-        let (omega2, mode) = w2
-            .into_iter()
-            .fold((0.0, "normal"), |a, b| if b.0 > a.0 { b } else { a });
-        let critical = 2.0 / omega2.sqrt();
-        let dem_dt = dem.safety_factor * critical;
-        let substeps = (dt / dem_dt).ceil().max(1.0) as u64;
+        let (Some(dem), Some(step)) = (&s.dem, self.d.dem.clone()) else {
+            return;
+        };
+        let dt = self.d.dt_s;
+        let (critical, mode, substeps) = (step.critical_step_s, step.critical_mode, step.substeps);
         self.put("dem_critical_step_s", critical);
         self.put("dem_critical_mode", mode);
-        self.put("dem_step_s", dem_dt);
-        self.put("dem_substeps", if dem.substepping { substeps } else { 1 });
+        self.put("dem_step_s", step.step_s);
+        self.put("dem_substeps", substeps);
         if dem.substepping {
             if substeps > 1 {
-                self.find(Severity::Info, "dem-substeps", format!("the DEM sub-cycles {substeps} times per fluid step: its critical step is {critical:.3e} s ({mode} mode of the lightest grain, R = {r_min} m), the fluid step {dt:.3e} s, safety factor {}", dem.safety_factor));
+                self.find(Severity::Info, "dem-substeps", format!("the DEM sub-cycles {substeps} times per fluid step: its critical step is {critical:.3e} s ({mode} mode of the lightest grain, R = {} m), the fluid step {dt:.3e} s, safety factor {}", step.smallest_radius_m, dem.safety_factor));
             }
-            grains * substeps as f64 * steps as f64
-        } else {
-            if dt > critical {
-                self.find(Severity::Error, "dem-unstable", format!("the fluid step {dt:.3e} s exceeds the DEM's critical step {critical:.3e} s ({mode} mode) and sub-cycling is off: the contacts will blow up; set dem.substepping = true or lower lattice.dt"));
-            }
-            grains * steps as f64
+        } else if dt > critical {
+            self.find(Severity::Error, "dem-unstable", format!("the fluid step {dt:.3e} s exceeds the DEM's critical step {critical:.3e} s ({mode} mode) and sub-cycling is off: the contacts will blow up; set dem.substepping = true or lower lattice.dt"));
         }
     }
 
     fn check_capillary(&mut self) {
-        let s = self.scene;
-        let (_, r_max) = grain_radius_range(s);
-        if r_max == 0.0 || s.bubble.is_empty() {
+        let d = &self.d;
+        let (Some(f_cap), Some(buoyancy), Some(ratio)) = (
+            d.capillary_force_n,
+            d.bubble_buoyancy_n,
+            d.capillary_to_buoyancy,
+        ) else {
             return;
-        }
-        let c = &s.capillary;
-        let theta = c.contact_angle_deg.to_radians();
-        // 2D closure (eq. 3): max 2 R_p T_s sin²(θ/2), per body (not scaled by thickness).
-        let f_cap = 2.0 * r_max * c.surface_tension * (theta / 2.0).sin().powi(2);
-        let buoyancy = s
-            .bubble
-            .iter()
-            .map(|b| {
-                (s.fluid.density - b.density).abs()
-                    * PI
-                    * b.radius
-                    * b.radius
-                    * s.domain.thickness
-                    * s.environment.gravity
-            })
-            .fold(f64::INFINITY, f64::min);
-        let ratio = f_cap / buoyancy;
+        };
         self.put("capillary_to_buoyancy", ratio);
         if ratio < 0.01 {
-            self.find(Severity::Info, "capillary-negligible", format!("the largest capillary force, {f_cap:.3e} N (2 R_p T_s sin²(θ/2)), is {:.2e} of a bubble's buoyancy {buoyancy:.3e} N (thickness {} m): it will not hold a bubble", ratio, s.domain.thickness));
+            self.find(Severity::Info, "capillary-negligible", format!("the largest capillary force, {f_cap:.3e} N (2 R_p T_s sin²(θ/2)), is {:.2e} of a bubble's buoyancy {buoyancy:.3e} N (thickness {} m): it will not hold a bubble", ratio, self.scene.domain.thickness));
         }
     }
-}
-
-/// Smallest and largest grain radius of the scene (zeros without grains).
-fn grain_radius_range(s: &Scene) -> (f64, f64) {
-    let mut lo = f64::INFINITY;
-    let mut hi = 0.0f64;
-    for g in &s.grain {
-        lo = lo.min(g.radius);
-        hi = hi.max(g.radius);
-    }
-    if let Some(p) = s.packing.as_ref().filter(|p| p.count > 0) {
-        lo = lo.min(p.radius_min);
-        hi = hi.max(p.radius_max);
-    }
-    if hi == 0.0 { (0.0, 0.0) } else { (lo, hi) }
 }
 
 #[cfg(test)]
