@@ -32,7 +32,8 @@
 //! };
 //! let d = derived(&scene);
 //! assert_eq!((d.nx, d.ny), (Some(40), Some(20)));
-//! assert!((d.nu_si.unwrap() - 0.01 / 3.0 * 1e-8 / 1e-3).abs() < 1e-18);
+//! // ν = (τ − ½)/3 h²/Δt = 0.01 · (1e-4 m)²/(1e-3 s) = 1e-7 m²/s.
+//! assert!((d.nu_si.unwrap() / 1e-7 - 1.0).abs() < 1e-12);
 //! assert_eq!(d.cell_updates, 800.0 * 1000.0);
 //! ```
 
