@@ -260,7 +260,9 @@ fn run_scene(
     let scene_text = scene::to_toml(scene);
     let checkpoint_path = dir.join(CHECKPOINT_FILE);
     let checkpoint = |sim: &Simulation| {
-        Checkpoint::write(sim, &scene_text, &checkpoint_path).map_err(|e| e.to_string())
+        let bytes = Checkpoint::encode(sim, &scene_text);
+        output::write_atomically(&checkpoint_path, &bytes)
+            .map_err(|e| format!("{}: {e}", checkpoint_path.display()))
     };
 
     let result = (|| -> Result<(), String> {

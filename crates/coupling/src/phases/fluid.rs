@@ -22,7 +22,7 @@ use rayon::prelude::*;
 const CHECK_CHUNK: usize = 16 * 1024;
 
 /// The loads of one body from one fluid step, in lattice units (per lattice depth).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LatticeLoad {
     /// The markers' reaction force.
     pub force: DVec2,

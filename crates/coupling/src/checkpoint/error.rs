@@ -1,0 +1,53 @@
+//! Why a checkpoint cannot be read or restored.
+
+/// Why a checkpoint cannot be read or restored. Each message names the file and, for a
+/// damaged file, the byte offset.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    /// The file could not be read or written.
+    #[error(
+        "{file}: {source} (check the path, and that its folder exists and can be read and \
+         written)"
+    )]
+    Io {
+        /// The file.
+        file: String,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+    /// The file is not a checkpoint, or is truncated or corrupt at `offset`.
+    #[error(
+        "{file}: byte {offset}: {message}; the checkpoint cannot be used (resume from an \
+         intact checkpoint, or start the run afresh)"
+    )]
+    Format {
+        /// The file.
+        file: String,
+        /// Where the problem was found.
+        offset: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// The file was written in another format version.
+    #[error(
+        "{file}: checkpoint format version {found}, but this build of ebullition reads version \
+         {expected}; resume it with the ebullition version that wrote it, or start the run afresh"
+    )]
+    Version {
+        /// The file.
+        file: String,
+        /// The version in the file.
+        found: u32,
+        /// The version this build reads.
+        expected: u32,
+    },
+    /// The checkpoint does not fit the scene it is restored into (another scene, or a build
+    /// whose stepper keeps state this format does not hold).
+    #[error("{file}: the checkpoint does not fit its scene: {message}")]
+    Mismatch {
+        /// The file.
+        file: String,
+        /// What differs.
+        message: String,
+    },
+}
