@@ -4,8 +4,7 @@
 //! build here instead of being silently left out of the checkpoint. Once `ebullition-dem`
 //! derives serde on [`DemState`] and its parts, the DEM mirrors can go.
 
-use crate::InternalFluidTerm;
-use crate::bodies::LoadFilter;
+use crate::{InternalFluidTerm, LoadFilter};
 use ebullition_dem::contact::linear_spring_dashpot::History;
 use ebullition_dem::{Bond, Breakage, DemState, Loads, PairEntry, Particles, WallEntry};
 use glam::DVec2;

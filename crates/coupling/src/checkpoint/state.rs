@@ -4,10 +4,9 @@
 //! scene, after the checkpoint's sizes were checked against that simulation.
 
 use super::remote::{DemStateDef, InternalFluidTermDef, LoadFilterDef, LoadsDef, previous};
-use crate::InternalFluidTerm;
-use crate::bodies::LoadFilter;
 use crate::phases::LatticeLoad;
 use crate::simulation::Simulation;
+use crate::{InternalFluidTerm, LoadFilter};
 use ebullition_bubble::{BubbleState, Bubbles};
 use ebullition_dem::{DemState, Loads};
 use ebullition_ibm::{AccelerationHistory, BodyKinematics, ForcingReport, InternalMoments};
