@@ -811,11 +811,22 @@ fn silt_forcing_passes_contract_the_slip_of_its_small_circles() {
     let scene = preset("silt-fast");
     let mut sim = Simulation::from_scene(&scene).expect("builds");
     sim.step().expect("one step");
-    let imm = sim
-        .fluid()
-        .and_then(|f| f.immersed.as_ref())
-        .expect("bodies");
-    let (st, m, grid) = (imm.ibm.stencils(), imm.ibm.markers(), *imm.ibm.grid());
+    let ibm = sim.immersed_boundary().expect("bodies");
+    let (st, m, grid) = (ibm.stencils(), ibm.markers(), *ibm.grid());
+    // The bodies' IBM circles in lattice units, in the immersed boundary's order: the grains at
+    // κR, then the bubbles at R.
+    let h = sim.units().h_si;
+    let kappa = scene.ibm.hydraulic_radius_factor;
+    let circles: Vec<(f64, f64, f64)> = sim
+        .grain_records()
+        .iter()
+        .map(|g| (g.x / h, g.y / h, kappa * g.radius / h))
+        .chain(
+            sim.bubble_records()
+                .iter()
+                .map(|b| (b.x / h, b.y / h, b.radius / h)),
+        )
+        .collect();
     let n = m.len();
     let mut field = (vec![0.0; grid.cells()], vec![0.0; grid.cells()]);
     // A x (x component only; the y component is the same operator).
@@ -877,11 +888,11 @@ fn silt_forcing_passes_contract_the_slip_of_its_small_circles() {
             v = av.iter().map(|q| q / scale).collect();
         }
         own_max = own_max.max(l);
-        let k = &imm.kinematics[b];
-        let wall = (k.centre.x - k.radius)
-            .min(nx - k.centre.x - k.radius)
-            .min(k.centre.y - k.radius)
-            .min(ny - k.centre.y - k.radius);
+        let (cx, cy, radius) = circles[b];
+        let wall = (cx - radius)
+            .min(nx - cx - radius)
+            .min(cy - radius)
+            .min(ny - cy - radius);
         if wall < 1.0 {
             wall_bodies += 1;
             own_wall_max = own_wall_max.max(l);

@@ -22,6 +22,7 @@ pub const OVERLAP_LIMIT: f64 = 0.5;
 
 /// Where a divergence was found.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Place {
     /// A lattice cell: indices and centre (m).
     Cell {
@@ -54,6 +55,15 @@ pub enum Place {
         /// Centre y (m).
         y: f64,
     },
+    /// A rigid disk, by index, at its centre (m).
+    Disk {
+        /// Index in the order the disks were added.
+        index: usize,
+        /// Centre x (m).
+        x: f64,
+        /// Centre y (m).
+        y: f64,
+    },
 }
 
 impl std::fmt::Display for Place {
@@ -63,6 +73,7 @@ impl std::fmt::Display for Place {
             Place::Grain { index, x, y } => write!(f, "grain {index} at ({x:.4e}, {y:.4e}) m"),
             Place::Skeleton => write!(f, "the grain skeleton"),
             Place::Bubble { index, x, y } => write!(f, "bubble {index} at ({x:.4e}, {y:.4e}) m"),
+            Place::Disk { index, x, y } => write!(f, "rigid disk {index} at ({x:.4e}, {y:.4e}) m"),
         }
     }
 }

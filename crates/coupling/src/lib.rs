@@ -2,8 +2,12 @@
 //! immersed boundary (`ibm`), the grains (`dem`) and the bubbles (`bubble`) into one model.
 //! [`Simulation::from_scene`] builds exactly the phases a [`scene::Scene`] enables (fluid only,
 //! fluid with bodies, grains only, bubbles only, all three), and [`Simulation::step`] advances
-//! them by one fluid step in the order of ARCHITECTURE.md. [`ImmersedStep`] with [`RigidDisks`] is the
-//! fluid–rigid-disk coupling the validation cases use.
+//! them by one fluid step in the order of ARCHITECTURE.md. [`SimulationBuilder`] adds what a
+//! scene file cannot say yet (rigid disks, fixed, prescribed or free; open edges): every
+//! fluid–body benchmark of the validation suite is built that way and steps through the same
+//! code as `ebullition run`. The immersed boundary sees every body through
+//! `ebullition_ibm::BoundaryBody`, and the grains and bubbles feel their forces through
+//! `ebullition_dem::ForceSource`.
 //!
 //! # Units
 //!
@@ -24,17 +28,21 @@
 //!
 //! # Modules
 //!
-//! - [`simulation`]: [`Simulation`], the three-phase model.
-//! - [`phases`]: the fluid ([`phases::FluidPhase`]), grain ([`phases::GrainPhase`]) and bubble
-//!   ([`phases::BubblePhase`]) phases, each built only when the scene has it.
-//! - [`units`]: [`SceneUnits`], lattice ↔ SI.
-//! - [`readout`]: SI read-outs ([`BubbleRecord`], [`GrainRecord`], [`BreakageRecord`],
-//!   [`FluidFields`]) and [`Simulation::state_hash`].
-//! - [`divergence`]: [`SimulationError`], [`Place`].
-//! - [`adapter`]: lbm fields → ibm views.
-//! - [`stepper`]: [`ImmersedStep`], the fluid–rigid-disk step.
-//! - [`bodies`]: the [`BodySet`] seam, [`RigidDisks`] with the virtual mass.
+//! - [`simulation`]: [`Simulation`] (the stepper) and [`SimulationBuilder`].
 //! - [`scene`]: the scene description (SI units, serde), as read by the CLI from TOML.
+//! - [`rigid`]: [`RigidDisk`], [`Motion`], [`RigidAddedMass`].
+//! - [`readout`]: SI read-outs ([`BubbleRecord`], [`GrainRecord`], [`RigidDiskRecord`],
+//!   [`BreakageRecord`], [`FluidFields`], [`Composition`]) and [`Simulation::state_hash`].
+//! - [`derived`]: what a scene implies before anything is built ([`Derived`]).
+//! - [`checkpoint`]: checkpoints a run continues from bit for bit.
+//! - [`divergence`]: [`SimulationError`], [`Place`].
+//! - [`units`]: [`SceneUnits`], lattice ↔ SI.
+//! - [`measure`]: the paper's measures on grain records.
+//! - [`bodies`]: [`InternalFluidTerm`] and [`LoadFilter`], how every body takes its fluid load.
+//!
+//! The phases (fluid, grains, bubbles, rigid disks), the adapters between `lbm`'s fields and
+//! `ibm`'s views, and the bodies' `BoundaryBody` adapters are private: a caller reads a
+//! simulation through its read-outs.
 //!
 //! # Three phases
 //!
@@ -65,53 +73,59 @@
 //!
 //! # Rigid disks
 //!
-//! A cylinder dragged through a periodic box: the implicit correction keeps the slip tiny.
+//! A cylinder dragged through a periodic box (lattice units: h = Δt = ρ = 1): the implicit
+//! correction keeps the slip tiny.
 //!
 //! ```
-//! use ebullition_coupling::*;
+//! use ebullition_coupling::scene::*;
+//! use ebullition_coupling::{Motion, RigidDisk, Simulation};
 //! use ebullition_ibm::{Forcing, IbmConfig};
-//! use ebullition_lbm::{Lattice, LatticeConfig};
 //! use glam::DVec2;
 //!
-//! let mut lattice = Lattice::new(LatticeConfig::new(48, 48, 0.8))?;
+//! let mut scene = Scene::new("drag", Domain::new(48.0, 48.0), Run::new(20.0))
+//!     .with_lattice(LatticeSection::new(1.0, 1.0, 0.8));
+//! (scene.fluid.density, scene.fluid.viscosity) = (1.0, 0.1);
+//! scene.domain.x_edges = EdgePair::Periodic;
+//! scene.domain.y_edges = EdgePair::Periodic;
 //! let motion = Motion::Prescribed { velocity: DVec2::new(0.02, 0.0), angular_velocity: 0.0 };
-//! let mut bodies = RigidDisks::new(vec![
-//!     RigidDisk::new(DVec2::new(24.0, 24.0), 6.0, 1.0).with_motion(motion),
-//! ]);
+//! let disk = RigidDisk::new(DVec2::new(24.0, 24.0), 6.0, 1.0).with_motion(motion);
 //! let config = IbmConfig {
 //!     forcing: Forcing::Implicit { tolerance: 1e-5, reference_speed: 0.01, max_iterations: 200 },
 //!     ..IbmConfig::default()
 //! };
-//! let mut coupled =
-//!     ImmersedStep::new(config, InternalFluidTerm::Included, 1.0, &lattice, &bodies)?;
+//! let mut sim = Simulation::builder(&scene).rigid_disks(vec![disk]).ibm_config(config).build()?;
 //! for _ in 0..20 {
-//!     let report = coupled.step(&mut lattice, &mut bodies)?;
-//!     assert!(report.max_slip <= 1.001e-5 * 0.02);
+//!     sim.step()?;
+//!     assert!(sim.forcing_report().unwrap().max_slip <= 1.001e-5 * 0.02);
 //! }
-//! assert!(bodies.disks[0].last_load.hydro.force.x < 0.0); // drag opposes the motion
-//! # Ok::<(), CouplingError>(())
+//! assert!(sim.rigid_disk_records()[0].fx_hydro < 0.0); // drag opposes the motion
+//! # Ok::<(), ebullition_coupling::SimulationError>(())
 //! ```
 
-pub mod adapter;
+mod adapter;
 pub mod bodies;
+mod boundary;
 pub mod checkpoint;
 pub mod derived;
 pub mod divergence;
-mod error;
 pub mod measure;
-pub mod phases;
+mod phases;
 pub mod readout;
+pub mod rigid;
 pub mod scene;
 pub mod simulation;
-pub mod stepper;
 pub mod units;
 
-pub use bodies::{BodySet, FluidLoad, LoadFilter, Motion, RigidDisk, RigidDisks};
+pub use bodies::{InternalFluidTerm, LoadFilter};
 pub use derived::{Derived, derived};
 pub use divergence::{Place, SimulationError};
 pub use ebullition_dem::BreakMode;
-pub use error::CouplingError;
-pub use readout::{BreakageRecord, BubbleRecord, Composition, FluidFields, GrainRecord, Half};
-pub use simulation::Simulation;
-pub use stepper::{ImmersedStep, InternalFluidTerm};
+pub use readout::{
+    BreakageRecord, BubbleRecord, Composition, FluidFields, GrainRecord, Half, RigidDiskRecord,
+};
+pub use rigid::{Motion, RigidAddedMass, RigidDisk};
+pub use simulation::{Simulation, SimulationBuilder};
 pub use units::SceneUnits;
+
+#[cfg(test)]
+mod tests;

@@ -68,6 +68,35 @@ pub struct BreakageRecord {
     pub mode: BreakMode,
 }
 
+/// One rigid disk at the end of a step (SI).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigidDiskRecord {
+    /// Centre x, m.
+    pub x: f64,
+    /// Centre y, m.
+    pub y: f64,
+    /// Velocity x, m/s.
+    pub vx: f64,
+    /// Velocity y, m/s.
+    pub vy: f64,
+    /// Angular velocity, rad/s.
+    pub angular_velocity: f64,
+    /// The fluid's force on the disk over the last step, x, N: the markers' reaction plus the
+    /// internal-fluid term, unfiltered (with the implicit correction's share).
+    pub fx_hydro: f64,
+    /// The same along y, N.
+    pub fy_hydro: f64,
+    /// The markers' share of `fx_hydro`, N.
+    pub fx_markers: f64,
+    /// The markers' share of `fy_hydro`, N.
+    pub fy_markers: f64,
+    /// The fluid's torque on the disk over the last step, N·m.
+    pub torque_hydro: f64,
+    /// The implicit added mass ½ (K_xx + K_yy) the disk took over the last step, kg (0 with
+    /// the virtual mass).
+    pub implicit_added_mass: f64,
+}
+
 /// The phases a simulation has, and their sizes ([`Simulation::composition`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Composition {
@@ -79,6 +108,8 @@ pub struct Composition {
     pub bonds: usize,
     /// Bubbles (0 without a bubble phase).
     pub bubbles: usize,
+    /// Rigid disks (0 without any).
+    pub rigid_disks: usize,
 }
 
 /// The fluid fields on the lattice (SI), index `i + nx * j`, cell centres ((i + ½) h, (j + ½) h).
@@ -117,7 +148,53 @@ impl Simulation {
             grains: self.grains().map_or(0, |g| g.dem.particles().len()),
             bonds: self.grains().map_or(0, |g| g.dem.bonds().len()),
             bubbles: self.bubbles().map_or(0, |b| b.bubbles.len()),
+            rigid_disks: self.rigid.as_ref().map_or(0, |r| r.disks.len()),
         }
+    }
+
+    /// Every rigid disk, in the order they were added.
+    pub fn rigid_disk_records(&self) -> Vec<RigidDiskRecord> {
+        let Some(r) = &self.rigid else {
+            return Vec::new();
+        };
+        let (m, i) = &r.now;
+        r.disks
+            .iter()
+            .enumerate()
+            .map(|(k, d)| {
+                let f = m.force[k] + i.force[k];
+                RigidDiskRecord {
+                    x: d.centre.x,
+                    y: d.centre.y,
+                    vx: d.velocity.x,
+                    vy: d.velocity.y,
+                    angular_velocity: d.angular_velocity,
+                    fx_hydro: f.x,
+                    fy_hydro: f.y,
+                    fx_markers: m.force[k].x,
+                    fy_markers: m.force[k].y,
+                    torque_hydro: m.torque[k] + i.torque[k],
+                    implicit_added_mass: crate::phases::sub_cycle_added_mass(&r.response_mass[k]).0,
+                }
+            })
+            .collect()
+    }
+
+    /// The immersed boundary of every body (markers, stencils, the last step's loads), for
+    /// analyses of the forcing; `None` without immersed bodies.
+    pub fn immersed_boundary(&self) -> Option<&ebullition_ibm::ImmersedBoundary> {
+        self.fluid()?.immersed.as_ref().map(|im| &im.ibm)
+    }
+
+    /// What the immersed boundary's forcing did in the last step (passes, the slip left, the
+    /// conjugate-gradient iterations); `None` without immersed bodies.
+    pub fn forcing_report(&self) -> Option<ebullition_ibm::ForcingReport> {
+        self.fluid()?.immersed.as_ref().map(|im| im.report)
+    }
+
+    /// What building the bubbles warned about (a bubble denser than the fluid).
+    pub fn bubble_warnings(&self) -> &[ebullition_bubble::BubbleWarning] {
+        self.bubbles().map_or(&[], |b| &b.warnings)
     }
 
     /// How many bonds have broken since the start (cheap: no records are built).
@@ -342,6 +419,22 @@ impl Simulation {
             hash_loads(&mut h, &b.contact);
             hash_loads(&mut h, &b.contact_before);
             if let Some((m, i)) = &b.previous {
+                hash_loads(&mut h, m);
+                hash_loads(&mut h, i);
+            }
+        }
+        if let Some(r) = &self.rigid {
+            for d in &r.disks {
+                h.vec(d.centre);
+                h.vec(d.velocity);
+                h.f64(d.angle);
+                h.f64(d.angular_velocity);
+            }
+            for hist in &r.history {
+                hash_history(&mut h, hist);
+            }
+            hash_loads(&mut h, &r.held);
+            if let Some((m, i)) = &r.previous {
                 hash_loads(&mut h, m);
                 hash_loads(&mut h, i);
             }

@@ -1,9 +1,22 @@
-//! Invariants of the coupled step.
+//! Invariants of the coupled step with rigid disks, in lattice units (h = Δt = ρ = b = 1, so
+//! SI and lattice values coincide).
 
+use ebullition_coupling::scene::*;
 use ebullition_coupling::*;
 use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig};
-use ebullition_lbm::{Lattice, LatticeConfig};
 use glam::DVec2;
+
+/// A scene of `n` × `n` cells at relaxation time `tau`, in lattice units.
+fn lattice_box(n: usize, tau: f64, edges: EdgePair) -> Scene {
+    let mut scene = Scene::new("box", Domain::new(n as f64, n as f64), Run::new(1e9))
+        .with_lattice(LatticeSection::new(1.0, 1.0, tau));
+    scene.domain.x_edges = edges;
+    scene.domain.y_edges = edges;
+    scene.fluid.density = 1.0;
+    scene.fluid.viscosity = (tau - 0.5) / 3.0;
+    scene.environment.gravity = 0.0;
+    scene
+}
 
 /// In a periodic box the fluid's momentum changes by exactly minus the impulse the markers give
 /// the body, step by step (Newton's third law through the force field).
@@ -17,32 +30,29 @@ fn impulse_to_the_fluid_is_minus_the_impulse_to_the_body() {
             max_iterations: 200,
         },
     ] {
-        let mut lattice = Lattice::new(LatticeConfig::new(40, 40, 0.7)).unwrap();
         let motion = Motion::Prescribed {
             velocity: DVec2::new(0.02, -0.01),
             angular_velocity: 1e-3,
         };
-        let mut bodies = RigidDisks::new(vec![
-            RigidDisk::new(DVec2::new(20.3, 19.6), 6.0, 1.0).with_motion(motion),
-        ]);
+        let disk = RigidDisk::new(DVec2::new(20.3, 19.6), 6.0, 1.0).with_motion(motion);
         let config = IbmConfig {
             kernel: DeltaKernel::Roma3,
             forcing,
             thickness_lattice: 1.0,
         };
-        let mut coupled =
-            ImmersedStep::new(config, InternalFluidTerm::Included, 1.0, &lattice, &bodies).unwrap();
-        let p0 = lattice.total_momentum();
+        let mut sim = Simulation::builder(&lattice_box(40, 0.7, EdgePair::Periodic))
+            .rigid_disks(vec![disk])
+            .ibm_config(config)
+            .build()
+            .unwrap();
+        let p0 = sim.fluid_momentum_si().unwrap();
         let mut impulse = DVec2::ZERO;
-        let mut last = DVec2::ZERO;
         for _ in 0..50 {
-            coupled.step(&mut lattice, &mut bodies).unwrap();
-            last = bodies.disks[0].last_load.hydro.force;
-            impulse += last;
+            sim.step().unwrap();
+            let d = sim.rigid_disk_records()[0];
+            impulse += DVec2::new(d.fx_markers, d.fy_markers);
         }
-        // total_momentum adds half of the force field still in place (−last / 2).
-        let p1 = lattice.total_momentum();
-        let fluid = DVec2::new(p1[0] - p0[0], p1[1] - p0[1]) + 0.5 * last;
+        let fluid = sim.fluid_momentum_si().unwrap() - p0;
         // Round-off of 1600 cells × 50 steps on momenta of order 1e-1.
         assert!(
             (fluid + impulse).length() < 1e-10 * impulse.length().max(1e-3),
@@ -52,43 +62,28 @@ fn impulse_to_the_fluid_is_minus_the_impulse_to_the_body() {
     }
 }
 
-/// A scene without bodies costs nothing but the fluid step: the empty body set is accepted.
+/// A scene without bodies costs nothing but the fluid step: no immersed boundary is built.
 #[test]
-fn empty_body_set_steps_the_fluid() {
-    let mut lattice = Lattice::new(LatticeConfig::new(16, 16, 0.8)).unwrap();
-    lattice.initialise_uniform(1.0, [0.01, 0.0]);
-    let mut coupled = ImmersedStep::new(
-        IbmConfig::default(),
-        InternalFluidTerm::Included,
-        1.0,
-        &lattice,
-        &(),
-    )
-    .unwrap();
-    let r = coupled.step(&mut lattice, &mut ()).unwrap();
-    assert_eq!(r.max_slip, 0.0);
-    assert_eq!(lattice.step_count(), 1);
-    let p = lattice.total_momentum();
-    assert!((p[0] - 0.01 * 256.0).abs() < 1e-12);
+fn a_scene_without_bodies_steps_the_fluid() {
+    let mut sim = Simulation::from_scene(&lattice_box(16, 0.8, EdgePair::Periodic)).unwrap();
+    sim.initialise_flow(&[0.01; 256], &[0.0; 256]).unwrap();
+    sim.step().unwrap();
+    assert!(sim.forcing_report().is_none());
+    assert_eq!(sim.step_count(), 1);
+    let p = sim.fluid_momentum_si().unwrap();
+    assert!((p.x - 0.01 * 256.0).abs() < 1e-12, "{p:?}");
 }
 
 /// A disk placed outside the lattice is refused, naming the body.
 #[test]
 fn body_outside_the_lattice_is_named() {
-    let lattice =
-        Lattice::new(LatticeConfig::new(16, 16, 0.8).with_edges(ebullition_lbm::Edges::closed()))
-            .unwrap();
-    let bodies = RigidDisks::new(vec![
+    let disks = vec![
         RigidDisk::new(DVec2::new(8.0, 8.0), 3.0, 1.0),
         RigidDisk::new(DVec2::new(30.0, 8.0), 3.0, 1.0),
-    ]);
-    let err = ImmersedStep::new(
-        IbmConfig::default(),
-        InternalFluidTerm::Included,
-        1.0,
-        &lattice,
-        &bodies,
-    )
-    .unwrap_err();
+    ];
+    let err = Simulation::builder(&lattice_box(16, 0.8, EdgePair::Wall))
+        .rigid_disks(disks)
+        .build()
+        .unwrap_err();
     assert!(err.to_string().contains("body 1"), "{err}");
 }

@@ -5,7 +5,8 @@
 //! marks the nodes that are fluid: the kernel is clipped to fluid nodes (and to the grid along a
 //! bounded axis) and renormalised so that its weights still sum to one.
 
-use crate::IbmError;
+use crate::{BodyKinematics, IbmError};
+use std::ops::Range;
 
 /// The lattice: its size and which axes wrap around.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -132,5 +133,84 @@ impl<'a> FluidViewMut<'a> {
             uy: self.uy,
             fluid: self.fluid,
         }
+    }
+}
+
+/// The rows of `grid` within `reach` cells of the bodies' circles (centre y ± (radius +
+/// `reach`)), as sorted, disjoint, half-open ranges: wrapped around a periodic y axis, clipped
+/// to the grid along a bounded one. With `reach` ≥ the kernel's half-width + 1 these hold
+/// every row a marker's stencil touches; a body whose internal-fluid circle is larger than its
+/// marker circle (a grain: markers at κR, internal term over R) needs its larger radius in
+/// `bodies` (or the difference added to `reach`). The rows a coupling reads the fluid's moments on.
+pub fn rows_near_bodies(grid: &Grid, bodies: &[BodyKinematics], reach: f64) -> Vec<Range<usize>> {
+    let ny = grid.ny as i64;
+    let mut rows: Vec<Range<usize>> = Vec::with_capacity(bodies.len() + 1);
+    for b in bodies {
+        let half = b.radius.abs() + reach.max(0.0);
+        let (lo, hi) = (
+            (b.centre.y - half).floor() as i64,
+            (b.centre.y + half).ceil() as i64 + 1,
+        );
+        if hi - lo >= ny {
+            rows.push(0..grid.ny);
+        } else if grid.periodic[1] {
+            let (a, z) = (lo.rem_euclid(ny), hi.rem_euclid(ny));
+            if a < z {
+                rows.push(a as usize..z as usize);
+            } else {
+                rows.push(a as usize..grid.ny);
+                rows.push(0..z as usize);
+            }
+        } else {
+            let (a, z) = (lo.clamp(0, ny), hi.clamp(0, ny));
+            if a < z {
+                rows.push(a as usize..z as usize);
+            }
+        }
+    }
+    rows.sort_unstable_by_key(|r| (r.start, r.end));
+    let mut merged: Vec<Range<usize>> = Vec::with_capacity(rows.len());
+    for r in rows {
+        match merged.last_mut() {
+            Some(last) if r.start <= last.end => last.end = last.end.max(r.end),
+            _ => merged.push(r),
+        }
+    }
+    merged
+}
+
+#[cfg(test)]
+mod rows_tests {
+    use super::*;
+    use glam::DVec2;
+
+    fn body(y: f64, radius: f64) -> BodyKinematics {
+        BodyKinematics {
+            centre: DVec2::new(5.0, y),
+            radius,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn rows_near_bodies_merge_clip_and_wrap() {
+        let bounded = Grid::new(20, 40, [false, false]);
+        // Two overlapping bodies, one apart, one clipped at the bottom.
+        let rows = rows_near_bodies(
+            &bounded,
+            &[
+                body(10.0, 2.0),
+                body(13.0, 1.0),
+                body(30.0, 1.5),
+                body(0.5, 2.0),
+            ],
+            2.5,
+        );
+        assert_eq!(rows, vec![0..18, 26..35]);
+        let periodic = Grid::new(20, 40, [false, true]);
+        let rows = rows_near_bodies(&periodic, &[body(1.0, 2.0), body(20.0, 1.0)], 1.5);
+        assert_eq!(rows, vec![0..6, 17..24, 37..40]);
+        let whole = rows_near_bodies(&periodic, &[body(20.0, 30.0)], 1.0);
+        assert_eq!(whole, vec![0..40]);
     }
 }

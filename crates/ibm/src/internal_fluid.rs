@@ -4,7 +4,7 @@
 //!
 //! The markers only impose the boundary velocity; the fluid inside a body still carries
 //! momentum, and the force the markers measure includes the work of accelerating it. Leaving
-//! the term out gives the wrong added mass (PHYSICS.md §2). α_c comes from the signed distance
+//! the term out gives the wrong added mass (docs/model.md §2). α_c comes from the signed distance
 //! φ = |x − X_c| − R at the four corners of the cell (Kempe & Fröhlich 2012, eq. 33):
 //! α = Σ −φ_m H(−φ_m) / Σ |φ_m|, second-order accurate for a smooth boundary. d/dt is a backward
 //! difference over one fluid step ([`InternalFluid::rate`]).

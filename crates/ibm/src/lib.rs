@@ -82,7 +82,7 @@ pub mod virtual_mass;
 pub use body::{BodyKinematics, BoundaryBody, HydroLoad, RigidCircle};
 pub use boundary::{IbmConfig, ImmersedBoundary};
 pub use error::IbmError;
-pub use field::{FluidView, FluidViewMut, Grid};
+pub use field::{FluidView, FluidViewMut, Grid, rows_near_bodies};
 pub use forcing::{Forcing, ForcingReport};
 pub use internal_fluid::{InternalFluid, InternalMoments, internal_moments, internal_moments_all};
 pub use kernel::DeltaKernel;

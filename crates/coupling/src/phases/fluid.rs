@@ -1,18 +1,18 @@
 //! The fluid phase: the lattice, the moment buffers, and the immersed boundary of every body.
 //!
-//! Stages 1–3 of a coupled step (DESIGN.md): clear the IBM's share of the force field (only
+//! Stages 1–3 of a coupled step (ARCHITECTURE.md): clear the IBM's share of the force field (only
 //! the cells the last step's stencils wrote), read the moments ρ, u*, correct them with the
 //! immersed boundary (markers of the grains at κR, then of the bubbles at R with Ṙ n̂), take
 //! each body's reaction and internal-fluid term, collide and stream.
 
 use crate::InternalFluidTerm;
-use crate::adapter::{FluidBuffers, rows_near_bodies};
+use crate::adapter::FluidBuffers;
 use crate::divergence::{Place, SimulationError, fluid_cause};
 use crate::scene::{EdgePair, IbmMethod, KernelChoice, Operator, Scene};
 use crate::units::{CS_LATTICE, SceneUnits};
 use ebullition_ibm::{
     BodyKinematics, DeltaKernel, Forcing, ForcingReport, IbmConfig, ImmersedBoundary,
-    InternalMoments, MarkerSpacing, internal_moments, internal_moments_all,
+    InternalMoments, MarkerSpacing, internal_moments, internal_moments_all, rows_near_bodies,
 };
 use ebullition_lbm::{Collision, EdgeKind, Edges, Lattice, LatticeConfig};
 use glam::DVec2;
@@ -47,7 +47,7 @@ pub struct Immersed {
     pub loads: Vec<LatticeLoad>,
     /// The forcing report of the last step.
     pub report: ForcingReport,
-    /// Whether the bodies get the internal-fluid term (default: included, PHYSICS.md §2).
+    /// Whether the bodies get the internal-fluid term (default: included, docs/model.md §2).
     pub internal_term: InternalFluidTerm,
     /// The correction of the bodies that take the implicit added mass; `None` without any.
     pub correction: Option<Correction>,
@@ -56,6 +56,13 @@ pub struct Immersed {
     pub rows: Vec<std::ops::Range<usize>>,
     /// This step's internal moments per body (scratch of the parallel sum).
     pub moments: Vec<InternalMoments>,
+    /// How far beyond the markers the internal-fluid term reaches, cells (default 0: over the
+    /// markers' circle). The diffuse boundary moves the fluid rigidly out somewhat beyond the
+    /// markers, and a body whose markers are retracted inside its contact radius has that
+    /// shell's fluid in its inertia.
+    pub internal_radius_offset: f64,
+    /// The internal-fluid circles of this step (scratch, with a non-zero offset only).
+    pub circles: Vec<BodyKinematics>,
 }
 
 impl Immersed {
@@ -105,6 +112,8 @@ impl Immersed {
             correction,
             rows: Vec::new(),
             moments: Vec::new(),
+            internal_radius_offset: 0.0,
+            circles: Vec::new(),
         })
     }
 }
@@ -158,6 +167,9 @@ pub struct FluidPhase {
     pub immersed: Option<Immersed>,
     /// The divergence guard's Mach limit.
     pub mach_limit: f64,
+    /// Gravity's force density on the fluid (lattice units; zero unless the scene lets
+    /// gravity act on the fluid).
+    pub gravity_force: [f64; 2],
 }
 
 /// The lattice configuration of a scene (edges, operator, relaxation; gravity in the fluid
@@ -241,6 +253,22 @@ pub fn marker_spacing(scene: &Scene) -> MarkerSpacing {
     }
 }
 
+/// What a simulation's builder sets on the fluid beyond its scene (all lattice units).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FluidOptions {
+    /// The lattice's edges instead of the scene's wall or periodic pairs (velocity inflow,
+    /// pressure outflow).
+    pub edges: Option<Edges>,
+    /// A uniform force density on the fluid, added to gravity in the fluid if any.
+    pub force: [f64; 2],
+    /// Whether the bodies get the internal-fluid term.
+    pub internal_term: InternalFluidTerm,
+    /// See [`Immersed::internal_radius_offset`].
+    pub internal_radius_offset: f64,
+    /// The immersed boundary's configuration instead of the scene's.
+    pub ibm: Option<IbmConfig>,
+}
+
 impl FluidPhase {
     /// Builds the lattice of `scene` at rest (in the exact discrete hydrostatic state when
     /// gravity acts in the fluid) and, when `bodies` is not empty, the immersed boundary;
@@ -250,12 +278,17 @@ impl FluidPhase {
         units: &SceneUnits,
         bodies: &[BodyKinematics],
         implicit: &[bool],
+        options: &FluidOptions,
     ) -> Result<Option<Self>, SimulationError> {
-        let Some(config) = lattice_config(scene, units) else {
+        let Some(mut config) = lattice_config(scene, units) else {
             return Ok(None);
         };
         let gravity = config.force;
-        let mut lattice = Lattice::new(config)?;
+        if let Some(edges) = options.edges {
+            config = config.with_edges(edges);
+        }
+        let force = [gravity[0] + options.force[0], gravity[1] + options.force[1]];
+        let mut lattice = Lattice::new(config.with_force(force))?;
         if scene.lattice.as_ref().is_some_and(|l| l.gravity_in_fluid) {
             lattice.initialise_hydrostatic(gravity)?;
         }
@@ -263,13 +296,16 @@ impl FluidPhase {
         let immersed = if bodies.is_empty() {
             None
         } else {
-            Some(Immersed::new(
-                ibm_config(scene),
+            let mut im = Immersed::new(
+                options.ibm.unwrap_or_else(|| ibm_config(scene)),
                 buffers.grid,
                 marker_spacing(scene),
                 bodies,
                 implicit,
-            )?)
+            )?;
+            im.internal_term = options.internal_term;
+            im.internal_radius_offset = options.internal_radius_offset;
+            Some(im)
         };
         let mach_limit = scene.lattice.as_ref().map_or(0.3, |l| l.mach_limit);
         Ok(Some(FluidPhase {
@@ -277,28 +313,27 @@ impl FluidPhase {
             buffers,
             immersed,
             mach_limit,
+            gravity_force: gravity,
         }))
     }
 
     /// Stages 1–2: clear the IBM's cells of the force field, read the moments, force, and
     /// take each body's loads (the markers' reaction and the internal-fluid term). Nothing
     /// to do without an immersed boundary. The force field and the corrected velocity may
-    /// still be amended (an implicit body response) before [`FluidPhase::stream`].
-    pub fn force(&mut self, kinematics: &[BodyKinematics]) -> Result<(), SimulationError> {
-        self.force_with(kinematics, false)
-    }
-
-    /// [`FluidPhase::force`]; with `moments_ready` the buffers already hold the moments of the
+    /// still be amended (an implicit body response) before [`FluidPhase::stream`]. With
+    /// `moments_ready` the buffers already hold the moments of the
     /// current populations on every row (the last step was [`FluidPhase::stream_with_moments`]
     /// and nothing has written them since), so the moments pass is skipped. They equal the
     /// moments read here bit for bit: those are read after the IBM's share of the force field
     /// is cleared, and the field holds nothing else (the correction spreads on the same
-    /// stencils), so it is zero then, as the fused read takes it.
+    /// stencils), so it is zero then, as the fused read takes it. Returns the wall time of the
+    /// moments pass (s) when it ran.
     pub fn force_with(
         &mut self,
         kinematics: &[BodyKinematics],
         moments_ready: bool,
-    ) -> Result<(), SimulationError> {
+    ) -> Result<Option<f64>, SimulationError> {
+        let mut moments_s = None;
         if let Some(im) = &mut self.immersed {
             {
                 let (fx, fy) = self.lattice.force_field_mut();
@@ -308,10 +343,13 @@ impl FluidPhase {
             im.kinematics.extend_from_slice(kinematics);
             // Only the rows the stencils (the kernel's half-width around each marker circle)
             // and the internal-fluid circles touch: the moments pass scales with the bodies.
-            let reach = im.ibm.config().kernel.half_width() + 1.0;
+            let offset = im.internal_radius_offset.max(0.0);
+            let reach = im.ibm.config().kernel.half_width() + 1.0 + offset;
             im.rows = rows_near_bodies(&self.buffers.grid, &im.kinematics, reach);
             if !moments_ready {
+                let t = std::time::Instant::now();
                 self.buffers.read_moments_rows(&self.lattice, &im.rows);
+                moments_s = Some(t.elapsed().as_secs_f64());
             }
             im.report = {
                 let (fx, fy) = self.lattice.force_field_mut();
@@ -324,7 +362,9 @@ impl FluidPhase {
             // the same bits whatever the thread count).
             im.moments
                 .resize(im.kinematics.len(), InternalMoments::default());
-            internal_moments_all(&view, &im.kinematics, 1.0, &mut im.moments);
+            let circles =
+                internal_circles(&im.kinematics, im.internal_radius_offset, &mut im.circles);
+            internal_moments_all(&view, circles, 1.0, &mut im.moments);
             for (b, &now) in im.moments.iter().enumerate() {
                 let (lin, ang) = match (im.internal_term, im.internal_previous[b]) {
                     (InternalFluidTerm::Included, Some(p)) => {
@@ -342,7 +382,7 @@ impl FluidPhase {
                 };
             }
         }
-        Ok(())
+        Ok(moments_s)
     }
 
     /// The implicit bodies' correction (see [`Correction`]): `change[k]` is the velocity and
@@ -392,7 +432,11 @@ impl FluidPhase {
         let rho_f = 1.0;
         let mut out = Vec::with_capacity(c.bodies.len());
         for (k, &b) in c.bodies.iter().enumerate() {
-            let d = internal_moments(&view, &c.kinematics[k], 1.0);
+            let circle = BodyKinematics {
+                radius: c.kinematics[k].radius + im.internal_radius_offset,
+                ..c.kinematics[k]
+            };
+            let d = internal_moments(&view, &circle, 1.0);
             if im.internal_term == InternalFluidTerm::Included
                 && let Some(p) = &mut im.internal_previous[b]
             {
@@ -527,4 +571,22 @@ impl FluidPhase {
         }
         Ok(())
     }
+}
+
+/// The internal-fluid circles: the markers' circles, widened by `offset` cells when it is not
+/// zero (into `scratch`).
+fn internal_circles<'a>(
+    kinematics: &'a [BodyKinematics],
+    offset: f64,
+    scratch: &'a mut Vec<BodyKinematics>,
+) -> &'a [BodyKinematics] {
+    if offset == 0.0 {
+        return kinematics;
+    }
+    scratch.clear();
+    scratch.extend(kinematics.iter().map(|k| BodyKinematics {
+        radius: k.radius + offset,
+        ..*k
+    }));
+    scratch
 }

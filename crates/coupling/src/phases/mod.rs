@@ -6,7 +6,7 @@ pub mod fluid;
 pub mod grains;
 
 pub use bubbles::BubblePhase;
-pub use fluid::{FluidPhase, Immersed, LatticeLoad};
+pub use fluid::{FluidPhase, LatticeLoad};
 pub use grains::{GrainDraft, GrainPhase};
 
 /// The part of an implicit body's response mass K (`[row][mode]`, SI) that the sub-cycle uses

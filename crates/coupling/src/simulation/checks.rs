@@ -60,6 +60,43 @@ impl Simulation {
                 ));
             }
         }
+        if let Some(r) = &self.rigid {
+            for (index, d) in r.disks.iter().enumerate() {
+                let (x, v) = (d.centre, d.velocity);
+                let place = Place::Disk {
+                    index,
+                    x: x.x,
+                    y: x.y,
+                };
+                if !(x.is_finite() && v.is_finite() && d.angular_velocity.is_finite()) {
+                    return Err(diverged(
+                        step,
+                        time_s,
+                        place,
+                        format!("rigid disk state not finite (velocity {v:?})"),
+                        "a free disk too light for its added mass: take the implicit added \
+                         mass (RigidAddedMass::Implicit) or lower the step"
+                            .into(),
+                    ));
+                }
+                if let Some(u) = u_max
+                    && v.length() > u
+                {
+                    return Err(diverged(
+                        step,
+                        time_s,
+                        place,
+                        format!(
+                            "rigid disk speed {:.3e} m/s above the Mach limit",
+                            v.length()
+                        ),
+                        "the disk moves faster than the fluid can follow: lower lattice.dt, or \
+                         a light disk's added mass is unstable (take the implicit one)"
+                            .into(),
+                    ));
+                }
+            }
+        }
         if let Some(b) = &self.bubbles {
             let bb = &b.bubbles;
             for i in 0..bb.len() {

@@ -2,49 +2,159 @@
 //! sub-cycle.
 
 use crate::bodies::LoadFilter;
+use crate::boundary::{BubbleBoundary, DiskBoundary, GrainBoundary};
 use crate::phases::fluid::LatticeLoad;
 use crate::phases::{BubblePhase, GrainPhase};
+use crate::rigid::RigidPhase;
 use crate::units::SceneUnits;
 use ebullition_dem::Loads;
-use ebullition_ibm::BodyKinematics;
+use ebullition_ibm::{BodyKinematics, BoundaryBody, HydroLoad};
+use glam::DVec2;
 
-/// The bodies' kinematics in lattice units, grains (at κR) first, then bubbles (at R, with Ṙ).
+/// The rigid disks as [`gather`] takes them: the phase, which axes are periodic, and the
+/// domain's extent (m).
+pub(super) type Disks<'a> = (&'a mut RigidPhase, [bool; 2], DVec2);
+
+/// The bodies' kinematics in lattice units through their [`BoundaryBody`] adapters, in the
+/// immersed boundary's order: grains (at κR), bubbles (at R, with Ṙ), rigid disks (at κR).
 pub(super) fn gather(
     units: &SceneUnits,
-    grains: Option<&GrainPhase>,
-    bubbles: Option<&BubblePhase>,
+    grains: Option<&mut GrainPhase>,
+    bubbles: Option<&mut BubblePhase>,
+    disks: Option<Disks<'_>>,
     out: &mut Vec<BodyKinematics>,
 ) {
     out.clear();
-    if let Some(g) = grains {
-        let p = g.dem.particles();
-        for i in 0..p.len() {
-            out.push(BodyKinematics {
-                centre: units.position_lattice(p.position[i]),
-                radius: units.length_lattice(g.kappa * p.radius[i]),
-                velocity: units.velocity_lattice(p.velocity[i]),
-                angular_velocity: units.rate_lattice(p.angular_velocity[i]),
-                growth_rate: 0.0,
-            });
+    if let Some(phase) = grains {
+        for index in 0..phase.dem.particles().len() {
+            out.push(
+                GrainBoundary {
+                    phase: &mut *phase,
+                    index,
+                    units,
+                }
+                .kinematics(),
+            );
         }
     }
-    if let Some(b) = bubbles {
-        let bb = &b.bubbles;
-        for i in 0..bb.len() {
-            out.push(BodyKinematics {
-                centre: units.position_lattice(bb.positions()[i]),
-                radius: units.length_lattice(bb.radii()[i]),
-                velocity: units.velocity_lattice(bb.velocities()[i]),
-                angular_velocity: units.rate_lattice(bb.angular_velocities()[i]),
-                growth_rate: bb.radius_rates()[i] * units.dt_si / units.h_si,
-            });
+    if let Some(phase) = bubbles {
+        for index in 0..phase.bubbles.len() {
+            out.push(
+                BubbleBoundary {
+                    phase: &mut *phase,
+                    index,
+                    units,
+                }
+                .kinematics(),
+            );
+        }
+    }
+    if let Some((phase, periodic, extent)) = disks {
+        for index in 0..phase.disks.len() {
+            let body = DiskBoundary {
+                phase: &mut *phase,
+                index,
+                units,
+                periodic,
+                extent,
+            };
+            out.push(body.kinematics());
         }
     }
 }
 
-/// Converts this step's lattice loads to SI and sets the held load (filtered marker reaction
-/// plus internal term) and the filtered marker reaction.
-pub(super) fn hold(
+/// Hands every body its markers' reaction of this step through its [`BoundaryBody`] adapter
+/// (into the phase's raw marker load, SI), and holds the loads ([`hold`]). `loads` is in the
+/// order of [`gather`].
+pub(super) fn deliver(
+    loads: &[LatticeLoad],
+    units: &SceneUnits,
+    filter: LoadFilter,
+    grains: Option<&mut GrainPhase>,
+    bubbles: Option<&mut BubblePhase>,
+    disks: Option<Disks<'_>>,
+) {
+    let mut rest = loads;
+    let mut take = |n: usize| {
+        let (now, after) = rest.split_at(n);
+        rest = after;
+        now
+    };
+    let hydro = |l: &LatticeLoad| HydroLoad {
+        force: l.force,
+        torque: l.torque,
+    };
+    if let Some(phase) = grains {
+        let now = take(phase.dem.particles().len());
+        for (index, l) in now.iter().enumerate() {
+            GrainBoundary {
+                phase: &mut *phase,
+                index,
+                units,
+            }
+            .set_hydro_load(hydro(l));
+        }
+        let g = phase;
+        hold(
+            now,
+            units,
+            filter,
+            &mut g.previous,
+            &mut g.marker,
+            &mut g.held,
+        );
+    }
+    if let Some(phase) = bubbles {
+        let now = take(phase.bubbles.len());
+        for (index, l) in now.iter().enumerate() {
+            BubbleBoundary {
+                phase: &mut *phase,
+                index,
+                units,
+            }
+            .set_hydro_load(hydro(l));
+        }
+        let b = phase;
+        hold(
+            now,
+            units,
+            filter,
+            &mut b.previous,
+            &mut b.marker,
+            &mut b.held,
+        );
+    }
+    if let Some((phase, periodic, extent)) = disks {
+        let now = take(phase.disks.len());
+        for (index, l) in now.iter().enumerate() {
+            let mut body = DiskBoundary {
+                phase: &mut *phase,
+                index,
+                units,
+                periodic,
+                extent,
+            };
+            body.set_hydro_load(hydro(l));
+        }
+        let r = phase;
+        hold(
+            now,
+            units,
+            filter,
+            &mut r.previous,
+            &mut r.marker,
+            &mut r.held,
+        );
+        if let Some(p) = &r.previous {
+            r.now.clone_from(p);
+        }
+    }
+}
+
+/// Sets the held load (filtered marker reaction plus internal term) and the filtered marker
+/// reaction from this step's raw marker reaction (in `marker`, SI, as [`deliver`] left it) and
+/// the internal-fluid term of `loads` (lattice units).
+fn hold(
     loads: &[LatticeLoad],
     units: &SceneUnits,
     filter: LoadFilter,
@@ -53,15 +163,12 @@ pub(super) fn hold(
     held: &mut Loads,
 ) {
     let n = loads.len();
-    let mut raw_m = Loads::new(n);
+    let raw_m = marker.clone();
     let mut raw_i = Loads::new(n);
     for (k, l) in loads.iter().enumerate() {
-        raw_m.force[k] = units.force_si(l.force);
-        raw_m.torque[k] = units.torque_si(l.torque);
         raw_i.force[k] = units.force_si(l.internal_force);
         raw_i.torque[k] = units.torque_si(l.internal_torque);
     }
-    marker.clone_from(&raw_m);
     held.clone_from(&raw_m);
     held.add_all(&raw_i);
     if let (LoadFilter::TwoStepMean, Some((pm, pi))) = (filter, previous.as_ref()) {

@@ -30,17 +30,26 @@
 //! impulse given to the bodies then equals that given to the fluid up to half of one step's
 //! load at the ends of the run (no drift); [`Simulation::set_load_filter`] switches it off.
 
+mod builder;
 mod checks;
 mod loads;
+mod profile;
 mod sources;
 
+pub use builder::SimulationBuilder;
+pub use profile::StepProfile;
+
+use profile::Lap;
+
 use checks::grain_error;
-use loads::{gather, hold};
+use loads::{deliver, gather};
 use sources::{BubbleSide, BubbleSources, GrainSources};
 
+use crate::InternalFluidTerm;
 use crate::bodies::LoadFilter;
 use crate::divergence::{FLUID_CHECK_INTERVAL, SimulationError};
-use crate::phases::{BubblePhase, FluidPhase, GrainDraft, GrainPhase, sub_cycle_added_mass};
+use crate::phases::{BubblePhase, FluidPhase, GrainPhase, sub_cycle_added_mass};
+use crate::rigid::{Motion, RigidPhase};
 use crate::scene::Scene;
 use crate::units::SceneUnits;
 use ebullition_bubble::Drive;
@@ -64,114 +73,102 @@ pub struct Simulation {
     pub(crate) height: f64,
     pub(crate) width: f64,
     pub(crate) walls: [bool; 2],
+    /// Which axes are periodic (x, y).
+    pub(crate) periodic: [bool; 2],
     pub(crate) load_filter: LoadFilter,
     pub(crate) fluid: Option<FluidPhase>,
     pub(crate) grains: Option<GrainPhase>,
     pub(crate) bubbles: Option<BubblePhase>,
+    pub(crate) rigid: Option<RigidPhase>,
     pub(crate) kinematics: Vec<BodyKinematics>,
     /// The fluid buffers hold the moments of the current populations on every row, read
     /// inside the last step's collide-and-stream ([`FluidPhase::stream_with_moments`]).
     pub(crate) moments_ready: bool,
+    /// Where the step time goes, while profiling.
+    pub(crate) profile: Option<StepProfile>,
 }
 
 impl Simulation {
     /// Builds what `scene` enables: a lattice only with a `[lattice]` section, a DEM only with
     /// grains, bubbles only with `[[bubble]]`s, the immersed boundary only with a lattice and
-    /// bodies. Fails with the scene key, or with what the crates rejected.
+    /// bodies. Fails with the scene key, or with what the crates rejected. A
+    /// [`SimulationBuilder`] adds what a scene file cannot say (rigid disks, open edges).
     pub fn from_scene(scene: &Scene) -> Result<Self, SimulationError> {
-        scene
-            .validate()
-            .map_err(|(key, message)| SimulationError::Scene { key, message })?;
-        let dt_s = scene.dt();
-        let units = SceneUnits {
-            h_si: scene.lattice.as_ref().map_or(1.0, |l| l.spacing),
-            dt_si: dt_s,
-            rho_si: scene.fluid.density,
-            thickness_si: scene.domain.thickness,
-        };
-        let draft = GrainDraft::new(scene)?;
-        let bubbles = BubblePhase::new(scene)?;
+        SimulationBuilder::new(scene).build()
+    }
 
-        // The sub-step: C × the smallest critical step of every contact that can form.
-        let safety = scene.dem.as_ref().map_or(0.1, |d| d.safety_factor);
-        let substepping = scene.dem.as_ref().is_none_or(|d| d.substepping);
-        let mut critical = draft.as_ref().map_or(f64::INFINITY, |g| g.critical_s);
-        if let Some(b) = &bubbles {
-            let k = crate::phases::bubbles::contact_law(scene).stiffness();
-            let m_b = b.lightest_mass();
-            let mut omega2 = 0.0f64;
-            if k > 0.0 {
-                omega2 = omega2.max(k / m_b); // a wall
-                if b.bubbles.len() > 1 {
-                    omega2 = omega2.max(2.0 * k / m_b);
-                }
-                if let Some(g) = &draft {
-                    let m_g = g.lightest_mass();
-                    omega2 = omega2.max(k * (m_b + m_g) / (m_b * m_g));
-                }
-            }
-            if omega2 > 0.0 {
-                critical = critical.min(2.0 / omega2.sqrt());
-            }
-        }
-        let has_bodies = draft.is_some() || bubbles.is_some();
-        let substeps = if !has_bodies {
-            0
-        } else if !critical.is_finite() {
-            1
-        } else if substepping {
-            ((dt_s / (safety * critical)) * (1.0 - 1e-12))
-                .ceil()
-                .max(1.0) as usize
-        } else if dt_s > critical {
+    /// A builder starting from `scene`.
+    pub fn builder(scene: &Scene) -> SimulationBuilder {
+        SimulationBuilder::new(scene)
+    }
+
+    /// Starts the fluid from the velocity field `ux`, `uy` (m/s, one value per cell, index
+    /// `i + nx j`) at the reference density, with the non-equilibrium part of the populations
+    /// from the velocity gradient (a developed flow starts without a viscous transient). Only
+    /// before the first step.
+    pub fn initialise_flow(&mut self, ux: &[f64], uy: &[f64]) -> Result<(), SimulationError> {
+        if self.step > 0 {
             return Err(SimulationError::Setup {
-                what: format!(
-                    "dem-unstable: the fluid step {dt_s:.3e} s exceeds the contacts' critical \
-                     step {critical:.3e} s with sub-cycling off; set dem.substepping = true or \
-                     lower the step"
-                ),
+                what: "initialise_flow: the flow is set before the first step".into(),
             });
-        } else {
-            1
-        };
-        let dt_sub_s = if substeps > 0 {
-            dt_s / substeps as f64
-        } else {
-            0.0
-        };
-        let grains = match draft {
-            Some(d) => Some(d.build(scene, dt_sub_s)?),
-            None => None,
-        };
-        let mut kinematics = Vec::new();
-        gather(&units, grains.as_ref(), bubbles.as_ref(), &mut kinematics);
-        let mut implicit = Vec::with_capacity(kinematics.len());
-        if let Some(g) = &grains {
-            implicit.extend(std::iter::repeat_n(g.implicit, g.dem.particles().len()));
         }
-        if let Some(b) = &bubbles {
-            implicit.extend(std::iter::repeat_n(b.implicit, b.bubbles.len()));
+        let Some(fluid) = &mut self.fluid else {
+            return Err(SimulationError::Setup {
+                what: "initialise_flow: the scene has no lattice".into(),
+            });
+        };
+        let to_lattice = |u: &[f64]| -> Vec<f64> {
+            u.iter()
+                .map(|&v| self.units.velocity_lattice(DVec2::new(v, 0.0)).x)
+                .collect()
+        };
+        let (ux, uy) = (to_lattice(ux), to_lattice(uy));
+        let rho = vec![1.0; ux.len()];
+        fluid.lattice.initialise(
+            &rho,
+            &ux,
+            &uy,
+            ebullition_lbm::NonEquilibrium::FromVelocityGradient,
+        )?;
+        self.moments_ready = false;
+        Ok(())
+    }
+
+    /// Changes how rigid disk `index` moves from the next step on (e.g. a prescribed velocity
+    /// that changes in time). Fails for an index that does not exist.
+    pub fn set_rigid_motion(
+        &mut self,
+        index: usize,
+        motion: Motion,
+    ) -> Result<(), SimulationError> {
+        match self.rigid.as_mut().and_then(|r| r.disks.get_mut(index)) {
+            Some(d) => {
+                d.motion = motion;
+                Ok(())
+            }
+            None => Err(SimulationError::Setup {
+                what: format!("set_rigid_motion: there is no rigid disk {index}"),
+            }),
         }
-        let fluid = FluidPhase::new(scene, &units, &kinematics, &implicit)?;
-        Ok(Simulation {
-            units,
-            dt_s,
-            step: 0,
-            substeps,
-            dt_sub_s,
-            height: scene.domain.height,
-            width: scene.domain.width,
-            walls: [
-                scene.domain.x_edges == crate::scene::EdgePair::Wall,
-                scene.domain.y_edges == crate::scene::EdgePair::Wall,
-            ],
-            load_filter: LoadFilter::TwoStepMean,
-            fluid,
-            grains,
-            bubbles,
-            kinematics,
-            moments_ready: false,
-        })
+    }
+
+    /// Sets the uniform acceleration of the fluid (m/s²) from the next step on, replacing the
+    /// one the builder set (gravity in the fluid, if the scene has it, stays).
+    pub fn set_fluid_acceleration(&mut self, acceleration: DVec2) -> Result<(), SimulationError> {
+        let Some(fluid) = &mut self.fluid else {
+            return Err(SimulationError::Setup {
+                what: "set_fluid_acceleration: the scene has no lattice".into(),
+            });
+        };
+        let a = DVec2::new(
+            self.units.acceleration_lattice(acceleration.x),
+            self.units.acceleration_lattice(acceleration.y),
+        );
+        let g = fluid.gravity_force;
+        fluid.lattice.set_uniform_force([g[0] + a.x, g[1] + a.y])?;
+        // The moments read inside the last collide-and-stream carry the old force's shift.
+        self.moments_ready = false;
+        Ok(())
     }
 
     /// Chooses how fluid loads of successive steps are combined (default
@@ -211,130 +208,179 @@ impl Simulation {
     }
 
     /// The fluid phase, if the scene has a lattice.
-    pub fn fluid(&self) -> Option<&FluidPhase> {
+    pub(crate) fn fluid(&self) -> Option<&FluidPhase> {
         self.fluid.as_ref()
     }
 
-    /// The fluid phase, mutably (e.g. to impose an initial flow).
-    pub fn fluid_mut(&mut self) -> Option<&mut FluidPhase> {
-        self.fluid.as_mut()
-    }
-
     /// The grain phase, if the scene has grains.
-    pub fn grains(&self) -> Option<&GrainPhase> {
+    pub(crate) fn grains(&self) -> Option<&GrainPhase> {
         self.grains.as_ref()
     }
 
-    /// The grain phase, mutably.
-    pub fn grains_mut(&mut self) -> Option<&mut GrainPhase> {
-        self.grains.as_mut()
-    }
-
     /// The bubble phase, if the scene has bubbles.
-    pub fn bubbles(&self) -> Option<&BubblePhase> {
+    pub(crate) fn bubbles(&self) -> Option<&BubblePhase> {
         self.bubbles.as_ref()
-    }
-
-    /// The bubble phase, mutably.
-    pub fn bubbles_mut(&mut self) -> Option<&mut BubblePhase> {
-        self.bubbles.as_mut()
     }
 
     /// One coupled fluid step (see the module docs). On error the state is that of the failed
     /// step: do not step further.
     pub fn step(&mut self) -> Result<(), SimulationError> {
+        let on = self.profile.is_some();
+        let whole = Lap::start(on);
         let step = self.step + 1;
         let time_s = self.time_s();
+        let (periodic, extent) = (self.periodic, DVec2::new(self.width, self.height));
         if let Some(fluid) = &mut self.fluid {
+            let lap = Lap::start(on);
+            let disks = self.rigid.as_mut().map(|r| (r, periodic, extent));
             gather(
                 &self.units,
-                self.grains.as_ref(),
-                self.bubbles.as_ref(),
+                self.grains.as_mut(),
+                self.bubbles.as_mut(),
+                disks,
                 &mut self.kinematics,
             );
-            fluid.force_with(&self.kinematics, self.moments_ready)?;
+            let moments_s = fluid.force_with(&self.kinematics, self.moments_ready)?;
             self.moments_ready = false;
             if let Some(im) = &fluid.immersed {
-                let n_g = self.grains.as_ref().map_or(0, |g| g.dem.particles().len());
-                let (on_grains, on_bubbles) = im.loads.split_at(n_g);
-                if let Some(g) = &mut self.grains {
-                    hold(
-                        on_grains,
-                        &self.units,
-                        self.load_filter,
-                        &mut g.previous,
-                        &mut g.marker,
-                        &mut g.held,
-                    );
-                }
-                if let Some(b) = &mut self.bubbles {
-                    hold(
-                        on_bubbles,
-                        &self.units,
-                        self.load_filter,
-                        &mut b.previous,
-                        &mut b.marker,
-                        &mut b.held,
-                    );
-                }
+                let disks = self.rigid.as_mut().map(|r| (r, periodic, extent));
+                deliver(
+                    &im.loads,
+                    &self.units,
+                    self.load_filter,
+                    self.grains.as_mut(),
+                    self.bubbles.as_mut(),
+                    disks,
+                );
+            }
+            lap.stop(&mut self.profile, |p| &mut p.forcing_s);
+            if let (Some(p), Some(s)) = (self.profile.as_mut(), moments_s) {
+                p.moments_s += s;
+                p.moments_reads += 1;
             }
         }
+        let lap = Lap::start(on);
         self.respond()?;
+        lap.stop(&mut self.profile, |p| &mut p.response_s);
         if self.substeps > 0 {
+            let lap = Lap::start(on);
             self.advance_bodies(step, time_s)?;
+            lap.stop(&mut self.profile, |p| &mut p.bodies_s);
         }
         if let Some(fluid) = &mut self.fluid {
             if step.is_multiple_of(FLUID_CHECK_INTERVAL) {
                 // The whole lattice afresh after the step (with this step's force field).
+                let lap = Lap::start(on);
                 fluid.stream();
+                lap.stop(&mut self.profile, |p| &mut p.stream_s);
+                let lap = Lap::start(on);
                 fluid.check(true, &self.units, step, time_s)?;
+                lap.stop(&mut self.profile, |p| &mut p.checks_s);
+                if let Some(p) = &mut self.profile {
+                    p.stream_steps += 1;
+                }
             } else {
                 // The velocity the collision uses, on the rows this step read, before the step
                 // (which leaves the buffers alone) reads the next step's moments into them.
+                let lap = Lap::start(on);
                 fluid.check(false, &self.units, step, time_s)?;
+                lap.stop(&mut self.profile, |p| &mut p.checks_s);
+                let lap = Lap::start(on);
                 self.moments_ready = fluid.stream_with_moments();
+                let with_moments = self.moments_ready;
+                lap.stop(&mut self.profile, |p| {
+                    if with_moments {
+                        &mut p.stream_moments_s
+                    } else {
+                        &mut p.stream_s
+                    }
+                });
+                if let Some(p) = &mut self.profile {
+                    if with_moments {
+                        p.stream_moments_steps += 1;
+                    } else {
+                        p.stream_steps += 1;
+                    }
+                }
             }
         }
         self.step = step;
+        let lap = Lap::start(on);
         self.check_bodies(step)?;
+        lap.stop(&mut self.profile, |p| &mut p.checks_s);
+        whole.stop(&mut self.profile, |p| &mut p.total_s);
+        if let Some(p) = &mut self.profile {
+            p.steps += 1;
+        }
         Ok(())
+    }
+
+    /// Switches the step profile on (from zero) or off ([`StepProfile`]).
+    pub fn set_profiling(&mut self, on: bool) {
+        self.profile = on.then(StepProfile::default);
+    }
+
+    /// The step profile since profiling was switched on; `None` while it is off.
+    pub fn profile(&self) -> Option<&StepProfile> {
+        self.profile.as_ref()
     }
 
     /// The implicit added mass: the IBM response of every body that takes it (grains and
     /// bubbles with `ibm.implicit_added_mass`), its mass K = −J Δt in SI, and the grains'
     /// added masses for the sub-cycle (the bubbles' are set with their virtual mass).
     fn respond(&mut self) -> Result<(), SimulationError> {
-        let Some(im) = self.fluid.as_ref().and_then(|f| f.immersed.as_ref()) else {
+        let Some(fluid) = self.fluid.as_ref() else {
             return Ok(());
         };
-        let view = self
-            .fluid
-            .as_ref()
-            .map(|f| f.buffers.view())
-            .expect("a fluid");
+        let Some(im) = fluid.immersed.as_ref() else {
+            return Ok(());
+        };
+        let view = fluid.buffers.view();
         let n_g = self.grains.as_ref().map_or(0, |g| g.dem.particles().len());
+        let n_b = self.bubbles.as_ref().map_or(0, |b| b.bubbles.len());
         let grains = self.grains.as_ref().is_some_and(|g| g.implicit);
         let bubbles = self.bubbles.as_ref().is_some_and(|b| b.implicit);
-        let range = match (grains, bubbles) {
-            (false, false) => return Ok(()),
-            (true, true) => 0..im.kinematics.len(),
-            (true, false) => 0..n_g,
-            (false, true) => n_g..im.kinematics.len(),
-        };
-        let offset = range.start;
-        let responses: Vec<RigidResponse> = range
-            .into_par_iter()
-            .map(|body| RigidResponse::of(&im.ibm, body, &im.kinematics[body], &view))
+        let disks = self.rigid.as_ref().is_some_and(|r| r.implicit());
+        // The bodies that take the response, in the immersed boundary's order.
+        let mut chosen: Vec<usize> = Vec::new();
+        if grains {
+            chosen.extend(0..n_g);
+        }
+        if bubbles {
+            chosen.extend(n_g..n_g + n_b);
+        }
+        if disks {
+            chosen.extend(n_g + n_b..im.kinematics.len());
+        }
+        if chosen.is_empty() {
+            return Ok(());
+        }
+        let responses: Vec<RigidResponse> = chosen
+            .par_iter()
+            .map(|&body| RigidResponse::of(&im.ibm, body, &im.kinematics[body], &view))
             .collect();
-        let mass = |r: &RigidResponse| self.units.response_mass_si(&r.jacobian());
+        // K = −J Δt; without the internal-fluid term the body's load is the markers' alone,
+        // and so is its Jacobian.
+        let internal = im.internal_term;
+        let units = self.units;
+        let mass = |k: usize| {
+            let r = &responses[k];
+            let j = match internal {
+                InternalFluidTerm::Included => r.jacobian(),
+                InternalFluidTerm::Omitted => r.marker_jacobian(),
+            };
+            units.response_mass_si(&j)
+        };
+        let mut k = 0;
         if let Some(g) = &mut self.grains
             && grains
         {
             let (mut m, mut i_a) = (Vec::with_capacity(n_g), Vec::with_capacity(n_g));
-            for k in 0..n_g {
-                let km = mass(&responses[k - offset]);
-                g.response_mass[k] = km;
-                let (m0, i0) = g.base_added[k];
+            for i in 0..n_g {
+                let km = mass(k);
+                k += 1;
+                g.response_mass[i] = km;
+                let (m0, i0) = g.base_added[i];
                 let (t, r) = sub_cycle_added_mass(&km);
                 m.push(m0 + t);
                 i_a.push(i0 + r);
@@ -344,8 +390,17 @@ impl Simulation {
         if let Some(b) = &mut self.bubbles
             && bubbles
         {
-            for k in 0..b.bubbles.len() {
-                b.response_mass[k] = mass(&responses[n_g + k - offset]);
+            for i in 0..n_b {
+                b.response_mass[i] = mass(k);
+                k += 1;
+            }
+        }
+        if let Some(r) = &mut self.rigid
+            && disks
+        {
+            for i in 0..r.disks.len() {
+                r.response_mass[i] = mass(k);
+                k += 1;
             }
         }
         Ok(())
@@ -376,9 +431,11 @@ impl Simulation {
                 .collect()
         });
         let dt = self.dt_sub_s;
+        let on = self.profile.is_some();
         for s in 0..self.substeps {
             let t = t0 + s as f64 * dt;
             if let Some(g) = &mut self.grains {
+                let lap = Lap::start(on);
                 let result = match &mut self.bubbles {
                     Some(b) => {
                         let mut src = GrainSources {
@@ -408,6 +465,7 @@ impl Simulation {
                     }
                 };
                 result.map_err(|e| grain_error(e, step, t0, g))?;
+                lap.stop(&mut self.profile, |p| &mut p.dem_s);
             }
             if let Some(b) = &mut self.bubbles {
                 let mut src = BubbleSources {
@@ -443,7 +501,13 @@ impl Simulation {
                 }
             }
         }
+        if let Some(r) = &mut self.rigid {
+            r.advance(dt_f);
+        }
         self.finish_implicit(&starts)?;
+        if let Some(r) = &mut self.rigid {
+            r.finish(dt_f);
+        }
         if let Some(b) = &mut self.bubbles {
             for (i, (u0, w0)) in starts.iter().enumerate() {
                 let a = (b.bubbles.velocities()[i] - *u0) / dt_f;
@@ -476,12 +540,15 @@ impl Simulation {
             return Ok(());
         };
         let n_g = self.grains.as_ref().map_or(0, |g| g.dem.particles().len());
+        let n_gb = n_g + self.bubbles.as_ref().map_or(0, |b| b.bubbles.len());
         let units = self.units;
         let dt_f = self.dt_s;
         let change_si: Vec<(DVec2, f64)> = bodies
             .iter()
             .map(|&b| {
-                if b < n_g {
+                if b >= n_gb {
+                    self.rigid.as_ref().expect("rigid disks").change(b - n_gb)
+                } else if b < n_g {
                     let g = self.grains.as_ref().expect("grains");
                     let p = g.dem.particles();
                     let (u0, w0) = g.start_velocity[b];
@@ -500,14 +567,23 @@ impl Simulation {
             .iter()
             .map(|&(du, dw)| (units.velocity_lattice(du), units.rate_lattice(dw)))
             .collect();
+        let lap = Lap::start(self.profile.is_some());
         let loads = fluid.correct(&change)?;
+        lap.stop(&mut self.profile, |p| &mut p.correction_s);
         for ((&b, l), &(du, dw)) in bodies.iter().zip(&loads).zip(&change_si) {
             let marker = (units.force_si(l.force), units.torque_si(l.torque));
             let total = (
                 marker.0 + units.force_si(l.internal_force),
                 marker.1 + units.torque_si(l.internal_torque),
             );
-            if b < n_g {
+            if b >= n_gb {
+                let internal = (
+                    units.force_si(l.internal_force),
+                    units.torque_si(l.internal_torque),
+                );
+                let r = self.rigid.as_mut().expect("rigid disks");
+                r.correct(b - n_gb, marker, internal, dt_f);
+            } else if b < n_g {
                 let g = self.grains.as_mut().expect("grains");
                 let (t, r) = sub_cycle_added_mass(&g.response_mass[b]);
                 g.implicit_carry.force[b] = total.0 + t * du / dt_f;

@@ -7,7 +7,7 @@
 //! pass only shrinks the rigid-motion part of the slip by about 0.62 (Peskin 4), 0.49 (Roma 3)
 //! or 0.34 (hat), and the report says how much slip is left.
 //!
-//! One pass (PHYSICS.md §2, lattice units, Δt = 1): interpolate u at the markers, form the slip
+//! One pass (docs/model.md §2, lattice units, Δt = 1): interpolate u at the markers, form the slip
 //! δU_k = U_k − u(X_k), spread δU_k Δs_k into δu, add δu to u and 2ρ δu to the force density
 //! (ρ of the node, held fixed over the passes). The force on body b is the reaction,
 //! F_b = −Σ_passes Σ_k 2 ρ_k δU_k Δs_k b with ρ_k the density interpolated at the marker, so

@@ -7,21 +7,19 @@
 //!   of the whole coupled step (IBM, internal-fluid term, DEM and bubble included).
 //! - `coupled/sand-fluid`: the same scene's lattice without any body (same size, operator and
 //!   walls): the fluid-only step the coupled one is compared with (target: at most 2× it).
-//! - `coupled/sand-split`: where the coupled step's time goes, in ms per fluid step, measured
-//!   through `Simulation`'s public phases on clones of the warmed-up simulation:
-//!   `moments_ms` (the separate moments pass on the rows near the bodies, as
-//!   `FluidPhase::force` reads them when the buffers do not hold them yet: the first step and
-//!   every `FLUID_CHECK_INTERVAL`-th), `ibm_ms` (clearing and spreading the force, the forcing
-//!   passes, the internal-fluid term: `FluidPhase::force_with` with the moments ready, as the
-//!   step runs it), `collide_stream_ms` (`FluidPhase::stream`), `collide_stream_moments_ms`
-//!   (`FluidPhase::stream_with_moments`, the step's form: collide-and-stream with the next
-//!   moments read inside it; `moments_in_step_ms` the difference), `response_ms` and
-//!   `correction_ms` (the
-//!   implicit added mass: `RigidResponse::of` for each body that takes it, and
-//!   `FluidPhase::correct`), `dem_ms` (the grains' `dem_substeps` sub-steps with gravity and the
-//!   held fluid loads, without the bubble contact), `rest_ms` (the coupled step less those: the
-//!   bubble sub-cycle and its contact with the grains, held loads, virtual mass, growth and the
-//!   divergence checks), and `outputs_ms` (what
+//! - `coupled/sand-split`: where the coupled step's time goes, in ms per fluid step, from the
+//!   simulation's own step profile (`Simulation::set_profiling`) over real steps of a clone
+//!   of the warmed-up simulation (at least two divergence-check intervals):
+//!   `moments_ms` (the separate moments pass on the rows near the bodies, per step that runs
+//!   it: the first and the one after each full divergence check), `ibm_ms` (clearing and
+//!   spreading the force, the forcing passes, the internal-fluid term), `collide_stream_ms`
+//!   (plain collide-and-stream, per step that runs it: the full-check steps),
+//!   `collide_stream_moments_ms` (collide-and-stream with the next moments read inside it, the
+//!   other steps; `moments_in_step_ms` the difference), `response_ms` and `correction_ms` (the
+//!   implicit added mass: each implicit body's response, and the correction of the fluid),
+//!   `dem_ms` (the grains' `dem_substeps` sub-steps), `checks_ms` (the divergence checks),
+//!   `rest_ms` (the coupled step less those: the bubble sub-cycle and its contact with the
+//!   grains, held loads, virtual mass, growth), and `outputs_ms` (what
 //!   `run` adds per step at the preset's output interval and snapshot count: the CSV read-outs
 //!   every `output_interval` steps, and per snapshot the PNG, the VTK frames written to a
 //!   temporary folder, amortised over the run's steps).
@@ -34,11 +32,8 @@
 use super::{Bench, Mode, median_seconds, with_threads};
 use ebullition_coupling::Simulation;
 use ebullition_coupling::scene::Scene;
-use ebullition_ibm::RigidResponse;
 use ebullition_io::output::vtk::{self, FluidFrame};
 use ebullition_io::output::{self, snapshot};
-use glam::DVec2;
-use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::time::Instant;
 
@@ -101,7 +96,8 @@ fn snapshot_seconds(sim: &Simulation) -> anyhow::Result<f64> {
     result.map(|()| secs)
 }
 
-/// The phases of the coupled step, in seconds per fluid step, on clones of `sim`.
+/// The stages of the coupled step, in seconds per fluid step (or per pass that ran them),
+/// from [`Simulation::profile`] over real steps of a clone of `sim`.
 struct Split {
     moments: f64,
     force: f64,
@@ -110,86 +106,31 @@ struct Split {
     response: f64,
     correction: f64,
     dem: f64,
+    checks: f64,
 }
 
-fn split(sim: &Simulation, reps: usize, calls: usize) -> anyhow::Result<Split> {
-    let no_fluid = || anyhow::anyhow!("sand-fast has a fluid with bodies");
+/// Profiles `steps` steps (at least two divergence-check intervals, so that the plain
+/// collide-and-stream and the separate moments pass are seen) of a clone of `sim`.
+fn split(sim: &Simulation, steps: usize) -> anyhow::Result<Split> {
     let mut scratch = sim.clone();
-    let fluid = scratch.fluid_mut().ok_or_else(no_fluid)?;
-    let immersed = fluid.immersed.as_ref().ok_or_else(no_fluid)?;
-    let (kinematics, rows) = (immersed.kinematics.clone(), immersed.rows.clone());
-    let moments = per_call(reps, calls, || {
-        fluid.buffers.read_moments_rows(&fluid.lattice, &rows);
-    });
-    // The IBM part as `Simulation::step` runs it: the moments are already in the buffers,
-    // read inside the last step's collide-and-stream.
-    let mut failure = None;
-    let force = per_call(reps, calls, || {
-        if let Err(e) = fluid.force_with(&kinematics, true) {
-            failure.get_or_insert(e);
-        }
-    });
-    if let Some(e) = failure {
-        return Err(e.into());
+    scratch.set_profiling(true);
+    for _ in 0..steps.max(2 * ebullition_coupling::divergence::FLUID_CHECK_INTERVAL as usize) {
+        scratch.step()?;
     }
-    let stream = per_call(reps, calls, || fluid.stream());
-    let stream_moments = per_call(reps, calls, || {
-        fluid.stream_with_moments();
-    });
-    // The implicit added mass: each implicit body's response to a unit velocity change, and
-    // the within-step correction (a second immersed boundary of those bodies; its cost does
-    // not depend on the change, so a zero change is timed).
-    let bodies = fluid
-        .immersed
-        .as_ref()
-        .and_then(|im| im.correction.as_ref())
-        .map_or_else(Vec::new, |c| c.bodies.clone());
-    let response = {
-        let im = fluid.immersed.as_ref().ok_or_else(no_fluid)?;
-        let view = fluid.buffers.view();
-        per_call(reps, calls, || {
-            let r: Vec<RigidResponse> = bodies
-                .par_iter()
-                .map(|&b| RigidResponse::of(&im.ibm, b, &im.kinematics[b], &view))
-                .collect();
-            std::hint::black_box(r);
-        })
-    };
-    let zero = vec![(DVec2::ZERO, 0.0); bodies.len()];
-    let mut failure = None;
-    let correction = per_call(reps, calls, || {
-        if let Err(e) = fluid.correct(&zero) {
-            failure.get_or_insert(e);
-        }
-    });
-    if let Some(e) = failure {
-        return Err(e.into());
-    }
-    let substeps = sim.substeps();
-    let mut grains = sim
-        .grains()
-        .ok_or_else(|| anyhow::anyhow!("sand-fast has grains"))?
-        .clone();
-    let mut sources = (grains.gravity, grains.held.clone());
-    let mut failure = None;
-    let dem = per_call(reps, calls, || {
-        for _ in 0..substeps {
-            if let Err(e) = grains.dem.step(&mut sources) {
-                failure.get_or_insert(e);
-            }
-        }
-    });
-    if let Some(e) = failure {
-        return Err(e.into());
-    }
+    let p = *scratch
+        .profile()
+        .ok_or_else(|| anyhow::anyhow!("profiling is on"))?;
+    let per = |s: f64, n: u64| if n > 0 { s / n as f64 } else { f64::NAN };
+    let n = p.steps;
     Ok(Split {
-        moments,
-        force,
-        stream,
-        stream_moments,
-        response,
-        correction,
-        dem,
+        moments: per(p.moments_s, p.moments_reads),
+        force: per(p.forcing_s - p.moments_s, n),
+        stream: per(p.stream_s, p.stream_steps),
+        stream_moments: per(p.stream_moments_s, p.stream_moments_steps),
+        response: per(p.response_s, n),
+        correction: per(p.correction_s, n),
+        dem: per(p.dem_s, n),
+        checks: per(p.checks_s, n),
     })
 }
 
@@ -271,7 +212,7 @@ fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
             if let Some(e) = failure {
                 return Err(e.into());
             }
-            let parts = split(&sim, reps, steps)?;
+            let parts = split(&sim, reps * steps)?;
             let records = per_call(reps, steps, || {
                 std::hint::black_box((sim.bubble_records(), sim.breakages().len()));
             });
@@ -292,8 +233,13 @@ fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
         })??;
     let (cpu, fluid_cpu) = one_thread_cpu(&scene, &fluid_scene, warm_up, 4 * steps)?;
     let ms = |s: f64| round3(s * 1e3);
-    let rest =
-        secs - parts.force - parts.stream_moments - parts.response - parts.correction - parts.dem;
+    let rest = secs
+        - parts.force
+        - parts.stream_moments
+        - parts.response
+        - parts.correction
+        - parts.dem
+        - parts.checks;
     let outputs = records / interval + frame * snapshots / run_steps;
     Ok(vec![
         json!({
@@ -332,6 +278,7 @@ fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
             "response_ms": ms(parts.response),
             "correction_ms": ms(parts.correction),
             "dem_ms": ms(parts.dem),
+            "checks_ms": ms(parts.checks),
             "rest_ms": ms(rest),
             "outputs_ms": ms(outputs),
             "snapshot_ms": ms(frame),

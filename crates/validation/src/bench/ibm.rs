@@ -17,11 +17,11 @@
 //!   shared machine the wall-clock medians move with the other tenants, the CPU time far less.
 
 use super::{Bench, median_seconds, with_threads};
-use ebullition_coupling::adapter::rows_near_bodies;
+
 use ebullition_ibm::setup::{SyntheticFluid, sand_like_bodies};
 use ebullition_ibm::{
     DeltaKernel, Forcing, Grid, IbmConfig, ImmersedBoundary, InternalMoments, MarkerSpacing,
-    internal_moments, internal_moments_all,
+    internal_moments, internal_moments_all, rows_near_bodies,
 };
 use ebullition_lbm::{Edges, Lattice, LatticeConfig};
 use serde_json::{Value, json};

@@ -14,11 +14,10 @@
 //! fraction of R, so the result reports the displacement over the window in radii and the
 //! acceleration over each half of the window.
 //!
-//! Two couplings of the body ([`AddedMass`]): the explicit virtual mass with the rigid-disk
-//! update of [`RigidDisks`] through [`ImmersedStep`], or the implicit added mass of the coupled
-//! simulator ([`ebullition_coupling::Simulation`]'s bubbles): the body integrates with K = −J Δt from
-//! [`RigidResponse`] as added mass, and the correction [`FluidPhase::correct`] moves the fluid
-//! at the markers to the new velocity before collide-and-stream.
+//! Two couplings of the body ([`AddedMass`]), both a free rigid disk of a [`Simulation`]: the
+//! explicit virtual mass, or the implicit added mass (as the simulator's bubbles take it): the
+//! body integrates with K = −J Δt of the immersed boundary's response as added mass, and the
+//! fluid at the markers is corrected to the new velocity before collide-and-stream.
 //!
 //! The effective radius. The diffuse boundary moves the fluid rigidly out to a hydrodynamic
 //! radius R_e beyond the markers (at R_m = R − retraction); the internal-fluid term covers a
@@ -35,26 +34,25 @@
 //! the speed is steady ([`SteadyStop`]), so that a time defined by the terminal velocity U_T
 //! (3 D/U_T for `ibm/light-body-convergence`) is read from the history after the run.
 
-use ebullition_coupling::adapter::FluidBuffers;
-use ebullition_coupling::phases::fluid::{FluidPhase, Immersed, LatticeLoad};
-use ebullition_coupling::phases::sub_cycle_added_mass;
-use ebullition_coupling::{CouplingError, ImmersedStep, InternalFluidTerm, RigidDisk, RigidDisks};
-use ebullition_ibm::{
-    BodyKinematics, DeltaKernel, Forcing, IbmConfig, MarkerSpacing, RigidResponse, VirtualMass,
+use super::lattice_scene;
+use ebullition_coupling::scene::EdgePair;
+use ebullition_coupling::{
+    InternalFluidTerm, Motion, RigidAddedMass, RigidDisk, RigidDiskRecord, Simulation,
+    SimulationError,
 };
-use ebullition_lbm::{Collision, EdgeKind, Edges, Lattice, LatticeConfig};
+use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig, VirtualMass};
+use ebullition_lbm::Collision;
 use glam::DVec2;
 
 /// How the released body takes the fluid's reaction to its acceleration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AddedMass {
-    /// The explicit virtual mass of Schwarz, Kempe & Fröhlich (2015) with the rigid-disk update
-    /// ([`RigidDisks`], stepped by [`ImmersedStep`]: body update after collide-and-stream).
+    /// The explicit virtual mass of Schwarz, Kempe & Fröhlich (2015)
+    /// ([`RigidAddedMass::Virtual`]).
     Explicit(VirtualMass),
-    /// The coupled simulator's implicit added mass: the body update between the forcing and
-    /// collide-and-stream with K = −J Δt from [`RigidResponse`] (its translational
-    /// ½ (K_xx + K_yy) and rotational K_ωω, [`sub_cycle_added_mass`]) and the fluid corrected
-    /// with the body's velocity change ([`FluidPhase::correct`]); the rest of what the
+    /// The simulator's implicit added mass ([`RigidAddedMass::Implicit`]): K = −J Δt of the
+    /// immersed boundary's response (its translational ½ (K_xx + K_yy) and rotational K_ωω)
+    /// as added mass, the fluid corrected with the body's velocity change; the rest of what the
     /// correction gives the body is a velocity change, as for the simulator's bubbles.
     Implicit,
 }
@@ -195,6 +193,7 @@ impl LightBodyResult {
 }
 
 /// What one coupled step gives the released disk (lattice units, y components).
+/// What one step gave the body (lattice units).
 struct StepOut {
     centre_y: f64,
     velocity: DVec2,
@@ -203,123 +202,18 @@ struct StepOut {
     implicit_mass: f64,
 }
 
-/// The coupled simulator's implicit added mass on one free rigid disk.
-struct ImplicitDisk {
-    fluid: FluidPhase,
-    centre: DVec2,
-    velocity: DVec2,
-    angular_velocity: f64,
-    marker_radius: f64,
-    mass: f64,
-    inertia: f64,
-    /// (ρ_b − ρ_f) V g.
-    weight: DVec2,
-    /// The last step's raw load, for the two-step mean (`LoadFilter::TwoStepMean`, as the
-    /// simulator's bubbles).
-    previous: Option<LatticeLoad>,
-}
-
-impl ImplicitDisk {
-    fn step(&mut self) -> Result<StepOut, String> {
-        let ny = self.fluid.lattice.ny() as f64;
-        // The grid is periodic along y: the markers follow the centre modulo the height.
-        let kinematics = BodyKinematics {
-            centre: DVec2::new(self.centre.x, self.centre.y.rem_euclid(ny)),
-            radius: self.marker_radius,
-            velocity: self.velocity,
-            angular_velocity: self.angular_velocity,
-            growth_rate: 0.0,
-        };
-        self.fluid
-            .force(std::slice::from_ref(&kinematics))
-            .map_err(|e| e.to_string())?;
-        let (now, k) = {
-            let im = self.fluid.immersed.as_ref().expect("one body");
-            let response =
-                RigidResponse::of(&im.ibm, 0, &im.kinematics[0], &self.fluid.buffers.view());
-            // K = −J Δt with Δt = 1; without the internal-fluid term the body's load is the
-            // markers' alone, and so is its Jacobian.
-            let j = match im.internal_term {
-                InternalFluidTerm::Included => response.jacobian(),
-                InternalFluidTerm::Omitted => response.marker_jacobian(),
-            };
-            let k = j.map(|row| row.map(|j| -j));
-            (im.loads[0], k)
-        };
-        let held = match self.previous {
-            Some(p) => LatticeLoad {
-                force: 0.5 * (now.force + p.force),
-                torque: 0.5 * (now.torque + p.torque),
-                internal_force: 0.5 * (now.internal_force + p.internal_force),
-                internal_torque: 0.5 * (now.internal_torque + p.internal_torque),
+impl StepOut {
+    fn of(d: &RigidDiskRecord, implicit: bool) -> Self {
+        StepOut {
+            centre_y: d.y,
+            velocity: DVec2::new(d.vx, d.vy),
+            marker_force_y: d.fy_markers,
+            internal_force_y: d.fy_hydro - d.fy_markers,
+            implicit_mass: if implicit {
+                d.implicit_added_mass
+            } else {
+                f64::NAN
             },
-            None => now,
-        };
-        self.previous = Some(now);
-        let (t, r) = sub_cycle_added_mass(&k);
-        let (m, i) = (self.mass + t, self.inertia + r);
-        let du = (held.force + held.internal_force + self.weight) / m;
-        let dw = (held.torque + held.internal_torque) / i;
-        let c = self.fluid.correct(&[(du, dw)]).map_err(|e| e.to_string())?[0];
-        // What the correction gave the body beyond the added mass it took (cross terms,
-        // K_xx ≠ K_yy): a velocity change now (`Simulation::finish_implicit`).
-        let rest_f = c.force + c.internal_force + t * du;
-        let rest_t = c.torque + c.internal_torque + r * dw;
-        let u0 = self.velocity;
-        self.velocity = u0 + du + rest_f / m;
-        self.angular_velocity += dw + rest_t / i;
-        let speed = self.velocity.length();
-        if !speed.is_finite() || speed > 0.5 {
-            return Err(format!("body unstable: speed {speed:e} (lattice units)"));
-        }
-        self.centre += 0.5 * (u0 + self.velocity);
-        self.fluid.stream();
-        Ok(StepOut {
-            centre_y: self.centre.y,
-            velocity: self.velocity,
-            marker_force_y: now.force.y + c.force.y,
-            internal_force_y: now.internal_force.y + c.internal_force.y,
-            implicit_mass: t,
-        })
-    }
-}
-
-/// The released disk with either coupling.
-enum Coupled {
-    Explicit {
-        lattice: Box<Lattice>,
-        step: Box<ImmersedStep>,
-        bodies: RigidDisks,
-    },
-    Implicit(Box<ImplicitDisk>),
-}
-
-impl Coupled {
-    fn step(&mut self) -> Result<StepOut, String> {
-        match self {
-            Coupled::Explicit {
-                lattice,
-                step,
-                bodies,
-            } => {
-                step.step(lattice, bodies).map_err(|e| e.to_string())?;
-                let d = &bodies.disks[0];
-                Ok(StepOut {
-                    centre_y: d.centre.y,
-                    velocity: d.velocity,
-                    marker_force_y: d.last_load.hydro.force.y,
-                    internal_force_y: d.last_load.internal_force.y,
-                    implicit_mass: f64::NAN,
-                })
-            }
-            Coupled::Implicit(disk) => disk.step(),
-        }
-    }
-
-    fn lattice(&self) -> &Lattice {
-        match self {
-            Coupled::Explicit { lattice, .. } => lattice,
-            Coupled::Implicit(disk) => &disk.fluid.lattice,
         }
     }
 }
@@ -366,7 +260,7 @@ fn box_added_mass(r: f64, h: f64) -> f64 {
 }
 
 /// Runs the released disk.
-pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
+pub fn light_body(s: &LightBody) -> Result<LightBodyResult, SimulationError> {
     let r = s.radius_cells;
     let d = 2.0 * r;
     let nx = (s.width_diameters as f64 * d).round() as usize;
@@ -378,18 +272,9 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
     let rho_f = 1.0;
     let rho_b = s.density_ratio * rho_f;
     let compensation = -(rho_b - rho_f) * volume * (-g) / (nx * ny) as f64;
-    let edges = Edges {
-        left: EdgeKind::Wall,
-        right: EdgeKind::Wall,
-        bottom: EdgeKind::Periodic,
-        top: EdgeKind::Periodic,
-    };
-    let lattice = Lattice::new(
-        LatticeConfig::new(nx, ny, tau)
-            .with_collision(s.collision)
-            .with_edges(edges)
-            .with_force([0.0, compensation]),
-    )?;
+    let edges = (EdgePair::Wall, EdgePair::Periodic);
+    let mut scene = lattice_scene("light-body", (nx, ny), tau, s.collision, edges)?;
+    scene.environment.gravity = g;
     let config = IbmConfig {
         kernel: s.kernel,
         forcing: s.forcing,
@@ -397,59 +282,21 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
     };
     let marker_radius = retracted(r, s.marker_retraction)?;
     let centre = DVec2::new(0.5 * nx as f64, 0.5 * ny as f64);
-    let mut coupled = match s.added_mass {
-        AddedMass::Explicit(vm) => {
-            let mut disk = RigidDisk::new(centre, r, rho_b);
-            disk.kappa = marker_radius / r;
-            let mut bodies = RigidDisks::new(vec![disk]);
-            bodies.gravity = DVec2::new(0.0, -g);
-            bodies.virtual_mass = vm;
-            // The internal-fluid term covers the contact radius R: the markers at κR plus
-            // the retraction.
-            let step = ImmersedStep::new(config, s.internal_term, rho_f, &lattice, &bodies)?
-                .with_internal_radius_offset(s.marker_retraction);
-            Coupled::Explicit {
-                lattice: Box::new(lattice),
-                step: Box::new(step),
-                bodies,
-            }
-        }
-        AddedMass::Implicit => {
-            let kinematics = BodyKinematics {
-                centre,
-                radius: marker_radius,
-                velocity: DVec2::ZERO,
-                angular_velocity: 0.0,
-                growth_rate: 0.0,
-            };
-            let buffers = FluidBuffers::new(&lattice);
-            let mut immersed = Immersed::new(
-                config,
-                buffers.grid,
-                MarkerSpacing::default(),
-                &[kinematics],
-                &[true],
-            )?;
-            immersed.internal_term = s.internal_term;
-            let mass = rho_b * volume;
-            let disk = ImplicitDisk {
-                fluid: FluidPhase {
-                    lattice,
-                    buffers,
-                    immersed: Some(immersed),
-                    mach_limit: 0.5,
-                },
-                centre,
-                velocity: DVec2::ZERO,
-                angular_velocity: 0.0,
-                marker_radius,
-                mass,
-                inertia: 0.5 * mass * r * r,
-                weight: (rho_b - rho_f) * volume * DVec2::new(0.0, -g),
-                previous: None,
-            };
-            Coupled::Implicit(Box::new(disk))
-        }
+    let disk = RigidDisk::new(centre, r, rho_b).with_kappa(marker_radius / r);
+    let builder = Simulation::builder(&scene)
+        .rigid_disks(vec![disk])
+        .ibm_config(config)
+        .internal_term(s.internal_term)
+        .fluid_acceleration(DVec2::new(0.0, compensation / rho_f));
+    let implicit = s.added_mass == AddedMass::Implicit;
+    let mut sim = match s.added_mass {
+        // The internal-fluid term covers the contact radius R: the markers at κR plus the
+        // retraction.
+        AddedMass::Explicit(vm) => builder
+            .rigid_added_mass(RigidAddedMass::Virtual(vm))
+            .internal_radius_offset(s.marker_retraction)
+            .build()?,
+        AddedMass::Implicit => builder.rigid_added_mass(RigidAddedMass::Implicit).build()?,
     };
     let cs = (1.0f64 / 3.0).sqrt();
     let t0 = (5.0 * r / cs).ceil() as u64;
@@ -479,10 +326,10 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
     let mut travelled = 0.0;
     let (mut f_markers, mut f_internal, mut k_sum) = (0.0, 0.0, 0.0);
     for n in 1..=total {
-        let out = match coupled.step() {
-            Ok(out) => out,
+        let out = match sim.step() {
+            Ok(()) => StepOut::of(&sim.rigid_disk_records()[0], implicit),
             Err(e) => {
-                failure = Some(e);
+                failure = Some(e.to_string());
                 break;
             }
         };
@@ -525,12 +372,6 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, CouplingError> {
             }
         }
         if n >= t1 && travelled >= s.travel_diameters && steady_now {
-            break;
-        }
-        if n % 500 == 0
-            && let Err(e) = coupled.lattice().check_stability(0.5)
-        {
-            failure = Some(e.to_string());
             break;
         }
     }
@@ -618,37 +459,29 @@ pub struct AcceleratedCylinderResult {
 /// released disk of density ρ_f, [`light_body`]'s compensation).
 pub fn accelerated_cylinder(
     s: &AcceleratedCylinder,
-) -> Result<AcceleratedCylinderResult, CouplingError> {
+) -> Result<AcceleratedCylinderResult, SimulationError> {
     let r = s.radius_cells;
     let d = 2.0 * r;
     let nx = (s.width_diameters as f64 * d).round() as usize;
     let ny = (s.height_diameters as f64 * d).round() as usize;
-    let edges = Edges {
-        left: EdgeKind::Wall,
-        right: EdgeKind::Wall,
-        bottom: EdgeKind::Periodic,
-        top: EdgeKind::Periodic,
-    };
-    let mut lattice = Lattice::new(
-        LatticeConfig::new(nx, ny, 0.5 + 3.0 * s.nu_lattice)
-            .with_collision(s.collision)
-            .with_edges(edges),
-    )?;
+    let edges = (EdgePair::Wall, EdgePair::Periodic);
+    let tau = 0.5 + 3.0 * s.nu_lattice;
+    let scene = lattice_scene("accelerated-cylinder", (nx, ny), tau, s.collision, edges)?;
     let marker_radius = retracted(r, s.marker_retraction)?;
     let centre = DVec2::new(0.5 * nx as f64, 0.5 * ny as f64);
-    let mut disk =
-        RigidDisk::new(centre, r, 1.0).with_motion(ebullition_coupling::Motion::Prescribed {
-            velocity: DVec2::ZERO,
-            angular_velocity: 0.0,
-        });
-    disk.kappa = marker_radius / r;
-    let mut bodies = RigidDisks::new(vec![disk]);
+    let disk = RigidDisk::new(centre, r, 1.0)
+        .with_motion(Motion::FIXED)
+        .with_kappa(marker_radius / r);
     let config = IbmConfig {
         kernel: s.kernel,
         forcing: s.forcing,
         thickness_lattice: 1.0,
     };
-    let mut step = ImmersedStep::new(config, InternalFluidTerm::Omitted, 1.0, &lattice, &bodies)?;
+    let mut sim = Simulation::builder(&scene)
+        .rigid_disks(vec![disk])
+        .ibm_config(config)
+        .internal_term(InternalFluidTerm::Omitted)
+        .build()?;
     let cs = (1.0f64 / 3.0).sqrt();
     let t0 = (5.0 * r / cs).ceil() as u64;
     let t1 = (1.2e-4 * r * r / s.nu_lattice).floor() as u64;
@@ -657,18 +490,17 @@ pub fn accelerated_cylinder(
     let mut reaction = 0.0;
     for n in 1..=t1 {
         // The markers move at a (n − 1) during step n; the body update sets a n.
-        bodies.disks[0].motion = ebullition_coupling::Motion::Prescribed {
+        let motion = Motion::Prescribed {
             velocity: DVec2::new(0.0, a * n as f64),
             angular_velocity: 0.0,
         };
-        step.step(&mut lattice, &mut bodies)?;
-        let f = bodies.disks[0].last_load.hydro.force;
-        lattice.set_uniform_force([f.x / cells, f.y / cells])?;
+        sim.set_rigid_motion(0, motion)?;
+        sim.step()?;
+        let d = sim.rigid_disk_records()[0];
+        let f = DVec2::new(d.fx_markers, d.fy_markers);
+        sim.set_fluid_acceleration(f / cells)?;
         if n > t0 {
             reaction += f.y;
-        }
-        if n % 500 == 0 {
-            lattice.check_stability(0.5)?;
         }
     }
     let pi = std::f64::consts::PI;
@@ -688,10 +520,10 @@ pub fn accelerated_cylinder(
 }
 
 /// The markers' radius, `retraction` cells inside the disk's radius `r` (cells).
-fn retracted(r: f64, retraction: f64) -> Result<f64, CouplingError> {
+fn retracted(r: f64, retraction: f64) -> Result<f64, SimulationError> {
     let marker_radius = r - retraction;
     if marker_radius <= 0.0 {
-        return Err(CouplingError::BadSetup {
+        return Err(SimulationError::Setup {
             what: format!(
                 "marker retraction {retraction} cells leaves no markers on a disk of radius {r}"
             ),

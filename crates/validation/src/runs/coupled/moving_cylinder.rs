@@ -1,11 +1,11 @@
 //! A cylinder dragged at constant speed through a periodic box of fluid initially at rest: the
 //! slip the forcing leaves at its markers.
 
-use ebullition_coupling::{
-    CouplingError, ImmersedStep, InternalFluidTerm, Motion, RigidDisk, RigidDisks,
-};
+use super::lattice_scene;
+use ebullition_coupling::scene::EdgePair;
+use ebullition_coupling::{Motion, RigidDisk, Simulation, SimulationError};
 use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig};
-use ebullition_lbm::{Lattice, LatticeConfig};
+use ebullition_lbm::Collision;
 use glam::DVec2;
 
 /// Settings of [`moving_cylinder`].
@@ -43,25 +43,27 @@ pub struct SlipResult {
 }
 
 /// Runs the moving cylinder.
-pub fn moving_cylinder(s: &MovingCylinder) -> Result<SlipResult, CouplingError> {
-    let mut lattice = Lattice::new(LatticeConfig::new(s.box_cells, s.box_cells, s.tau))?;
+pub fn moving_cylinder(s: &MovingCylinder) -> Result<SlipResult, SimulationError> {
+    let n = s.box_cells;
+    let periodic = (EdgePair::Periodic, EdgePair::Periodic);
+    let scene = lattice_scene("moving-cylinder", (n, n), s.tau, Collision::trt(), periodic)?;
     let velocity = s.speed * DVec2::new(0.96, 0.28);
-    let c = 0.5 * s.box_cells as f64;
-    let mut bodies = RigidDisks::new(vec![
-        RigidDisk::new(DVec2::new(c + 0.3, c - 0.2), s.radius, 1.0).with_motion(
-            Motion::Prescribed {
-                velocity,
-                angular_velocity: 0.0,
-            },
-        ),
-    ]);
+    let c = 0.5 * n as f64;
+    let disk = RigidDisk::new(DVec2::new(c + 0.3, c - 0.2), s.radius, 1.0).with_motion(
+        Motion::Prescribed {
+            velocity,
+            angular_velocity: 0.0,
+        },
+    );
     let config = IbmConfig {
         kernel: s.kernel,
         forcing: s.forcing,
         thickness_lattice: 1.0,
     };
-    let mut coupled =
-        ImmersedStep::new(config, InternalFluidTerm::Included, 1.0, &lattice, &bodies)?;
+    let mut sim = Simulation::builder(&scene)
+        .rigid_disks(vec![disk])
+        .ibm_config(config)
+        .build()?;
     let mut out = SlipResult {
         max_slip_relative: 0.0,
         rms_slip_relative: 0.0,
@@ -71,7 +73,8 @@ pub fn moving_cylinder(s: &MovingCylinder) -> Result<SlipResult, CouplingError> 
     };
     let mut counted = 0u64;
     for n in 0..s.steps {
-        let r = coupled.step(&mut lattice, &mut bodies)?;
+        sim.step()?;
+        let r = sim.forcing_report().expect("a body in the fluid");
         if 2 * n >= s.steps {
             out.max_slip_relative = out.max_slip_relative.max(r.max_slip / s.speed);
             out.rms_slip_relative = out.rms_slip_relative.max(r.rms_slip / s.speed);
@@ -80,8 +83,8 @@ pub fn moving_cylinder(s: &MovingCylinder) -> Result<SlipResult, CouplingError> 
             counted += 1;
         }
     }
-    lattice.check_stability(0.5)?;
     out.mean_cg_iterations /= counted.max(1) as f64;
-    out.drag = -bodies.disks[0].hydro_force().dot(velocity) / s.speed;
+    let d = sim.rigid_disk_records()[0];
+    out.drag = -DVec2::new(d.fx_hydro, d.fy_hydro).dot(velocity) / s.speed;
     Ok(out)
 }

@@ -8,13 +8,11 @@
 //! (centre 0.3), ν = 1e-3, pressure outlet, walls above and below. In lattice units the
 //! diameter is `diameter_cells`, the mean inflow 0.05, so ν_lb = 0.05 D / 20.
 
-use ebullition_coupling::{
-    CouplingError, ImmersedStep, InternalFluidTerm, Motion, RigidDisk, RigidDisks,
-};
+use super::{lattice_scene, step_disk};
+use ebullition_coupling::scene::EdgePair;
+use ebullition_coupling::{Motion, RigidDisk, Simulation, SimulationError};
 use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig};
-use ebullition_lbm::{
-    Collision, EdgeKind, Edges, InflowProfile, Lattice, LatticeConfig, NonEquilibrium,
-};
+use ebullition_lbm::{Collision, EdgeKind, Edges, InflowProfile};
 use glam::DVec2;
 
 /// The reference drag coefficient (John & Matthies 2001; Schäfer & Turek bounds 5.57–5.59).
@@ -60,10 +58,10 @@ pub struct SchaferTurekResult {
 }
 
 /// Runs benchmark 2D-1 to a steady state.
-pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, CouplingError> {
+pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, SimulationError> {
     let d = s.diameter_cells;
     if d == 0 || !d.is_multiple_of(10) {
-        return Err(CouplingError::BadSetup {
+        return Err(SimulationError::Setup {
             what: format!("diameter {d} cells: use a positive multiple of 10 so 4.1 D is whole"),
         });
     }
@@ -80,11 +78,22 @@ pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, Couplin
         bottom: EdgeKind::Wall,
         top: EdgeKind::Wall,
     };
-    let mut lattice = Lattice::new(
-        LatticeConfig::new(nx, ny, tau)
-            .with_collision(Collision::trt())
-            .with_edges(edges),
-    )?;
+    let walls = (EdgePair::Wall, EdgePair::Wall);
+    let scene = lattice_scene("schafer-turek-2d1", (nx, ny), tau, Collision::trt(), walls)?;
+    let radius = 0.5 * d as f64;
+    let disk = RigidDisk::new(DVec2::new(2.0 * d as f64, 2.0 * d as f64), radius, 1.0)
+        .with_motion(Motion::FIXED)
+        .with_kappa((radius + s.marker_radius_shift) / radius);
+    let config = IbmConfig {
+        kernel: s.kernel,
+        forcing: s.forcing,
+        thickness_lattice: 1.0,
+    };
+    let mut sim = Simulation::builder(&scene)
+        .edges(edges)
+        .rigid_disks(vec![disk])
+        .ibm_config(config)
+        .build()?;
     // Start from the Poiseuille flow of the empty channel: only the cylinder's disturbance has
     // to develop.
     let n = nx * ny;
@@ -94,27 +103,7 @@ pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, Couplin
         let u = 4.0 * u_max * y * (ny as f64 - y) / (ny * ny) as f64;
         ux[j * nx..(j + 1) * nx].fill(u);
     }
-    lattice.initialise(
-        &vec![1.0; n],
-        &ux,
-        &vec![0.0; n],
-        NonEquilibrium::FromVelocityGradient,
-    )?;
-    let radius = 0.5 * d as f64;
-    let mut disk = RigidDisk::new(DVec2::new(2.0 * d as f64, 2.0 * d as f64), radius, 1.0)
-        .with_motion(Motion::Prescribed {
-            velocity: DVec2::ZERO,
-            angular_velocity: 0.0,
-        });
-    disk.kappa = (radius + s.marker_radius_shift) / radius;
-    let mut bodies = RigidDisks::new(vec![disk]);
-    let config = IbmConfig {
-        kernel: s.kernel,
-        forcing: s.forcing,
-        thickness_lattice: 1.0,
-    };
-    let mut coupled =
-        ImmersedStep::new(config, InternalFluidTerm::Included, 1.0, &lattice, &bodies)?;
+    sim.initialise_flow(&ux, &vec![0.0; n])?;
     // Averaging window: the acoustic round trip 2 L / c_s between the velocity inlet and the
     // pressure outlet, both of which reflect sound. The start-up pulse rings with this period and
     // decays only slowly; its mean over one period is nearly zero.
@@ -130,12 +119,11 @@ pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, Couplin
     while steps < max_steps {
         let mut mean = DVec2::ZERO;
         for _ in 0..period {
-            coupled.step(&mut lattice, &mut bodies)?;
-            mean += coefficient(bodies.disks[0].hydro_force());
+            let disk = step_disk(&mut sim)?;
+            mean += coefficient(DVec2::new(disk.fx_hydro, disk.fy_hydro));
         }
         mean /= period as f64;
         steps += period;
-        lattice.check_stability(0.5)?;
         let cd = mean.x;
         final_coefficients = mean;
         history.push(cd);

@@ -18,9 +18,11 @@
 //! Lattice units: d = `diameter_cells`, h = d / cells; the time step follows from the lattice
 //! speed `terminal_speed_lattice` chosen for the expected terminal speed 13.84 ν/d (Mach ≈ 0.07–0.09).
 
-use ebullition_coupling::{CouplingError, ImmersedStep, InternalFluidTerm, RigidDisk, RigidDisks};
+use super::{lattice_scene, step_disk};
+use ebullition_coupling::scene::EdgePair;
+use ebullition_coupling::{RigidAddedMass, RigidDisk, Simulation, SimulationError};
 use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig, VirtualMass};
-use ebullition_lbm::{Collision, Edges, Lattice, LatticeConfig};
+use ebullition_lbm::Collision;
 use glam::DVec2;
 
 /// The solid-to-fluid density ratio ρ_s/ρ_f of the case.
@@ -73,7 +75,7 @@ pub struct SettlingResult {
 }
 
 /// Runs the settling disk.
-pub fn settling_disk(s: &SettlingDisk) -> Result<SettlingResult, CouplingError> {
+pub fn settling_disk(s: &SettlingDisk) -> Result<SettlingResult, SimulationError> {
     let (d_cm, nu_cm2s, g_cms2) = (0.25, 0.1, 981.0);
     let d = s.diameter_cells as f64;
     let h = d_cm / d;
@@ -82,25 +84,23 @@ pub fn settling_disk(s: &SettlingDisk) -> Result<SettlingResult, CouplingError> 
     let nu = nu_cm2s * dt / (h * h);
     let tau = 0.5 + 3.0 * nu;
     let g = g_cms2 * dt * dt / h;
-    let (nx, ny) = (8 * s.diameter_cells, 24 * s.diameter_cells);
-    let mut lattice = Lattice::new(
-        LatticeConfig::new(nx, ny, tau)
-            .with_collision(Collision::trt())
-            .with_edges(Edges::closed()),
-    )?;
-    let mut disk = RigidDisk::new(DVec2::new(1.0 / h, 4.0 / h), 0.5 * d, DENSITY_RATIO);
-    disk.kappa = 1.0 - s.marker_retraction / (0.5 * d);
-    let mut bodies = RigidDisks::new(vec![disk]);
-    bodies.gravity = DVec2::new(0.0, -g);
-    bodies.virtual_mass = VirtualMass::default();
+    let cells = (8 * s.diameter_cells, 24 * s.diameter_cells);
+    let walls = (EdgePair::Wall, EdgePair::Wall);
+    let mut scene = lattice_scene("settling-disk", cells, tau, Collision::trt(), walls)?;
+    scene.environment.gravity = g;
+    let disk = RigidDisk::new(DVec2::new(1.0 / h, 4.0 / h), 0.5 * d, DENSITY_RATIO)
+        .with_kappa(1.0 - s.marker_retraction / (0.5 * d));
     let config = IbmConfig {
         kernel: s.kernel,
         forcing: s.forcing,
         thickness_lattice: 1.0,
     };
-    let mut coupled =
-        ImmersedStep::new(config, InternalFluidTerm::Included, 1.0, &lattice, &bodies)?
-            .with_internal_radius_offset(s.marker_retraction);
+    let mut sim = Simulation::builder(&scene)
+        .rigid_disks(vec![disk])
+        .rigid_added_mass(RigidAddedMass::Virtual(VirtualMass::default()))
+        .ibm_config(config)
+        .internal_radius_offset(s.marker_retraction)
+        .build()?;
     let steps = (s.duration_s / dt).ceil() as u64;
     let sample = (steps / 100).max(1);
     let mut out = SettlingResult {
@@ -113,19 +113,17 @@ pub fn settling_disk(s: &SettlingDisk) -> Result<SettlingResult, CouplingError> 
         history: Vec::new(),
     };
     for n in 1..=steps {
-        coupled.step(&mut lattice, &mut bodies)?;
-        let disk = &bodies.disks[0];
-        let re = disk.velocity.y.abs() * d / nu;
+        let disk = step_disk(&mut sim)?;
+        let re = disk.vy.abs() * d / nu;
         if re > out.terminal_reynolds {
             out.terminal_reynolds = re;
             out.time_of_max_s = n as f64 * dt;
         }
         if n % sample == 0 {
             out.history.push((n as f64 * dt, re));
-            lattice.check_stability(0.5)?;
         }
         out.steps = n;
-        if disk.centre.y < 1.5 * d {
+        if disk.y < 1.5 * d {
             break;
         }
     }

@@ -1,12 +1,10 @@
 //! Checkpoints: save → load → restore gives the saved state, and the restored simulation steps
 //! bit for bit as the one that was saved (state hash, DEM state with its contact history).
 
-mod common;
-
-use common::*;
-use ebullition_coupling::Simulation;
-use ebullition_coupling::checkpoint::{Checkpoint, CheckpointError, FORMAT_VERSION, HEADER_LEN};
-use ebullition_coupling::scene::{Grain, Scene};
+use super::common::*;
+use crate::Simulation;
+use crate::checkpoint::{Checkpoint, CheckpointError, FORMAT_VERSION, HEADER_LEN};
+use crate::scene::{Grain, Scene};
 use glam::DVec2;
 
 /// `sand-fast` shrunk, with a grain just above the driven bubble (contact after about ten

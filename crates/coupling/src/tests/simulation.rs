@@ -1,10 +1,8 @@
 //! The three-phase [`Simulation`]: composition, invariants, presets, determinism.
 
-mod common;
-
-use common::*;
-use ebullition_coupling::scene::*;
-use ebullition_coupling::*;
+use super::common::*;
+use crate::scene::*;
+use crate::*;
 use glam::DVec2;
 
 /// The DEM-only scene has no lattice: `run.dt` is its outer step.

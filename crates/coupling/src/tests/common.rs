@@ -1,9 +1,7 @@
 //! Scenes shared by the simulation tests: the three presets' values (as in
 //! crates/cli/presets/*-fast.toml), with the domain and packing shrinkable.
 
-#![allow(dead_code)] // each test binary uses a different subset
-
-use ebullition_coupling::scene::*;
+use crate::scene::*;
 
 /// A scene with the common defaults and no phase.
 pub fn empty(name: &str, width: f64, height: f64) -> Scene {

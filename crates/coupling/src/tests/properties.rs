@@ -1,11 +1,9 @@
 //! Property tests over random small scenes: fluid mass is conserved and the momentum balance
 //! between fluid and bodies holds over a coupled step.
 
-mod common;
-
-use common::*;
-use ebullition_coupling::scene::*;
-use ebullition_coupling::*;
+use super::common::*;
+use crate::scene::*;
+use crate::*;
 use glam::DVec2;
 use proptest::prelude::*;
 
