@@ -10,6 +10,7 @@ use thiserror::Error;
 
 /// What is wrong with a bubble configuration, and how to fix it.
 #[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
 pub enum BubbleError {
     /// A bubble radius is zero, negative or not finite.
     #[error("bubble {index}: radius {radius} m is not positive; give every bubble a radius > 0")]
@@ -123,6 +124,7 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, Bubble
 
 /// Something legal but probably unintended; the run is still well defined.
 #[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
 pub enum BubbleWarning {
     /// The bubble's gas is denser than the fluid: (ρ_b − ρ_f) V g points down and it will sink.
     #[error(

@@ -80,6 +80,7 @@ impl std::fmt::Display for Place {
 
 /// What can go wrong when a simulation is built from a scene or stepped.
 #[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
 pub enum SimulationError {
     /// The scene has a value outside its domain (the dotted key names it).
     #[error("scene key `{key}` {message}")]

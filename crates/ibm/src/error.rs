@@ -6,6 +6,7 @@ use thiserror::Error;
 /// stepped. Each variant names the body (its index in the order the bodies were added) and
 /// says how to fix the input.
 #[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
 pub enum IbmError {
     /// A body's radius is zero, negative or not finite.
     #[error(

@@ -33,6 +33,7 @@ impl std::fmt::Display for Quantity {
 
 /// Everything that can go wrong in `ebullition-lbm`. Every message says how to fix it.
 #[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
 pub enum LbmError {
     /// The grid has no cells.
     #[error("empty grid {nx} x {ny}: both nx and ny must be at least 1")]

@@ -35,6 +35,7 @@ use serde::{Deserialize, Serialize};
 /// How the slip at the markers is removed in each fluid step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Forcing {
     /// The paper's unrelaxed passes, capped at `passes` (default 3).
     Passes {

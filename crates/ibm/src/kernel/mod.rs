@@ -24,6 +24,7 @@ use serde::{Deserialize, Serialize};
 
 /// The regularised delta kernel of an immersed boundary.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[non_exhaustive]
 pub enum DeltaKernel {
     /// Peskin (2002) 4-point kernel, support 4 cells (half-width 2). The default.
     #[default]

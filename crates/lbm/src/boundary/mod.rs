@@ -60,6 +60,7 @@ impl Edge {
 /// The velocity prescribed on a [`EdgeKind::Velocity`] edge, lattice units.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum InflowProfile {
     /// The same velocity (u_x, u_y) all along the edge.
     Uniform {
@@ -78,6 +79,7 @@ pub enum InflowProfile {
 /// What one edge of the box is.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum EdgeKind {
     /// Periodic: populations leaving here enter at the opposite edge.
     Periodic,

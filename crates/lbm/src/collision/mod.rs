@@ -45,6 +45,7 @@ pub const MRT_TAU_MINUS_MAX_DEFAULT: f64 = 1.0;
 /// The collision operator of a lattice (a configuration choice; see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Collision {
     /// Single relaxation time τ (Bhatnagar–Gross–Krook).
     Bgk,
