@@ -71,7 +71,7 @@ fn a_scene_without_bodies_steps_the_fluid() {
     assert!(sim.forcing_report().is_none());
     assert_eq!(sim.step_count(), 1);
     let p = sim.fluid_momentum_si().unwrap();
-    assert!((p.x - 0.01 * 256.0).abs() < 1e-12, "{p:?}");
+    approx::assert_abs_diff_eq!(p.x, 0.01 * 256.0, epsilon = 1e-12);
 }
 
 /// A disk placed outside the lattice is refused, naming the body.

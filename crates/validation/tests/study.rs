@@ -209,10 +209,10 @@ fn the_tube_plans_vary_one_setting_around_the_fast_preset() {
         let h = base.scene.lattice.as_ref().unwrap().spacing;
         let reference = &plan.settings[plan.reference].scene;
         let l = reference.lattice.as_ref().unwrap();
-        assert!((l.spacing - 0.5 * h).abs() < 1e-15);
+        approx::assert_abs_diff_eq!(l.spacing, 0.5 * h, epsilon = 1e-15);
         // Δt from τ at fixed ν: (τ − ½) h²/(3ν).
         let dt = (l.tau - 0.5) * l.spacing * l.spacing / (3.0 * reference.fluid.viscosity);
-        assert!((l.dt - dt).abs() < 1e-12 * dt);
+        approx::assert_relative_eq!(l.dt, dt, max_relative = 1e-12, epsilon = 0.0);
         assert!(plan.settings.iter().any(|s| s.axis == Axis::Paper));
         let labels: Vec<&str> = plan.settings.iter().map(|s| s.label.as_str()).collect();
         assert!(labels.iter().all(|l| !l.contains(',')), "{labels:?}");
@@ -245,8 +245,8 @@ fn richardson_recovers_a_second_order_limit() {
     // q(h) = 1 + h²: levels at h = 0.4, 0.2, 0.1.
     let q = |h: f64| 1.0 + h * h;
     let (x, p) = study::richardson(q(0.4), q(0.2), q(0.1));
-    assert!((x - 1.0).abs() < 1e-12);
-    assert!((p.unwrap() - 2.0).abs() < 1e-9);
+    approx::assert_abs_diff_eq!(x, 1.0, epsilon = 1e-12);
+    approx::assert_abs_diff_eq!(p.unwrap(), 2.0, epsilon = 1e-9);
     // Not converging monotonically: order 1 assumed, no observed order.
     let (_, p) = study::richardson(1.0, 2.0, 1.5);
     assert!(p.is_none());
@@ -295,7 +295,7 @@ fn the_body_measures_are_as_defined() {
     assert!(close(e.solid_fraction, 0.2), "{e:?}");
     // Bonds: 5 broken against 4.
     assert!(close(e.bonds, 0.25), "{e:?}");
-    assert!((e.max() - 0.3).abs() < 1e-12);
+    approx::assert_abs_diff_eq!(e.max(), 0.3, epsilon = 1e-12);
     assert_eq!(e.bubble(), 0.0);
     // A band that hardly changes is measured against the floor, not its change.
     let r2 = body_samples(0.501, (-1.0, 2.0), [[0.0, 0.1], [1.0, 0.1]], 0.499, 4.0);

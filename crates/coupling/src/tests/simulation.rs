@@ -36,7 +36,7 @@ fn dem_only_scene_allocates_no_lattice() {
     // Both sink under (ρ_s − ρ_f) V g.
     let g = sim.grain_records();
     assert!(g.iter().all(|g| g.y < 0.005));
-    assert!((sim.time_s() - 20.0 * 1e-4).abs() < 1e-15);
+    approx::assert_abs_diff_eq!(sim.time_s(), 20.0 * 1e-4, epsilon = 1e-15);
 }
 
 /// The fluid-only scene has no DEM, no bubbles, no immersed boundary and no sub-steps.
@@ -201,7 +201,7 @@ fn light_bubbles_in_a_tube_rise_without_diverging() {
         b[0],
         b[1]
     );
-    assert!((b[0].y - b[1].y).abs() < 1e-9 * width);
+    approx::assert_abs_diff_eq!(b[0].y, b[1].y, epsilon = 1e-9 * width);
 }
 
 /// The same bubbles with neither the implicit added mass nor the virtual mass: the explicit
