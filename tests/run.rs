@@ -62,11 +62,11 @@ fn tube_fast_writes_its_outputs_and_they_do_not_depend_on_threads() {
     for (name, _, values) in &arrays {
         match name.as_str() {
             "velocity" => assert!(values.iter().all(|&v| v == 0.0)),
-            "density" => assert!(
-                values
-                    .iter()
-                    .all(|&v| approx::abs_diff_eq!(v, 1000.0, epsilon = 1e-9))
-            ),
+            "density" => assert!(values.iter().all(|&v| approx::abs_diff_eq!(
+                v,
+                1000.0,
+                epsilon = 1e-9
+            ))),
             _ => {}
         }
     }
