@@ -135,14 +135,14 @@ impl SimulationBuilder {
                 && d.radius > 0.0
                 && d.radius.is_finite()
                 && d.kappa > 0.0
-                && d.kappa <= 1.5
+                && d.kappa.is_finite()
                 && d.density > 0.0
                 && d.density.is_finite();
             if !ok {
                 return Err(SimulationError::Setup {
                     what: format!(
-                        "rigid disk {i}: radius, density and κ must be positive and finite \
-                         (κ at most 1.5), its state finite: {d:?}"
+                        "rigid disk {i}: radius, density and κ must be positive and finite, \
+                         its state finite: {d:?}"
                     ),
                 });
             }
