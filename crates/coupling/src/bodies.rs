@@ -2,7 +2,7 @@
 //! equation, and the filter over successive steps' loads.
 
 /// Whether the body equation includes the internal-fluid term.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum InternalFluidTerm {
     /// ρ_f d/dt Σ α_c u_c h² b (and its torque) on the right-hand side. The default; without
     /// it the added mass is wrong (docs/model.md §2).
@@ -21,7 +21,7 @@ pub enum InternalFluidTerm {
 /// free light body answers it and the coupling diverges. The mean of the last two loads removes
 /// that mode exactly, keeps a steady load exact, and keeps the impulse given to the body equal
 /// to that given to the fluid up to half of one step's load (no drift).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum LoadFilter {
     /// Each step's load as it comes.
     None,

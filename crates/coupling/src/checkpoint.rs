@@ -50,9 +50,9 @@
 //! The payload starts with a fixed part, little-endian: the scene as text (u64 length +
 //! UTF-8), the step (u64), the time (f64), Δt (f64), [`Simulation::state_hash`] at the save
 //! (u64), the phases present (u8: 1 fluid, 2 immersed boundary, 4 grains, 8 bubbles) and the
-//! sizes: lattice nx and ny, grains, bubbles (u64 each). [`Checkpoint::restore`] checks the
-//! phases and sizes against the simulation built from the scene before it decodes anything
-//! else. The rest of the payload is the state (module `state`) encoded with serde and
+//! sizes: lattice nx and ny, grains, bubbles, rigid disks (u64 each). [`Checkpoint::restore`]
+//! checks the phases and sizes against the simulation built from the scene before it decodes
+//! anything else. The rest of the payload is the state (module `state`) encoded with serde and
 //! [`postcard`]: the fluid (lattice populations, step counter and force field, moment
 //! buffers, and with bodies the immersed boundary's kinematics of the last step,
 //! internal-fluid history, loads and report), the grains ([`ebullition_dem::DemState`], then
@@ -74,6 +74,11 @@
 //! scratch fields, discarded), and the next step clears exactly the cells it would have
 //! cleared.
 //!
+//! A simulation with rigid disks ([`crate::SimulationBuilder::rigid_disks`]) can be saved, but
+//! not restored: a scene cannot describe rigid disks yet, so the simulation built from the
+//! scene would lack them. [`Checkpoint::restore`] refuses such a checkpoint
+//! ([`CheckpointError::RigidDisks`]) before it builds or decodes anything.
+//!
 //! After the restore, [`Simulation::state_hash`] must equal the hash stored at the save;
 //! otherwise the restore is refused ([`CheckpointError::Mismatch`]): a checkpoint never
 //! resumes into a state that differs from the one saved.
@@ -83,7 +88,6 @@
 
 mod error;
 mod fixed;
-mod remote;
 mod state;
 
 pub use error::CheckpointError;
@@ -161,7 +165,7 @@ impl Checkpoint {
             p.extend_from_slice(&word.to_le_bytes());
         }
         p.push(s.phases);
-        for size in [s.nx, s.ny, s.grains, s.bubbles] {
+        for size in [s.nx, s.ny, s.grains, s.bubbles, s.rigid] {
             p.extend_from_slice(&size.to_le_bytes());
         }
         p.extend_from_slice(&state);
@@ -282,6 +286,7 @@ impl Checkpoint {
                 ny: r.u64("lattice ny")?,
                 grains: r.u64("grain count")?,
                 bubbles: r.u64("bubble count")?,
+                rigid: r.u64("rigid-disk count")?,
             };
             Ok((
                 scene,
@@ -310,8 +315,16 @@ impl Checkpoint {
     /// Builds the simulation of `scene` (which must be the checkpoint's scene, parsed),
     /// checks the checkpoint's phases, sizes and step against it, and puts the saved state
     /// into it. The result steps bit for bit as the simulation that was saved; its
-    /// [`Simulation::state_hash`] is checked against the saved one.
+    /// [`Simulation::state_hash`] is checked against the saved one. A checkpoint of a
+    /// simulation with rigid disks is refused first ([`CheckpointError::RigidDisks`]): a
+    /// scene cannot describe them yet.
     pub fn restore(&self, scene: &Scene) -> Result<Simulation, CheckpointError> {
+        if self.sizes.rigid > 0 {
+            return Err(CheckpointError::RigidDisks {
+                file: self.file.clone(),
+                count: self.sizes.rigid,
+            });
+        }
         let mismatch = |message: String| CheckpointError::Mismatch {
             file: self.file.clone(),
             message,

@@ -106,7 +106,7 @@ impl<'a> BodyView<'a> {
 /// A force and torque accumulator, one entry per body (N and N·m, per disk of thickness b).
 ///
 /// Sources *add* to it; whoever owns the step calls [`Loads::clear`] first.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Loads {
     /// Force on each body (N).
     pub force: Vec<DVec2>,

@@ -12,7 +12,7 @@ use glam::DVec2;
 ///
 /// Build with [`Particles::new`] and [`Particles::push_disk`]; the system checks all values
 /// when it is built.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Particles {
     /// Out-of-plane thickness b (m), the same for all disks. Default: `1.0`.
     pub thickness_m: f64,

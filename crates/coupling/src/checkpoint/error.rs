@@ -41,6 +41,20 @@ pub enum CheckpointError {
         /// The version this build reads.
         expected: u32,
     },
+    /// The checkpoint is of a simulation with rigid disks
+    /// ([`crate::SimulationBuilder::rigid_disks`]), which a scene cannot describe yet, so the
+    /// simulation built from its scene would lack them.
+    #[error(
+        "{file}: the checkpoint holds {count} rigid disks, which a scene cannot describe yet; \
+         it cannot be restored from its scene (rerun the simulation from its builder instead \
+         of resuming it)"
+    )]
+    RigidDisks {
+        /// The file.
+        file: String,
+        /// The rigid disks in the checkpoint.
+        count: u64,
+    },
     /// The checkpoint does not fit the scene it is restored into (another scene, or a build
     /// whose stepper keeps state this format does not hold).
     #[error("{file}: the checkpoint does not fit its scene: {message}")]

@@ -17,6 +17,9 @@ pub(super) struct Sizes {
     pub(super) ny: u64,
     pub(super) grains: u64,
     pub(super) bubbles: u64,
+    /// Rigid disks ([`crate::SimulationBuilder::rigid_disks`]): a scene cannot describe them
+    /// yet, so a checkpoint with any is refused on restore.
+    pub(super) rigid: u64,
 }
 
 impl Sizes {
@@ -40,6 +43,7 @@ impl Sizes {
                 .as_ref()
                 .map_or(0, |g| g.dem.particles().len() as u64),
             bubbles: sim.bubbles.as_ref().map_or(0, |b| b.bubbles.len() as u64),
+            rigid: sim.rigid.as_ref().map_or(0, |r| r.disks.len() as u64),
         }
     }
 
@@ -86,6 +90,14 @@ impl Sizes {
                     format!(
                         "the checkpoint has {} bubbles, the scene {}",
                         self.bubbles, scene.bubbles
+                    )
+                })
+            })
+            .or_else(|| {
+                (self.rigid != scene.rigid).then(|| {
+                    format!(
+                        "the checkpoint has {} rigid disks, the scene {}",
+                        self.rigid, scene.rigid
                     )
                 })
             })

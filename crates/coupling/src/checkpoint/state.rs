@@ -3,7 +3,6 @@
 //! [`State::of`] takes it, [`State::restore`] puts it into a simulation built from the same
 //! scene, after the checkpoint's sizes were checked against that simulation.
 
-use super::remote::{DemStateDef, InternalFluidTermDef, LoadFilterDef, LoadsDef, previous};
 use crate::phases::LatticeLoad;
 use crate::simulation::Simulation;
 use crate::{InternalFluidTerm, LoadFilter};
@@ -23,7 +22,6 @@ pub(super) enum Failure {
 /// Everything a checkpoint restores, phase by phase.
 #[derive(Serialize, Deserialize)]
 pub(super) struct State {
-    #[serde(with = "LoadFilterDef")]
     load_filter: LoadFilter,
     fluid: Option<FluidState>,
     grains: Option<GrainState>,
@@ -49,28 +47,21 @@ struct ImmersedState {
     internal_previous: Vec<Option<InternalMoments>>,
     loads: Vec<LatticeLoad>,
     report: ForcingReport,
-    #[serde(with = "InternalFluidTermDef")]
     internal_term: InternalFluidTerm,
 }
 
 /// The grains: the DEM state, then the coupling's loads and histories per grain.
 #[derive(Serialize, Deserialize)]
 struct GrainState {
-    #[serde(with = "DemStateDef")]
     dem: DemState,
-    #[serde(with = "LoadsDef")]
     held: Loads,
-    #[serde(with = "LoadsDef")]
     marker: Loads,
-    #[serde(with = "previous")]
     previous: Option<(Loads, Loads)>,
     virtual_mass: bool,
-    #[serde(with = "LoadsDef")]
     virtual_load: Loads,
     history: Vec<AccelerationHistory>,
     breakage_steps: Vec<u64>,
     response_mass: Vec<[[f64; 3]; 3]>,
-    #[serde(with = "LoadsDef")]
     implicit_carry: Loads,
 }
 
@@ -80,24 +71,16 @@ struct GrainState {
 struct BubblePhaseState {
     states: Vec<BubbleState>,
     added_mass: Vec<f64>,
-    #[serde(with = "LoadsDef")]
     extra: Loads,
-    #[serde(with = "LoadsDef")]
     contact: Loads,
-    #[serde(with = "LoadsDef")]
     contact_before: Loads,
-    #[serde(with = "LoadsDef")]
     held: Loads,
-    #[serde(with = "LoadsDef")]
     marker: Loads,
-    #[serde(with = "previous")]
     previous: Option<(Loads, Loads)>,
     history: Vec<AccelerationHistory>,
     wall_damping: Vec<f64>,
     response_mass: Vec<[[f64; 3]; 3]>,
-    #[serde(with = "LoadsDef")]
     implicit_load: Loads,
-    #[serde(with = "LoadsDef")]
     implicit_marker: Loads,
     dashpot_mass: Vec<f64>,
 }

@@ -2,9 +2,9 @@
 //! bit for bit as the one that was saved (state hash, DEM state with its contact history).
 
 use super::common::*;
-use crate::Simulation;
 use crate::checkpoint::{Checkpoint, CheckpointError, FORMAT_VERSION, HEADER_LEN};
 use crate::scene::{Grain, Scene};
+use crate::{Motion, RigidDisk, Simulation};
 use glam::DVec2;
 
 /// `sand-fast` shrunk, with a grain just above the driven bubble (contact after about ten
@@ -188,4 +188,35 @@ fn damaged_or_foreign_checkpoints_are_refused() {
         err.contains("does not fit its scene") && err.contains("lattice"),
         "{err}"
     );
+}
+
+/// Rigid disks come only from `SimulationBuilder::rigid_disks`, not from a scene: a checkpoint
+/// of a simulation with some records how many, and the restore refuses it before it builds the
+/// scene or decodes the state.
+#[test]
+fn a_checkpoint_with_rigid_disks_is_refused() {
+    let scene = tube_fast(0.2);
+    let disk = RigidDisk::new(DVec2::new(0.003, 0.008), 8e-4, 1000.0).with_motion(Motion::FIXED);
+    let mut sim = Simulation::builder(&scene)
+        .rigid_disks(vec![disk])
+        .build()
+        .unwrap();
+    sim.step().unwrap();
+    let bytes = Checkpoint::encode(&sim, "s");
+    let saved = Checkpoint::decode(&bytes, "ck.bin").unwrap();
+    assert_eq!(saved.step, 1);
+    let err = saved.restore(&scene).unwrap_err();
+    assert!(
+        matches!(err, CheckpointError::RigidDisks { count: 1, .. }),
+        "{err}"
+    );
+    let message = err.to_string();
+    assert!(
+        message.starts_with("ck.bin: ")
+            && message.contains("holds 1 rigid disks, which a scene cannot describe yet"),
+        "{message}"
+    );
+    // Without the disks the same scene saves and restores as before.
+    let (_, restored) = saved_and_restored(&scene, 1);
+    assert!(restored.rigid_disk_records().is_empty());
 }

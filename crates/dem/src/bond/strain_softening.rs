@@ -236,7 +236,7 @@ pub struct Breakage {
 }
 
 /// One bond and its state.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Bond {
     /// First particle (the lower index).
     pub i: usize,

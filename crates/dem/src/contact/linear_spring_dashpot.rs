@@ -255,7 +255,7 @@ impl Prepared {
 }
 
 /// The history of one unbonded contact.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct History {
     /// Tangential spring elongation ξ (m).
     pub tangential_m: f64,

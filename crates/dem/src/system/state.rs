@@ -22,7 +22,7 @@ use crate::particles::Particles;
 use glam::DVec2;
 
 /// One candidate pair of the Verlet list, stored with its lower particle.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PairEntry {
     /// The partner (the higher index of the pair).
     pub partner: u32,
@@ -35,7 +35,7 @@ pub struct PairEntry {
 }
 
 /// One wall candidate of a particle.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WallEntry {
     /// The wall's index in [`Dem::walls`].
     pub wall: u32,
@@ -47,7 +47,7 @@ pub struct WallEntry {
 
 /// The dynamic state of a [`Dem`] (see the module docs). Every field is public so that a
 /// caller can write it in any format; [`Dem::restore_state`] checks it against the system.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DemState {
     /// The particles, every array.
     pub particles: Particles,
