@@ -26,14 +26,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     scene.domain.x_edges = EdgePair::Wall;
     let edges = Edges {
         left: EdgeKind::Velocity {
-            profile: InflowProfile::Parabolic { u_max: 1.5 * u_mean },
+            profile: InflowProfile::Parabolic {
+                u_max: 1.5 * u_mean,
+            },
         },
         right: EdgeKind::Pressure { rho: 1.0 },
         bottom: EdgeKind::Wall,
         top: EdgeKind::Wall,
     };
-    let cylinder = RigidDisk::new(DVec2::new(2.0 * d, 2.0 * d), 0.5 * d, 1.0)
-        .with_motion(Motion::FIXED);
+    let cylinder =
+        RigidDisk::new(DVec2::new(2.0 * d, 2.0 * d), 0.5 * d, 1.0).with_motion(Motion::FIXED);
     let mut sim = Simulation::builder(&scene)
         .edges(edges)
         .rigid_disks(vec![cylinder])
