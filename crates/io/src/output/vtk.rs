@@ -13,7 +13,8 @@
 //! - [`Encoding::Binary`]: every array in one `<AppendedData encoding="raw">` section,
 //!   little-endian, zlib-compressed in 32 KiB blocks (`compressor="vtkZLibDataCompressor"`,
 //!   `header_type="UInt64"`), the layout VTK's own writers produce (see the block header in
-//!   `encode.rs`). A developed 500² sand-fast frame is 4–5× smaller than ASCII in f64.
+//!   `encode.rs`). A developed 500² sand-fast frame (velocity, density) is 15.6 MB in ASCII,
+//!   5.7 MB in binary f64 (2.7× smaller) and 2.8 MB in binary f32 (5.6× smaller).
 //!
 //! Floating-point arrays are written in the options' [`Precision`] (f64 or f32; integer arrays
 //! stay Int64, the time stays Float64). Each floating-point array keeps its plain name
