@@ -76,15 +76,33 @@ pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> an
 }
 
 /// The `bench` command: runs the selected benchmarks, prints a table (or JSON), returns the exit code.
+///
+/// A `--case` prefix that matches no benchmark (neither a prefix of a benchmark's id nor one
+/// that starts with it) is refused with exit code 2, listing the known prefixes; one that
+/// selects a benchmark whose results it then matches none of exits 2 as well.
 pub fn command(json_out: bool, mode: Mode, prefixes: &[String]) -> i32 {
+    let matches = |b: &Bench, p: &str| b.id.starts_with(p) || p.starts_with(b.id);
+    let benches = registry();
+    let known = || benches.iter().map(|b| b.id).collect::<Vec<_>>().join(", ");
+    let unmatched: Vec<&str> = prefixes
+        .iter()
+        .map(String::as_str)
+        .filter(|p| !benches.iter().any(|b| matches(b, p)))
+        .collect();
+    if !unmatched.is_empty() {
+        eprintln!(
+            "error: --case {}: matches no benchmark; known prefixes: {}",
+            unmatched.join(", --case "),
+            known()
+        );
+        return 2;
+    }
     let mut results = Vec::new();
     let mut code = 0;
-    for b in registry().into_iter().filter(|b| {
-        prefixes.is_empty()
-            || prefixes
-                .iter()
-                .any(|p| b.id.starts_with(p.as_str()) || p.starts_with(b.id))
-    }) {
+    for b in benches
+        .iter()
+        .filter(|b| prefixes.is_empty() || prefixes.iter().any(|p| matches(b, p)))
+    {
         eprintln!("bench {} ...", b.id);
         match (b.run)(mode) {
             Ok(rs) => {
@@ -105,6 +123,14 @@ pub fn command(json_out: bool, mode: Mode, prefixes: &[String]) -> i32 {
                 code = 1;
             }
         }
+    }
+    if code == 0 && !prefixes.is_empty() && results.is_empty() {
+        eprintln!(
+            "error: --case {}: matches no benchmark result; known prefixes: {}",
+            prefixes.join(", --case "),
+            known()
+        );
+        return 2;
     }
     let out = json!({ "machine": machine(), "results": results });
     let text = serde_json::to_string_pretty(&out).expect("bench results serialise");

@@ -236,8 +236,34 @@ pub fn assert_passes(id: &str, mode: Mode) {
 }
 
 /// The `validate` command: runs the selected cases, prints a table (or JSON), returns the exit code.
+///
+/// A `--case` prefix that matches no case id is refused with exit code 2, listing the known
+/// prefixes (each case group, `lbm/`, …, and each case id), so that a mistyped id fails CI.
 pub fn command(json: bool, mode: Mode, prefixes: &[String]) -> i32 {
-    let cases: Vec<Case> = registry()
+    let all_cases = registry();
+    let unmatched: Vec<&String> = prefixes
+        .iter()
+        .filter(|p| !all_cases.iter().any(|c| c.id.starts_with(p.as_str())))
+        .collect();
+    if !unmatched.is_empty() {
+        let mut known: Vec<String> = all_cases
+            .iter()
+            .filter_map(|c| c.id.split_once('/').map(|(group, _)| format!("{group}/")))
+            .collect();
+        known.dedup();
+        known.extend(all_cases.iter().map(|c| c.id.to_string()));
+        eprintln!(
+            "error: --case {}: matches no validation case; known prefixes: {}",
+            unmatched
+                .iter()
+                .map(|p| p.as_str())
+                .collect::<Vec<_>>()
+                .join(", --case "),
+            known.join(", ")
+        );
+        return 2;
+    }
+    let cases: Vec<Case> = all_cases
         .into_iter()
         .filter(|c| crate::selected(c.id, prefixes))
         .collect();
