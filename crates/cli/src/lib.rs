@@ -7,7 +7,13 @@
 //! - the validation suite, the benchmarks and the studies: `ebullition_validation`.
 //!
 //! [`run`](mod@run) steps a scene with progress and signal handling, writes its outputs and
-//! checkpoints, and continues from a checkpoint; [`commands`] holds `scenes` and `check`.
+//! checkpoints, and continues from a checkpoint; [`commands`] holds `scenes` and `check`;
+//! [`args`] checks numeric arguments and makes folder names safe; [`signals`] turns SIGINT,
+//! SIGTERM and SIGHUP into a flag and an exit code.
+//!
+//! Exit codes of every command: 0 done; 1 failed or diverged (a file that cannot be written,
+//! a full disk included, names its path); 2 refused: bad input or usage; 130, 143, 129
+//! interrupted by SIGINT, SIGTERM, SIGHUP.
 //!
 //! ```
 //! use clap::Parser;
@@ -15,9 +21,11 @@
 //! assert!(matches!(cli.command, ebullition::Command::Check { .. }));
 //! ```
 
+pub mod args;
 pub mod commands;
 pub mod progress;
 pub mod run;
+pub mod signals;
 pub mod study;
 
 pub use ebullition_validation::Mode;
@@ -49,7 +57,8 @@ pub enum Command {
         /// Coarser settings (same case ids), finishing within about 3 minutes.
         #[arg(long)]
         quick: bool,
-        /// Run only the cases whose id starts with one of these prefixes (e.g. `lbm/`).
+        /// Run only the cases whose id starts with one of these prefixes (e.g. `lbm/`); a
+        /// prefix that matches no case is refused (exit 2) with the known ones.
         #[arg(long = "case", value_name = "PREFIX")]
         cases: Vec<String>,
     },
@@ -61,7 +70,8 @@ pub enum Command {
         /// Fewer sizes, finishing within about 3 minutes.
         #[arg(long)]
         quick: bool,
-        /// Run only the benchmarks whose name starts with one of these prefixes.
+        /// Run only the benchmarks whose name starts with one of these prefixes; a prefix that
+        /// matches no benchmark is refused (exit 2) with the known ones.
         #[arg(long = "case", value_name = "PREFIX")]
         cases: Vec<String>,
     },
@@ -80,21 +90,28 @@ pub enum Command {
         /// Continue from this checkpoint (`DIR/checkpoint.bin`) instead of a scene.
         #[arg(long, value_name = "FILE")]
         resume: Option<std::path::PathBuf>,
-        /// Output folder (default: a new folder named after the scene; with --resume, the
-        /// checkpoint's folder, cut back to the checkpoint's step).
+        /// Output folder, missing or empty unless --overwrite or --resume (default: a new
+        /// folder named after the scene, non-`[A-Za-z0-9._-]` characters replaced by `-`; with
+        /// --resume, the checkpoint's folder, cut back to the checkpoint's step).
         #[arg(long, value_name = "DIR")]
         out: Option<std::path::PathBuf>,
-        /// Stop at this absolute simulated time (s).
+        /// Run into a non-empty --out: first remove the files a run writes there (scene.toml,
+        /// bubbles.csv, bonds_broken.csv, checkpoint.bin, the .pvd series and their .vti/.vtp
+        /// frames, snapshot_*.png, bubble_*.png); other files stay.
+        #[arg(long)]
+        overwrite: bool,
+        /// Stop at this absolute simulated time (s; positive and finite).
         #[arg(long, value_name = "SECONDS")]
         until: Option<f64>,
-        /// Stop after this many steps (counted from the checkpoint's step with --resume).
+        /// Stop after this many steps, at least 1 (counted from the checkpoint's step with
+        /// --resume).
         #[arg(long, value_name = "N")]
         steps: Option<u64>,
-        /// Worker threads (default: all cores).
+        /// Worker threads, from 1 to 4 × the logical cores (default: all cores).
         #[arg(long, value_name = "N")]
         threads: Option<usize>,
         /// Also write `checkpoint.bin` at every step that is a multiple of N (it is always
-        /// written at the end and on Ctrl-C).
+        /// written at the end and on SIGINT, SIGTERM and SIGHUP, which exit with 130, 143, 129).
         #[arg(long, value_name = "N")]
         checkpoint_every: Option<u64>,
         /// Run even if `check` reports errors.
@@ -123,7 +140,7 @@ pub enum Command {
         /// Print the result as JSON on stdout instead of the Markdown table.
         #[arg(long)]
         json: bool,
-        /// Worker threads (default: all cores).
+        /// Worker threads, from 1 to 4 × the logical cores (default: all cores).
         #[arg(long, value_name = "N")]
         threads: Option<usize>,
     },
@@ -175,6 +192,7 @@ pub fn run(cli: Cli) -> i32 {
             threads,
             checkpoint_every,
             force,
+            overwrite,
         } => run::command(&run::RunOptions {
             scene,
             resume,
@@ -184,6 +202,7 @@ pub fn run(cli: Cli) -> i32 {
             threads,
             checkpoint_every,
             force,
+            overwrite,
         }),
     }
 }

@@ -14,14 +14,23 @@
 //! to the rows at or before the checkpoint's step and whose frames after it are removed (so a
 //! run killed with `kill -9` resumes cleanly); the `.pvd` series keep only frames that exist.
 //!
-//! Exit codes: 0 done; 1 the scene has error findings (without `--force`) or the run
-//! diverged (the message names the step, the time, the place and the likely cause); 2 the scene,
-//! the checkpoint or the output folder cannot be used, or SCENE and `--resume` are both or
-//! neither given; 130 interrupted by Ctrl-C (a checkpoint of the last finished step is written,
-//! and the outputs up to it are kept).
+//! A run made in chunks (`--steps 110`, then `--resume … --steps 190`) leaves the same files as
+//! one run (`--steps 300`): the bubble rows an invocation writes at its last step only because
+//! it ended there (not a multiple of the scene's output interval) are dropped on resume.
+//!
+//! `--out DIR` must be missing or empty, unless `--overwrite` (which first removes the files a
+//! run writes, [`is_run_file`], and leaves the others) or `--resume` is given. Without `--out`
+//! the folder is named after the scene's `name`, made safe by [`crate::args::folder_name`].
+//!
+//! Exit codes: 0 done; 1 the scene has error findings (without `--force`), the run diverged
+//! (the message names the step, the time, the place and the likely cause), or a file could not
+//! be written (a full disk included; the message names the path); 2 refused: the scene, the
+//! checkpoint or an argument cannot be used, `--out` is not empty, or SCENE and `--resume` are
+//! both or neither given; 130, 143, 129 interrupted by SIGINT, SIGTERM, SIGHUP (a checkpoint of
+//! the last finished step is written, and the outputs up to it are kept).
 
-use crate::commands;
 use crate::progress::Progress;
+use crate::{args, commands, signals};
 use ebullition_coupling::BreakMode;
 use ebullition_coupling::checkpoint::Checkpoint;
 use ebullition_coupling::{Simulation, SimulationError};
@@ -31,7 +40,6 @@ use ebullition_io::output::{self, frame_file_name, snapshot};
 use ebullition_io::scene::{self, Scene, check};
 use ebullition_validation::thread_pool;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -56,6 +64,8 @@ pub struct RunOptions {
     pub checkpoint_every: Option<u64>,
     /// Run a scene with error findings anyway.
     pub force: bool,
+    /// Run into a non-empty `out`, removing the files of an earlier run first ([`is_run_file`]).
+    pub overwrite: bool,
 }
 
 /// The checkpoint's file name in the output folder.
@@ -69,6 +79,14 @@ enum Start {
 
 /// The `run` command; returns the exit code.
 pub fn command(opts: &RunOptions) -> i32 {
+    let checked = args::threads(opts.threads)
+        .and(args::until(opts.until))
+        .and(args::steps(opts.steps))
+        .and(args::checkpoint_every(opts.checkpoint_every));
+    if let Err(e) = checked {
+        eprintln!("error: {e}");
+        return 2;
+    }
     let (scene, start, label) = match (&opts.scene, &opts.resume) {
         (Some(_), Some(_)) | (None, None) => {
             eprintln!(
@@ -93,10 +111,6 @@ pub fn command(opts: &RunOptions) -> i32 {
             }
         },
     };
-    if opts.checkpoint_every == Some(0) {
-        eprintln!("error: --checkpoint-every 0: give a number of steps of at least 1");
-        return 2;
-    }
     let (throughput, source) = commands::throughput();
     let report = check::check(&scene, throughput, &source);
     for f in &report.findings {
@@ -122,21 +136,39 @@ pub fn command(opts: &RunOptions) -> i32 {
         (Start::Resume(_), None, Some(path)) => Some(checkpoint_folder(path)),
         _ => opts.out.clone(),
     };
-    let out = match prepare_folder(out_dir.as_deref(), &scene) {
+    let reuse = if opts.resume.is_some() {
+        Reuse::Resume
+    } else if opts.overwrite {
+        Reuse::Overwrite
+    } else {
+        Reuse::Refuse
+    };
+    let out = match prepare_folder(out_dir.as_deref(), &scene, reuse) {
         Ok(dir) => dir,
-        Err(e) => {
+        Err((e, code)) => {
             eprintln!("error: {e}");
-            return 2;
+            return code;
         }
     };
-    let interrupted = Arc::new(AtomicBool::new(false));
-    {
-        let flag = Arc::clone(&interrupted);
-        // A second handler cannot be installed in the same process (tests call `command` more
-        // than once); the first one keeps serving the flag it was given.
-        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
-    }
-    pool.install(|| run_scene(&scene, start, opts, &out, &interrupted))
+    let interrupted = match signals::install() {
+        Ok(flag) => flag,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 1;
+        }
+    };
+    pool.install(|| run_scene(&scene, start, opts, &out, interrupted))
+}
+
+/// What `run` may do with an output folder that holds files.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Reuse {
+    /// Refuse it (exit 2).
+    Refuse,
+    /// Remove the files of an earlier run, then run into it.
+    Overwrite,
+    /// Continue the run in it (`--resume`).
+    Resume,
 }
 
 /// Reads a checkpoint and the scene inside it.
@@ -155,26 +187,54 @@ fn checkpoint_folder(path: &Path) -> PathBuf {
     }
 }
 
-/// Creates the output folder (the given one, or `NAME`, `NAME-2`, … in the working directory)
-/// and writes the scene into it, which also proves it writable.
-fn prepare_folder(out: Option<&Path>, scene: &Scene) -> Result<PathBuf, String> {
+/// Creates the output folder (the given one, or `NAME`, `NAME-2`, … in the working directory,
+/// NAME the scene's name made safe) and writes the scene into it, which also proves it
+/// writable. A given folder that holds anything is refused (exit 2) unless `reuse` allows it;
+/// [`Reuse::Overwrite`] removes the files of an earlier run first. A folder that cannot be
+/// created or written is exit 1.
+fn prepare_folder(
+    out: Option<&Path>,
+    scene: &Scene,
+    reuse: Reuse,
+) -> Result<PathBuf, (String, i32)> {
+    let stem = args::folder_name(&scene.name);
     let dir = match out {
         Some(d) => d.to_path_buf(),
         None => (1..)
-            .map(|k| {
-                if k == 1 {
-                    PathBuf::from(&scene.name)
-                } else {
-                    PathBuf::from(format!("{}-{k}", scene.name))
-                }
+            .map(|k| match k {
+                1 => PathBuf::from(&stem),
+                k => PathBuf::from(format!("{stem}-{k}")),
             })
             .find(|p| !p.exists())
             .expect("an unused folder name exists"),
     };
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| format!("cannot create the output folder {}: {e}", dir.display()))?;
-    output::write_atomically(&dir.join("scene.toml"), scene::to_toml(scene).as_bytes())
-        .map_err(|e| format!("cannot write into the output folder {}: {e}", dir.display()))?;
+    if dir.exists() && !dir.is_dir() {
+        return Err((format!("the output folder {} is a file", dir.display()), 2));
+    }
+    let occupied = std::fs::read_dir(&dir).is_ok_and(|mut e| e.next().is_some());
+    match reuse {
+        Reuse::Refuse if occupied => {
+            return Err((
+                format!(
+                    "the output folder {} is not empty; give another --out, or --overwrite to \
+                     replace the files of the earlier run in it (its other files stay)",
+                    dir.display()
+                ),
+                2,
+            ));
+        }
+        Reuse::Overwrite if occupied => remove_run_files(&dir).map_err(|e| (e, 1))?,
+        _ => {}
+    }
+    std::fs::create_dir_all(&dir).map_err(|e| {
+        (
+            format!("cannot create the output folder {}: {e}", dir.display()),
+            1,
+        )
+    })?;
+    let scene_file = dir.join("scene.toml");
+    output::write_atomically(&scene_file, scene::to_toml(scene).as_bytes())
+        .map_err(|e| (format!("cannot write {}: {e}", scene_file.display()), 1))?;
     Ok(dir)
 }
 
@@ -236,9 +296,9 @@ fn run_scene(
     );
     let mut out = match Outputs::open(dir, &sim, scene, resumed) {
         Ok(o) => o,
-        Err(e) => {
+        Err((e, code)) => {
             eprintln!("error: {e}");
-            return 2;
+            return code;
         }
     };
     let dt = sim.dt_s();
@@ -270,6 +330,10 @@ fn run_scene(
             // A resumed run's rows and frames at its first step were written before the
             // checkpoint was taken.
             out.record(&sim, snapshot_steps.contains(&start), true)?;
+        } else if start == end && !start.is_multiple_of(scene.run.output_interval) {
+            // Nothing to step: the rows of the last step, dropped on resume
+            // ([`Outputs::open`]), are written again as the end's.
+            out.record(&sim, false, true)?;
         }
         let progress = Progress::new(
             end.saturating_sub(start) as f64,
@@ -316,18 +380,20 @@ fn run_scene(
     match (result, plots) {
         (Ok(()), Ok(())) => 0,
         (Err(e), _) if e == INTERRUPTED => {
+            let signal = signals::name();
             // The state is that of the last finished step, whose outputs are written.
             let saved = match checkpoint(&sim) {
                 Ok(()) => format!(", and a checkpoint in {}", checkpoint_path.display()),
                 Err(e) => format!("; the checkpoint could not be written: {e}"),
             };
             eprintln!(
-                "interrupted at step {} (t = {:.6} s); outputs up to that step are in {}{saved}",
+                "interrupted at step {} (t = {:.6} s) by {signal}; outputs up to that step are in \
+                 {}{saved}",
                 sim.step_count(),
                 sim.time_s(),
                 dir.display()
             );
-            130
+            signals::exit_code()
         }
         (Err(e), _) => {
             eprintln!("error: {e}");
@@ -341,12 +407,12 @@ fn run_scene(
         }
         (Ok(()), Err(e)) => {
             eprintln!("error: {e}");
-            2
+            1
         }
     }
 }
 
-/// The marker of a Ctrl-C inside the step loop.
+/// The marker of a signal inside the step loop.
 const INTERRUPTED: &str = "interrupted";
 
 /// The series stems and extensions of the frames a run writes ([`frame_file_name`]).
@@ -358,37 +424,66 @@ const FRAME_KINDS: [(&str, &str); 5] = [
     ("bubbles", "vtp"),
 ];
 
-/// Removes the frames of steps after `step` from `dir` (those a killed run wrote after its
-/// checkpoint: a resumed run writes its own, and the `.pvd` lists only what exists) and the
-/// temporary files of interrupted atomic writes.
-fn remove_frames_after(dir: &Path, step: u64) -> Result<(), String> {
+/// The step of a frame file a run writes ([`FRAME_KINDS`], `STEM_00000040.EXT`).
+fn frame_step(name: &str) -> Option<u64> {
+    FRAME_KINDS.iter().find_map(|(stem, ext)| {
+        name.strip_prefix(stem)
+            .and_then(|r| r.strip_prefix('_'))
+            .and_then(|r| r.strip_suffix(ext))
+            .and_then(|r| r.strip_suffix('.'))
+            .filter(|digits| digits.len() >= 8 && digits.bytes().all(|b| b.is_ascii_digit()))
+            .and_then(|digits| digits.parse::<u64>().ok())
+    })
+}
+
+/// Whether `name` is the temporary of an atomic write (`.NAME.tmp.PID`) of a file a run writes.
+fn is_temporary(name: &str) -> bool {
+    name.strip_prefix('.')
+        .and_then(|r| r.rsplit_once(".tmp."))
+        .is_some_and(|(target, pid)| {
+            !pid.is_empty()
+                && pid.bytes().all(|b| b.is_ascii_digit())
+                && (target == CHECKPOINT_FILE
+                    || [".pvd", ".png", ".vti", ".vtp", ".toml", ".csv"]
+                        .iter()
+                        .any(|ext| target.ends_with(ext)))
+        })
+}
+
+/// The series a run writes beside its frames.
+const SERIES_FILES: [&str; 7] = [
+    "bubbles.csv",
+    "bonds_broken.csv",
+    "fluid.pvd",
+    "grains.pvd",
+    "bonds.pvd",
+    "bubbles.pvd",
+    "scene.toml",
+];
+
+/// Whether a file of this name is one that `run` writes, and so one that `--overwrite` removes:
+/// `scene.toml`, `bubbles.csv`, `bonds_broken.csv`, `checkpoint.bin`, the `.pvd` series and
+/// their frames (`fluid_*.vti`, `grains_*.vtp`, `bonds_*.vtp`, `bubbles_*.vtp`), the snapshots
+/// (`snapshot_*.png`), the bubble plots (`bubble_*.png`), and the temporaries of interrupted
+/// writes of these (`.NAME.tmp.PID`).
+pub fn is_run_file(name: &str) -> bool {
+    name == CHECKPOINT_FILE
+        || SERIES_FILES.contains(&name)
+        || output::plot::bubble_plots(&[])
+            .iter()
+            .any(|(file, _)| *file == name)
+        || frame_step(name).is_some()
+        || is_temporary(name)
+}
+
+/// Removes the files of `dir` for which `remove(name)` holds; the error names the path.
+fn remove_files(dir: &Path, remove: impl Fn(&str) -> bool) -> Result<(), String> {
     let entries = std::fs::read_dir(dir)
         .map_err(|e| format!("cannot list the output folder {}: {e}", dir.display()))?;
     for entry in entries.flatten() {
         let name = entry.file_name();
         let Some(name) = name.to_str() else { continue };
-        let later = FRAME_KINDS.iter().any(|(stem, ext)| {
-            name.strip_prefix(stem)
-                .and_then(|r| r.strip_prefix('_'))
-                .and_then(|r| r.strip_suffix(ext))
-                .and_then(|r| r.strip_suffix('.'))
-                .filter(|digits| digits.len() >= 8 && digits.bytes().all(|b| b.is_ascii_digit()))
-                .and_then(|digits| digits.parse::<u64>().ok())
-                .is_some_and(|s| s > step)
-        });
-        // The temporaries of atomic writes (`.NAME.tmp.PID`) that a killed run left behind.
-        let temporary = name
-            .strip_prefix('.')
-            .and_then(|r| r.rsplit_once(".tmp."))
-            .is_some_and(|(target, pid)| {
-                !pid.is_empty()
-                    && pid.bytes().all(|b| b.is_ascii_digit())
-                    && (target == CHECKPOINT_FILE
-                        || [".pvd", ".png", ".vti", ".vtp", ".toml"]
-                            .iter()
-                            .any(|ext| target.ends_with(ext)))
-            });
-        if later || temporary {
+        if remove(name) && entry.file_type().is_ok_and(|t| t.is_file()) {
             std::fs::remove_file(entry.path())
                 .map_err(|e| format!("cannot remove {}: {e}", entry.path().display()))?;
         }
@@ -396,14 +491,46 @@ fn remove_frames_after(dir: &Path, step: u64) -> Result<(), String> {
     Ok(())
 }
 
+/// Removes the files of an earlier run from `dir` ([`is_run_file`]; `--overwrite`).
+fn remove_run_files(dir: &Path) -> Result<(), String> {
+    remove_files(dir, is_run_file)
+}
+
+/// Removes the frames of steps after `step` from `dir` (those a killed run wrote after its
+/// checkpoint: a resumed run writes its own, and the `.pvd` lists only what exists) and the
+/// temporary files of interrupted atomic writes.
+fn remove_frames_after(dir: &Path, step: u64) -> Result<(), String> {
+    remove_files(dir, |name| {
+        frame_step(name).is_some_and(|s| s > step) || is_temporary(name)
+    })
+}
+
 impl Outputs {
     /// Opens the outputs: fresh files, or (`resume`) the folder's series continued after the
     /// simulation's current step.
-    fn open(dir: &Path, sim: &Simulation, scene: &Scene, resume: bool) -> Result<Self, String> {
-        let e = |e: output::OutputError| e.to_string();
+    ///
+    /// On resume, `bubbles.csv` keeps its rows up to the checkpoint's step, less those of that
+    /// step when it is not a multiple of the output interval: they were written only because
+    /// the earlier invocation ended there, and an uninterrupted run has none.
+    ///
+    /// The error comes with its exit code: 1 when a file cannot be written, 2 when a file of
+    /// the folder being resumed cannot be read as a run's.
+    fn open(
+        dir: &Path,
+        sim: &Simulation,
+        scene: &Scene,
+        resume: bool,
+    ) -> Result<Self, (String, i32)> {
+        let e = |e: output::OutputError| {
+            let code = match e {
+                output::OutputError::Io { .. } | output::OutputError::Png { .. } => 1,
+                _ => 2,
+            };
+            (e.to_string(), code)
+        };
         let step = sim.step_count();
         if resume {
-            remove_frames_after(dir, step)?;
+            remove_frames_after(dir, step).map_err(|e| (e, 1))?;
         }
         fn csv<R: csv_out::CsvRow>(
             path: &Path,
@@ -415,8 +542,12 @@ impl Outputs {
             }
         }
         let at = resume.then_some(step);
+        let rows_at = match at {
+            Some(s) if !s.is_multiple_of(scene.run.output_interval) => Some(s - 1),
+            other => other,
+        };
         let (bubbles, rows) = if sim.composition().bubbles > 0 {
-            let w = csv(&dir.join("bubbles.csv"), at).map_err(e)?;
+            let w = csv(&dir.join("bubbles.csv"), rows_at).map_err(e)?;
             let rows = if resume {
                 csv_out::read_rows(w.path()).map_err(e)?
             } else {

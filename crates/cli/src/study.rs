@@ -22,6 +22,10 @@ pub struct StudyOptions {
 
 /// The `study` command; returns the exit code.
 pub fn command(opts: &StudyOptions) -> i32 {
+    if let Err(e) = crate::args::threads(opts.threads) {
+        eprintln!("error: {e}");
+        return 2;
+    }
     let plan = match plan_for(&opts.scene, opts.quick) {
         Ok(p) => p,
         Err(e) => {
@@ -31,9 +35,9 @@ pub fn command(opts: &StudyOptions) -> i32 {
     };
     let dir = match prepare_folder(opts.out.as_deref(), &plan.scene_name) {
         Ok(d) => d,
-        Err(e) => {
+        Err((e, code)) => {
             eprintln!("error: {e}");
-            return 2;
+            return code;
         }
     };
     let (pool, threads) = match ebullition_validation::thread_pool(opts.threads) {
@@ -75,7 +79,7 @@ pub fn command(opts: &StudyOptions) -> i32 {
     });
     if let Err(e) = ebullition_validation::study::report::write_all(&dir, &result) {
         eprintln!("error: {e}");
-        return 2;
+        return 1;
     }
     if opts.json {
         println!(
@@ -101,13 +105,16 @@ pub fn command(opts: &StudyOptions) -> i32 {
     }
 }
 
-/// Creates the output folder (the given one, or `study-NAME`, `study-NAME-2`, …).
-fn prepare_folder(out: Option<&Path>, name: &str) -> Result<PathBuf, String> {
-    let stem = Path::new(name)
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("scene")
-        .to_string();
+/// Creates the output folder (the given one, or `study-NAME`, `study-NAME-2`, …, NAME made
+/// safe by [`crate::args::folder_name`]); exit code 2 when it is a file, 1 when it cannot be
+/// created.
+fn prepare_folder(out: Option<&Path>, name: &str) -> Result<PathBuf, (String, i32)> {
+    let stem = crate::args::folder_name(
+        Path::new(name)
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("scene"),
+    );
     let dir = match out {
         Some(d) => d.to_path_buf(),
         None => (1..)
@@ -121,7 +128,14 @@ fn prepare_folder(out: Option<&Path>, name: &str) -> Result<PathBuf, String> {
             .find(|p| !p.exists())
             .expect("an unused folder name exists"),
     };
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| format!("cannot create the output folder {}: {e}", dir.display()))?;
+    if dir.exists() && !dir.is_dir() {
+        return Err((format!("the output folder {} is a file", dir.display()), 2));
+    }
+    std::fs::create_dir_all(&dir).map_err(|e| {
+        (
+            format!("cannot create the output folder {}: {e}", dir.display()),
+            1,
+        )
+    })?;
     Ok(dir)
 }

@@ -1,0 +1,80 @@
+//! A run made in chunks leaves the same files as one run: `run --steps 110`, then `run --resume
+//! DIR/checkpoint.bin --steps 190` into the same folder, writes every file of `run --steps 300`
+//! byte for byte (CSVs, `.pvd` series, frames, plots, checkpoint), though 110 is not a multiple
+//! of the output interval (25) and the first invocation wrote a row there as its end.
+
+mod common;
+
+use common::{names, small_sand, temp_dir};
+use ebullition::run::{CHECKPOINT_FILE, RunOptions, command};
+use ebullition_io::output::csv::{BubbleRow, read_rows};
+use std::path::Path;
+
+fn fresh(scene: &Path, out: &Path, steps: u64) -> RunOptions {
+    RunOptions {
+        scene: Some(scene.display().to_string()),
+        out: Some(out.to_path_buf()),
+        steps: Some(steps),
+        threads: Some(1),
+        ..RunOptions::default()
+    }
+}
+
+fn resume(dir: &Path, steps: Option<u64>, until: Option<f64>) -> RunOptions {
+    RunOptions {
+        resume: Some(dir.join(CHECKPOINT_FILE)),
+        steps,
+        until,
+        threads: Some(1),
+        ..RunOptions::default()
+    }
+}
+
+fn assert_same_files(a: &Path, b: &Path) {
+    assert_eq!(names(a), names(b));
+    for f in names(a) {
+        let (x, y) = (
+            std::fs::read(a.join(&f)).unwrap(),
+            std::fs::read(b.join(&f)).unwrap(),
+        );
+        assert!(
+            x == y,
+            "{f} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+#[test]
+fn a_run_in_two_chunks_writes_the_files_of_one_run() {
+    let root = temp_dir("chunked");
+    let scene = small_sand(&root, "small", &[0, 40, 150, 290]);
+    let (whole, chunked) = (root.join("whole"), root.join("chunked"));
+    assert_eq!(command(&fresh(&scene, &whole, 300)), 0);
+    assert_eq!(command(&fresh(&scene, &chunked, 110)), 0);
+    let rows: Vec<BubbleRow> = read_rows(&chunked.join("bubbles.csv")).unwrap();
+    assert_eq!(
+        rows.last().unwrap().step,
+        110,
+        "the first chunk ends with its row"
+    );
+    // Resuming at the checkpoint with nothing left to step keeps that row.
+    let before = std::fs::read(chunked.join("bubbles.csv")).unwrap();
+    let dt = ebullition_io::scene::load(&scene.display().to_string())
+        .unwrap()
+        .dt();
+    assert_eq!(command(&resume(&chunked, None, Some(50.0 * dt))), 0);
+    assert_eq!(std::fs::read(chunked.join("bubbles.csv")).unwrap(), before);
+    assert_eq!(command(&resume(&chunked, Some(190), None)), 0);
+    let rows: Vec<BubbleRow> = read_rows(&chunked.join("bubbles.csv")).unwrap();
+    let mut steps: Vec<u64> = rows.iter().map(|r| r.step).collect();
+    steps.dedup();
+    assert_eq!(
+        steps,
+        [0, 25, 50, 75, 100, 125, 150, 175, 200, 225, 250, 275, 300]
+    );
+    assert!(chunked.join("snapshot_00000290.png").is_file());
+    assert_same_files(&whole, &chunked);
+    let _ = std::fs::remove_dir_all(&root);
+}
