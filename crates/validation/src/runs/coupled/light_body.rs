@@ -34,13 +34,13 @@
 //! the speed is steady ([`SteadyStop`]), so that a time defined by the terminal velocity U_T
 //! (3 D/U_T for `ibm/light-body-convergence`) is read from the history after the run.
 
-use super::lattice_scene;
+use super::{ibm, lattice_scene};
 use ebullition_coupling::scene::EdgePair;
 use ebullition_coupling::{
     InternalFluidTerm, Motion, RigidAddedMass, RigidDisk, RigidDiskRecord, Simulation,
     SimulationError,
 };
-use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig, VirtualMass};
+use ebullition_ibm::{DeltaKernel, Forcing, VirtualMass};
 use ebullition_lbm::Collision;
 use glam::DVec2;
 
@@ -275,11 +275,7 @@ pub fn light_body(s: &LightBody) -> Result<LightBodyResult, SimulationError> {
     let edges = (EdgePair::Wall, EdgePair::Periodic);
     let mut scene = lattice_scene("light-body", (nx, ny), tau, s.collision, edges)?;
     scene.environment.gravity = g;
-    let config = IbmConfig {
-        kernel: s.kernel,
-        forcing: s.forcing,
-        thickness_lattice: 1.0,
-    };
+    let config = ibm(s.kernel, s.forcing);
     let marker_radius = retracted(r, s.marker_retraction)?;
     let centre = DVec2::new(0.5 * nx as f64, 0.5 * ny as f64);
     let disk = RigidDisk::new(centre, r, rho_b).with_kappa(marker_radius / r);
@@ -472,11 +468,7 @@ pub fn accelerated_cylinder(
     let disk = RigidDisk::new(centre, r, 1.0)
         .with_motion(Motion::FIXED)
         .with_kappa(marker_radius / r);
-    let config = IbmConfig {
-        kernel: s.kernel,
-        forcing: s.forcing,
-        thickness_lattice: 1.0,
-    };
+    let config = ibm(s.kernel, s.forcing);
     let mut sim = Simulation::builder(&scene)
         .rigid_disks(vec![disk])
         .ibm_config(config)

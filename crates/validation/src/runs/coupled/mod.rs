@@ -10,6 +10,7 @@ pub mod settling_disk;
 
 use ebullition_coupling::scene::{Domain, EdgePair, LatticeSection, Operator, Run, Scene};
 use ebullition_coupling::{Simulation, SimulationError};
+use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig};
 use ebullition_lbm::Collision;
 
 /// The Mach number above which the runs count the fluid or a body as diverged (the guard the
@@ -68,4 +69,13 @@ fn step_disk(
 ) -> Result<ebullition_coupling::RigidDiskRecord, SimulationError> {
     sim.step()?;
     Ok(sim.rigid_disk_records()[0])
+}
+
+/// The immersed boundary of a run: its kernel and forcing, per unit depth.
+fn ibm(kernel: DeltaKernel, forcing: Forcing) -> IbmConfig {
+    IbmConfig {
+        kernel,
+        forcing,
+        thickness_lattice: 1.0,
+    }
 }

@@ -1,10 +1,10 @@
 //! A cylinder dragged at constant speed through a periodic box of fluid initially at rest: the
 //! slip the forcing leaves at its markers.
 
-use super::lattice_scene;
+use super::{ibm, lattice_scene};
 use ebullition_coupling::scene::EdgePair;
 use ebullition_coupling::{Motion, RigidDisk, Simulation, SimulationError};
-use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig};
+use ebullition_ibm::{DeltaKernel, Forcing};
 use ebullition_lbm::Collision;
 use glam::DVec2;
 
@@ -55,11 +55,7 @@ pub fn moving_cylinder(s: &MovingCylinder) -> Result<SlipResult, SimulationError
             angular_velocity: 0.0,
         },
     );
-    let config = IbmConfig {
-        kernel: s.kernel,
-        forcing: s.forcing,
-        thickness_lattice: 1.0,
-    };
+    let config = ibm(s.kernel, s.forcing);
     let mut sim = Simulation::builder(&scene)
         .rigid_disks(vec![disk])
         .ibm_config(config)

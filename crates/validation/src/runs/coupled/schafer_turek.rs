@@ -8,10 +8,10 @@
 //! (centre 0.3), ν = 1e-3, pressure outlet, walls above and below. In lattice units the
 //! diameter is `diameter_cells`, the mean inflow 0.05, so ν_lb = 0.05 D / 20.
 
-use super::{lattice_scene, step_disk};
+use super::{ibm, lattice_scene, step_disk};
 use ebullition_coupling::scene::EdgePair;
 use ebullition_coupling::{Motion, RigidDisk, Simulation, SimulationError};
-use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig};
+use ebullition_ibm::{DeltaKernel, Forcing};
 use ebullition_lbm::{Collision, EdgeKind, Edges, InflowProfile};
 use glam::DVec2;
 
@@ -84,11 +84,7 @@ pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, Simulat
     let disk = RigidDisk::new(DVec2::new(2.0 * d as f64, 2.0 * d as f64), radius, 1.0)
         .with_motion(Motion::FIXED)
         .with_kappa((radius + s.marker_radius_shift) / radius);
-    let config = IbmConfig {
-        kernel: s.kernel,
-        forcing: s.forcing,
-        thickness_lattice: 1.0,
-    };
+    let config = ibm(s.kernel, s.forcing);
     let mut sim = Simulation::builder(&scene)
         .edges(edges)
         .rigid_disks(vec![disk])

@@ -18,10 +18,10 @@
 //! Lattice units: d = `diameter_cells`, h = d / cells; the time step follows from the lattice
 //! speed `terminal_speed_lattice` chosen for the expected terminal speed 13.84 ν/d (Mach ≈ 0.07–0.09).
 
-use super::{lattice_scene, step_disk};
+use super::{ibm, lattice_scene, step_disk};
 use ebullition_coupling::scene::EdgePair;
 use ebullition_coupling::{RigidAddedMass, RigidDisk, Simulation, SimulationError};
-use ebullition_ibm::{DeltaKernel, Forcing, IbmConfig, VirtualMass};
+use ebullition_ibm::{DeltaKernel, Forcing, VirtualMass};
 use ebullition_lbm::Collision;
 use glam::DVec2;
 
@@ -90,11 +90,7 @@ pub fn settling_disk(s: &SettlingDisk) -> Result<SettlingResult, SimulationError
     scene.environment.gravity = g;
     let disk = RigidDisk::new(DVec2::new(1.0 / h, 4.0 / h), 0.5 * d, DENSITY_RATIO)
         .with_kappa(1.0 - s.marker_retraction / (0.5 * d));
-    let config = IbmConfig {
-        kernel: s.kernel,
-        forcing: s.forcing,
-        thickness_lattice: 1.0,
-    };
+    let config = ibm(s.kernel, s.forcing);
     let mut sim = Simulation::builder(&scene)
         .rigid_disks(vec![disk])
         .rigid_added_mass(RigidAddedMass::Virtual(VirtualMass::default()))
