@@ -1,5 +1,5 @@
 //! Scenes shared by the simulation tests: the three presets' values (as in
-//! crates/cli/presets/*-fast.toml), with the domain and packing shrinkable.
+//! crates/io/presets/*-fast.toml), with the domain and packing shrinkable.
 
 use crate::scene::*;
 

@@ -3,7 +3,7 @@
 //! `silt-bed`, silt's grains as a dense bonded bed under a stiff lattice fluid, the form in
 //! which its cracks appear (docs/scenarios.md).
 //!
-//! Each preset is a commented TOML file (`crates/cli/presets/*.toml`) compiled into the binary;
+//! Each preset is a commented TOML file (`crates/io/presets/*.toml`) compiled into the binary;
 //! the comments say which values are the paper's and which we chose (docs/model.md §5).
 
 /// A built-in scene.
