@@ -24,7 +24,7 @@
 //! capillarity), which is why a bubble in contact should be stepped with the DEM's sub-step.
 //!
 //! Under a constant force the scheme is exact for the velocity, U^n = U⁰ + n Δt a, and gives
-//! X^n = X⁰ + n Δt U⁰ + a Δt² n (n + 1)/2 for the position ([`crate::scenarios::free_rise`]
+//! X^n = X⁰ + n Δt U⁰ + a Δt² n (n + 1)/2 for the position (the validation case `bubble/free-rise`
 //! checks both to round-off).
 //!
 //! ```

@@ -33,7 +33,7 @@
 //! - [`rigid`]: [`RigidDisk`], [`Motion`], [`RigidAddedMass`].
 //! - [`readout`]: SI read-outs ([`BubbleRecord`], [`GrainRecord`], [`RigidDiskRecord`],
 //!   [`BreakageRecord`], [`FluidFields`], [`Composition`]) and [`Simulation::state_hash`].
-//! - [`derived`]: what a scene implies before anything is built ([`Derived`]).
+//! - [`derived`](mod@derived): what a scene implies before anything is built ([`Derived`]).
 //! - [`checkpoint`]: checkpoints a run continues from bit for bit.
 //! - [`divergence`]: [`SimulationError`], [`Place`].
 //! - [`units`]: [`SceneUnits`], lattice ↔ SI.

@@ -1,7 +1,7 @@
 //! [`Simulation`]: the three-phase model built from a [`Scene`], one coupled step at a time.
 //!
 //! A bundle of phases, each `Option`al and built only when the scene has it
-//! ([`FluidPhase`], [`GrainPhase`], [`BubblePhase`]), plus the unit scales and the clock. One
+//! (the fluid, grain, bubble and rigid-disk phases, private to the crate), plus the unit scales and the clock. One
 //! [`Simulation::step`] is one fluid step Δt, in the order of ARCHITECTURE.md:
 //!
 //! 1. fluid moments ρ, u* (only on the rows the IBM reads);
@@ -16,10 +16,10 @@
 //!    from one evaluation, with a critical dashpot) are recomputed every sub-step; light bodies
 //!    carry K as added mass, heavy grains the virtual mass C_V ρ_f V with the acceleration of
 //!    the last step (constant extrapolation); bubbles meet the walls at the kernel's reach,
-//!    damped ([`crate::phases::bubbles::WallContact`]);
+//!    damped (the phase's wall contact);
 //! 5. the light bodies' correction: one joint forcing with their velocity changes, added to the
 //!    force field and the velocity before collide-and-stream, so that the fluid gets exactly
-//!    minus what they took ([`FluidPhase::correct`]);
+//!    minus what they took (the fluid phase's `correct`);
 //! 6. fused collide-and-stream with the force field;
 //! 7. bubble radii from the hydrostatic pressure (the markers follow next step);
 //! 8. the divergence check ([`SimulationError::Diverged`] names step, time, place and cause).
