@@ -12,7 +12,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let name = std::env::args().nth(1).unwrap_or_else(|| "silt".into());
     let scene = scene::load(&name)?;
     let report = check::check(&scene, check::BUILT_IN_THROUGHPUT, "built-in figure");
-    for key in ["tau", "nu_implied_m2_s", "mach", "dem_substeps", "memory_bytes"] {
+    for key in [
+        "tau",
+        "nu_implied_m2_s",
+        "mach",
+        "dem_substeps",
+        "memory_bytes",
+    ] {
         if let Some(v) = report.derived.get(key) {
             println!("{key:16} {v}");
         }
