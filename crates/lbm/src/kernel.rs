@@ -11,6 +11,7 @@
 
 use crate::boundary::rules::{Links, SOLID, wrap};
 use crate::collision::CollisionOperator;
+use crate::solids::SolidCover;
 use crate::stencil::{CX, CY};
 use rayon::prelude::*;
 
@@ -32,6 +33,8 @@ pub(crate) struct StepInput<'a> {
     pub g: [f64; 2],
     /// Per-cell force density (fx, fy), when active.
     pub field: Option<(&'a [f64], &'a [f64])>,
+    /// Partially covered cells, when any ([`crate::solids`]).
+    pub solids: Option<&'a SolidCover>,
 }
 
 /// Where the fused step writes the moments of the new populations (see [`step`]): ρ, u_x, u_y,
@@ -51,18 +54,45 @@ pub(crate) struct MomentsOut<'a> {
 /// in cache: row j once rows j − 1, j and j + 1 of the block are written. The first and last
 /// row of each block need a neighbour block's rows: they are returned, for the caller to fill
 /// from the new buffer once the step is done.
+///
+/// With `input.solids`, the covered cells are collided again with their solid terms, and the
+/// momentum each (cell, body) pair exchanged goes into `exchanged` (one value per pair).
 pub(crate) fn step<O: CollisionOperator>(
     op: O,
     input: StepInput<'_>,
     dst: &mut [f64],
     moments: Option<MomentsOut<'_>>,
+    exchanged: &mut [[f64; 2]],
 ) -> Vec<usize> {
     let forced = input.g != [0.0, 0.0];
     match (input.field.is_some(), forced) {
-        (true, _) => step_with::<O, true, true>(op, input, dst, moments),
-        (false, true) => step_with::<O, true, false>(op, input, dst, moments),
-        (false, false) => step_with::<O, false, false>(op, input, dst, moments),
+        (true, _) => step_with::<O, true, true>(op, input, dst, moments, exchanged),
+        (false, true) => step_with::<O, true, false>(op, input, dst, moments, exchanged),
+        (false, false) => step_with::<O, false, false>(op, input, dst, moments, exchanged),
     }
+}
+
+/// `exchanged` cut into the pairs of each block of `rows_per_block` rows (all empty without a
+/// cover).
+fn exchange_blocks<'a>(
+    solids: Option<&SolidCover>,
+    mut exchanged: &'a mut [[f64; 2]],
+    ny: usize,
+    rows_per_block: usize,
+    nblocks: usize,
+) -> Vec<&'a mut [[f64; 2]]> {
+    (0..nblocks)
+        .map(|b| {
+            let len = solids.map_or(0, |c| {
+                let j0 = b * rows_per_block;
+                let j1 = (j0 + rows_per_block).min(ny);
+                c.first_pair_of_row(j1) - c.first_pair_of_row(j0)
+            });
+            let (head, rest) = std::mem::take(&mut exchanged).split_at_mut(len);
+            exchanged = rest;
+            head
+        })
+        .collect()
 }
 
 fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
@@ -70,6 +100,7 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     input: StepInput<'_>,
     dst: &mut [f64],
     moments: Option<MomentsOut<'_>>,
+    exchanged: &mut [[f64; 2]],
 ) -> Vec<usize> {
     let (nx, ny) = (input.links.nx, input.links.ny);
     let n = nx * ny;
@@ -82,16 +113,22 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     let block_len = rows_per_block * nx;
     let mut chunks = planes_mut(dst, n).map(|p| p.chunks_mut(block_len));
     let nblocks = ny.div_ceil(rows_per_block);
-    let blocks: Vec<[&mut [f64]; 9]> = (0..nblocks)
-        .map(|_| std::array::from_fn(|q| chunks[q].next().expect("one chunk per block")))
+    let exchange = exchange_blocks(input.solids, exchanged, ny, rows_per_block, nblocks);
+    let blocks: Vec<Block<'_>> = exchange
+        .into_iter()
+        .map(|e| {
+            let planes = std::array::from_fn(|q| chunks[q].next().expect("one chunk per block"));
+            (planes, e)
+        })
         .collect();
     let Some(out) = moments else {
-        let body = |(b, mut block): (usize, [&mut [f64]; 9])| {
+        let body = |(b, (mut block, exch)): (usize, Block<'_>)| {
             let rows = block[0].len() / nx;
             for r in 0..rows {
                 let j = b * rows_per_block + r;
                 let row = block.each_mut().map(|p| &mut p[r * nx..(r + 1) * nx]);
-                row_kernel::<O, FORCED, FIELD>(op, &input, j, row);
+                let e = row_exchange(&input, b * rows_per_block, j, exch);
+                row_kernel::<O, FORCED, FIELD>(op, &input, j, row, e);
             }
         };
         if serial {
@@ -111,13 +148,14 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
             (block, (r, a, b))
         })
         .collect();
-    let body = |(b, (mut block, (mr, ma, mb))): (usize, ([&mut [f64]; 9], _))| {
-        let (mr, ma, mb): (&mut [f64], &mut [f64], &mut [f64]) = (mr, ma, mb);
+    type Item<'b> = (Block<'b>, (&'b mut [f64], &'b mut [f64], &'b mut [f64]));
+    let body = |(b, ((mut block, exch), (mr, ma, mb))): (usize, Item<'_>)| {
         let rows = block[0].len() / nx;
         let j0 = b * rows_per_block;
         for r in 0..rows {
             let row = block.each_mut().map(|p| &mut p[r * nx..(r + 1) * nx]);
-            row_kernel::<O, FORCED, FIELD>(op, &input, j0 + r, row);
+            let e = row_exchange(&input, j0, j0 + r, &mut *exch);
+            row_kernel::<O, FORCED, FIELD>(op, &input, j0 + r, row, e);
             if r >= 2 {
                 // Rows r − 2, r − 1 and r of the block are written: the moments of row r − 1.
                 let window = Window {
@@ -156,6 +194,26 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     }
     left
 }
+
+/// The pairs of row `j` within the exchange slice of the block that starts at row `j0`.
+#[inline(always)]
+fn row_exchange<'e>(
+    input: &StepInput<'_>,
+    j0: usize,
+    j: usize,
+    exch: &'e mut [[f64; 2]],
+) -> &'e mut [[f64; 2]] {
+    match input.solids {
+        Some(c) => {
+            let base = c.first_pair_of_row(j0);
+            &mut exch[c.first_pair_of_row(j) - base..c.first_pair_of_row(j + 1) - base]
+        }
+        None => &mut exch[..0],
+    }
+}
+
+/// The nine destination planes of one block of rows, and the exchange slots of its pairs.
+type Block<'a> = ([&'a mut [f64]; 9], &'a mut [[f64; 2]]);
 
 /// Cells per chunk of the force-field path (two stack buffers of this many values).
 const CHUNK: usize = 512;
@@ -201,6 +259,7 @@ fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     input: &StepInput<'_>,
     j: usize,
     mut d: [&mut [f64]; 9],
+    exchanged: &mut [[f64; 2]],
 ) {
     let links = input.links;
     let (nx, ny) = (links.nx, links.ny);
@@ -276,6 +335,10 @@ fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
         for q in 0..9 {
             d[q][i] = f[q];
         }
+    }
+    // Partially covered cells: again, with their solid terms.
+    if let Some(cover) = input.solids {
+        cover.collide_row::<O, FORCED>(op, src, links, j, force_at, &mut d, exchanged);
     }
 }
 

@@ -4,6 +4,7 @@ use crate::boundary::rules::Links;
 use crate::boundary::{Edge, EdgeKind, Edges};
 use crate::collision::{Bgk, Collision, Mrt, Relaxation, Trt};
 use crate::error::{LbmError, finite};
+use crate::solids::SolidCover;
 use crate::stencil::equilibrium_d2q9;
 use serde::{Deserialize, Serialize};
 
@@ -14,6 +15,7 @@ pub use state::LatticeState;
 mod guard;
 mod init;
 mod moments;
+mod solids;
 mod step;
 pub use guard::Guard;
 
@@ -118,6 +120,8 @@ pub struct Lattice {
     force_field_active: bool,
     solid: Vec<bool>,
     links: Links,
+    /// Partially covered cells ([`crate::solids`]), once a cover was set.
+    solids: Option<SolidCover>,
     step: u64,
 }
 
@@ -167,6 +171,7 @@ impl Lattice {
             force_field_active: false,
             solid,
             links,
+            solids: None,
             step: 0,
             config,
         };

@@ -49,6 +49,8 @@
 //!   [`collision::Trt`], [`collision::Mrt`];
 //! - [`forcing`]: Guo forcing, split by parity;
 //! - [`boundary`]: edge kinds and link rules (bounce-back, moving wall, velocity, pressure);
+//! - [`solids`]: partially saturated cells, moving solids that cover cells in part
+//!   ([`Lattice::set_solid_cover`]);
 //! - [`setup`]: set-ups that return a lattice to run (the benchmark problem);
 //! - [`units`]: SI ↔ lattice conversion with derived checks;
 //! - [`error`]: the error type, [`LbmError`].
@@ -60,6 +62,7 @@ pub mod forcing;
 mod kernel;
 pub mod lattice;
 pub mod setup;
+pub mod solids;
 pub mod stencil;
 pub mod units;
 
@@ -67,4 +70,5 @@ pub use boundary::{Edge, EdgeKind, Edges, InflowProfile};
 pub use collision::{Collision, CollisionOperator, Relaxation};
 pub use error::{LbmError, Quantity};
 pub use lattice::{Guard, Lattice, LatticeConfig, NonEquilibrium};
+pub use solids::{SolidEntry, SolidExchange, SolidWeighting};
 pub use stencil::{D2Q9, Stencil};

@@ -129,6 +129,7 @@ impl Lattice {
             field: self
                 .force_field_active
                 .then_some((&self.force_x[..], &self.force_y[..])),
+            solids: None,
         }
     }
 }

@@ -15,6 +15,13 @@ impl Lattice {
     /// moments of the new populations (see [`Lattice::step_with_moments`]). Returns the rows
     /// the kernel left for the caller (the seams of its row blocks; none without `moments`).
     fn collide_and_stream(&mut self, moments: Option<kernel::MomentsOut<'_>>) -> Vec<usize> {
+        // The exchange buffer is moved out of the cover for the step (the kernel reads the
+        // cover and writes the buffer).
+        let mut exchanged = self
+            .solids
+            .as_mut()
+            .map(|c| std::mem::take(&mut c.exchanged))
+            .unwrap_or_default();
         let input = StepInput {
             src: &self.f,
             links: &self.links,
@@ -22,12 +29,17 @@ impl Lattice {
             field: self
                 .force_field_active
                 .then_some((&self.force_x[..], &self.force_y[..])),
+            solids: self.solids.as_ref().filter(|c| !c.cells.is_empty()),
         };
+        let e = &mut exchanged[..];
         let left = match self.op {
-            Operator::Bgk(op) => kernel::step(op, input, &mut self.f_next, moments),
-            Operator::Trt(op) => kernel::step(op, input, &mut self.f_next, moments),
-            Operator::Mrt(op) => kernel::step(op, input, &mut self.f_next, moments),
+            Operator::Bgk(op) => kernel::step(op, input, &mut self.f_next, moments, e),
+            Operator::Trt(op) => kernel::step(op, input, &mut self.f_next, moments, e),
+            Operator::Mrt(op) => kernel::step(op, input, &mut self.f_next, moments, e),
         };
+        if let Some(c) = &mut self.solids {
+            c.exchanged = exchanged;
+        }
         std::mem::swap(&mut self.f, &mut self.f_next);
         self.step += 1;
         left
@@ -73,6 +85,7 @@ impl Lattice {
             links: &self.links,
             g,
             field: None,
+            solids: None,
         };
         moments_of_rows(&input, nx, &wanted, rho, ux, uy);
     }

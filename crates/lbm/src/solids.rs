@@ -1,0 +1,308 @@
+//! Partially saturated cells (Noble & Torczynski 1998): moving solids that cover cells in part.
+//!
+//! A coupling (grains of a DEM, say) tells the lattice, per cell, which bodies cover it, by how
+//! much (the solid fraction ε ∈ [0, 1]) and how fast the body moves there (u_s, lattice units).
+//! The lattice knows nothing of the bodies: a [`SolidEntry`] is a cell, a body tag, a fraction and
+//! a velocity. Several bodies may share a cell; their fractions add up to at most 1.
+//!
+//! ## The collision
+//!
+//! With the fluid operator Ω^f of the lattice (BGK, TRT or MRT, with its Guo forcing), a covered
+//! cell collides as
+//!
+//! f_q ← f_q + Ω_q^f + Σ_n B_n [f_q^eq(ρ, u_s,n) − f_q^eq(ρ, u)],
+//!
+//! the *superposition* solid term of Noble & Torczynski written with the operator's own
+//! post-collision state: f + (1 − B) Ω^f + Σ_n B_n Ω^{s,n} with
+//! Ω^{s,n} = f^eq(ρ, u_s,n) − f + [f^* − f^eq(ρ, u)] and f^* = f + Ω^f the operator's
+//! post-collision populations (for BGK, f^* − f^eq = (1 − 1/τ)(f − f^eq)). Under TRT and MRT the
+//! non-equilibrium that is kept is that of the operator itself, each moment relaxed at its own
+//! rate. ρ and u = (Σ f c + F/2)/ρ are the cell's own, as in the fluid collision.
+//!
+//! **The Guo term is not weighted by 1 − B**: the force density F of the cell (the uniform force
+//! and the force field, e.g. a bubble's immersed boundary) acts on the fluid of a covered cell in
+//! full, and reaches the body through the solid term of the following steps. A hydrostatic drive
+//! that balances the pressure gradient then leaves a body at rest unloaded, and a force spread
+//! into a covered cell is neither lost nor counted twice.
+//!
+//! Body n receives, in the step, the momentum the solid term took from the fluid of the cell,
+//! −B_n Σ_q [f_q^eq(ρ, u_s,n) − f_q^eq(ρ, u)] c_q = B_n ρ (u − u_s,n) (lattice units, per
+//! step); [`crate::Lattice::solid_exchange`] lists it per (cell, body) pair. The fluid's
+//! momentum changes by F − Σ_n of it, to round-off.
+//!
+//! ## The weight
+//!
+//! [`SolidWeighting`] picks B_n(ε_n, τ⁺): the fraction itself (the default), or the
+//! Noble–Torczynski weight, which tends to 0 for ε < 1 as τ⁺ → ½ (so that only fully covered
+//! cells act at the τ of the paper's scenes). Both use τ⁺, the relaxation time of the viscosity.
+
+use crate::boundary::rules::{Links, SOLID, wrap};
+use crate::collision::{CollisionOperator, close_mass, density_velocity, dot};
+use crate::error::LbmError;
+use crate::stencil::{CX, CY, W};
+use serde::{Deserialize, Serialize};
+
+/// How a cell's solid fraction ε becomes the weight B of its solid term.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
+pub enum SolidWeighting {
+    /// B = ε: the weight is the covered area, at every τ.
+    #[default]
+    Fraction,
+    /// B = ε (τ⁺ − ½)/((1 − ε) + (τ⁺ − ½)) (Noble & Torczynski 1998): tends to ε at large τ and
+    /// to 0 for ε < 1 as τ⁺ → ½.
+    NobleTorczynski,
+}
+
+impl SolidWeighting {
+    /// The weight B for solid fraction `fraction` (in [0, 1]) at viscous relaxation time
+    /// `tau_plus`.
+    pub fn weight(self, fraction: f64, tau_plus: f64) -> f64 {
+        match self {
+            SolidWeighting::Fraction => fraction,
+            SolidWeighting::NobleTorczynski => {
+                let t = tau_plus - 0.5;
+                fraction * t / ((1.0 - fraction) + t)
+            }
+        }
+    }
+
+    /// A short name (`fraction`, `noble-torczynski`).
+    pub fn name(self) -> &'static str {
+        match self {
+            SolidWeighting::Fraction => "fraction",
+            SolidWeighting::NobleTorczynski => "noble-torczynski",
+        }
+    }
+}
+
+/// One body's cover of one cell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolidEntry {
+    /// The cell index `i + nx j`.
+    pub cell: usize,
+    /// The caller's tag for the body (returned with the exchanged momentum).
+    pub body: u32,
+    /// The solid fraction ε of this body in this cell, in [0, 1].
+    pub fraction: f64,
+    /// The body's velocity at the cell centre, lattice units.
+    pub velocity: [f64; 2],
+}
+
+/// The momentum one body received from one cell in the last step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolidExchange {
+    /// The cell index `i + nx j`.
+    pub cell: usize,
+    /// The body's tag, as in its [`SolidEntry`].
+    pub body: u32,
+    /// The weight B the collision used.
+    pub weight: f64,
+    /// The momentum received (lattice units, per step: ρ h²/Δt per unit thickness).
+    pub momentum: [f64; 2],
+}
+
+/// Sum of the fractions of one cell above which [`SolidCover::set`] refuses the cover: 1 plus a
+/// few roundings of the caller's own normalisation.
+const FRACTION_SUM_LIMIT: f64 = 1.0 + 1e-12;
+
+/// The covered cells of a lattice, in cell order, with their (weight, velocity, body) pairs.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SolidCover {
+    /// Covered cells, ascending.
+    pub cells: Vec<u32>,
+    /// The link code of each covered cell (0: plain streaming).
+    pub codes: Vec<u32>,
+    /// `pairs[pair_start[k]..pair_start[k + 1]]` belong to `cells[k]`.
+    pub pair_start: Vec<u32>,
+    /// `cells[row_start[j]..row_start[j + 1]]` lie in row j.
+    pub row_start: Vec<u32>,
+    /// Per pair: body tag, weight B, body velocity.
+    pub body: Vec<u32>,
+    pub weight: Vec<f64>,
+    pub velocity: Vec<[f64; 2]>,
+    /// Per pair: the momentum the body received in the last step.
+    pub exchanged: Vec<[f64; 2]>,
+}
+
+impl SolidCover {
+    /// Replaces the cover by `entries` (sorted here by cell and body), with weights from
+    /// `weighting` at `tau_plus`. Refuses a cell out of range, a fraction outside [0, 1] or not
+    /// finite, a velocity not finite, a (cell, body) pair twice, and fractions of one cell that
+    /// add up to more than 1.
+    pub fn set(
+        &mut self,
+        links: &Links,
+        tau_plus: f64,
+        weighting: SolidWeighting,
+        entries: &mut [SolidEntry],
+    ) -> Result<(), LbmError> {
+        let (nx, ny) = (links.nx, links.ny);
+        let n = nx * ny;
+        for e in entries.iter() {
+            if e.cell >= n {
+                return Err(LbmError::InvalidParameter {
+                    name: "solid cell",
+                    value: e.cell as f64,
+                    hint: "a solid entry's cell index must be below nx * ny",
+                });
+            }
+            if !(e.fraction.is_finite() && (0.0..=1.0).contains(&e.fraction)) {
+                return Err(LbmError::InvalidParameter {
+                    name: "solid fraction",
+                    value: e.fraction,
+                    hint: "a solid fraction must lie in [0, 1]",
+                });
+            }
+            for v in e.velocity {
+                if !v.is_finite() {
+                    return Err(LbmError::InvalidParameter {
+                        name: "solid velocity",
+                        value: v,
+                        hint: "a solid body's velocity must be finite",
+                    });
+                }
+            }
+        }
+        entries.sort_unstable_by_key(|e| (e.cell, e.body));
+        self.cells.clear();
+        self.codes.clear();
+        self.pair_start.clear();
+        self.row_start.clear();
+        self.body.clear();
+        self.weight.clear();
+        self.velocity.clear();
+        let mut sum = 0.0;
+        for (k, e) in entries.iter().enumerate() {
+            let new_cell = k == 0 || entries[k - 1].cell != e.cell;
+            if new_cell {
+                sum = 0.0;
+                self.pair_start.push(self.body.len() as u32);
+                self.cells.push(e.cell as u32);
+                self.codes.push(links.codes[e.cell]);
+            } else if entries[k - 1].body == e.body {
+                return Err(LbmError::InvalidParameter {
+                    name: "solid body",
+                    value: f64::from(e.body),
+                    hint: "a body covers a cell once: merge its entries for that cell",
+                });
+            }
+            sum += e.fraction;
+            if sum > FRACTION_SUM_LIMIT {
+                return Err(LbmError::InvalidParameter {
+                    name: "solid fraction sum",
+                    value: sum,
+                    hint: "the fractions of the bodies sharing a cell must add up to at most 1: \
+                           scale them down where bodies overlap",
+                });
+            }
+            self.body.push(e.body);
+            self.weight
+                .push(weighting.weight(e.fraction.min(1.0), tau_plus));
+            self.velocity.push(e.velocity);
+        }
+        self.pair_start.push(self.body.len() as u32);
+        let mut k = 0;
+        for j in 0..=ny {
+            while k < self.cells.len() && (self.cells[k] as usize) < j * nx {
+                k += 1;
+            }
+            self.row_start.push(k as u32);
+        }
+        self.exchanged.clear();
+        self.exchanged.resize(self.body.len(), [0.0; 2]);
+        Ok(())
+    }
+
+    /// The pair index of the first pair in row `j` (j = ny: the number of pairs).
+    pub fn first_pair_of_row(&self, j: usize) -> usize {
+        self.pair_start[self.row_start[j] as usize] as usize
+    }
+
+    /// Recollides the covered cells of row `j` with their solid terms: pulls their populations
+    /// from `src` again (with their link rules), collides them with `op` and the force
+    /// `force_at(i)`, adds the solid terms, and writes them into the row's destinations `d`.
+    /// `exchanged` holds the pairs of the row. Lattice-solid cells are left alone.
+    #[inline(never)]
+    pub fn collide_row<O: CollisionOperator, const FORCED: bool>(
+        &self,
+        op: O,
+        src: &[f64],
+        links: &Links,
+        j: usize,
+        force_at: impl Fn(usize) -> (f64, f64),
+        d: &mut [&mut [f64]; 9],
+        exchanged: &mut [[f64; 2]],
+    ) {
+        let (nx, ny) = (links.nx, links.ny);
+        let n = nx * ny;
+        let base: [usize; 9] = std::array::from_fn(|q| q * n + wrap(j, CY[q], ny) * nx);
+        let first = self.first_pair_of_row(j);
+        let (lo, hi) = (self.row_start[j] as usize, self.row_start[j + 1] as usize);
+        for k in lo..hi {
+            let cell = self.cells[k] as usize;
+            let code = self.codes[k];
+            let i = cell - j * nx;
+            let (p0, p1) = (self.pair_start[k] as usize, self.pair_start[k + 1] as usize);
+            let out = &mut exchanged[p0 - first..p1 - first];
+            if code & SOLID != 0 {
+                out.fill([0.0; 2]);
+                continue;
+            }
+            let mut f = if code == 0 {
+                std::array::from_fn(|q| src[base[q] + wrap(i, CX[q], nx)])
+            } else {
+                links.pulled(src, i, j, code)
+            };
+            let (fx, fy) = force_at(i);
+            collide_cell::<O, FORCED>(
+                op,
+                &mut f,
+                fx,
+                fy,
+                &self.weight[p0..p1],
+                &self.velocity[p0..p1],
+                out,
+            );
+            for q in 0..9 {
+                d[q][i] = f[q];
+            }
+        }
+    }
+}
+
+/// One covered cell: the fluid collision, then each body's equilibrium shift
+/// B_n [f^eq(ρ, u_s,n) − f^eq(ρ, u)], with the momentum each body received in `exchanged`.
+#[inline(always)]
+pub(crate) fn collide_cell<O: CollisionOperator, const FORCED: bool>(
+    op: O,
+    f: &mut [f64; 9],
+    fx: f64,
+    fy: f64,
+    weight: &[f64],
+    velocity: &[[f64; 2]],
+    exchanged: &mut [[f64; 2]],
+) {
+    let (rho, ux, uy) = density_velocity(f, fx, fy);
+    op.collide::<FORCED>(f, fx, fy);
+    let u2 = ux * ux + uy * uy;
+    for ((&b, &[sx, sy]), out) in weight.iter().zip(velocity).zip(exchanged.iter_mut()) {
+        let s2 = sx * sx + sy * sy;
+        let (mut mx, mut my) = (0.0, 0.0);
+        for q in 1..9 {
+            let (cu, cs) = (dot(q, ux, uy), dot(q, sx, sy));
+            let shift =
+                b * W[q] * rho * (3.0 * (cs - cu) + 4.5 * (cs * cs - cu * cu) - 1.5 * (s2 - u2));
+            f[q] += shift;
+            mx += shift * f64::from(CX[q]);
+            my += shift * f64::from(CY[q]);
+        }
+        *out = [-mx, -my];
+    }
+    // The rest population takes the (zero) mass of the shifts, so the cell keeps ρ exactly.
+    close_mass(f, rho);
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,304 @@
+use super::*;
+use crate::{Collision, Edges, Lattice, LatticeConfig};
+
+const OPERATORS: [fn() -> Collision; 3] = [|| Collision::Bgk, Collision::trt, Collision::mrt];
+const WEIGHTINGS: [SolidWeighting; 2] = [SolidWeighting::Fraction, SolidWeighting::NobleTorczynski];
+
+/// Σ f c over every cell of the stored populations (what the next step's pull sees).
+fn raw_momentum(l: &Lattice) -> [f64; 2] {
+    let mut p = [0.0; 2];
+    for j in 0..l.ny() {
+        for i in 0..l.nx() {
+            let f = l.populations(i, j);
+            for q in 0..9 {
+                p[0] += f[q] * f64::from(CX[q]);
+                p[1] += f[q] * f64::from(CY[q]);
+            }
+        }
+    }
+    p
+}
+
+/// A periodic lattice in motion (a shear wave plus a vortex-like field), with a force field.
+fn moving_lattice(nx: usize, ny: usize, tau: f64, collision: Collision) -> Lattice {
+    let config = LatticeConfig::new(nx, ny, tau)
+        .with_collision(collision)
+        .with_force([2e-6, -1e-6]);
+    let mut l = Lattice::new(config).unwrap();
+    let n = nx * ny;
+    let (mut rho, mut ux, mut uy) = (vec![1.0; n], vec![0.0; n], vec![0.0; n]);
+    for j in 0..ny {
+        for i in 0..nx {
+            let c = i + nx * j;
+            let (x, y) = (i as f64 / nx as f64, j as f64 / ny as f64);
+            let tau_pi = std::f64::consts::TAU;
+            rho[c] = 1.0 + 1e-3 * (tau_pi * (x + 2.0 * y)).sin();
+            ux[c] = 0.02 * (tau_pi * y).sin();
+            uy[c] = 0.01 * (tau_pi * x).cos();
+        }
+    }
+    l.initialise(&rho, &ux, &uy, crate::NonEquilibrium::FromVelocityGradient)
+        .unwrap();
+    let (fx, fy) = l.force_field_mut();
+    for c in 0..n {
+        fx[c] = 1e-5 * ((c % 7) as f64 - 3.0);
+        fy[c] = 1e-5 * ((c % 5) as f64 - 2.0);
+    }
+    l
+}
+
+/// Two bodies on a patch of cells: body 0 fully over some, both sharing others, partial edges.
+fn patchy_cover(nx: usize, ny: usize) -> Vec<SolidEntry> {
+    let mut entries = Vec::new();
+    for j in 2..ny - 2 {
+        for i in 3..nx / 2 {
+            let cell = i + nx * j;
+            let a = ((i * 7 + j * 3) % 10) as f64 / 10.0;
+            entries.push(SolidEntry {
+                cell,
+                body: 0,
+                fraction: a,
+                velocity: [0.01, -0.004],
+            });
+            if (i + j) % 3 == 0 {
+                entries.push(SolidEntry {
+                    cell,
+                    body: 1,
+                    fraction: (1.0 - a) * 0.8,
+                    velocity: [-0.006, 0.012],
+                });
+            }
+        }
+    }
+    entries
+}
+
+#[test]
+fn a_fully_covered_box_moves_with_its_body_after_one_step() {
+    for op in OPERATORS {
+        for tau in [0.50001, 0.6, 1.0] {
+            let (nx, ny) = (6, 5);
+            let config = LatticeConfig::new(nx, ny, tau).with_collision(op());
+            let mut l = Lattice::new(config).unwrap();
+            l.initialise_uniform(1.002, [0.02, 0.01]);
+            let us = [0.013, -0.007];
+            let mut entries: Vec<SolidEntry> = (0..nx * ny)
+                .map(|cell| SolidEntry {
+                    cell,
+                    body: 7,
+                    fraction: 1.0,
+                    velocity: us,
+                })
+                .collect();
+            l.set_solid_cover(SolidWeighting::NobleTorczynski, &mut entries)
+                .unwrap();
+            l.step();
+            let (_, ux, uy) = l.fields();
+            for c in 0..nx * ny {
+                assert!(
+                    (ux[c] - us[0]).abs() < 1e-15 && (uy[c] - us[1]).abs() < 1e-15,
+                    "{} τ = {tau}: cell {c} moves at ({}, {}), not with the body",
+                    op().name(),
+                    ux[c],
+                    uy[c]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_momentum_the_fluid_loses_is_what_the_bodies_receive() {
+    for op in OPERATORS {
+        for weighting in WEIGHTINGS {
+            for tau in [0.50001, 0.51, 0.8] {
+                let (nx, ny) = (24, 20);
+                let mut l = moving_lattice(nx, ny, tau, op());
+                let mut entries = patchy_cover(nx, ny);
+                l.set_solid_cover(weighting, &mut entries).unwrap();
+                let g = l.uniform_force();
+                let (fx, fy) = l.force_field();
+                let force = [
+                    fx.iter().map(|f| f + g[0]).sum::<f64>(),
+                    fy.iter().map(|f| f + g[1]).sum::<f64>(),
+                ];
+                for step in 0..5 {
+                    let before = raw_momentum(&l);
+                    l.step();
+                    let after = raw_momentum(&l);
+                    let mut received = [0.0; 2];
+                    for e in l.solid_exchange() {
+                        received[0] += e.momentum[0];
+                        received[1] += e.momentum[1];
+                    }
+                    let scale = received[0].abs().max(received[1].abs());
+                    assert!(scale > 1e-6, "the bodies must take a real share: {scale}");
+                    for a in 0..2 {
+                        let balance = after[a] - before[a] - force[a] + received[a];
+                        assert!(
+                            balance.abs() < 1e-13,
+                            "{} {} τ = {tau}, step {step}, axis {a}: fluid change {} + \
+                             received {} − force {} leaves {balance:e}",
+                            op().name(),
+                            weighting.name(),
+                            after[a] - before[a],
+                            received[a],
+                            force[a],
+                        );
+                    }
+                }
+                // Mass stays exact to round-off.
+                assert!((l.total_mass() - (nx * ny) as f64).abs() < 1e-10);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_resting_slab_takes_the_whole_drive_in_steady_flow() {
+    // A channel of fluid between slabs of full and half cover, periodic both ways, driven by a
+    // uniform force: at steady state the bodies hold what the force puts in, ε = ½ included.
+    for op in OPERATORS {
+        for weighting in WEIGHTINGS {
+            let (nx, ny) = (4, 24);
+            let g = 1e-6;
+            let config = LatticeConfig::new(nx, ny, 0.8)
+                .with_collision(op())
+                .with_force([g, 0.0]);
+            let mut l = Lattice::new(config).unwrap();
+            let mut entries = Vec::new();
+            for j in 0..6 {
+                for i in 0..nx {
+                    let fraction = if j == 0 || j == 5 { 0.5 } else { 1.0 };
+                    entries.push(SolidEntry {
+                        cell: i + nx * j,
+                        body: 0,
+                        fraction,
+                        velocity: [0.0; 2],
+                    });
+                }
+            }
+            l.set_solid_cover(weighting, &mut entries).unwrap();
+            for _ in 0..20_000 {
+                l.step();
+            }
+            let received: f64 = l.solid_exchange().map(|e| e.momentum[0]).sum();
+            let drive = g * (nx * ny) as f64;
+            assert!(
+                (received - drive).abs() < 1e-6 * drive,
+                "{} {}: the slab holds {received:e} of the drive {drive:e}",
+                op().name(),
+                weighting.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn moments_read_in_the_step_see_the_solid_term() {
+    for op in OPERATORS {
+        let (nx, ny) = (24, 20);
+        let mut a = moving_lattice(nx, ny, 0.51, op());
+        a.disable_force_field();
+        let mut entries = patchy_cover(nx, ny);
+        a.set_solid_cover(SolidWeighting::Fraction, &mut entries)
+            .unwrap();
+        let mut b = a.clone();
+        let n = nx * ny;
+        let (mut r, mut x, mut y) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        a.step_with_moments(&mut r, &mut x, &mut y);
+        b.step();
+        let (r2, x2, y2) = b.fields();
+        assert!(r == r2 && x == x2 && y == y2, "{}", op().name());
+    }
+}
+
+#[test]
+fn covered_cells_at_walls_stay_bounded_and_the_result_does_not_depend_on_threads() {
+    for op in OPERATORS {
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let (nx, ny) = (200, 100);
+                let config = LatticeConfig::new(nx, ny, 0.50001)
+                    .with_collision(op())
+                    .with_edges(Edges::channel_x())
+                    .with_force([1e-6, 0.0]);
+                let mut l = Lattice::new(config).unwrap();
+                // Bodies pressed against both walls and in the middle, moving.
+                let mut entries = Vec::new();
+                for j in (0..4).chain(48..52).chain(96..100) {
+                    for i in 20..60 {
+                        entries.push(SolidEntry {
+                            cell: i + nx * j,
+                            body: (j / 40) as u32,
+                            fraction: 0.25 + 0.75 * ((i % 4) as f64 / 3.0),
+                            velocity: [0.005, 0.0],
+                        });
+                    }
+                }
+                l.set_solid_cover(SolidWeighting::Fraction, &mut entries)
+                    .unwrap();
+                for _ in 0..200 {
+                    l.step();
+                }
+                let (r, a, b) = l.fields();
+                let ex: Vec<_> = l.solid_exchange().map(|e| e.momentum).collect();
+                (r, a, b, ex)
+            })
+        };
+        let one = run(1);
+        let two = run(2);
+        assert!(one == two, "{}: 1 and 2 threads differ", op().name());
+        assert!(
+            one.0
+                .iter()
+                .chain(&one.1)
+                .chain(&one.2)
+                .all(|v| v.is_finite())
+        );
+        let vmax = one.1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(vmax < 0.05, "{}: |u| reached {vmax}", op().name());
+    }
+}
+
+#[test]
+fn weights_follow_their_formulas() {
+    for eps in [0.0, 0.3, 0.9, 1.0] {
+        assert_eq!(SolidWeighting::Fraction.weight(eps, 0.50001), eps);
+    }
+    let nt = SolidWeighting::NobleTorczynski;
+    assert_eq!(nt.weight(1.0, 0.50001), 1.0);
+    assert!(nt.weight(0.5, 0.5 + 1e-5) < 3e-5);
+    assert!((nt.weight(0.5, 1.0) - 0.25).abs() < 1e-15);
+}
+
+#[test]
+fn bad_covers_are_refused_with_their_reason() {
+    let mut l = Lattice::new(LatticeConfig::new(4, 4, 0.6)).unwrap();
+    let e = |cell, body, fraction: f64, v: f64| SolidEntry {
+        cell,
+        body,
+        fraction,
+        velocity: [v, 0.0],
+    };
+    let cases: [(&str, Vec<SolidEntry>); 5] = [
+        ("solid cell", vec![e(16, 0, 0.5, 0.0)]),
+        ("solid fraction", vec![e(1, 0, 1.5, 0.0)]),
+        ("solid velocity", vec![e(1, 0, 0.5, f64::NAN)]),
+        ("solid body", vec![e(1, 0, 0.2, 0.0), e(1, 0, 0.2, 0.0)]),
+        (
+            "solid fraction sum",
+            vec![e(1, 0, 0.6, 0.0), e(1, 1, 0.6, 0.0)],
+        ),
+    ];
+    for (name, mut entries) in cases {
+        match l.set_solid_cover(SolidWeighting::Fraction, &mut entries) {
+            Err(LbmError::InvalidParameter { name: got, .. }) => assert_eq!(got, name),
+            other => panic!("{name}: expected a refusal, got {other:?}"),
+        }
+    }
+}
