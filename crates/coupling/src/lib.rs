@@ -106,6 +106,7 @@ mod adapter;
 pub mod bodies;
 mod boundary;
 pub mod checkpoint;
+pub mod cover;
 pub mod derived;
 pub mod divergence;
 pub mod measure;
