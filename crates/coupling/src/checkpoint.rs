@@ -14,7 +14,7 @@
 //! #         trt_magic: 0.1875, tau_minus_max: 10.0, mrt_bulk_rate: 1.0,
 //! #         gravity_in_fluid: false, mach_limit: 0.3,
 //! #     }),
-//! #     ibm: Ibm::default(), dem: None, grain: vec![], packing: None, bonds: None,
+//! #     ibm: Ibm::default(), coupling: Coupling::default(), dem: None, grain: vec![], packing: None, bonds: None,
 //! #     capillary: Capillary::default(),
 //! #     bubble: vec![BubbleEntry { x: 0.002, y: 0.0015, radius: 5e-4, density: 100.0,
 //! #         drive: DriveKind::VerticalVelocity, drive_value: 0.01 }],
@@ -103,7 +103,7 @@ pub const MAGIC: [u8; 8] = *b"EBULCKPT";
 
 /// The layout version this build writes and reads; a file of another version is refused
 /// ([`CheckpointError::Version`]).
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 
 /// Bytes before the payload.
 pub const HEADER_LEN: usize = 32;

@@ -22,6 +22,7 @@
 //!         gravity_in_fluid: false, mach_limit: 0.3,
 //!     }),
 //!     ibm: Ibm::default(),
+//!     coupling: Coupling::default(),
 //!     dem: None,
 //!     grain: vec![],
 //!     packing: None,

@@ -246,6 +246,12 @@ impl Simulation {
             .collect()
     }
 
+    /// Every grain's velocity (m/s), in DEM order.
+    pub fn grain_velocities(&self) -> Vec<DVec2> {
+        self.grains()
+            .map_or_else(Vec::new, |g| g.dem.particles().velocity.clone())
+    }
+
     /// The intact bonds as grain index pairs (lower first), in canonical order.
     pub fn intact_bonds(&self) -> Vec<(usize, usize)> {
         self.grains().map_or_else(Vec::new, |g| {

@@ -10,6 +10,7 @@ use ebullition_bubble::{BubbleState, Bubbles};
 use ebullition_dem::{DemState, Loads};
 use ebullition_ibm::{AccelerationHistory, BodyKinematics, ForcingReport, InternalMoments};
 use ebullition_lbm::lattice::LatticeState;
+use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 /// Why a decoded state cannot be restored: it contradicts itself (a damaged or foreign
@@ -63,6 +64,17 @@ struct GrainState {
     breakage_steps: Vec<u64>,
     response_mass: Vec<[[f64; 3]; 3]>,
     implicit_carry: Loads,
+    /// The partially saturated cells' loads and internal-fluid history, if the grains are on
+    /// them.
+    solid: Option<SolidState>,
+}
+
+/// What the grains' partially saturated cells carry from one step to the next (the cover itself
+/// is rebuilt from the grains before every collision).
+#[derive(Serialize, Deserialize)]
+struct SolidState {
+    internal_previous: Option<Vec<(DVec2, f64)>>,
+    loads: Vec<LatticeLoad>,
 }
 
 /// The bubbles: their states, the integrator's added masses and extra loads, then the
@@ -112,6 +124,10 @@ impl State {
             breakage_steps: g.breakage_steps.clone(),
             response_mass: g.response_mass.clone(),
             implicit_carry: g.implicit_carry.clone(),
+            solid: g.solid.as_ref().map(|s| SolidState {
+                internal_previous: s.internal_previous.clone(),
+                loads: s.loads.clone(),
+            }),
         });
         let bubbles = sim.bubbles.as_ref().map(|b| BubblePhaseState {
             states: b.bubbles.states(),
@@ -221,6 +237,19 @@ impl State {
             g.breakage_steps = s.breakage_steps;
             g.response_mass = s.response_mass;
             g.implicit_carry = s.implicit_carry;
+            same(
+                "grain couplings (psm)",
+                s.solid.is_some(),
+                g.solid.is_some(),
+            )?;
+            if let (Some(saved), Some(solid)) = (s.solid, &mut g.solid) {
+                sized("psm grain loads", saved.loads.len(), n)?;
+                if let Some(p) = &saved.internal_previous {
+                    sized("psm internal-fluid history", p.len(), n)?;
+                }
+                solid.loads = saved.loads;
+                solid.internal_previous = saved.internal_previous;
+            }
         }
         same(
             "bubble phases",

@@ -29,6 +29,7 @@ fn tube_like(lattice: bool) -> Scene {
             mach_limit: 0.3,
         }),
         ibm: Ibm::default(),
+        coupling: Coupling::default(),
         dem: None,
         grain: vec![],
         packing: None,

@@ -1,9 +1,11 @@
 //! The three phases a scene may enable, each built only when the scene has it: the fluid
-//! (lattice, moments, immersed boundary), the grains (DEM) and the bubbles.
+//! (lattice, moments, immersed boundary), the grains (DEM, with their partially saturated
+//! cells when the scene couples them so) and the bubbles.
 
 pub mod bubbles;
 pub mod fluid;
 pub mod grains;
+pub mod solid;
 
 pub use bubbles::BubblePhase;
 pub use fluid::{FluidPhase, LatticeLoad};

@@ -110,6 +110,9 @@ pub struct Scene {
     /// Immersed-boundary settings (used when a lattice and bodies exist).
     #[serde(default)]
     pub ibm: Ibm,
+    /// How the grains meet the fluid (immersed boundary or partially saturated cells).
+    #[serde(default, skip_serializing_if = "Coupling::is_default")]
+    pub coupling: Coupling,
     /// Grain material and DEM numerics (required when grains exist).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dem: Option<Dem>,
@@ -182,6 +185,7 @@ impl Scene {
             environment: Environment::default(),
             lattice: None,
             ibm: Ibm::default(),
+            coupling: Coupling::default(),
             dem: None,
             grain: Vec::new(),
             packing: None,

@@ -175,6 +175,40 @@ impl Default for Ibm {
     }
 }
 
+/// How the grains meet the fluid.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GrainCoupling {
+    /// A diffuse immersed boundary at κR, as the bubbles (the paper's method).
+    #[default]
+    Ibm,
+    /// Partially saturated cells (Noble & Torczynski 1998): each cell carries the solid
+    /// fraction of the disks of radius κR that cover it, and collides towards their velocity.
+    Psm,
+}
+
+/// How the fluid meets the bodies.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Coupling {
+    /// How the grains meet the fluid: `"ibm"` or `"psm"`. Default `"ibm"`. Bubbles are always
+    /// on the immersed boundary.
+    #[serde(default)]
+    pub grains: GrainCoupling,
+    /// With `grains = "psm"`: how a cell's solid fraction ε becomes its weight B,
+    /// `"fraction"` (B = ε) or `"noble-torczynski"` (B = ε(τ − ½)/((1 − ε) + τ − ½), which
+    /// tends to 0 for ε < 1 as τ → ½). Default `"fraction"`.
+    #[serde(default)]
+    pub solid_weighting: ebullition_lbm::SolidWeighting,
+}
+
+impl Coupling {
+    /// Whether every key is at its default (the section is then left out when written).
+    pub fn is_default(&self) -> bool {
+        *self == Coupling::default()
+    }
+}
+
 /// Grain material and DEM numerics.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

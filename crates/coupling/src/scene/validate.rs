@@ -89,6 +89,21 @@ impl Scene {
             ));
         }
         non_negative("ibm.virtual_mass", ibm.virtual_mass)?;
+        if self.coupling.grains == GrainCoupling::Psm
+            && let Some(dem) = &self.dem
+            && self.lattice.is_some()
+            && dem.density < crate::phases::grains::LIGHT_BODY_RATIO * self.fluid.density
+        {
+            return Err((
+                "coupling.grains".into(),
+                format!(
+                    "\"psm\" needs grains at least {} times as dense as the fluid (dem.density {} kg/m³ against {} kg/m³): the solid term is explicit, and a light grain answers its own lagged load; use \"ibm\", whose implicit added mass holds light bodies",
+                    crate::phases::grains::LIGHT_BODY_RATIO,
+                    dem.density,
+                    self.fluid.density
+                ),
+            ));
+        }
         if self.has_grains() && self.dem.is_none() {
             return Err(("dem".into(), "a [dem] section (grain material: normal_stiffness, tangential_stiffness, …) is required when the scene has grains".into()));
         }

@@ -38,9 +38,10 @@ use crate::InternalFluidTerm;
 use crate::bodies::LoadFilter;
 use crate::divergence::SimulationError;
 use crate::phases::fluid::FluidOptions;
+use crate::phases::solid::SolidGrains;
 use crate::phases::{BubblePhase, FluidPhase, GrainDraft};
 use crate::rigid::{Motion, RigidAddedMass, RigidDisk, RigidPhase};
-use crate::scene::{EdgePair, Scene};
+use crate::scene::{EdgePair, GrainCoupling, Scene};
 use crate::units::SceneUnits;
 use ebullition_ibm::IbmConfig;
 use ebullition_lbm::Edges;
@@ -211,6 +212,16 @@ impl SimulationBuilder {
             Some(d) => Some(d.build(scene, dt_sub_s)?),
             None => None,
         };
+        if let Some(g) = &mut grains
+            && scene.lattice.is_some()
+            && scene.coupling.grains == GrainCoupling::Psm
+        {
+            g.solid = Some(SolidGrains::new(
+                g.dem.particles().len(),
+                scene.coupling.solid_weighting,
+                self.internal_term,
+            ));
+        }
         let mut rigid = (!self.rigid.is_empty()).then(|| {
             RigidPhase::new(
                 self.rigid.clone(),
@@ -234,7 +245,7 @@ impl SimulationBuilder {
             &mut kinematics,
         );
         let mut implicit = Vec::with_capacity(kinematics.len());
-        if let Some(g) = &grains {
+        if let Some(g) = grains.as_ref().filter(|g| g.solid.is_none()) {
             implicit.extend(std::iter::repeat_n(g.implicit, g.dem.particles().len()));
         }
         if let Some(b) = &bubbles {

@@ -24,7 +24,7 @@ impl Simulation {
             return Ok(());
         };
         let view = fluid.buffers.view();
-        let n_g = self.grains.as_ref().map_or(0, |g| g.dem.particles().len());
+        let n_g = self.immersed_grains();
         let n_b = self.bubbles.as_ref().map_or(0, |b| b.bubbles.len());
         let grains = self.grains.as_ref().is_some_and(|g| g.implicit);
         let bubbles = self.bubbles.as_ref().is_some_and(|b| b.implicit);
@@ -106,6 +106,7 @@ impl Simulation {
         &mut self,
         bubble_starts: &[(DVec2, f64)],
     ) -> Result<(), SimulationError> {
+        let n_g = self.immersed_grains();
         let Some(fluid) = &mut self.fluid else {
             return Ok(());
         };
@@ -117,7 +118,6 @@ impl Simulation {
         else {
             return Ok(());
         };
-        let n_g = self.grains.as_ref().map_or(0, |g| g.dem.particles().len());
         let n_gb = n_g + self.bubbles.as_ref().map_or(0, |b| b.bubbles.len());
         let units = self.units;
         let dt_f = self.dt_s;

@@ -16,7 +16,7 @@ use glam::DVec2;
 pub(super) type Disks<'a> = (&'a mut RigidPhase, [bool; 2], DVec2);
 
 /// The bodies' kinematics in lattice units through their [`BoundaryBody`] adapters, in the
-/// immersed boundary's order: grains (at κR), bubbles (at R, with Ṙ), rigid disks (at κR).
+/// immersed boundary's order: grains (at κR, unless they are on partially saturated cells), bubbles (at R, with Ṙ), rigid disks (at κR).
 pub(super) fn gather(
     units: &SceneUnits,
     grains: Option<&mut GrainPhase>,
@@ -25,7 +25,7 @@ pub(super) fn gather(
     out: &mut Vec<BodyKinematics>,
 ) {
     out.clear();
-    if let Some(phase) = grains {
+    if let Some(phase) = grains.filter(|g| g.solid.is_none()) {
         for index in 0..phase.dem.particles().len() {
             out.push(
                 GrainBoundary {
@@ -84,7 +84,7 @@ pub(super) fn deliver(
         force: l.force,
         torque: l.torque,
     };
-    if let Some(phase) = grains {
+    if let Some(phase) = grains.filter(|g| g.solid.is_none()) {
         let now = take(phase.dem.particles().len());
         for (index, l) in now.iter().enumerate() {
             GrainBoundary {

@@ -20,7 +20,10 @@
 //! 5. the light bodies' correction: one joint forcing with their velocity changes, added to the
 //!    force field and the velocity before collide-and-stream, so that the fluid gets exactly
 //!    minus what they took (the fluid phase's `correct`);
-//! 6. fused collide-and-stream with the force field;
+//! 6. with the grains on partially saturated cells (`[coupling] grains = "psm"`), their cover
+//!    from the disks as the sub-cycle left them; fused collide-and-stream with the force field
+//!    (and the solid term of the covered cells), then each grain's exchanged force, torque and
+//!    internal-fluid term, held over the next step's sub-cycle (the phase's `solid`);
 //! 7. bubble radii from the hydrostatic pressure (the markers follow next step);
 //! 8. the divergence check ([`SimulationError::Diverged`] names step, time, place and cause).
 //!
@@ -215,6 +218,15 @@ impl Simulation {
         self.grains.as_ref()
     }
 
+    /// How many grains are on the immersed boundary (they come first in its body order): all of
+    /// them, or none when they are on partially saturated cells.
+    pub(crate) fn immersed_grains(&self) -> usize {
+        self.grains
+            .as_ref()
+            .filter(|g| g.solid.is_none())
+            .map_or(0, |g| g.dem.particles().len())
+    }
+
     /// The bubble phase, if the scene has bubbles.
     pub(crate) fn bubbles(&self) -> Option<&BubblePhase> {
         self.bubbles.as_ref()
@@ -265,6 +277,19 @@ impl Simulation {
             self.advance_bodies(step, time_s)?;
             lap.stop(&mut self.profile, |p| &mut p.bodies_s);
         }
+        if let (Some(fluid), Some(g)) = (&mut self.fluid, &mut self.grains)
+            && let Some(solid) = &mut g.solid
+        {
+            let lap = Lap::start(on);
+            solid.cover(
+                &mut fluid.lattice,
+                g.dem.particles(),
+                g.kappa,
+                &self.units,
+                periodic,
+            )?;
+            lap.stop(&mut self.profile, |p| &mut p.cover_s);
+        }
         if let Some(fluid) = &mut self.fluid {
             if step.is_multiple_of(FLUID_CHECK_INTERVAL) {
                 // The whole lattice afresh after the step (with this step's force field).
@@ -301,6 +326,18 @@ impl Simulation {
                     }
                 }
             }
+        }
+        if let (Some(fluid), Some(g)) = (&self.fluid, &mut self.grains)
+            && let Some(solid) = &mut g.solid
+        {
+            let lap = Lap::start(on);
+            solid.take_exchange(&fluid.lattice, periodic);
+            solid.held(&self.units, &mut g.held);
+            for (k, l) in solid.loads.iter().enumerate() {
+                g.marker.force[k] = self.units.force_si(l.force);
+                g.marker.torque[k] = self.units.torque_si(l.torque);
+            }
+            lap.stop(&mut self.profile, |p| &mut p.cover_s);
         }
         self.step = step;
         let lap = Lap::start(on);

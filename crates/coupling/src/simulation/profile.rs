@@ -41,6 +41,9 @@ pub struct StepProfile {
     pub stream_steps: u64,
     /// The divergence checks.
     pub checks_s: f64,
+    /// The grains' partially saturated cells outside the collision: the cover from the
+    /// disks, and each grain's sums of what its cells exchanged.
+    pub cover_s: f64,
 }
 
 /// A stage's clock: started only while profiling.

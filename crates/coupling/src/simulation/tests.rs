@@ -42,6 +42,7 @@ fn scene(sand: bool) -> Scene {
         environment: Environment::default(),
         lattice: Some(lattice),
         ibm: Ibm::default(),
+        coupling: Coupling::default(),
         dem: None,
         grain: vec![],
         packing: None,

@@ -19,6 +19,7 @@ pub fn empty(name: &str, width: f64, height: f64) -> Scene {
         environment: Environment::default(),
         lattice: None,
         ibm: Ibm::default(),
+        coupling: Coupling::default(),
         dem: None,
         grain: vec![],
         packing: None,

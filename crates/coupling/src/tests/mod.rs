@@ -5,4 +5,5 @@
 mod checkpoint;
 mod common;
 mod properties;
+mod psm;
 mod simulation;

@@ -321,6 +321,7 @@ mod round_trip {
                            dt: lattice.is_none().then_some(1e-4) },
                 lattice,
                 ibm,
+                coupling: Coupling::default(),
                 dem: has_grains.then_some(Dem { density: 2650.0, normal_stiffness: 5e7,
                     tangential_stiffness: 2e5, friction: 0.5, restitution: 0.5, global_damping: 0.0,
                     safety_factor: 0.1, substepping: true }),

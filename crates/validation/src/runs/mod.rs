@@ -7,3 +7,4 @@ pub mod coupled;
 pub mod dem;
 pub mod ibm;
 pub mod lbm;
+pub mod psm;

@@ -12,6 +12,7 @@ mod bubble;
 mod dem;
 mod ibm;
 mod lbm;
+mod psm;
 
 pub use crate::Mode;
 use serde::Serialize;
@@ -189,7 +190,14 @@ pub struct Record {
 
 /// All validation cases, in the order they run.
 pub fn registry() -> Vec<Case> {
-    [lbm::cases(), ibm::cases(), dem::cases(), bubble::cases()].concat()
+    [
+        lbm::cases(),
+        ibm::cases(),
+        psm::cases(),
+        dem::cases(),
+        bubble::cases(),
+    ]
+    .concat()
 }
 
 /// Runs one case, catching errors and panics, and returns its records (at least one).

@@ -1,0 +1,146 @@
+//! The grains on partially saturated cells (`[coupling] grains = "psm"`, docs/model.md §2b).
+//!
+//! Each fluid step, after the sub-cycle, the disks of radius κR cover the lattice by their exact
+//! areas ([`crate::cover::disk_cover`]) with the velocity U + ω × r of the grain at each cell
+//! centre, and the collide-and-stream drives the covered fluid towards it
+//! ([`ebullition_lbm::solids`]). What each (cell, grain) pair exchanged in that collision is
+//! summed per grain, serially in cell order (the same bits whatever the thread count), into
+//! the force F_n = Σ m and the torque T_n = Σ r × m about the grain's centre (minimum image
+//! across periodic edges). The grain holds F_n, T_n and the internal-fluid term over the next
+//! fluid step's sub-cycle: the impulse the fluid lost in step n is what the grain gains in step
+//! n + 1, exactly (no load filter).
+//!
+//! **The internal-fluid term.** The covered fluid is driven to the grain's motion, so F_n
+//! carries its inertia: without a correction a disk released from rest starts at
+//! (ρ_b − ρ_f) g/(ρ_b + 2ρ_f) instead of (ρ_b − ρ_f) g/(ρ_b + ρ_f). The grain gets back
+//! ρ_f d/dt Σ B u h² b (and ρ_f d/dt Σ B r × u h² b), the rate of change of the momentum of the
+//! fluid it covers, as a backward difference of the last two steps. The covered fluid's
+//! velocity is u = u_s + m/(B ρ), from the exchanged momentum m = B ρ (u − u_s) of the pair;
+//! ρ is taken as ρ_f there, an error of (ρ/ρ_f − 1) of the slip alone.
+
+use crate::InternalFluidTerm;
+use crate::cover::{LatticeDisk, disk_cover};
+use crate::divergence::SimulationError;
+use crate::phases::fluid::LatticeLoad;
+use crate::units::SceneUnits;
+use ebullition_dem::Particles;
+use ebullition_lbm::{Lattice, SolidEntry, SolidWeighting};
+use glam::DVec2;
+
+/// The grains' partially saturated cells: the cover of this step and the loads it gave.
+#[derive(Clone, Debug)]
+pub struct SolidGrains {
+    /// How a cell's solid fraction becomes its weight.
+    pub weighting: SolidWeighting,
+    /// Whether the grains get the internal-fluid term.
+    pub internal_term: InternalFluidTerm,
+    /// Σ B u and Σ B r × u over each grain's cells after the last collision (lattice units);
+    /// `None` before the first.
+    pub internal_previous: Option<Vec<(DVec2, f64)>>,
+    /// The loads per grain from the last collision (lattice units, per lattice depth): the
+    /// exchanged force and torque, and the internal-fluid term.
+    pub loads: Vec<LatticeLoad>,
+    /// The disks of this step (scratch).
+    disks: Vec<LatticeDisk>,
+    /// The cover of this step (scratch).
+    entries: Vec<SolidEntry>,
+    /// Σ B u per grain of this step (scratch).
+    internal_now: Vec<(DVec2, f64)>,
+}
+
+impl SolidGrains {
+    /// The partially saturated cells of `n` grains.
+    pub fn new(n: usize, weighting: SolidWeighting, internal_term: InternalFluidTerm) -> Self {
+        SolidGrains {
+            weighting,
+            internal_term,
+            internal_previous: None,
+            loads: vec![LatticeLoad::default(); n],
+            disks: Vec::with_capacity(n),
+            entries: Vec::new(),
+            internal_now: vec![(DVec2::ZERO, 0.0); n],
+        }
+    }
+
+    /// Sets the lattice's cover from the grains as they are now (disks of radius `kappa` R).
+    pub fn cover(
+        &mut self,
+        lattice: &mut Lattice,
+        particles: &Particles,
+        kappa: f64,
+        units: &SceneUnits,
+        periodic: [bool; 2],
+    ) -> Result<(), SimulationError> {
+        self.disks.clear();
+        self.disks.extend((0..particles.len()).map(|k| LatticeDisk {
+            centre: units.position_lattice(particles.position[k]).to_array(),
+            radius: units.length_lattice(kappa * particles.radius[k]),
+            velocity: units.velocity_lattice(particles.velocity[k]).to_array(),
+            spin: units.rate_lattice(particles.angular_velocity[k]),
+        }));
+        disk_cover(
+            &self.disks,
+            lattice.nx(),
+            lattice.ny(),
+            periodic,
+            &mut self.entries,
+        );
+        lattice.set_solid_cover(self.weighting, &mut self.entries)?;
+        Ok(())
+    }
+
+    /// Sums what the last collision exchanged into each grain's loads (see the module docs),
+    /// with the disks of [`SolidGrains::cover`].
+    pub fn take_exchange(&mut self, lattice: &Lattice, periodic: [bool; 2]) {
+        let (nx, ny) = (lattice.nx(), lattice.ny());
+        let extent = [nx as f64, ny as f64];
+        for l in &mut self.loads {
+            *l = LatticeLoad::default();
+        }
+        self.internal_now.fill((DVec2::ZERO, 0.0));
+        for e in lattice.solid_exchange() {
+            let k = e.body as usize;
+            let d = &self.disks[k];
+            let centre = [(e.cell % nx) as f64 + 0.5, (e.cell / nx) as f64 + 0.5];
+            // The offset from the grain's centre, the minimum image across periodic edges.
+            let r: [f64; 2] = std::array::from_fn(|a| {
+                let mut x = centre[a] - d.centre[a];
+                if periodic[a] {
+                    x -= extent[a] * (x / extent[a]).round();
+                }
+                x
+            });
+            let r = DVec2::from_array(r);
+            let m = DVec2::from_array(e.momentum);
+            let load = &mut self.loads[k];
+            load.force += m;
+            load.torque += r.perp_dot(m);
+            let u_s = DVec2::from_array(d.velocity) + d.spin * r.perp();
+            let covered = e.weight * u_s + m;
+            let (lin, ang) = &mut self.internal_now[k];
+            *lin += covered;
+            *ang += r.perp_dot(covered);
+        }
+        let previous = self.internal_previous.get_or_insert_with(|| {
+            // The first step: no difference yet.
+            self.internal_now.clone()
+        });
+        for (k, load) in self.loads.iter_mut().enumerate() {
+            let ((lin, ang), (lin0, ang0)) = (self.internal_now[k], previous[k]);
+            if self.internal_term == InternalFluidTerm::Included {
+                // ρ_f = 1 on the lattice.
+                load.internal_force = lin - lin0;
+                load.internal_torque = ang - ang0;
+            }
+        }
+        previous.clone_from(&self.internal_now);
+    }
+
+    /// The held loads (SI): force and torque, each the exchange plus the internal-fluid term.
+    pub fn held(&self, units: &SceneUnits, held: &mut ebullition_dem::Loads) {
+        for (k, l) in self.loads.iter().enumerate() {
+            held.force[k] = units.force_si(l.force + l.internal_force);
+            held.torque[k] = units.torque_si(l.torque + l.internal_torque);
+        }
+    }
+}

@@ -1,0 +1,183 @@
+//! Grains on partially saturated cells (`[coupling] grains = "psm"`): the impulse balance of
+//! fluid, grains and a bubble whose markers overlap grain cells, restart and thread count.
+
+use super::common::*;
+use crate::checkpoint::Checkpoint;
+use crate::scene::*;
+use crate::{InternalFluidTerm, LoadFilter, Simulation};
+use glam::DVec2;
+
+/// A periodic box of 40 × 40 cells (0.2 mm) with a bubble of 7.5 cells driven up at 0.05 m/s
+/// and two quartz grains of 5 cells on partially saturated cells, κ = 1, 0.4 cells from the
+/// bubble's surface (above and to the right): the bubble's Roma-3 stencils (reach 1.5 cells)
+/// overlap the grains' cells, while the bodies stay out of contact over the test.
+fn bubble_beside_grains() -> Scene {
+    let h = 2.0e-4;
+    let l = 40.0 * h;
+    let mut s = empty("psm-overlap", l, l);
+    s.domain.x_edges = EdgePair::Periodic;
+    s.domain.y_edges = EdgePair::Periodic;
+    s.lattice = Some(lattice(h, 4.0e-5, 0.503));
+    s.environment.gravity = 0.0;
+    s.ibm.hydraulic_radius_factor = 1.0;
+    s.ibm.virtual_mass = 0.0;
+    s.coupling.grains = GrainCoupling::Psm;
+    s.dem = Some(sand_dem());
+    let (xb, yb, rb, rg, gap) = (0.5 * l, 0.4 * l, 1.5e-3, 1.0e-3, 0.4 * h);
+    s.bubble = vec![BubbleEntry {
+        drive: DriveKind::VerticalVelocity,
+        drive_value: 0.05,
+        ..bubble(xb, yb, rb)
+    }];
+    let d = rb + rg + gap;
+    s.grain = vec![
+        Grain {
+            x: xb,
+            y: yb + d,
+            radius: rg,
+        },
+        Grain {
+            x: xb + d,
+            y: yb,
+            radius: rg,
+        },
+    ];
+    s
+}
+
+/// Step by step, the fluid's momentum changes by minus what the bubble's markers took (its raw
+/// reaction and implicit share, within the step) and minus what the grains' cells exchanged
+/// (in the same collision); each grain receives that exchange over the next step's sub-cycle,
+/// so its momentum changes by exactly the exchange of the step before. Periodic box, no
+/// gravity, no virtual mass, no internal-fluid term: nothing else moves momentum.
+#[test]
+fn fluid_grains_and_bubble_close_their_impulse_to_round_off() {
+    let scene = bubble_beside_grains();
+    let mut sim = Simulation::builder(&scene)
+        .internal_term(InternalFluidTerm::Omitted)
+        .build()
+        .unwrap();
+    sim.set_load_filter(LoadFilter::None);
+    let units = *sim.units();
+    let dt = sim.dt_s();
+    let grain_momentum = |sim: &Simulation| -> Vec<DVec2> {
+        let p = sim.grains().unwrap().dem.particles();
+        (0..p.len()).map(|k| p.mass[k] * p.velocity[k]).collect()
+    };
+    let mut p_fluid = sim.fluid_momentum_si().unwrap();
+    let mut p_grains = grain_momentum(&sim);
+    let mut exchange_before: Option<Vec<DVec2>> = None;
+    let mut held_before: Vec<DVec2> = Vec::new();
+    let mut overlap = false;
+    let mut biggest = 0.0f64;
+    for n in 0..20 {
+        sim.step().unwrap();
+        let g = sim.grains().unwrap();
+        let solid = g.solid.as_ref().unwrap();
+        let exchange: Vec<DVec2> = solid
+            .loads
+            .iter()
+            .map(|l| units.force_si(l.force) * dt)
+            .collect();
+        let b = sim.bubbles().unwrap();
+        assert_eq!(b.contact.force[0], DVec2::ZERO, "step {n}: no contact");
+        let bubble = b.marker.force[0] * dt + b.implicit_marker.force[0] * dt;
+        let p = sim.fluid_momentum_si().unwrap();
+        let lost = p - p_fluid;
+        let balance = lost + bubble + exchange.iter().sum::<DVec2>();
+        let scale = units.momentum_si(DVec2::splat(1e-6)).length();
+        assert!(
+            balance.length() < 1e-9 * scale.max(bubble.length()),
+            "step {n}: fluid {lost:?}, bubble {bubble:?}, grains {exchange:?}"
+        );
+        // The grains gain, in this step, what their cells took in the step before. The DEM's
+        // velocity Verlet takes the first sub-step with the last sub-step's force, so a change
+        // of the held load from E' to E reaches the velocity half a sub-step late: the gain is
+        // E − ½ (Δt_sub/Δt)(E − E'), and the rest follows in the next step.
+        let now = grain_momentum(&sim);
+        let half = 0.5 * sim.dt_sub_s() / dt;
+        if let Some(before) = &exchange_before {
+            for k in 0..now.len() {
+                let gained = now[k] - p_grains[k];
+                let older = held_before.get(k).copied().unwrap_or(DVec2::ZERO);
+                let expected = before[k] - half * (before[k] - older);
+                assert!(
+                    (gained - expected).length() <= 1e-12 * before[k].length().max(1e-30),
+                    "step {n}, grain {k}: gained {gained:?}, exchanged {:?}",
+                    before[k]
+                );
+                biggest = biggest.max(gained.length());
+            }
+            held_before.clone_from(before);
+        }
+        // The bubble's stencils reach into cells the grains cover.
+        let fluid = sim.fluid.as_ref().unwrap();
+        let (fx, fy) = fluid.lattice.force_field();
+        overlap |= fluid
+            .lattice
+            .solid_exchange()
+            .any(|e| fx[e.cell] != 0.0 || fy[e.cell] != 0.0);
+        p_fluid = p;
+        p_grains = now;
+        exchange_before = Some(exchange);
+    }
+    assert!(overlap, "the bubble's markers must force grain cells");
+    assert!(
+        biggest > 0.0,
+        "the grains must take momentum from the fluid"
+    );
+}
+
+/// The grains' loads and internal-fluid history travel in the checkpoint, and the run does not
+/// depend on the thread count.
+#[test]
+fn psm_restarts_bit_for_bit_and_ignores_the_thread_count() {
+    let mut scene = sand_fast(80.0, 12);
+    scene.coupling.grains = GrainCoupling::Psm;
+    scene.ibm.hydraulic_radius_factor = 0.9;
+    scene.bubble[0].drive_value = 0.05;
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                let mut sim = Simulation::from_scene(&scene).unwrap();
+                for _ in 0..12 {
+                    sim.step().unwrap();
+                }
+                let bytes = Checkpoint::encode(&sim, "scene");
+                let mut restored = Checkpoint::decode(&bytes, "memory")
+                    .unwrap()
+                    .restore(&scene)
+                    .unwrap();
+                for _ in 0..8 {
+                    sim.step().unwrap();
+                    restored.step().unwrap();
+                    assert_eq!(sim.state_hash(), restored.state_hash());
+                }
+                let g = sim.grains().unwrap();
+                assert!(g.solid.as_ref().unwrap().internal_previous.is_some());
+                assert!(g.held.force.iter().any(|f| *f != DVec2::ZERO));
+                assert_eq!(g.dem.state(), restored.grains().unwrap().dem.state());
+                sim.state_hash()
+            })
+    };
+    assert_eq!(run(1), run(2));
+}
+
+/// A scene with grains lighter than 1.2 ρ_f on partially saturated cells is refused, naming
+/// the key.
+#[test]
+fn light_grains_on_psm_are_refused_by_key() {
+    let mut scene = sand_fast(40.0, 4);
+    scene.coupling.grains = GrainCoupling::Psm;
+    scene.dem.as_mut().unwrap().density = 1100.0;
+    match Simulation::from_scene(&scene) {
+        Err(crate::SimulationError::Scene { key, message }) => {
+            assert_eq!(key, "coupling.grains");
+            assert!(message.contains("ibm"), "{message}");
+        }
+        other => panic!("expected a scene error, got {:?}", other.map(|_| ())),
+    }
+}

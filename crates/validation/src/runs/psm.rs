@@ -1,0 +1,220 @@
+//! The grains' partially saturated cells (`[coupling] grains = "psm"`): the permeability of a
+//! periodic square array of cylinders, and the start of a disk released from rest.
+
+use super::coupled::lattice_scene;
+use ebullition_coupling::InternalFluidTerm;
+use ebullition_coupling::cover::{LatticeDisk, disk_cover};
+use ebullition_coupling::scene::{Dem, EdgePair, GrainCoupling};
+use ebullition_coupling::{Simulation, SimulationError};
+use ebullition_lbm::{Collision, Lattice, LatticeConfig, LbmError, SolidWeighting};
+use std::f64::consts::PI;
+
+/// Table 1 of Sangani & Acrivos (1982): solid fraction c and the dimensionless drag per unit
+/// length F/(μU) of a square array of cylinders in Stokes flow, U the superficial velocity.
+/// (Their dilute limit is Hasimoto's 4π/(−½ ln c − 0.738 + c − 0.887c² + 2.038c³): 15.55 and
+/// 24.82 at c = 0.05 and 0.1.)
+pub const SANGANI_ACRIVOS_SQUARE: [(f64, f64); 9] = [
+    (0.05, 15.56),
+    (0.10, 24.83),
+    (0.20, 51.53),
+    (0.30, 102.90),
+    (0.40, 217.89),
+    (0.50, 532.55),
+    (0.60, 1.763e3),
+    (0.70, 1.352e4),
+    (0.75, 1.263e5),
+];
+
+/// The table's slope d ln(F/μU)/d ln a at solid fraction `c` (a the cylinder's radius,
+/// c ∝ a²), from the neighbouring entries: how far a change of the hydrodynamic radius moves
+/// the drag.
+pub fn drag_radius_slope(c: f64) -> f64 {
+    let t = &SANGANI_ACRIVOS_SQUARE;
+    let k = t
+        .iter()
+        .position(|&(ck, _)| ck >= c)
+        .unwrap_or(t.len() - 1)
+        .clamp(1, t.len() - 1);
+    let (lo, hi) = if k + 1 < t.len() && (t[k].0 - c).abs() < 1e-12 {
+        (t[k - 1], t[k + 1])
+    } else {
+        (t[k - 1], t[k])
+    };
+    2.0 * (hi.1 / lo.1).ln() / (hi.0 / lo.0).ln()
+}
+
+/// The outcome of [`square_array_drag`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArrayDrag {
+    /// F/(μU): the drag per unit length over viscosity and superficial velocity.
+    pub drag: f64,
+    /// The cylinder's radius, cells.
+    pub radius_cells: f64,
+    /// Steps to the steady state.
+    pub steps: u64,
+    /// The relative change of U over the last check interval.
+    pub residual: f64,
+}
+
+/// A fixed cylinder of solid fraction `c` centred in a periodic `side` × `side` cell, on
+/// partially saturated cells with the exact disk areas, driven by a uniform force density g
+/// along x (Stokes flow: the lattice speed stays below 1e-4). At the steady state the cylinder
+/// holds the whole drive, F = g side², and U is the mean velocity of the column of cells
+/// farthest from the cylinder (the flux per unit width over the side: the superficial
+/// velocity). Steady when U changes by less than 1e-9 relative over `check` steps.
+pub fn square_array_drag(
+    side: usize,
+    c: f64,
+    tau: f64,
+    collision: Collision,
+    weighting: SolidWeighting,
+) -> Result<ArrayDrag, LbmError> {
+    let l = side as f64;
+    let radius = l * (c / PI).sqrt();
+    let nu = (tau - 0.5) / 3.0;
+    // A speed of 1e-5 for the dilute array: g from the Stokes drag F = (F/μU) μ U.
+    let g = 1e-5 * nu * 25.0 / (l * l) * (1.0 / (1.0 - c)).powi(3);
+    let mut lattice = Lattice::new(
+        LatticeConfig::new(side, side, tau)
+            .with_collision(collision)
+            .with_force([g, 0.0]),
+    )?;
+    let disk = LatticeDisk {
+        centre: [0.5 * l, 0.5 * l],
+        radius,
+        velocity: [0.0; 2],
+        spin: 0.0,
+    };
+    let mut entries = Vec::new();
+    disk_cover(&[disk], side, side, [true, true], &mut entries);
+    lattice.set_solid_cover(weighting, &mut entries)?;
+    let check = (side * side / 8).max(200) as u64;
+    let superficial = |lattice: &Lattice| {
+        let (_, ux, _) = lattice.fields();
+        (0..side).map(|j| ux[j * side]).sum::<f64>() / l
+    };
+    let (mut steps, mut u_old, mut residual) = (0u64, 0.0f64, f64::INFINITY);
+    // The slowest mode decays as ν (2π/side)²: 200 of its times bound the run.
+    let limit = (200.0 * l * l / (4.0 * PI * PI * nu)) as u64;
+    while steps < limit {
+        for _ in 0..check {
+            lattice.step();
+        }
+        steps += check;
+        let u = superficial(&lattice);
+        if !u.is_finite() {
+            break;
+        }
+        residual = ((u - u_old) / u).abs();
+        u_old = u;
+        if residual < 1e-9 {
+            break;
+        }
+    }
+    let mu = nu; // ρ = 1
+    Ok(ArrayDrag {
+        drag: g * l * l / (mu * u_old),
+        radius_cells: radius,
+        steps,
+        residual,
+    })
+}
+
+/// The outcome of [`release_start`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReleaseStart {
+    /// The measured acceleration: the slope of the grain's velocity over steps
+    /// `window.0..window.1` (lattice units).
+    pub acceleration: f64,
+    /// (ρ_b − ρ_f) g: the buoyant weight per unit of the grain's volume (lattice units, ρ_f = 1),
+    /// so that weight/acceleration is the effective mass in units of ρ_f V.
+    pub weight: f64,
+    /// (ρ_b − ρ_f) g/(ρ_b + ρ_f): the start of a disk from rest in an inviscid fluid at rest
+    /// (added mass ρ_f V).
+    pub physical: f64,
+    /// (ρ_b − ρ_f) g/(ρ_b + 2ρ_f): what the coupling gives without the internal-fluid term.
+    pub without_internal: f64,
+    /// The fitting window (steps).
+    pub window: (u64, u64),
+    /// √(ν t₂)/R: the viscous layer at the window's end over the radius.
+    pub viscous_depth: f64,
+    /// The solid fraction of the box, π R²/side².
+    pub confinement: f64,
+}
+
+/// A quartz grain (ρ_b = 2.65 ρ_f) of `radius` cells released from rest in the middle of a
+/// closed box of 20 R × 20 R, gravity on the grain only ((ρ_b − ρ_f) V g, the fluid at rest in
+/// its pressure field), the grain on partially saturated cells (κ = 1), virtual-mass coefficient
+/// `virtual_mass`. The acceleration is the least-squares slope of U(t) over
+/// t ∈ [`window.0` R/c_s, `window.1` R/c_s] steps: after the sound wave has crossed the grain a
+/// few times (the fluid's added mass is set up through it) and while the viscous layer √(ν t)
+/// is still thin (τ = 0.503).
+pub fn release_start(
+    radius: f64,
+    internal_term: InternalFluidTerm,
+    virtual_mass: f64,
+    window: (f64, f64),
+) -> Result<ReleaseStart, SimulationError> {
+    let (tau, rho_b, g) = (0.503, 2.65, 2e-6);
+    let side = (20.0 * radius).round() as usize;
+    let mut scene = lattice_scene(
+        "psm-release",
+        (side, side),
+        tau,
+        Collision::trt(),
+        (EdgePair::Wall, EdgePair::Wall),
+    )?;
+    scene.environment.gravity = g;
+    scene.coupling.grains = GrainCoupling::Psm;
+    scene.ibm.hydraulic_radius_factor = 1.0;
+    scene.ibm.virtual_mass = virtual_mass;
+    scene.dem = Some(Dem {
+        density: rho_b,
+        normal_stiffness: 1.0,
+        tangential_stiffness: 0.5,
+        friction: 0.5,
+        restitution: 0.5,
+        global_damping: 0.0,
+        safety_factor: 0.2,
+        substepping: true,
+    });
+    let mid = 0.5 * side as f64;
+    scene.grain = vec![ebullition_coupling::scene::Grain {
+        x: mid,
+        y: mid,
+        radius,
+    }];
+    let mut sim = Simulation::builder(&scene)
+        .internal_term(internal_term)
+        .build()?;
+    let cs = 1.0 / 3f64.sqrt();
+    let (t1, t2) = (
+        (window.0 * radius / cs) as u64,
+        (window.1 * radius / cs) as u64,
+    );
+    let (mut n, mut st, mut su, mut stt, mut stu) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for step in 1..=t2 {
+        sim.step()?;
+        if step >= t1 {
+            let t = step as f64;
+            let u = sim.grain_velocities()[0].y;
+            n += 1.0;
+            st += t;
+            su += u;
+            stt += t * t;
+            stu += t * u;
+        }
+    }
+    let slope = (n * stu - st * su) / (n * stt - st * st);
+    let weight = (rho_b - 1.0) * g;
+    let nu = (tau - 0.5) / 3.0;
+    Ok(ReleaseStart {
+        acceleration: -slope,
+        weight,
+        physical: weight / (rho_b + 1.0),
+        without_internal: weight / (rho_b + 2.0),
+        window: (t1, t2),
+        viscous_depth: (nu * t2 as f64).sqrt() / radius,
+        confinement: PI * radius * radius / (side * side) as f64,
+    })
+}

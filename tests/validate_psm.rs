@@ -1,0 +1,15 @@
+//! The `psm/*` validation cases at `Mode::Quick`, through the same code path as
+//! `ebullition validate`.
+
+use ebullition_validation::Mode;
+use ebullition_validation::validate::assert_passes;
+
+#[test]
+fn psm_permeability_square_array() {
+    assert_passes("psm/permeability-square-array", Mode::Quick);
+}
+
+#[test]
+fn psm_release_start() {
+    assert_passes("psm/release-start", Mode::Quick);
+}
