@@ -10,6 +10,7 @@
 //! that covers it, at the cell centre.
 
 use ebullition_lbm::SolidEntry;
+use rayon::prelude::*;
 
 /// A disk on the lattice (lattice units: cells, cells per step, radians per step).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,15 +63,19 @@ pub fn disk_rectangle_area(r: f64, [x0, x1]: [f64; 2], [y0, y1]: [f64; 2]) -> f6
     }
     let cuts = &mut cuts[..m];
     cuts.sort_unstable_by(f64::total_cmp);
+    let mut h = [0.0; 6];
+    for (hk, &c) in h.iter_mut().zip(cuts.iter()) {
+        *hk = half_chord_integral(c, r);
+    }
     let mut area = 0.0;
-    for w in cuts.windows(2) {
-        let (p, q) = (w[0], w[1]);
+    for k in 0..m - 1 {
+        let (p, q) = (cuts[k], cuts[k + 1]);
         if q <= p {
             continue;
         }
         let mid = 0.5 * (p + q);
         let s = ((r - mid) * (r + mid)).max(0.0).sqrt();
-        let chord_s = half_chord_integral(q, r) - half_chord_integral(p, r);
+        let chord_s = h[k + 1] - h[k];
         // ∫ min(y1, s) and ∫ max(y0, −s) over [p, q], each end as its case at the midpoint.
         let (top, top_int) = if s < y1 {
             (s, chord_s)
@@ -105,7 +110,8 @@ pub fn disk_cell_area(c: [f64; 2], r: f64, i: i64, j: i64) -> f64 {
 /// entry per (cell, disk) with a non-zero fraction, body tag = the disk's index. Periodic axes
 /// wrap (`periodic` = [x, y]); on the others, cells outside the lattice are dropped. Where the
 /// fractions of one cell add up to more than 1 they are scaled down to add up to 1. The
-/// entries come out in cell order, then disk order.
+/// entries come out in cell order, then disk order. A caller that covers every step keeps a
+/// [`DiskCover`] instead, which keeps its memory.
 pub fn disk_cover(
     disks: &[LatticeDisk],
     nx: usize,
@@ -113,50 +119,180 @@ pub fn disk_cover(
     periodic: [bool; 2],
     entries: &mut Vec<SolidEntry>,
 ) {
-    entries.clear();
-    let (nxi, nyi) = (nx as i64, ny as i64);
-    for (k, d) in disks.iter().enumerate() {
-        let [cx, cy] = d.centre;
-        let r = d.radius;
-        if !(r > 0.0 && cx.is_finite() && cy.is_finite() && r.is_finite()) {
-            continue;
-        }
-        let (i0, i1) = ((cx - r).floor() as i64, (cx + r).ceil() as i64);
-        let (j0, j1) = ((cy - r).floor() as i64, (cy + r).ceil() as i64);
-        for j in j0..j1 {
-            let Some(jj) = wrap_index(j, nyi, periodic[1]) else {
-                continue;
-            };
-            for i in i0..i1 {
-                let Some(ii) = wrap_index(i, nxi, periodic[0]) else {
-                    continue;
-                };
-                let fraction = disk_cell_area(d.centre, r, i, j);
-                if fraction <= 0.0 {
-                    continue;
+    DiskCover::default().build(disks, nx, ny, periodic, entries);
+}
+
+/// The working memory of [`disk_cover`], kept from one cover to the next.
+///
+/// The disks are bucketed by the rows they reach; blocks of rows are covered in parallel, each
+/// row's entries written disk by disk from left to right (and sorted only where disks overlap
+/// or wrap), and the blocks joined in row order, so the cover does not depend on the thread
+/// count. The work is that of the disks' bounding boxes, with the cells inside a disk's chord
+/// taken whole without a test.
+#[derive(Clone, Debug, Default)]
+pub struct DiskCover {
+    row_start: Vec<u32>,
+    by_row: Vec<(u32, i64)>,
+    blocks: Vec<Block>,
+}
+
+/// One parallel task's entries, and its scratch list of the disks that reach a row (disk, and
+/// the unwrapped row index it reaches it as).
+type Block = (Vec<SolidEntry>, Vec<(u32, i64)>);
+
+impl DiskCover {
+    /// [`disk_cover`], with this memory.
+    pub fn build(
+        &mut self,
+        disks: &[LatticeDisk],
+        nx: usize,
+        ny: usize,
+        periodic: [bool; 2],
+        entries: &mut Vec<SolidEntry>,
+    ) {
+        entries.clear();
+        let nyi = ny as i64;
+        // Per disk its (unwrapped) row range; per row the disks that reach it, as a CSR list.
+        let rows_of = |d: &LatticeDisk| -> Option<(i64, i64)> {
+            let ok =
+                d.radius > 0.0 && d.radius.is_finite() && d.centre.iter().all(|c| c.is_finite());
+            ok.then(|| {
+                (
+                    (d.centre[1] - d.radius).floor() as i64,
+                    (d.centre[1] + d.radius).ceil() as i64,
+                )
+            })
+        };
+        let visit = |f: &mut dyn FnMut(usize, usize, i64)| {
+            for (k, d) in disks.iter().enumerate() {
+                if let Some((j0, j1)) = rows_of(d) {
+                    // A disk taller than the lattice reaches a periodic row once per image.
+                    for j in j0..j1 {
+                        if let Some(jj) = wrap_index(j, nyi, periodic[1]) {
+                            f(jj, k, j);
+                        }
+                    }
                 }
-                // The rigid motion at the cell centre, in the disk's own (unwrapped) frame.
-                let (rx, ry) = (i as f64 + 0.5 - cx, j as f64 + 0.5 - cy);
-                let velocity = [d.velocity[0] - d.spin * ry, d.velocity[1] + d.spin * rx];
-                entries.push(SolidEntry {
-                    cell: ii + nx * jj,
-                    body: k as u32,
-                    fraction,
-                    velocity,
-                });
             }
+        };
+        let row_start = &mut self.row_start;
+        row_start.clear();
+        row_start.resize(ny + 1, 0);
+        visit(&mut |jj, _, _| row_start[jj + 1] += 1);
+        for j in 0..ny {
+            row_start[j + 1] += row_start[j];
+        }
+        let mut fill: Vec<u32> = row_start[..ny].to_vec();
+        let by_row = &mut self.by_row;
+        by_row.clear();
+        by_row.resize(row_start[ny] as usize, (0, 0));
+        visit(&mut |jj, k, j| {
+            by_row[fill[jj] as usize] = (k as u32, j);
+            fill[jj] += 1;
+        });
+        let nblocks = ny.div_ceil(ROWS_PER_TASK);
+        self.blocks.resize_with(nblocks, Default::default);
+        let (row_start, by_row) = (&self.row_start, &self.by_row);
+        self.blocks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(b, (out, row))| {
+                out.clear();
+                for jj in b * ROWS_PER_TASK..((b + 1) * ROWS_PER_TASK).min(ny) {
+                    row.clear();
+                    row.extend_from_slice(
+                        &by_row[row_start[jj] as usize..row_start[jj + 1] as usize],
+                    );
+                    cover_row(disks, row, jj, nx, periodic[0], out);
+                }
+            });
+        for (b, _) in &self.blocks {
+            entries.extend_from_slice(b);
         }
     }
-    entries.sort_unstable_by_key(|e| (e.cell, e.body));
+}
+
+/// Rows per parallel task of [`disk_cover`].
+const ROWS_PER_TASK: usize = 8;
+
+/// Appends the entries of lattice row `jj` to `out`, in cell order then disk order, with shared
+/// cells scaled to add up to 1. `row` lists the disks that reach the row, each with the
+/// (unwrapped) row index j it reaches it as.
+fn cover_row(
+    disks: &[LatticeDisk],
+    row: &mut [(u32, i64)],
+    jj: usize,
+    nx: usize,
+    periodic_x: bool,
+    out: &mut Vec<SolidEntry>,
+) {
+    let nxi = nx as i64;
+    let first = out.len();
+    // The row's disks from left to right: their entries then come out in cell order unless
+    // disks overlap or wrap, and the row needs no sort.
+    row.sort_unstable_by(|a, b| {
+        let (da, db) = (&disks[a.0 as usize], &disks[b.0 as usize]);
+        (da.centre[0] - da.radius)
+            .total_cmp(&(db.centre[0] - db.radius))
+            .then(a.0.cmp(&b.0))
+    });
+    for &(k, j) in &*row {
+        let d = &disks[k as usize];
+        let [cx, cy] = d.centre;
+        let r = d.radius;
+        // The chord's half-width over the row: at least `s_in` (cells inside it are covered
+        // whole), at most `s_out` (cells beyond it are not covered at all).
+        let (y0, y1) = (j as f64 - cy, j as f64 + 1.0 - cy);
+        let half = |y: f64| ((r - y) * (r + y)).max(0.0).sqrt();
+        let s_in = half(y0.abs().max(y1.abs()).min(r));
+        let s_out = if y0 <= 0.0 && y1 >= 0.0 {
+            r
+        } else {
+            half(y0.abs().min(y1.abs()).min(r))
+        };
+        let (i0, i1) = ((cx - s_out).floor() as i64, (cx + s_out).ceil() as i64);
+        let (full0, full1) = ((cx - s_in).ceil() as i64, (cx + s_in).floor() as i64);
+        for i in i0..i1 {
+            let Some(ii) = wrap_index(i, nxi, periodic_x) else {
+                continue;
+            };
+            let fraction = if i >= full0 && i < full1 {
+                1.0
+            } else {
+                disk_cell_area(d.centre, r, i, j)
+            };
+            if fraction <= 0.0 {
+                continue;
+            }
+            // The rigid motion at the cell centre, in the disk's own (unwrapped) frame.
+            let (rx, ry) = (i as f64 + 0.5 - cx, j as f64 + 0.5 - cy);
+            let velocity = [d.velocity[0] - d.spin * ry, d.velocity[1] + d.spin * rx];
+            out.push(SolidEntry {
+                cell: ii + nx * jj,
+                body: k,
+                fraction,
+                velocity,
+            });
+        }
+    }
+    let written = &mut out[first..];
+    if !written.is_sorted_by_key(|e| (e.cell, e.body)) {
+        written.sort_unstable_by_key(|e| (e.cell, e.body));
+    }
     // Scale down shared cells whose fractions add up to more than 1.
     let mut start = 0;
-    while start < entries.len() {
-        let cell = entries[start].cell;
-        let end = start + entries[start..].partition_point(|e| e.cell == cell);
-        let sum: f64 = entries[start..end].iter().map(|e| e.fraction).sum();
-        if sum > 1.0 {
-            for e in &mut entries[start..end] {
-                e.fraction /= sum;
+    while start < written.len() {
+        let cell = written[start].cell;
+        let mut end = start + 1;
+        while end < written.len() && written[end].cell == cell {
+            end += 1;
+        }
+        if end - start > 1 {
+            let sum: f64 = written[start..end].iter().map(|e| e.fraction).sum();
+            if sum > 1.0 {
+                for e in &mut written[start..end] {
+                    e.fraction /= sum;
+                }
             }
         }
         start = end;

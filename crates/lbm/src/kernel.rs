@@ -55,8 +55,9 @@ pub(crate) struct MomentsOut<'a> {
 /// row of each block need a neighbour block's rows: they are returned, for the caller to fill
 /// from the new buffer once the step is done.
 ///
-/// With `input.solids`, the covered cells are collided again with their solid terms, and the
-/// momentum each (cell, body) pair exchanged goes into `exchanged` (one value per pair).
+/// With `input.solids`, the covered cells get their solid terms on top of the fluid collision
+/// (read back from their post-collision populations), and the momentum each (cell, body) pair
+/// exchanged goes into `exchanged` (one value per pair).
 pub(crate) fn step<O: CollisionOperator>(
     op: O,
     input: StepInput<'_>,
@@ -336,9 +337,9 @@ fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
             d[q][i] = f[q];
         }
     }
-    // Partially covered cells: again, with their solid terms.
+    // Partially covered cells: their solid terms on top of the fluid collision.
     if let Some(cover) = input.solids {
-        cover.collide_row::<O, FORCED>(op, src, links, j, force_at, &mut d, exchanged);
+        cover.add_row(links, j, force_at, &mut d, exchanged);
     }
 }
 

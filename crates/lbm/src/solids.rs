@@ -36,10 +36,10 @@
 //! Noble–Torczynski weight, which tends to 0 for ε < 1 as τ⁺ → ½ (so that only fully covered
 //! cells act at the τ of the paper's scenes). Both use τ⁺, the relaxation time of the viscosity.
 
-use crate::boundary::rules::{Links, SOLID, wrap};
-use crate::collision::{CollisionOperator, close_mass, density_velocity, dot};
+use crate::boundary::rules::{Links, SOLID};
+use crate::collision::{close_mass, density_velocity};
 use crate::error::LbmError;
-use crate::stencil::{CX, CY, W};
+use crate::stencil::W;
 use serde::{Deserialize, Serialize};
 
 /// How a cell's solid fraction ε becomes the weight B of its solid term.
@@ -118,7 +118,9 @@ pub(crate) struct SolidCover {
     pub pair_start: Vec<u32>,
     /// `cells[row_start[j]..row_start[j + 1]]` lie in row j.
     pub row_start: Vec<u32>,
-    /// Per pair: body tag, weight B, body velocity.
+    /// Per pair: its cell index, body tag, weight B, body velocity.
+    pub pair_cell: Vec<u32>,
+    /// See `pair_cell`.
     pub body: Vec<u32>,
     pub weight: Vec<f64>,
     pub velocity: Vec<[f64; 2]>,
@@ -127,6 +129,19 @@ pub(crate) struct SolidCover {
 }
 
 impl SolidCover {
+    /// No covered cell.
+    pub const EMPTY: SolidCover = SolidCover {
+        cells: Vec::new(),
+        codes: Vec::new(),
+        pair_start: Vec::new(),
+        row_start: Vec::new(),
+        pair_cell: Vec::new(),
+        body: Vec::new(),
+        weight: Vec::new(),
+        velocity: Vec::new(),
+        exchanged: Vec::new(),
+    };
+
     /// Replaces the cover by `entries` (sorted here by cell and body), with weights from
     /// `weighting` at `tau_plus`. Refuses a cell out of range, a fraction outside [0, 1] or not
     /// finite, a velocity not finite, a (cell, body) pair twice, and fractions of one cell that
@@ -165,8 +180,11 @@ impl SolidCover {
                 }
             }
         }
-        entries.sort_unstable_by_key(|e| (e.cell, e.body));
+        if !entries.is_sorted_by_key(|e| (e.cell, e.body)) {
+            entries.sort_unstable_by_key(|e| (e.cell, e.body));
+        }
         self.cells.clear();
+        self.pair_cell.clear();
         self.codes.clear();
         self.pair_start.clear();
         self.row_start.clear();
@@ -197,6 +215,7 @@ impl SolidCover {
                            scale them down where bodies overlap",
                 });
             }
+            self.pair_cell.push(e.cell as u32);
             self.body.push(e.body);
             self.weight
                 .push(weighting.weight(e.fraction.min(1.0), tau_plus));
@@ -220,44 +239,35 @@ impl SolidCover {
         self.pair_start[self.row_start[j] as usize] as usize
     }
 
-    /// Recollides the covered cells of row `j` with their solid terms: pulls their populations
-    /// from `src` again (with their link rules), collides them with `op` and the force
-    /// `force_at(i)`, adds the solid terms, and writes them into the row's destinations `d`.
-    /// `exchanged` holds the pairs of the row. Lattice-solid cells are left alone.
+    /// Adds the solid terms to the covered cells of row `j`: `d` holds the row's post-collision
+    /// populations (the fluid operator's, with the force `force_at(i)` and the link rules
+    /// already applied); each covered cell's ρ and u are read back from them
+    /// ([`add_solid_terms`]). `exchanged` holds the pairs of the row. Lattice-solid cells are
+    /// left alone.
     #[inline(never)]
-    pub fn collide_row<O: CollisionOperator, const FORCED: bool>(
+    pub fn add_row(
         &self,
-        op: O,
-        src: &[f64],
         links: &Links,
         j: usize,
         force_at: impl Fn(usize) -> (f64, f64),
         d: &mut [&mut [f64]; 9],
         exchanged: &mut [[f64; 2]],
     ) {
-        let (nx, ny) = (links.nx, links.ny);
-        let n = nx * ny;
-        let base: [usize; 9] = std::array::from_fn(|q| q * n + wrap(j, CY[q], ny) * nx);
+        let nx = links.nx;
         let first = self.first_pair_of_row(j);
         let (lo, hi) = (self.row_start[j] as usize, self.row_start[j + 1] as usize);
         for k in lo..hi {
             let cell = self.cells[k] as usize;
-            let code = self.codes[k];
             let i = cell - j * nx;
             let (p0, p1) = (self.pair_start[k] as usize, self.pair_start[k + 1] as usize);
             let out = &mut exchanged[p0 - first..p1 - first];
-            if code & SOLID != 0 {
+            if self.codes[k] & SOLID != 0 {
                 out.fill([0.0; 2]);
                 continue;
             }
-            let mut f = if code == 0 {
-                std::array::from_fn(|q| src[base[q] + wrap(i, CX[q], nx)])
-            } else {
-                links.pulled(src, i, j, code)
-            };
+            let mut f: [f64; 9] = std::array::from_fn(|q| d[q][i]);
             let (fx, fy) = force_at(i);
-            collide_cell::<O, FORCED>(
-                op,
+            add_solid_terms(
                 &mut f,
                 fx,
                 fy,
@@ -272,11 +282,16 @@ impl SolidCover {
     }
 }
 
-/// One covered cell: the fluid collision, then each body's equilibrium shift
+/// One covered cell after its fluid collision: each body's equilibrium shift
 /// B_n [f^eq(ρ, u_s,n) − f^eq(ρ, u)], with the momentum each body received in `exchanged`.
+///
+/// `f` holds the post-collision populations f^* = f + Ω^f. Every operator conserves ρ and,
+/// with Guo's forcing, leaves the momentum at ρu + F/2 (the momentum moments relax towards ρu
+/// and take (1 − 1/(2τ_j)) F, so that Σ f^* c = ρu − F/2 + F = ρu + F/2 at any rate), so the
+/// cell's pre-collision ρ and u = (Σ f c + F/2)/ρ are read back from f^* with the force's sign
+/// turned, and the cell needs neither its pulled populations nor a second collision.
 #[inline(always)]
-pub(crate) fn collide_cell<O: CollisionOperator, const FORCED: bool>(
-    op: O,
+pub(crate) fn add_solid_terms(
     f: &mut [f64; 9],
     fx: f64,
     fy: f64,
@@ -284,20 +299,23 @@ pub(crate) fn collide_cell<O: CollisionOperator, const FORCED: bool>(
     velocity: &[[f64; 2]],
     exchanged: &mut [[f64; 2]],
 ) {
-    let (rho, ux, uy) = density_velocity(f, fx, fy);
-    op.collide::<FORCED>(f, fx, fy);
+    let (rho, ux, uy) = density_velocity(f, -fx, -fy);
     let u2 = ux * ux + uy * uy;
+    // c_q · u for q = 1..8, written out (the same sums as `dot`).
+    let cu = [ux, uy, -ux, -uy, ux + uy, -ux + uy, -ux - uy, ux - uy];
     for ((&b, &[sx, sy]), out) in weight.iter().zip(velocity).zip(exchanged.iter_mut()) {
         let s2 = sx * sx + sy * sy;
-        let (mut mx, mut my) = (0.0, 0.0);
-        for q in 1..9 {
-            let (cu, cs) = (dot(q, ux, uy), dot(q, sx, sy));
-            let shift =
-                b * W[q] * rho * (3.0 * (cs - cu) + 4.5 * (cs * cs - cu * cu) - 1.5 * (s2 - u2));
-            f[q] += shift;
-            mx += shift * f64::from(CX[q]);
-            my += shift * f64::from(CY[q]);
+        let cs = [sx, sy, -sx, -sy, sx + sy, -sx + sy, -sx - sy, sx - sy];
+        let br = b * rho;
+        let mut shift = [0.0; 8];
+        for q in 0..8 {
+            let (a, c) = (cu[q], cs[q]);
+            shift[q] = br * W[q + 1] * (3.0 * (c - a) + 4.5 * (c * c - a * a) - 1.5 * (s2 - u2));
+            f[q + 1] += shift[q];
         }
+        // Σ shift c, in direction order.
+        let mx = shift[0] - shift[2] + shift[4] - shift[5] - shift[6] + shift[7];
+        let my = shift[1] - shift[3] + shift[4] + shift[5] - shift[6] - shift[7];
         *out = [-mx, -my];
     }
     // The rest population takes the (zero) mass of the shifts, so the cell keeps ρ exactly.

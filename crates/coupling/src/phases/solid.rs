@@ -19,7 +19,7 @@
 //! ρ is taken as ρ_f there, an error of (ρ/ρ_f − 1) of the slip alone.
 
 use crate::InternalFluidTerm;
-use crate::cover::{LatticeDisk, disk_cover};
+use crate::cover::{DiskCover, LatticeDisk};
 use crate::divergence::SimulationError;
 use crate::phases::fluid::LatticeLoad;
 use crate::units::SceneUnits;
@@ -44,6 +44,8 @@ pub struct SolidGrains {
     disks: Vec<LatticeDisk>,
     /// The cover of this step (scratch).
     entries: Vec<SolidEntry>,
+    /// The cover's working memory.
+    builder: DiskCover,
     /// Σ B u per grain of this step (scratch).
     internal_now: Vec<(DVec2, f64)>,
 }
@@ -58,6 +60,7 @@ impl SolidGrains {
             loads: vec![LatticeLoad::default(); n],
             disks: Vec::with_capacity(n),
             entries: Vec::new(),
+            builder: DiskCover::default(),
             internal_now: vec![(DVec2::ZERO, 0.0); n],
         }
     }
@@ -78,7 +81,7 @@ impl SolidGrains {
             velocity: units.velocity_lattice(particles.velocity[k]).to_array(),
             spin: units.rate_lattice(particles.angular_velocity[k]),
         }));
-        disk_cover(
+        self.builder.build(
             &self.disks,
             lattice.nx(),
             lattice.ny(),

@@ -2,7 +2,7 @@
 
 use super::Lattice;
 use crate::error::LbmError;
-use crate::solids::{SolidEntry, SolidExchange, SolidWeighting};
+use crate::solids::{SolidCover, SolidEntry, SolidExchange, SolidWeighting};
 
 impl Lattice {
     /// Sets the cells that moving bodies cover in part, for the following steps (see
@@ -39,17 +39,21 @@ impl Lattice {
 
     /// The (cell, body) pairs of the cover, in cell order then body order, each with its weight
     /// and the momentum the body received in the last step (zero before a step with this cover).
-    pub fn solid_exchange(&self) -> impl Iterator<Item = SolidExchange> + '_ {
-        self.solids.iter().flat_map(|c| {
-            (0..c.cells.len()).flat_map(move |k| {
-                let pairs = c.pair_start[k] as usize..c.pair_start[k + 1] as usize;
-                pairs.map(move |p| SolidExchange {
-                    cell: c.cells[k] as usize,
-                    body: c.body[p],
-                    weight: c.weight[p],
-                    momentum: c.exchanged[p],
-                })
-            })
+    pub fn solid_exchange(&self) -> impl ExactSizeIterator<Item = SolidExchange> + '_ {
+        static EMPTY: SolidCover = SolidCover::EMPTY;
+        let c = self.solids.as_ref().unwrap_or(&EMPTY);
+        let n = c.body.len();
+        let (cell, body, weight, momentum) = (
+            &c.pair_cell[..n],
+            &c.body[..n],
+            &c.weight[..n],
+            &c.exchanged[..n],
+        );
+        (0..n).map(move |p| SolidExchange {
+            cell: cell[p] as usize,
+            body: body[p],
+            weight: weight[p],
+            momentum: momentum[p],
         })
     }
 }

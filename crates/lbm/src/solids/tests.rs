@@ -1,4 +1,5 @@
 use super::*;
+use crate::stencil::{CX, CY};
 use crate::{Collision, Edges, Lattice, LatticeConfig};
 
 const OPERATORS: [fn() -> Collision; 3] = [|| Collision::Bgk, Collision::trt, Collision::mrt];
@@ -299,6 +300,54 @@ fn bad_covers_are_refused_with_their_reason() {
         match l.set_solid_cover(SolidWeighting::Fraction, &mut entries) {
             Err(LbmError::InvalidParameter { name: got, .. }) => assert_eq!(got, name),
             other => panic!("{name}: expected a refusal, got {other:?}"),
+        }
+    }
+}
+
+/// The solid term reads the cell's ρ and u back from the fluid operator's post-collision
+/// populations: with a body at rest the momentum a pair receives is B ρ u, which must be the
+/// cell's pre-collision ρ u (what [`Lattice::fields`] reads) under every operator and any τ, with
+/// a force field on.
+#[test]
+fn the_solid_term_sees_the_pre_collision_velocity() {
+    for make in OPERATORS {
+        for tau in [0.50001, 0.51, 0.8, 1.7] {
+            let mut l = moving_lattice(12, 10, tau, make());
+            let n = 12 * 10;
+            let (fx, fy): (Vec<f64>, Vec<f64>) = (0..n)
+                .map(|c| (1e-6 * (c as f64).sin(), -2e-6 * (c as f64).cos()))
+                .unzip();
+            {
+                let (ffx, ffy) = l.force_field_mut();
+                ffx.copy_from_slice(&fx);
+                ffy.copy_from_slice(&fy);
+            }
+            let mut entries: Vec<SolidEntry> = (0..n)
+                .step_by(7)
+                .map(|cell| SolidEntry {
+                    cell,
+                    body: 0,
+                    fraction: 0.25,
+                    velocity: [0.0, 0.0],
+                })
+                .collect();
+            l.set_solid_cover(SolidWeighting::Fraction, &mut entries)
+                .unwrap();
+            let (rho, ux, uy) = l.fields();
+            l.step();
+            for e in l.solid_exchange() {
+                let (r, u, v) = (rho[e.cell], ux[e.cell], uy[e.cell]);
+                let expect = [e.weight * r * u, e.weight * r * v];
+                for a in 0..2 {
+                    assert!(
+                        (e.momentum[a] - expect[a]).abs() < 1e-14,
+                        "{:?} τ = {tau}, cell {}: {:?} against {expect:?}",
+                        make(),
+                        e.cell,
+                        e.momentum
+                    );
+                }
+            }
         }
     }
 }

@@ -23,6 +23,14 @@
 //!   `run` adds per step at the preset's output interval and snapshot count: the CSV read-outs
 //!   every `output_interval` steps, and per snapshot the PNG, the VTK frames written to a
 //!   temporary folder, amortised over the run's steps).
+//! - `coupled/sand-bubble`: the bubble alone (no grains) on the immersed boundary, and
+//!   `coupled/sand-psm`: the grains on partially saturated cells (κ = 0.85, the throat rule)
+//!   with the bubble as before. Each carries `coupled_over_fluid` (2-thread wall) and
+//!   `coupled_over_fluid_cpu_1thread` against `coupled/sand-fluid`, and `split_ms` from the
+//!   step profile (`cover` is the partially saturated cells' cover and sums outside the
+//!   collision; their solid term runs inside `collide_stream`); `sand-psm` adds
+//!   `grains_over_fluid(_cpu_1thread)`: what the grains add to the bubble-only step, over the
+//!   fluid-only step.
 //! - `*_cpu_1thread`: the coupled and the fluid-only step on one thread, as the mean thread CPU
 //!   time of 40 steps (80 without `--quick`; four times as many for the fluid) after the
 //!   warm-up, and their ratio
@@ -167,6 +175,82 @@ fn one_thread_cpu(
     })?
 }
 
+/// The sand-fast scene with the bubble alone (no grains, no bonds): the bubble on the immersed
+/// boundary with its implicit added mass.
+fn bubble_only(scene: &Scene) -> Scene {
+    let mut s = scene.clone();
+    s.grain.clear();
+    s.packing = None;
+    s.bonds = None;
+    s
+}
+
+/// The hydraulic radius factor of the grains on partially saturated cells in the benchmark:
+/// from the throat rule of docs/model.md §2b, two cells of fluid between touching grains of the
+/// smallest radius (sand-fast: 1.5 mm = 7.5 cells, κ ≤ 0.867), rounded down.
+const PSM_KAPPA: f64 = 0.85;
+
+/// The sand-fast scene with the grains on partially saturated cells at κ = [`PSM_KAPPA`], the
+/// bubble as before.
+fn grains_on_psm(scene: &Scene) -> Scene {
+    let mut s = scene.clone();
+    s.coupling.grains = ebullition_coupling::scene::GrainCoupling::Psm;
+    s.ibm.hydraulic_radius_factor = PSM_KAPPA;
+    s
+}
+
+/// One variant of the scene: the 2-thread wall time per step (median), the 1-thread CPU time per
+/// step, and the profile of its stages.
+struct Variant {
+    secs: f64,
+    cpu: f64,
+    profile: ebullition_coupling::StepProfile,
+}
+
+fn variant(scene: &Scene, mode: Mode, warm_up: usize) -> anyhow::Result<Variant> {
+    let steps = mode.pick(10, 20);
+    let reps = mode.pick(5, 7);
+    let (secs, profile) = with_threads(2, || -> anyhow::Result<_> {
+        let mut sim = Simulation::from_scene(scene)?;
+        for _ in 0..warm_up {
+            sim.step()?;
+        }
+        let mut failure = None;
+        let secs = median_seconds(reps, || {
+            for _ in 0..steps {
+                if let Err(e) = sim.step() {
+                    failure.get_or_insert(e);
+                }
+            }
+        }) / steps as f64;
+        if let Some(e) = failure {
+            return Err(e.into());
+        }
+        sim.set_profiling(true);
+        for _ in 0..steps {
+            sim.step()?;
+        }
+        let profile = *sim
+            .profile()
+            .ok_or_else(|| anyhow::anyhow!("profiling is on"))?;
+        Ok((secs, profile))
+    })??;
+    let cpu = with_threads(1, || -> anyhow::Result<f64> {
+        let mut sim = Simulation::from_scene(scene)?;
+        for _ in 0..warm_up {
+            sim.step()?;
+        }
+        let mut failure = None;
+        let cpu = super::ibm::mean_cpu_seconds(4 * steps, || {
+            if let Err(e) = sim.step() {
+                failure.get_or_insert(e);
+            }
+        });
+        failure.map_or(Ok(cpu), |e| Err(e.into()))
+    })??;
+    Ok(Variant { secs, cpu, profile })
+}
+
 /// The sand-fast scene without bodies: its lattice alone.
 fn fluid_only(scene: &Scene) -> Scene {
     let mut s = scene.clone();
@@ -241,7 +325,42 @@ fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
         - parts.dem
         - parts.checks;
     let outputs = records / interval + frame * snapshots / run_steps;
+    let bubble = variant(&bubble_only(&scene), mode, warm_up)?;
+    let psm = variant(&grains_on_psm(&scene), mode, warm_up)?;
+    let variant_record = |name: &str, v: &Variant, with_grains: bool| {
+        let p = &v.profile;
+        let per = |x: f64| ms(x / p.steps.max(1) as f64);
+        let mut r = json!({
+            "name": name,
+            "nx": nx,
+            "ny": ny,
+            "threads": threads,
+            "mlups": round2(cells / v.secs / 1e6),
+            "ms_per_step": round2(v.secs * 1e3),
+            "ms_per_step_cpu_1thread": ms(v.cpu),
+            "coupled_over_fluid": round2(v.secs / fluid_secs),
+            "coupled_over_fluid_cpu_1thread": round2(v.cpu / fluid_cpu),
+            "split_ms": {
+                "ibm": per(p.forcing_s),
+                "response": per(p.response_s),
+                "correction": per(p.correction_s),
+                "bodies": per(p.bodies_s),
+                "dem": per(p.dem_s),
+                "cover": per(p.cover_s),
+                "collide_stream": per(p.stream_s + p.stream_moments_s),
+                "checks": per(p.checks_s),
+            },
+        });
+        if with_grains {
+            r["kappa"] = json!(PSM_KAPPA);
+            r["grains_over_fluid_cpu_1thread"] = json!(round2((v.cpu - bubble.cpu) / fluid_cpu));
+            r["grains_over_fluid"] = json!(round2((v.secs - bubble.secs) / fluid_secs));
+        }
+        r
+    };
     Ok(vec![
+        variant_record("coupled/sand-bubble", &bubble, false),
+        variant_record("coupled/sand-psm", &psm, true),
         json!({
             "name": "coupled/sand",
             "nx": nx,
