@@ -39,7 +39,7 @@
 //! ```
 
 use crate::phases::grains::implicit_grains;
-use crate::scene::{DriveKind, KernelChoice, Scene};
+use crate::scene::{DriveKind, GrainCoupling, KernelChoice, Scene};
 use crate::units::{self, CS_LATTICE, SceneUnits};
 use std::f64::consts::PI;
 use std::mem::size_of;
@@ -89,8 +89,13 @@ pub struct Derived {
     pub grain_hydraulic_radius_h: Option<f64>,
     /// Throat between touching smallest grains, 2R(1 − κ) (h).
     pub pore_throat_h: Option<f64>,
-    /// Two kernel half-widths plus a cell (h): the throat the fluid needs to pass.
+    /// The throat the fluid needs to pass (h): on the immersed boundary two kernel half-widths
+    /// plus a cell, on partially saturated cells [`PSM_THROAT_CELLS`].
     pub pore_throat_needed_h: Option<f64>,
+    /// How the grains meet the fluid (with grains and a lattice).
+    pub grain_coupling: Option<GrainCoupling>,
+    /// The smallest grain's hydraulic diameter 2κR in cells: the resolution per grain.
+    pub grain_cells_per_diameter: Option<f64>,
 
     /// Largest stress a bond carries before it fails: strength over its width 2 R_min b (Pa).
     pub bond_stress_pa: Option<f64>,
@@ -166,6 +171,10 @@ pub struct Memory {
     pub ibm_markers_bytes: usize,
     /// The DEM's particle arrays and the grain phase's per-grain state.
     pub grains_bytes: usize,
+    /// The grains' partially saturated cells: per covered (cell, grain) pair the coupling's
+    /// entry and the lattice's cover (cell, body, weight, velocity, exchange), for the disks'
+    /// areas plus their ring of cut cells.
+    pub psm_cover_bytes: usize,
 }
 
 impl Memory {
@@ -179,6 +188,7 @@ impl Memory {
             + self.ibm_cells_bytes
             + self.ibm_markers_bytes
             + self.grains_bytes
+            + self.psm_cover_bytes
     }
 }
 
@@ -268,6 +278,8 @@ pub fn derived(scene: &Scene) -> Derived {
         grain_hydraulic_radius_h: None,
         pore_throat_h: None,
         pore_throat_needed_h: None,
+        grain_coupling: None,
+        grain_cells_per_diameter: None,
         bond_stress_pa: None,
         fluid_pressure_pa: None,
         sound_speed_m_s: None,
@@ -325,11 +337,26 @@ fn immersed_boundary(s: &Scene, units: &SceneUnits, d: &mut Derived) {
     if grain_max == 0.0 && s.bubble.is_empty() {
         return;
     }
-    // IBM radii: κR for grains, R for bubbles.
-    let mut radii: Vec<f64> = s.bubble.iter().map(|b| b.radius).collect();
+    let psm = s.coupling.grains == GrainCoupling::Psm;
     if grain_max > 0.0 {
+        d.grain_coupling = Some(s.coupling.grains);
+        d.grain_cells_per_diameter = Some(units.length_lattice(2.0 * kappa * grain_min));
+        d.grain_hydraulic_radius_h = Some(units.length_lattice(kappa * grain_min));
+        d.pore_throat_h = Some(units.length_lattice(2.0 * grain_min * (1.0 - kappa)));
+        d.pore_throat_needed_h = Some(if psm {
+            PSM_THROAT_CELLS
+        } else {
+            2.0 * (ibm.kernel.support_h() / 2.0 + 1.0)
+        });
+    }
+    // IBM radii: κR for grains (unless they are on partially saturated cells), R for bubbles.
+    let mut radii: Vec<f64> = s.bubble.iter().map(|b| b.radius).collect();
+    if grain_max > 0.0 && !psm {
         radii.push(kappa * grain_min);
         radii.push(kappa * grain_max);
+    }
+    if radii.is_empty() {
+        return;
     }
     let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
     let r_max = radii.iter().copied().fold(0.0, f64::max);
@@ -340,12 +367,11 @@ fn immersed_boundary(s: &Scene, units: &SceneUnits, d: &mut Derived) {
         None => ibm.marker_spacing,
     });
     d.markers = Some(marker_count(s, units));
-    if grain_max > 0.0 {
-        d.grain_hydraulic_radius_h = Some(units.length_lattice(kappa * grain_min));
-        d.pore_throat_h = Some(units.length_lattice(2.0 * grain_min * (1.0 - kappa)));
-        d.pore_throat_needed_h = Some(2.0 * (ibm.kernel.support_h() / 2.0 + 1.0));
-    }
 }
+
+/// The fluid a throat between touching grains on partially saturated cells needs, cells: a cut
+/// cell on either side and about one cell of fluid between (docs/model.md §2b).
+pub const PSM_THROAT_CELLS: f64 = 2.0;
 
 /// Markers of every body as the immersed boundary places them (`MarkerSpacing::count` on κR
 /// for grains, R for bubbles; packed grains at the mean of their radius range).
@@ -357,10 +383,16 @@ fn marker_count(s: &Scene, units: &SceneUnits) -> usize {
             .max(3),
     };
     let kappa = s.ibm.hydraulic_radius_factor;
-    let grains: usize = s.grain.iter().map(|g| per_body(kappa * g.radius)).sum();
-    let packed = s.packing.as_ref().map_or(0, |p| {
-        p.count as usize * per_body(kappa * 0.5 * (p.radius_min + p.radius_max))
-    });
+    let (grains, packed) = if s.coupling.grains == GrainCoupling::Psm {
+        (0, 0)
+    } else {
+        (
+            s.grain.iter().map(|g| per_body(kappa * g.radius)).sum(),
+            s.packing.as_ref().map_or(0, |p| {
+                p.count as usize * per_body(kappa * 0.5 * (p.radius_min + p.radius_max))
+            }),
+        )
+    };
     let bubbles: usize = s.bubble.iter().map(|b| per_body(b.radius)).sum();
     grains + packed + bubbles
 }
@@ -538,6 +570,26 @@ fn memory(s: &Scene, markers: usize) -> Memory {
         + boundary_cells * 2 * u32s
         + 2 * (nx + ny) * size_of::<[f64; 2]>();
     m.moment_buffers_bytes = 3 * n * f64s;
+    if s.coupling.grains == GrainCoupling::Psm && grains > 0 {
+        let h = s.lattice.as_ref().map_or(1.0, |l| l.spacing);
+        let kappa = s.ibm.hydraulic_radius_factor;
+        let pairs_of = |r_m: f64| {
+            let r = kappa * r_m / h;
+            PI * r * r + 2.0 * PI * r
+        };
+        let pairs: f64 = s.grain.iter().map(|g| pairs_of(g.radius)).sum::<f64>()
+            + s.packing.as_ref().map_or(0.0, |p| {
+                p.count as f64 * pairs_of(0.5 * (p.radius_min + p.radius_max))
+            });
+        // SolidEntry (cell, body, fraction, velocity) and, per pair, the cover's cell, body,
+        // weight, velocity and exchange, and per cell its index, code and pair start.
+        let per_pair = size_of::<ebullition_lbm::SolidEntry>()
+            + 2 * size_of::<u32>()
+            + f64s
+            + 2 * size_of::<[f64; 2]>()
+            + 3 * size_of::<u32>();
+        m.psm_cover_bytes = (pairs * per_pair as f64) as usize;
+    }
     if markers > 0 {
         let implicit = implicit_grains(s) || (s.ibm.implicit_added_mass && !s.bubble.is_empty());
         // One immersed boundary (2 f64 scratch per cell); with implicit bodies a second one

@@ -6,7 +6,7 @@
 //! `dem-unstable`, `overlap`, `outside-domain`, `pore-sealed`, `capillary-negligible`,
 //! `hydrostatic-compressibility`, `packing-infeasible`, `fluid-softer-than-bonds`.
 
-use super::{EdgePair, Scene};
+use super::{EdgePair, GrainCoupling, Scene};
 use ebullition_coupling::derived::{Derived, derived};
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -214,6 +214,7 @@ impl Checker<'_> {
                 }
             }
             self.check_ibm();
+            self.check_grain_coupling();
             self.check_bond_stress();
         }
         self.check_bodies();
@@ -246,17 +247,6 @@ impl Checker<'_> {
         if spacing_h > 1.0 {
             self.find(Severity::Warning, "marker-spacing", format!("markers lie {spacing_h:.2} h apart on the largest body (R = {r_max_h:.2} h): above 1 h the fluid leaks through the boundary; use ibm.marker_spacing = 1 or ≥ {} markers", (2.0 * PI * r_max_h).ceil()));
         }
-        if let Some(hydraulic) = self.d.grain_hydraulic_radius_h
-            && hydraulic < 3.0
-        {
-            self.find(Severity::Warning, "grain-underresolved", format!("the smallest grain's hydraulic radius κR = {hydraulic:.2} h is below 3 h: the fluid cannot resolve the flow around it (refine the lattice)"));
-        }
-        if let (Some(throat), Some(needed)) = (self.d.pore_throat_h, self.d.pore_throat_needed_h) {
-            self.put("pore_throat_h", throat);
-            if throat < needed {
-                self.find(Severity::Warning, "pore-sealed", format!("the throat between touching grains, 2R(1 − κ) = {throat:.2} h, is narrower than two {:?} kernel half-widths plus a cell ({needed:.1} h): the pores stay sealed to the fluid; lower ibm.hydraulic_radius_factor or use a narrower kernel", ibm.kernel));
-            }
-        }
         for (k, b) in s.bubble.iter().enumerate() {
             let ratio = b.density / s.fluid.density;
             if ratio < 1.2 {
@@ -269,6 +259,46 @@ impl Checker<'_> {
                 } else {
                     self.find(Severity::Info, "light-body", format!("bubble {k}: ρ_b/ρ_f = {ratio:.3} < 1.2; stabilised by the internal-fluid term only (virtual mass off), which holds down to ≈ 0.3"));
                 }
+            }
+        }
+    }
+
+    /// The grains' coupling and resolution: the cells per hydraulic diameter, and the throat
+    /// between touching grains against what the coupling needs to let fluid through.
+    fn check_grain_coupling(&mut self) {
+        let d = &self.d;
+        let (Some(coupling), Some(cells)) = (d.grain_coupling, d.grain_cells_per_diameter) else {
+            return;
+        };
+        let (throat, needed) = (d.pore_throat_h, d.pore_throat_needed_h);
+        let name = match coupling {
+            GrainCoupling::Ibm => "ibm",
+            GrainCoupling::Psm => "psm",
+        };
+        self.put("grain_coupling", name);
+        self.put("grain_cells_per_diameter", cells);
+        match coupling {
+            GrainCoupling::Ibm if cells < 6.0 => {
+                self.find(Severity::Warning, "grain-underresolved", format!("the smallest grain's hydraulic radius κR = {:.2} h is below 3 h: the fluid cannot resolve the flow around it (refine the lattice)", 0.5 * cells));
+            }
+            GrainCoupling::Psm if cells < 4.0 => {
+                self.find(Severity::Warning, "grain-underresolved", format!("the smallest grain's hydraulic diameter 2κR = {cells:.2} h is below 4 cells: on partially saturated cells its drag is off by tens of percent (psm/permeability-square-array: −8.5 % at 9.6 cells per diameter); refine the lattice"));
+            }
+            _ => {}
+        }
+        if let (Some(throat), Some(needed)) = (throat, needed) {
+            self.put("pore_throat_h", throat);
+            if throat < needed {
+                let why = match coupling {
+                    GrainCoupling::Ibm => format!(
+                        "two {:?} kernel half-widths plus a cell ({needed:.1} h): the pores stay sealed to the fluid; lower ibm.hydraulic_radius_factor or use a narrower kernel",
+                        self.scene.ibm.kernel
+                    ),
+                    GrainCoupling::Psm => format!(
+                        "the {needed:.0} cells partially saturated cells need (a cut cell each side and about one of fluid): the pores stay sealed to the fluid; lower ibm.hydraulic_radius_factor"
+                    ),
+                };
+                self.find(Severity::Warning, "pore-sealed", format!("the throat between touching grains, 2R(1 − κ) = {throat:.2} h, is narrower than {why}"));
             }
         }
     }
@@ -525,6 +555,36 @@ mod tests {
                 "{name}: check {n}, simulation {m}"
             );
         }
+    }
+
+    /// On partially saturated cells the coupling and the resolution per grain are reported, a
+    /// grain under 4 cells per diameter is found, and the throat is judged against 2 cells.
+    #[test]
+    fn psm_grains_report_their_coupling_and_resolution() {
+        let p = presets::find("sand-fast").unwrap();
+        let mut scene = scene::parse(p.toml, p.name).unwrap();
+        scene.coupling.grains = GrainCoupling::Psm;
+        scene.ibm.hydraulic_radius_factor = 0.85;
+        let r = check(&scene, BUILT_IN_THROUGHPUT, "built-in");
+        assert_eq!(r.derived["grain_coupling"], "psm");
+        // The smallest grain, 1.5 mm at κ = 0.85 on 0.2 mm cells: 12.75 cells.
+        let cells = r.derived["grain_cells_per_diameter"].as_f64().unwrap();
+        assert!((cells - 12.75).abs() < 1e-9, "{cells}");
+        assert!(!r.has("grain-underresolved") && !r.has("pore-sealed"));
+        // 2.25 cells of throat on the immersed boundary's rule (Roma 3: 5 cells) is sealed.
+        scene.coupling.grains = GrainCoupling::Ibm;
+        assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("pore-sealed"));
+        // κ = 0.95 leaves 0.75 cells: sealed on psm too.
+        scene.coupling.grains = GrainCoupling::Psm;
+        scene.ibm.hydraulic_radius_factor = 0.95;
+        assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("pore-sealed"));
+        // Cells of 0.8 mm: 3.2 cells per diameter.
+        let l = scene.lattice.as_mut().unwrap();
+        l.spacing *= 4.0;
+        l.dt *= 16.0;
+        scene.ibm.hydraulic_radius_factor = 0.85;
+        let r = check(&scene, BUILT_IN_THROUGHPUT, "built-in");
+        assert!(r.has("grain-underresolved"), "{:#?}", r.findings);
     }
 
     #[test]
