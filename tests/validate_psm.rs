@@ -13,3 +13,8 @@ fn psm_permeability_square_array() {
 fn psm_release_start() {
     assert_passes("psm/release-start", Mode::Quick);
 }
+
+#[test]
+fn psm_weighting_tau() {
+    assert_passes("psm/weighting-tau", Mode::Quick);
+}

@@ -142,20 +142,54 @@ pub struct ReleaseStart {
     pub confinement: f64,
 }
 
+/// Settings of [`release_start`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Release {
+    /// The grain's radius, cells.
+    pub radius: f64,
+    /// Relaxation time (TRT, Λ = 3/16).
+    pub tau: f64,
+    /// How the cut cells' fractions become weights.
+    pub weighting: SolidWeighting,
+    /// Whether the grain gets the internal-fluid term.
+    pub internal_term: InternalFluidTerm,
+    /// The virtual-mass coefficient C_V of the grain.
+    pub virtual_mass: f64,
+    /// The fitting window, in sound crossings of R (R/c_s steps).
+    pub window: (f64, f64),
+}
+
+impl Release {
+    /// A grain of `radius` cells at τ = 0.503, B = ε, the internal-fluid term, C_V = 1, the
+    /// window 4–12 crossings.
+    pub fn new(radius: f64) -> Self {
+        Release {
+            radius,
+            tau: 0.503,
+            weighting: SolidWeighting::Fraction,
+            internal_term: InternalFluidTerm::Included,
+            virtual_mass: 1.0,
+            window: (4.0, 12.0),
+        }
+    }
+}
+
 /// A quartz grain (ρ_b = 2.65 ρ_f) of `radius` cells released from rest in the middle of a
 /// closed box of 20 R × 20 R, gravity on the grain only ((ρ_b − ρ_f) V g, the fluid at rest in
-/// its pressure field), the grain on partially saturated cells (κ = 1), virtual-mass coefficient
-/// `virtual_mass`. The acceleration is the least-squares slope of U(t) over
-/// t ∈ [`window.0` R/c_s, `window.1` R/c_s] steps: after the sound wave has crossed the grain a
+/// its pressure field), the grain on partially saturated cells (κ = 1). The acceleration is the
+/// least-squares slope of U(t) over the window: after the sound wave has crossed the grain a
 /// few times (the fluid's added mass is set up through it) and while the viscous layer √(ν t)
-/// is still thin (τ = 0.503).
-pub fn release_start(
-    radius: f64,
-    internal_term: InternalFluidTerm,
-    virtual_mass: f64,
-    window: (f64, f64),
-) -> Result<ReleaseStart, SimulationError> {
-    let (tau, rho_b, g) = (0.503, 2.65, 2e-6);
+/// is still thin.
+pub fn release_start(settings: &Release) -> Result<ReleaseStart, SimulationError> {
+    let Release {
+        radius,
+        tau,
+        weighting,
+        internal_term,
+        virtual_mass,
+        window,
+    } = *settings;
+    let (rho_b, g) = (2.65, 2e-6);
     let side = (20.0 * radius).round() as usize;
     let mut scene = lattice_scene(
         "psm-release",
@@ -166,6 +200,7 @@ pub fn release_start(
     )?;
     scene.environment.gravity = g;
     scene.coupling.grains = GrainCoupling::Psm;
+    scene.coupling.solid_weighting = weighting;
     scene.ibm.hydraulic_radius_factor = 1.0;
     scene.ibm.virtual_mass = virtual_mass;
     scene.dem = Some(Dem {

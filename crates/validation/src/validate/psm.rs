@@ -2,7 +2,7 @@
 
 use super::{Case, Check, Mode};
 use crate::runs::psm::{
-    SANGANI_ACRIVOS_SQUARE, drag_radius_slope, release_start, square_array_drag,
+    Release, SANGANI_ACRIVOS_SQUARE, drag_radius_slope, release_start, square_array_drag,
 };
 use ebullition_coupling::InternalFluidTerm;
 use ebullition_lbm::{Collision, SolidWeighting};
@@ -18,6 +18,11 @@ pub(crate) fn cases() -> Vec<Case> {
             id: "psm/permeability-square-array",
             summary: "periodic square array of cylinders, c = 0.1–0.7, two resolutions, TRT τ = 1: F/(μU) against Sangani & Acrivos (1982)",
             run: permeability_square_array,
+        },
+        Case {
+            id: "psm/weighting-tau",
+            summary: "B = ε against Noble–Torczynski at τ − ½ = 1e-5 … 1e-1: the released disk's internal-fluid mass and start",
+            run: weighting_tau,
         },
         Case {
             id: "psm/release-start",
@@ -97,8 +102,11 @@ fn release(mode: Mode) -> anyhow::Result<Vec<Check>> {
     };
     let mut checks = Vec::new();
     for &radius in radii {
-        let with = release_start(radius, InternalFluidTerm::Included, 1.0, (4.0, 12.0))?;
-        let without = release_start(radius, InternalFluidTerm::Omitted, 1.0, (4.0, 12.0))?;
+        let with = release_start(&Release::new(radius))?;
+        let without = release_start(&Release {
+            internal_term: InternalFluidTerm::Omitted,
+            ..Release::new(radius)
+        })?;
         // W/a in units of ρ_f V.
         let mass = with.weight / without.acceleration - with.weight / with.acceleration;
         checks.push(
@@ -129,6 +137,55 @@ fn release(mode: Mode) -> anyhow::Result<Vec<Check>> {
             )
             .param("radius_cells", radius),
         );
+    }
+    Ok(checks)
+}
+
+/// The weight of the cut cells as τ → ½, on the released quartz disk (R = 6 cells; 8 in full).
+/// With B = ε the internal-fluid term's mass (see [`release`]) must stay ρ_f V within 0.5/R at
+/// every τ; the Noble–Torczynski weight, which tends to 0 on the cut cells as τ → ½, is reported
+/// beside it (at τ − ½ = 1e-5 only the wholly covered cells act: the disk loses about a cell of
+/// radius), with both starts against a₀.
+fn weighting_tau(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let (radius, offsets): (f64, &[f64]) = match mode {
+        Mode::Quick => (6.0, &[1e-5, 1e-3, 1e-1]),
+        Mode::Full => (8.0, &[1e-5, 1e-4, 1e-3, 1e-2, 1e-1]),
+    };
+    let mut checks = Vec::new();
+    for &offset in offsets {
+        for weighting in [SolidWeighting::Fraction, SolidWeighting::NobleTorczynski] {
+            let settings = Release {
+                tau: 0.5 + offset,
+                weighting,
+                ..Release::new(radius)
+            };
+            let with = release_start(&settings)?;
+            let without = release_start(&Release {
+                internal_term: InternalFluidTerm::Omitted,
+                ..settings
+            })?;
+            let mass = with.weight / without.acceleration - with.weight / with.acceleration;
+            let quantity = format!("internal_term_mass_over_fluid_mass_{}", weighting.name());
+            let check = match weighting {
+                SolidWeighting::Fraction => Check::relative(&quantity, mass, 1.0, 0.5 / radius),
+                _ => Check::report(&quantity, mass, Some(1.0)),
+            };
+            checks.push(
+                check
+                    .param("tau_minus_half", offset)
+                    .param("radius_cells", radius),
+            );
+            checks.push(
+                Check::report(
+                    &format!("start_acceleration_{}", weighting.name()),
+                    with.acceleration,
+                    Some(with.physical),
+                )
+                .param("tau_minus_half", offset)
+                .param("radius_cells", radius)
+                .param("viscous_depth", with.viscous_depth),
+            );
+        }
     }
     Ok(checks)
 }
