@@ -18,3 +18,13 @@ fn psm_release_start() {
 fn psm_weighting_tau() {
     assert_passes("psm/weighting-tau", Mode::Quick);
 }
+
+#[test]
+fn psm_schafer_turek_2d1() {
+    assert_passes("psm/schafer-turek-2d1", Mode::Quick);
+}
+
+#[test]
+fn psm_settling_disk() {
+    assert_passes("psm/settling-disk", Mode::Quick);
+}

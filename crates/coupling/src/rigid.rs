@@ -153,6 +153,9 @@ pub(crate) struct RigidPhase {
     pub response_mass: Vec<[[f64; 3]; 3]>,
     /// Velocities at the start of the step.
     pub start: Vec<(DVec2, f64)>,
+    /// Whether the disks are on partially saturated cells (the simulation's `SolidBodies`)
+    /// rather than on the immersed boundary.
+    pub on_cells: bool,
 }
 
 impl RigidPhase {
@@ -178,6 +181,7 @@ impl RigidPhase {
             history: vec![AccelerationHistory::new(); n],
             response_mass: vec![[[0.0; 3]; 3]; n],
             start: vec![(DVec2::ZERO, 0.0); n],
+            on_cells: false,
         }
     }
 

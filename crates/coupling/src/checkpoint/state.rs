@@ -27,6 +27,8 @@ pub(super) struct State {
     fluid: Option<FluidState>,
     grains: Option<GrainState>,
     bubbles: Option<BubblePhaseState>,
+    /// The partially saturated cells' loads and internal-fluid history, if bodies are on them.
+    solid: Option<SolidState>,
 }
 
 /// The fluid: the lattice, the moment buffers (the divergence check reads all of them, and a
@@ -64,9 +66,6 @@ struct GrainState {
     breakage_steps: Vec<u64>,
     response_mass: Vec<[[f64; 3]; 3]>,
     implicit_carry: Loads,
-    /// The partially saturated cells' loads and internal-fluid history, if the grains are on
-    /// them.
-    solid: Option<SolidState>,
 }
 
 /// What the grains' partially saturated cells carry from one step to the next (the cover itself
@@ -124,10 +123,6 @@ impl State {
             breakage_steps: g.breakage_steps.clone(),
             response_mass: g.response_mass.clone(),
             implicit_carry: g.implicit_carry.clone(),
-            solid: g.solid.as_ref().map(|s| SolidState {
-                internal_previous: s.internal_previous.clone(),
-                loads: s.loads.clone(),
-            }),
         });
         let bubbles = sim.bubbles.as_ref().map(|b| BubblePhaseState {
             states: b.bubbles.states(),
@@ -152,6 +147,10 @@ impl State {
             fluid,
             grains,
             bubbles,
+            solid: sim.solid.as_ref().map(|s| SolidState {
+                internal_previous: s.internal_previous.clone(),
+                loads: s.loads.clone(),
+            }),
         }
     }
 
@@ -237,19 +236,6 @@ impl State {
             g.breakage_steps = s.breakage_steps;
             g.response_mass = s.response_mass;
             g.implicit_carry = s.implicit_carry;
-            same(
-                "grain couplings (psm)",
-                s.solid.is_some(),
-                g.solid.is_some(),
-            )?;
-            if let (Some(saved), Some(solid)) = (s.solid, &mut g.solid) {
-                sized("psm grain loads", saved.loads.len(), n)?;
-                if let Some(p) = &saved.internal_previous {
-                    sized("psm internal-fluid history", p.len(), n)?;
-                }
-                solid.loads = saved.loads;
-                solid.internal_previous = saved.internal_previous;
-            }
         }
         same(
             "bubble phases",
@@ -296,6 +282,24 @@ impl State {
             b.implicit_load = s.implicit_load;
             b.implicit_marker = s.implicit_marker;
             b.dashpot.bubble_mass = s.dashpot_mass;
+        }
+        same(
+            "bodies on partially saturated cells",
+            self.solid.is_some(),
+            sim.solid.is_some(),
+        )?;
+        if let (Some(saved), Some(solid)) = (self.solid, &mut sim.solid) {
+            let n = solid.loads.len();
+            sized("partially saturated cells' loads", saved.loads.len(), n)?;
+            if let Some(p) = &saved.internal_previous {
+                sized(
+                    "partially saturated cells' internal-fluid history",
+                    p.len(),
+                    n,
+                )?;
+            }
+            solid.loads = saved.loads;
+            solid.internal_previous = saved.internal_previous;
         }
         sim.step = step;
         Ok(())

@@ -3,7 +3,6 @@
 //! the coupling holds for it over a fluid step.
 
 use crate::divergence::SimulationError;
-use crate::phases::solid::SolidGrains;
 use crate::scene::{BondLaw as SceneBondLaw, EdgePair, Scene};
 use ebullition_dem::packing::{Obstacle, PackingSpec, PackingTarget, generate};
 use ebullition_dem::{
@@ -64,9 +63,9 @@ pub struct GrainPhase {
     /// K_xx ≠ K_yy near a wall), as a load over the next fluid step (N, N·m): the fluid got it
     /// in full within the step, the grain one step later.
     pub implicit_carry: Loads,
-    /// The grains' partially saturated cells, when the scene couples them so
-    /// (`[coupling] grains = "psm"`); `None`: they are on the immersed boundary.
-    pub solid: Option<SolidGrains>,
+    /// Whether the grains are on partially saturated cells (`[coupling] grains = "psm"`; the
+    /// simulation's `SolidBodies`) rather than on the immersed boundary.
+    pub on_cells: bool,
 }
 
 /// The grains of a scene: the explicit ones first, then the packing (which keeps the explicit
@@ -331,7 +330,7 @@ impl GrainDraft {
             base_added,
             response_mass: vec![[[0.0; 3]; 3]; n],
             implicit_carry: Loads::new(n),
-            solid: None,
+            on_cells: false,
         })
     }
 }

@@ -1,4 +1,5 @@
-//! The grains on partially saturated cells (`[coupling] grains = "psm"`, docs/model.md §2b).
+//! Grains and rigid disks on partially saturated cells (`[coupling] grains = "psm"`,
+//! [`crate::SimulationBuilder::rigid_coupling`]; docs/model.md §2b).
 //!
 //! Each fluid step, after the sub-cycle, the disks of radius κR cover the lattice by their exact
 //! areas ([`crate::cover::disk_cover`]) with the velocity U + ω × r of the grain at each cell
@@ -23,13 +24,18 @@ use crate::cover::{DiskCover, LatticeDisk};
 use crate::divergence::SimulationError;
 use crate::phases::fluid::LatticeLoad;
 use crate::units::SceneUnits;
-use ebullition_dem::Particles;
 use ebullition_lbm::{Lattice, SolidEntry, SolidWeighting};
 use glam::DVec2;
 
-/// The grains' partially saturated cells: the cover of this step and the loads it gave.
+/// The bodies on partially saturated cells: the cover of this step and the loads it gave. The
+/// bodies are the grains (when the scene puts them there), then the rigid disks (when the
+/// builder does), in that order; body tag = index in that order.
 #[derive(Clone, Debug)]
-pub struct SolidGrains {
+pub struct SolidBodies {
+    /// How many grains come first (all of them, or none).
+    pub grains: usize,
+    /// How many rigid disks follow (all of them, or none).
+    pub rigid: usize,
     /// How a cell's solid fraction becomes its weight.
     pub weighting: SolidWeighting,
     /// Whether the grains get the internal-fluid term.
@@ -50,10 +56,18 @@ pub struct SolidGrains {
     internal_now: Vec<(DVec2, f64)>,
 }
 
-impl SolidGrains {
-    /// The partially saturated cells of `n` grains.
-    pub fn new(n: usize, weighting: SolidWeighting, internal_term: InternalFluidTerm) -> Self {
-        SolidGrains {
+impl SolidBodies {
+    /// The partially saturated cells of `grains` grains and `rigid` rigid disks.
+    pub fn new(
+        grains: usize,
+        rigid: usize,
+        weighting: SolidWeighting,
+        internal_term: InternalFluidTerm,
+    ) -> Self {
+        let n = grains + rigid;
+        SolidBodies {
+            grains,
+            rigid,
             weighting,
             internal_term,
             internal_previous: None,
@@ -65,22 +79,17 @@ impl SolidGrains {
         }
     }
 
-    /// Sets the lattice's cover from the grains as they are now (disks of radius `kappa` R).
+    /// Sets the lattice's cover from the bodies as they are now: `disks` fills the (cleared)
+    /// list of disks (lattice units), grains first, then rigid disks.
     pub fn cover(
         &mut self,
         lattice: &mut Lattice,
-        particles: &Particles,
-        kappa: f64,
-        units: &SceneUnits,
+        disks: impl FnOnce(&mut Vec<LatticeDisk>),
         periodic: [bool; 2],
     ) -> Result<(), SimulationError> {
         self.disks.clear();
-        self.disks.extend((0..particles.len()).map(|k| LatticeDisk {
-            centre: units.position_lattice(particles.position[k]).to_array(),
-            radius: units.length_lattice(kappa * particles.radius[k]),
-            velocity: units.velocity_lattice(particles.velocity[k]).to_array(),
-            spin: units.rate_lattice(particles.angular_velocity[k]),
-        }));
+        disks(&mut self.disks);
+        debug_assert_eq!(self.disks.len(), self.grains + self.rigid);
         self.builder.build(
             &self.disks,
             lattice.nx(),
@@ -93,7 +102,7 @@ impl SolidGrains {
     }
 
     /// Sums what the last collision exchanged into each grain's loads (see the module docs),
-    /// with the disks of [`SolidGrains::cover`].
+    /// with the disks of [`SolidBodies::cover`].
     pub fn take_exchange(&mut self, lattice: &Lattice, periodic: [bool; 2]) {
         let (nx, ny) = (lattice.nx(), lattice.ny());
         let extent = [nx as f64, ny as f64];
@@ -139,11 +148,51 @@ impl SolidGrains {
         previous.clone_from(&self.internal_now);
     }
 
-    /// The held loads (SI): force and torque, each the exchange plus the internal-fluid term.
-    pub fn held(&self, units: &SceneUnits, held: &mut ebullition_dem::Loads) {
-        for (k, l) in self.loads.iter().enumerate() {
+    /// The loads of bodies `range` into SI: `held` (the exchange plus the internal-fluid term),
+    /// `exchange` (the exchange alone) and `internal` (the term alone), body k of the range at
+    /// index k − range.start.
+    pub fn loads_si(
+        &self,
+        range: std::ops::Range<usize>,
+        units: &SceneUnits,
+        held: &mut ebullition_dem::Loads,
+        exchange: &mut ebullition_dem::Loads,
+        mut internal: Option<&mut ebullition_dem::Loads>,
+    ) {
+        for (k, l) in self.loads[range].iter().enumerate() {
             held.force[k] = units.force_si(l.force + l.internal_force);
             held.torque[k] = units.torque_si(l.torque + l.internal_torque);
+            exchange.force[k] = units.force_si(l.force);
+            exchange.torque[k] = units.torque_si(l.torque);
+            if let Some(i) = internal.as_deref_mut() {
+                i.force[k] = units.force_si(l.internal_force);
+                i.torque[k] = units.torque_si(l.internal_torque);
+            }
+        }
+    }
+
+    /// A grain of a particle set as a lattice disk of radius `kappa` R.
+    pub fn grain_disk(
+        p: &ebullition_dem::Particles,
+        k: usize,
+        kappa: f64,
+        units: &SceneUnits,
+    ) -> LatticeDisk {
+        LatticeDisk {
+            centre: units.position_lattice(p.position[k]).to_array(),
+            radius: units.length_lattice(kappa * p.radius[k]),
+            velocity: units.velocity_lattice(p.velocity[k]).to_array(),
+            spin: units.rate_lattice(p.angular_velocity[k]),
+        }
+    }
+
+    /// A rigid disk as a lattice disk of radius κR.
+    pub fn rigid_disk(d: &crate::RigidDisk, units: &SceneUnits) -> LatticeDisk {
+        LatticeDisk {
+            centre: units.position_lattice(d.centre).to_array(),
+            radius: units.length_lattice(d.kappa * d.radius),
+            velocity: units.velocity_lattice(d.velocity).to_array(),
+            spin: units.rate_lattice(d.angular_velocity),
         }
     }
 }

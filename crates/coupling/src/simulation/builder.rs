@@ -38,7 +38,7 @@ use crate::InternalFluidTerm;
 use crate::bodies::LoadFilter;
 use crate::divergence::SimulationError;
 use crate::phases::fluid::FluidOptions;
-use crate::phases::solid::SolidGrains;
+use crate::phases::solid::SolidBodies;
 use crate::phases::{BubblePhase, FluidPhase, GrainDraft};
 use crate::rigid::{Motion, RigidAddedMass, RigidDisk, RigidPhase};
 use crate::scene::{EdgePair, GrainCoupling, Scene};
@@ -53,6 +53,7 @@ pub struct SimulationBuilder {
     scene: Scene,
     rigid: Vec<RigidDisk>,
     rigid_added_mass: RigidAddedMass,
+    rigid_coupling: GrainCoupling,
     edges: Option<Edges>,
     fluid_acceleration: DVec2,
     internal_term: InternalFluidTerm,
@@ -67,6 +68,7 @@ impl SimulationBuilder {
             scene: scene.clone(),
             rigid: Vec::new(),
             rigid_added_mass: RigidAddedMass::default(),
+            rigid_coupling: GrainCoupling::Ibm,
             edges: None,
             fluid_acceleration: DVec2::ZERO,
             internal_term: InternalFluidTerm::default(),
@@ -78,6 +80,15 @@ impl SimulationBuilder {
     /// Adds rigid disks (after the grains and bubbles in the immersed boundary's order).
     pub fn rigid_disks(mut self, disks: Vec<RigidDisk>) -> Self {
         self.rigid.extend(disks);
+        self
+    }
+
+    /// How the rigid disks meet the fluid: on the immersed boundary (the default) or on
+    /// partially saturated cells, as the scene's grains may ([`GrainCoupling`]). On cells the
+    /// disks take the scene's `coupling.solid_weighting`, the builder's internal-fluid term, and
+    /// no implicit added mass.
+    pub fn rigid_coupling(mut self, coupling: GrainCoupling) -> Self {
+        self.rigid_coupling = coupling;
         self
     }
 
@@ -212,15 +223,13 @@ impl SimulationBuilder {
             Some(d) => Some(d.build(scene, dt_sub_s)?),
             None => None,
         };
+        let mut solid_grains = 0;
         if let Some(g) = &mut grains
             && scene.lattice.is_some()
             && scene.coupling.grains == GrainCoupling::Psm
         {
-            g.solid = Some(SolidGrains::new(
-                g.dem.particles().len(),
-                scene.coupling.solid_weighting,
-                self.internal_term,
-            ));
+            g.on_cells = true;
+            solid_grains = g.dem.particles().len();
         }
         let mut rigid = (!self.rigid.is_empty()).then(|| {
             RigidPhase::new(
@@ -236,6 +245,29 @@ impl SimulationBuilder {
             scene.domain.y_edges == EdgePair::Periodic,
         ];
         let extent = DVec2::new(scene.domain.width, scene.domain.height);
+        let mut solid_rigid = 0;
+        if let Some(r) = &mut rigid
+            && scene.lattice.is_some()
+            && self.rigid_coupling == GrainCoupling::Psm
+        {
+            if r.implicit() {
+                return Err(SimulationError::Setup {
+                    what: "rigid disks on partially saturated cells take no implicit added \
+                           mass (the solid term is explicit): use RigidAddedMass::Virtual"
+                        .into(),
+                });
+            }
+            r.on_cells = true;
+            solid_rigid = r.disks.len();
+        }
+        let solid = (solid_grains + solid_rigid > 0).then(|| {
+            SolidBodies::new(
+                solid_grains,
+                solid_rigid,
+                scene.coupling.solid_weighting,
+                self.internal_term,
+            )
+        });
         let mut kinematics = Vec::new();
         gather(
             &units,
@@ -245,13 +277,13 @@ impl SimulationBuilder {
             &mut kinematics,
         );
         let mut implicit = Vec::with_capacity(kinematics.len());
-        if let Some(g) = grains.as_ref().filter(|g| g.solid.is_none()) {
+        if let Some(g) = grains.as_ref().filter(|g| !g.on_cells) {
             implicit.extend(std::iter::repeat_n(g.implicit, g.dem.particles().len()));
         }
         if let Some(b) = &bubbles {
             implicit.extend(std::iter::repeat_n(b.implicit, b.bubbles.len()));
         }
-        if let Some(r) = &rigid {
+        if let Some(r) = rigid.as_ref().filter(|r| !r.on_cells) {
             implicit.extend(
                 r.disks
                     .iter()
@@ -289,6 +321,7 @@ impl SimulationBuilder {
             grains,
             bubbles,
             rigid,
+            solid,
             kinematics,
             moments_ready: false,
             profile: None,

@@ -25,7 +25,7 @@ pub(super) fn gather(
     out: &mut Vec<BodyKinematics>,
 ) {
     out.clear();
-    if let Some(phase) = grains.filter(|g| g.solid.is_none()) {
+    if let Some(phase) = grains.filter(|g| !g.on_cells) {
         for index in 0..phase.dem.particles().len() {
             out.push(
                 GrainBoundary {
@@ -49,7 +49,7 @@ pub(super) fn gather(
             );
         }
     }
-    if let Some((phase, periodic, extent)) = disks {
+    if let Some((phase, periodic, extent)) = disks.filter(|(r, _, _)| !r.on_cells) {
         for index in 0..phase.disks.len() {
             let body = DiskBoundary {
                 phase: &mut *phase,
@@ -84,7 +84,7 @@ pub(super) fn deliver(
         force: l.force,
         torque: l.torque,
     };
-    if let Some(phase) = grains.filter(|g| g.solid.is_none()) {
+    if let Some(phase) = grains.filter(|g| !g.on_cells) {
         let now = take(phase.dem.particles().len());
         for (index, l) in now.iter().enumerate() {
             GrainBoundary {
@@ -124,7 +124,7 @@ pub(super) fn deliver(
             &mut b.held,
         );
     }
-    if let Some((phase, periodic, extent)) = disks {
+    if let Some((phase, periodic, extent)) = disks.filter(|(r, _, _)| !r.on_cells) {
         let now = take(phase.disks.len());
         for (index, l) in now.iter().enumerate() {
             let mut body = DiskBoundary {

@@ -20,8 +20,9 @@
 //! 5. the light bodies' correction: one joint forcing with their velocity changes, added to the
 //!    force field and the velocity before collide-and-stream, so that the fluid gets exactly
 //!    minus what they took (the fluid phase's `correct`);
-//! 6. with the grains on partially saturated cells (`[coupling] grains = "psm"`), their cover
-//!    from the disks as the sub-cycle left them; fused collide-and-stream with the force field
+//! 6. with grains or rigid disks on partially saturated cells (`[coupling] grains = "psm"`,
+//!    [`SimulationBuilder::rigid_coupling`]), their cover from the disks as the sub-cycle left
+//!    them; fused collide-and-stream with the force field
 //!    (and the solid term of the covered cells), then each grain's exchanged force, torque and
 //!    internal-fluid term, held over the next step's sub-cycle (the phase's `solid`);
 //! 7. bubble radii from the hydrostatic pressure (the markers follow next step);
@@ -51,6 +52,7 @@ use sources::{BubbleSide, BubbleSources, GrainSources};
 
 use crate::bodies::LoadFilter;
 use crate::divergence::{FLUID_CHECK_INTERVAL, SimulationError};
+use crate::phases::solid::SolidBodies;
 use crate::phases::{BubblePhase, FluidPhase, GrainPhase};
 use crate::rigid::{Motion, RigidPhase};
 use crate::scene::Scene;
@@ -81,6 +83,8 @@ pub struct Simulation {
     pub(crate) grains: Option<GrainPhase>,
     pub(crate) bubbles: Option<BubblePhase>,
     pub(crate) rigid: Option<RigidPhase>,
+    /// The bodies on partially saturated cells (grains, rigid disks), if any.
+    pub(crate) solid: Option<SolidBodies>,
     pub(crate) kinematics: Vec<BodyKinematics>,
     /// The fluid buffers hold the moments of the current populations on every row, read
     /// inside the last step's collide-and-stream ([`FluidPhase::stream_with_moments`]).
@@ -223,7 +227,7 @@ impl Simulation {
     pub(crate) fn immersed_grains(&self) -> usize {
         self.grains
             .as_ref()
-            .filter(|g| g.solid.is_none())
+            .filter(|g| !g.on_cells)
             .map_or(0, |g| g.dem.particles().len())
     }
 
@@ -277,15 +281,22 @@ impl Simulation {
             self.advance_bodies(step, time_s)?;
             lap.stop(&mut self.profile, |p| &mut p.bodies_s);
         }
-        if let (Some(fluid), Some(g)) = (&mut self.fluid, &mut self.grains)
-            && let Some(solid) = &mut g.solid
-        {
+        if let (Some(fluid), Some(solid)) = (&mut self.fluid, &mut self.solid) {
             let lap = Lap::start(on);
+            let (units, grains, rigid) = (&self.units, &self.grains, &self.rigid);
             solid.cover(
                 &mut fluid.lattice,
-                g.dem.particles(),
-                g.kappa,
-                &self.units,
+                |disks| {
+                    if let Some(g) = grains.as_ref().filter(|g| g.on_cells) {
+                        let p = g.dem.particles();
+                        disks.extend(
+                            (0..p.len()).map(|k| SolidBodies::grain_disk(p, k, g.kappa, units)),
+                        );
+                    }
+                    if let Some(r) = rigid.as_ref().filter(|r| r.on_cells) {
+                        disks.extend(r.disks.iter().map(|d| SolidBodies::rigid_disk(d, units)));
+                    }
+                },
                 periodic,
             )?;
             lap.stop(&mut self.profile, |p| &mut p.cover_s);
@@ -327,15 +338,23 @@ impl Simulation {
                 }
             }
         }
-        if let (Some(fluid), Some(g)) = (&self.fluid, &mut self.grains)
-            && let Some(solid) = &mut g.solid
-        {
+        if let (Some(fluid), Some(solid)) = (&self.fluid, &mut self.solid) {
             let lap = Lap::start(on);
             solid.take_exchange(&fluid.lattice, periodic);
-            solid.held(&self.units, &mut g.held);
-            for (k, l) in solid.loads.iter().enumerate() {
-                g.marker.force[k] = self.units.force_si(l.force);
-                g.marker.torque[k] = self.units.torque_si(l.torque);
+            let (n_g, n_r) = (solid.grains, solid.rigid);
+            if let Some(g) = self.grains.as_mut().filter(|g| g.on_cells) {
+                solid.loads_si(0..n_g, &self.units, &mut g.held, &mut g.marker, None);
+            }
+            if let Some(r) = self.rigid.as_mut().filter(|r| r.on_cells) {
+                let (exchange, internal) = &mut r.now;
+                solid.loads_si(
+                    n_g..n_g + n_r,
+                    &self.units,
+                    &mut r.held,
+                    exchange,
+                    Some(internal),
+                );
+                r.marker.clone_from(exchange);
             }
             lap.stop(&mut self.profile, |p| &mut p.cover_s);
         }

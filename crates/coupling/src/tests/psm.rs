@@ -72,8 +72,7 @@ fn fluid_grains_and_bubble_close_their_impulse_to_round_off() {
     let mut biggest = 0.0f64;
     for n in 0..20 {
         sim.step().unwrap();
-        let g = sim.grains().unwrap();
-        let solid = g.solid.as_ref().unwrap();
+        let solid = sim.solid.as_ref().unwrap();
         let exchange: Vec<DVec2> = solid
             .loads
             .iter()
@@ -157,7 +156,7 @@ fn psm_restarts_bit_for_bit_and_ignores_the_thread_count() {
                     assert_eq!(sim.state_hash(), restored.state_hash());
                 }
                 let g = sim.grains().unwrap();
-                assert!(g.solid.as_ref().unwrap().internal_previous.is_some());
+                assert!(sim.solid.as_ref().unwrap().internal_previous.is_some());
                 assert!(g.held.force.iter().any(|f| *f != DVec2::ZERO));
                 assert_eq!(g.dem.state(), restored.grains().unwrap().dem.state());
                 sim.state_hash()

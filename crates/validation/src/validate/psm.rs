@@ -1,10 +1,18 @@
 //! Validation cases of the grains' partially saturated cells (`[coupling] grains = "psm"`).
 
 use super::{Case, Check, Mode};
+use crate::runs::coupled::schafer_turek::{
+    DRAG_REFERENCE, LIFT_REFERENCE, SchaferTurek, schafer_turek_2d1,
+};
+use crate::runs::coupled::settling_disk::{
+    SettlingDisk, TERMINAL_REYNOLDS_REFERENCE, settling_disk,
+};
 use crate::runs::psm::{
     Release, SANGANI_ACRIVOS_SQUARE, drag_radius_slope, release_start, square_array_drag,
 };
 use ebullition_coupling::InternalFluidTerm;
+use ebullition_coupling::scene::GrainCoupling;
+use ebullition_ibm::{DeltaKernel, Forcing};
 use ebullition_lbm::{Collision, SolidWeighting};
 
 /// The hydrodynamic radius of a boundary drawn by cell fractions is known to half a cell: the
@@ -23,6 +31,16 @@ pub(crate) fn cases() -> Vec<Case> {
             id: "psm/weighting-tau",
             summary: "B = ε against Noble–Torczynski at τ − ½ = 1e-5 … 1e-1: the released disk's internal-fluid mass and start",
             run: weighting_tau,
+        },
+        Case {
+            id: "psm/schafer-turek-2d1",
+            summary: "Schäfer–Turek 2D-1 (Re = 20) with the cylinder on partially saturated cells: c_D within half a cell of radius of 5.5795",
+            run: schafer_turek,
+        },
+        Case {
+            id: "psm/settling-disk",
+            summary: "disk settling in a channel on partially saturated cells: ρ_s U d/μ against 17.3, and its observed order over d = 10, 20, 40 (full)",
+            run: settling,
         },
         Case {
             id: "psm/release-start",
@@ -186,6 +204,107 @@ fn weighting_tau(mode: Mode) -> anyhow::Result<Vec<Check>> {
                 .param("viscous_depth", with.viscous_depth),
             );
         }
+    }
+    Ok(checks)
+}
+
+/// Schäfer–Turek 2D-1 with the fixed cylinder on partially saturated cells (B = ε, TRT). The
+/// tolerance is what half a cell of radius moves c_D by, measured: c_D again with the disk's
+/// radius 0.5 cells smaller gives the slope. The lift is checked in the window the immersed
+/// boundary's case uses at D = 40 (0.008–0.013, around the benchmark's 0.0104–0.0110), and
+/// reported at D = 20.
+fn schafer_turek(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let run = |d: usize, shift: f64| {
+        schafer_turek_2d1(&SchaferTurek {
+            diameter_cells: d,
+            // Not used on partially saturated cells.
+            kernel: DeltaKernel::Roma3,
+            forcing: Forcing::Passes { passes: 3 },
+            marker_radius_shift: shift,
+            max_convective_times: 60.0,
+            steady_tolerance: mode.pick(1e-3, 1e-4),
+            coupling: GrainCoupling::Psm,
+        })
+    };
+    let diameters: &[usize] = match mode {
+        Mode::Quick => &[20],
+        Mode::Full => &[20, 40],
+    };
+    let mut checks = Vec::new();
+    let nominal20 = run(20, 0.0)?;
+    let shifted = run(20, -RADIUS_UNCERTAINTY_CELLS)?;
+    // dc_D per cell of radius, at D = 20; the slope scales as 1/D.
+    let slope20 = (nominal20.drag - shifted.drag) / RADIUS_UNCERTAINTY_CELLS;
+    for &d in diameters {
+        let r = if d == 20 {
+            nominal20.clone()
+        } else {
+            run(d, 0.0)?
+        };
+        let slope = slope20 * 20.0 / d as f64;
+        let tolerance = (slope * RADIUS_UNCERTAINTY_CELLS / DRAG_REFERENCE).abs();
+        checks.push(
+            Check::relative("drag_coefficient", r.drag, DRAG_REFERENCE, tolerance)
+                .param("diameter_cells", d as u64)
+                .param("steps", r.steps)
+                .param("tau", r.tau)
+                .param("drag_per_cell_of_radius", slope),
+        );
+        let lift = if d >= 40 {
+            Check::within("lift_coefficient", r.lift, 0.008, 0.013)
+        } else {
+            Check::report("lift_coefficient", r.lift, Some(LIFT_REFERENCE))
+        };
+        checks.push(lift.param("diameter_cells", d as u64));
+    }
+    Ok(checks)
+}
+
+/// The settling disk of `ibm/settling-disk` (ρ_s/ρ_f = 1.25, Re ≈ 17) with the disk on
+/// partially saturated cells at its contact radius (no calibration), over 0.8 s (the speed
+/// peaks at 0.51 s). The tolerance on ρ_s U d/μ is the published spread (17.15–17.45, ±0.9 %)
+/// plus the first-order δ/d of a boundary known to a cell of diameter. The observed order
+/// p = log₂ |Re₁₀ − Re₂₀| / |Re₂₀ − Re₄₀| (full) must be at least 1.
+fn settling(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let diameters: &[usize] = match mode {
+        Mode::Quick => &[10, 20],
+        Mode::Full => &[10, 20, 40],
+    };
+    let mut checks = Vec::new();
+    let mut re = Vec::new();
+    for &d in diameters {
+        let r = settling_disk(&SettlingDisk {
+            diameter_cells: d,
+            terminal_speed_lattice: 0.04,
+            // Not used on partially saturated cells.
+            kernel: DeltaKernel::Roma3,
+            forcing: Forcing::Passes { passes: 3 },
+            marker_retraction: 0.0,
+            coupling: GrainCoupling::Psm,
+            duration_s: 0.8,
+        })?;
+        let tolerance = 0.009 + 1.0 / d as f64;
+        checks.push(
+            Check::relative(
+                "terminal_reynolds_particle",
+                r.terminal_reynolds_particle,
+                TERMINAL_REYNOLDS_REFERENCE,
+                tolerance,
+            )
+            .param("diameter_cells", d as u64)
+            .param("tau", r.tau)
+            .param("steps", r.steps)
+            .param("time_of_max_s", r.time_of_max_s),
+        );
+        re.push(r.terminal_reynolds_particle);
+    }
+    if let [a, b, c] = re[..] {
+        let order = ((a - b).abs() / (b - c).abs()).log2();
+        checks.push(
+            Check::holds("observed_order_at_least_1", order >= 1.0)
+                .param("observed_order", order)
+                .param("reynolds_10_20_40", format!("{a:.4}, {b:.4}, {c:.4}")),
+        );
     }
     Ok(checks)
 }

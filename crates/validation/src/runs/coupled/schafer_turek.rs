@@ -9,7 +9,7 @@
 //! diameter is `diameter_cells`, the mean inflow 0.05, so ν_lb = 0.05 D / 20.
 
 use super::{ibm, lattice_scene, step_disk};
-use ebullition_coupling::scene::EdgePair;
+use ebullition_coupling::scene::{EdgePair, GrainCoupling};
 use ebullition_coupling::{Motion, RigidDisk, Simulation, SimulationError};
 use ebullition_ibm::{DeltaKernel, Forcing};
 use ebullition_lbm::{Collision, EdgeKind, Edges, InflowProfile};
@@ -38,6 +38,9 @@ pub struct SchaferTurek {
     pub max_convective_times: f64,
     /// Stop when the mean c_D over one acoustic round trip changes by less than this.
     pub steady_tolerance: f64,
+    /// The cylinder on the immersed boundary (`kernel`, `forcing`, `marker_radius_shift`) or on
+    /// partially saturated cells (a disk of radius D/2 + `marker_radius_shift`, B = ε).
+    pub coupling: GrainCoupling,
 }
 
 /// The outcome of [`schafer_turek_2d1`].
@@ -88,6 +91,7 @@ pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, Simulat
     let mut sim = Simulation::builder(&scene)
         .edges(edges)
         .rigid_disks(vec![disk])
+        .rigid_coupling(s.coupling)
         .ibm_config(config)
         .build()?;
     // Start from the Poiseuille flow of the empty channel: only the cylinder's disturbance has

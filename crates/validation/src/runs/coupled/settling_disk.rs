@@ -19,7 +19,7 @@
 //! speed `terminal_speed_lattice` chosen for the expected terminal speed 13.84 ν/d (Mach ≈ 0.07–0.09).
 
 use super::{ibm, lattice_scene, step_disk};
-use ebullition_coupling::scene::EdgePair;
+use ebullition_coupling::scene::{EdgePair, GrainCoupling};
 use ebullition_coupling::{RigidAddedMass, RigidDisk, Simulation, SimulationError};
 use ebullition_ibm::{DeltaKernel, Forcing, VirtualMass};
 use ebullition_lbm::Collision;
@@ -49,6 +49,9 @@ pub struct SettlingDisk {
     /// How far inside the contact radius the markers sit, cells (see
     /// [`super::light_body::LightBody::marker_retraction`]).
     pub marker_retraction: f64,
+    /// The disk on the immersed boundary or on partially saturated cells (a disk of radius
+    /// d/2 − `marker_retraction`; the internal-fluid term over it).
+    pub coupling: GrainCoupling,
     /// Physical time to simulate, seconds (the disk is stopped earlier if it comes within
     /// one diameter of the bottom).
     pub duration_s: f64,
@@ -94,6 +97,7 @@ pub fn settling_disk(s: &SettlingDisk) -> Result<SettlingResult, SimulationError
     let mut sim = Simulation::builder(&scene)
         .rigid_disks(vec![disk])
         .rigid_added_mass(RigidAddedMass::Virtual(VirtualMass::default()))
+        .rigid_coupling(s.coupling)
         .ibm_config(config)
         .internal_radius_offset(s.marker_retraction)
         .build()?;

@@ -9,6 +9,7 @@ use crate::runs::coupled::schafer_turek::{
 use crate::runs::coupled::settling_disk::{
     SettlingDisk, TERMINAL_REYNOLDS_FLUID_REFERENCE, TERMINAL_REYNOLDS_REFERENCE, settling_disk,
 };
+use ebullition_coupling::scene::GrainCoupling;
 use ebullition_ibm::{DeltaKernel, Forcing};
 
 fn cylinder(mode: Mode, kernel: DeltaKernel, forcing: Forcing) -> MovingCylinder {
@@ -84,6 +85,7 @@ fn schafer_turek(
         marker_radius_shift: shift,
         max_convective_times: 60.0,
         steady_tolerance,
+        coupling: GrainCoupling::Ibm,
     };
     let r = schafer_turek_2d1(&s)?;
     Ok((s, r.drag, r.lift, r.steps))
@@ -150,6 +152,7 @@ pub(super) fn settling_case(mode: Mode) -> anyhow::Result<Vec<Check>> {
         kernel: KERNEL,
         forcing: Forcing::Passes { passes: 3 },
         marker_retraction: DRAG_RETRACTION,
+        coupling: GrainCoupling::Ibm,
         duration_s: 0.5,
     };
     let r = settling_disk(&s)?;
