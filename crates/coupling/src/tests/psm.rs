@@ -180,3 +180,85 @@ fn light_grains_on_psm_are_refused_by_key() {
         other => panic!("expected a scene error, got {:?}", other.map(|_| ())),
     }
 }
+
+/// The fluid's momentum and angular momentum (lattice units, population momentum Σ f c, about
+/// `centre`).
+fn fluid_moments(sim: &Simulation, centre: DVec2) -> (DVec2, f64) {
+    let l = &sim.fluid.as_ref().unwrap().lattice;
+    let (mut p, mut a) = (DVec2::ZERO, 0.0);
+    for j in 0..l.ny() {
+        for i in 0..l.nx() {
+            let f = l.populations(i, j);
+            let m = DVec2::new(
+                f[1] - f[3] + f[5] - f[6] - f[7] + f[8],
+                f[2] - f[4] + f[5] + f[6] - f[7] - f[8],
+            );
+            let r = DVec2::new(i as f64 + 0.5, j as f64 + 0.5) - centre;
+            p += m;
+            a += r.perp_dot(m);
+        }
+    }
+    (p, a)
+}
+
+/// A bed of 30 sand grains on partially saturated cells falls through a periodic box of
+/// 150 × 150 cells: step by step the fluid's momentum changes by minus the force the grains'
+/// cells took, and its angular momentum about the box's centre by minus their torques plus the
+/// moments of their forces about it (streaming moves angular momentum exactly, and the fluid at
+/// the periodic seam stays at rest over the test, so nothing crosses it).
+#[test]
+fn a_falling_bed_closes_momentum_and_angular_momentum_with_the_fluid() {
+    let mut scene = sand_fast(150.0, 30);
+    scene.domain.x_edges = EdgePair::Periodic;
+    scene.domain.y_edges = EdgePair::Periodic;
+    scene.bubble.clear();
+    scene.bonds = None;
+    scene.coupling.grains = GrainCoupling::Psm;
+    scene.ibm.hydraulic_radius_factor = 0.85;
+    let l = 150.0 * 2.0e-4;
+    scene.packing.as_mut().unwrap().region = Some([0.3 * l, 0.3 * l, 0.7 * l, 0.7 * l]);
+    scene.packing.as_mut().unwrap().count = 30;
+    scene.packing.as_mut().unwrap().radius_min = 0.6e-3;
+    scene.packing.as_mut().unwrap().radius_max = 0.9e-3;
+    let mut sim = Simulation::from_scene(&scene).unwrap();
+    let units = *sim.units();
+    let centre = DVec2::splat(75.0);
+    let (mut p, mut a) = fluid_moments(&sim, centre);
+    let mut spun = false;
+    for n in 0..40 {
+        sim.step().unwrap();
+        let (p1, a1) = fluid_moments(&sim, centre);
+        let solid = sim.solid.as_ref().unwrap();
+        let grains = sim.grains().unwrap().dem.particles();
+        let (mut force, mut torque) = (DVec2::ZERO, 0.0);
+        for (k, load) in solid.loads.iter().enumerate() {
+            let x = units.position_lattice(grains.position[k]) - centre;
+            force += load.force;
+            torque += load.torque + x.perp_dot(load.force);
+            spun |= load.torque.abs() > 1e-9 * load.force.length();
+        }
+        let scale = force.length().max(1e-30);
+        assert!(
+            (p1 - p + force).length() < 1e-10 * scale.max(1e-6),
+            "step {n}: fluid {:?} against grains {force:?}",
+            p1 - p
+        );
+        assert!(
+            (a1 - a + torque).abs() < 1e-10 * (75.0 * scale).max(1e-4),
+            "step {n}: fluid {} against grains {torque}",
+            a1 - a
+        );
+        (p, a) = (p1, a1);
+    }
+    assert!(spun, "the grains must take torques from the fluid");
+    assert!(
+        sim.grains()
+            .unwrap()
+            .dem
+            .particles()
+            .velocity
+            .iter()
+            .all(|v| v.y < 0.0),
+        "the bed falls"
+    );
+}
