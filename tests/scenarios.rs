@@ -395,6 +395,30 @@ fn full_sand_fast() {
     );
 }
 
+/// `scene` with its grains on partially saturated cells at κ = 0.85 (the throat rule of
+/// docs/model.md §2b for the preset's smallest grain, 1.5 mm = 7.5 cells: κ ≤ 0.87).
+fn on_psm(mut scene: Scene) -> Scene {
+    scene.coupling.grains = ebullition_coupling::scene::GrainCoupling::Psm;
+    scene.ibm.hydraulic_radius_factor = 0.85;
+    scene
+}
+
+/// The whole `sand-fast` preset with the grains on partially saturated cells.
+#[test]
+#[ignore = "the whole preset: about a minute"]
+fn full_sand_fast_psm() {
+    let scene = on_psm(preset("sand-fast"));
+    let t = std::time::Instant::now();
+    let m = measure_sand(&scene, fluid_steps(&scene, scene.run.end_time)).expect("builds");
+    println!("wall {:.1} s", t.elapsed().as_secs_f64());
+    print_sand("sand-fast, grains on partially saturated cells", &m);
+    assert_sand(&m);
+    assert!(
+        m.y_end - m.y_start > 0.5 * 0.2 * scene.run.end_time,
+        "{m:?}"
+    );
+}
+
 /// A hydrostatic start (`lattice.gravity_in_fluid = true`: gravity in the lattice, which starts
 /// in its discrete hydrostatic state). At the preset's step the lattice refuses it (g H/c_s² =
 /// 0.052 > 0.01; `check` reports `hydrostatic-compressibility`), so both starts are compared at
@@ -474,6 +498,15 @@ fn sand_bubble_pushes_grains_aside_and_they_refill_its_path() {
     let scene = coarse_sand();
     let m = measure_sand(&scene, fluid_steps(&scene, scene.run.end_time)).expect("builds");
     print_sand("sand, 150 × 150", &m);
+    assert_sand(&m);
+}
+
+/// The same on partially saturated cells: the grains are pushed aside and refill the path.
+#[test]
+fn sand_bubble_on_psm_pushes_grains_aside_and_they_refill_its_path() {
+    let scene = on_psm(coarse_sand());
+    let m = measure_sand(&scene, fluid_steps(&scene, scene.run.end_time)).expect("builds");
+    print_sand("sand, 150 × 225, grains on partially saturated cells", &m);
     assert_sand(&m);
 }
 
