@@ -25,15 +25,19 @@ pub struct LatticeDisk {
     pub spin: f64,
 }
 
-/// ∫₀ᵗ √(r² − s²) ds for |t| ≤ r.
-///
-/// Written with √((r − t)(r + t)) and atan2 rather than asin(t/r): asin is ill-conditioned next
-/// to ±1, where one rounding of t/r moves it by 1e-8, while this form stays exact to round-off
-/// up to the disk's edge.
-fn half_chord_integral(t: f64, r: f64) -> f64 {
-    let t = t.clamp(-r, r);
-    let w = ((r - t) * (r + t)).max(0.0).sqrt();
-    0.5 * (t * w + r * r * t.atan2(w))
+/// ∫ₚ^q √(r² − s²) ds from the half-widths w_p = √(r² − p²), w_q = √(r² − q²):
+/// H(q) − H(p) with H(t) = ½ (t w + r² atan2(t, w)), the difference of the two angles taken as
+/// one atan2 of its sine and cosine (one per interval, not two). The half-widths are
+/// √((r − t)(r + t)) and the angles atan2, not asin(t/r): asin is ill-conditioned next to ±1,
+/// where one rounding of t/r moves it by 1e-8, while this form stays exact to round-off up to the
+/// disk's edge.
+/// For p ≤ q the angle lies in [0, π]; a −π (the whole chord, from a signed zero) is taken as π.
+fn chord_between(p: f64, wp: f64, q: f64, wq: f64, r: f64) -> f64 {
+    let mut angle = (q * wp - p * wq).atan2(wq * wp + q * p);
+    if angle < 0.0 {
+        angle += std::f64::consts::TAU;
+    }
+    0.5 * (q * wq - p * wp + r * r * angle)
 }
 
 /// The exact area of the disk of radius `r` centred at the origin inside the rectangle
@@ -63,9 +67,10 @@ pub fn disk_rectangle_area(r: f64, [x0, x1]: [f64; 2], [y0, y1]: [f64; 2]) -> f6
     }
     let cuts = &mut cuts[..m];
     cuts.sort_unstable_by(f64::total_cmp);
-    let mut h = [0.0; 6];
-    for (hk, &c) in h.iter_mut().zip(cuts.iter()) {
-        *hk = half_chord_integral(c, r);
+    // The chord's half-width at each cut.
+    let mut w = [0.0; 6];
+    for (wk, &c) in w.iter_mut().zip(cuts.iter()) {
+        *wk = ((r - c) * (r + c)).max(0.0).sqrt();
     }
     let mut area = 0.0;
     for k in 0..m - 1 {
@@ -75,7 +80,12 @@ pub fn disk_rectangle_area(r: f64, [x0, x1]: [f64; 2], [y0, y1]: [f64; 2]) -> f6
         }
         let mid = 0.5 * (p + q);
         let s = ((r - mid) * (r + mid)).max(0.0).sqrt();
-        let chord_s = h[k + 1] - h[k];
+        // ∫ s over [p, q], needed where an end of the chord is the circle.
+        let chord_s = if s < y1 || -s > y0 {
+            chord_between(p, w[k], q, w[k + 1], r)
+        } else {
+            0.0
+        };
         // ∫ min(y1, s) and ∫ max(y0, −s) over [p, q], each end as its case at the midpoint.
         let (top, top_int) = if s < y1 {
             (s, chord_s)
@@ -335,6 +345,24 @@ mod tests {
                 "r = {r}: {total} against {}",
                 PI * r * r
             );
+        }
+    }
+
+    proptest::proptest! {
+        /// Any disk's fractions lie in [0, 1] and add up to its area.
+        #[test]
+        fn fractions_add_up_for_any_disk(cx in 0.0f64..1.0, cy in 0.0f64..1.0, r in 0.05f64..15.0) {
+            let c = [20.0 + cx, 20.0 + cy];
+            let mut total = 0.0;
+            for j in 0..42 {
+                for i in 0..42 {
+                    let a = disk_cell_area(c, r, i, j);
+                    proptest::prop_assert!((0.0..=1.0).contains(&a));
+                    total += a;
+                }
+            }
+            let exact = PI * r * r;
+            proptest::prop_assert!((total - exact).abs() < 1e-12 * exact.max(1.0), "{total} against {exact}");
         }
     }
 

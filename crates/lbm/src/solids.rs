@@ -155,7 +155,27 @@ impl SolidCover {
     ) -> Result<(), LbmError> {
         let (nx, ny) = (links.nx, links.ny);
         let n = nx * ny;
+        if !entries.is_sorted_by_key(|e| (e.cell, e.body)) {
+            entries.sort_unstable_by_key(|e| (e.cell, e.body));
+        }
+        let m = entries.len();
+        for v in [&mut self.cells, &mut self.pair_cell, &mut self.codes] {
+            v.clear();
+            v.reserve(m);
+        }
+        self.pair_start.clear();
+        self.pair_start.reserve(m + 1);
+        self.row_start.clear();
+        self.body.clear();
+        self.body.reserve(m);
+        self.weight.clear();
+        self.weight.reserve(m);
+        self.velocity.clear();
+        self.velocity.reserve(m);
+        let mut sum = 0.0;
+        let mut last: Option<(usize, u32)> = None;
         for e in entries.iter() {
+            // Sorted, so a cell out of range can only be the last ones.
             if e.cell >= n {
                 return Err(LbmError::InvalidParameter {
                     name: "solid cell",
@@ -170,42 +190,36 @@ impl SolidCover {
                     hint: "a solid fraction must lie in [0, 1]",
                 });
             }
-            for v in e.velocity {
-                if !v.is_finite() {
-                    return Err(LbmError::InvalidParameter {
-                        name: "solid velocity",
-                        value: v,
-                        hint: "a solid body's velocity must be finite",
-                    });
-                }
-            }
-        }
-        if !entries.is_sorted_by_key(|e| (e.cell, e.body)) {
-            entries.sort_unstable_by_key(|e| (e.cell, e.body));
-        }
-        self.cells.clear();
-        self.pair_cell.clear();
-        self.codes.clear();
-        self.pair_start.clear();
-        self.row_start.clear();
-        self.body.clear();
-        self.weight.clear();
-        self.velocity.clear();
-        let mut sum = 0.0;
-        for (k, e) in entries.iter().enumerate() {
-            let new_cell = k == 0 || entries[k - 1].cell != e.cell;
-            if new_cell {
-                sum = 0.0;
-                self.pair_start.push(self.body.len() as u32);
-                self.cells.push(e.cell as u32);
-                self.codes.push(links.codes[e.cell]);
-            } else if entries[k - 1].body == e.body {
+            if !(e.velocity[0].is_finite() && e.velocity[1].is_finite()) {
+                let v = if e.velocity[0].is_finite() {
+                    e.velocity[1]
+                } else {
+                    e.velocity[0]
+                };
                 return Err(LbmError::InvalidParameter {
-                    name: "solid body",
-                    value: f64::from(e.body),
-                    hint: "a body covers a cell once: merge its entries for that cell",
+                    name: "solid velocity",
+                    value: v,
+                    hint: "a solid body's velocity must be finite",
                 });
             }
+            match last {
+                Some((cell, body)) if cell == e.cell => {
+                    if body == e.body {
+                        return Err(LbmError::InvalidParameter {
+                            name: "solid body",
+                            value: f64::from(e.body),
+                            hint: "a body covers a cell once: merge its entries for that cell",
+                        });
+                    }
+                }
+                _ => {
+                    sum = 0.0;
+                    self.pair_start.push(self.body.len() as u32);
+                    self.cells.push(e.cell as u32);
+                    self.codes.push(links.codes[e.cell]);
+                }
+            }
+            last = Some((e.cell, e.body));
             sum += e.fraction;
             if sum > FRACTION_SUM_LIMIT {
                 return Err(LbmError::InvalidParameter {
@@ -217,9 +231,15 @@ impl SolidCover {
             }
             self.pair_cell.push(e.cell as u32);
             self.body.push(e.body);
-            self.weight
-                .push(weighting.weight(e.fraction.min(1.0), tau_plus));
+            self.weight.push(e.fraction);
             self.velocity.push(e.velocity);
+        }
+        // The weights from the fractions, in a pass of their own (a division per pair for
+        // Noble–Torczynski, none for the fraction itself).
+        if weighting != SolidWeighting::Fraction {
+            for w in &mut self.weight {
+                *w = weighting.weight(*w, tau_plus);
+            }
         }
         self.pair_start.push(self.body.len() as u32);
         let mut k = 0;
@@ -256,13 +276,37 @@ impl SolidCover {
         let nx = links.nx;
         let first = self.first_pair_of_row(j);
         let (lo, hi) = (self.row_start[j] as usize, self.row_start[j + 1] as usize);
-        for k in lo..hi {
+        let mut k = lo;
+        while k < hi {
             let cell = self.cells[k] as usize;
             let i = cell - j * nx;
             let (p0, p1) = (self.pair_start[k] as usize, self.pair_start[k + 1] as usize);
+            // A run of neighbouring plain cells with one body each (a grain's interior and
+            // most of its edge) goes through the loop over cells that the compiler vectorises;
+            // it computes what the cell-by-cell path does, bit for bit.
+            let run = self.single_run(k, hi, RUN);
+            if run >= MIN_RUN {
+                let mut fx = [0.0; RUN];
+                let mut fy = [0.0; RUN];
+                for t in 0..run {
+                    (fx[t], fy[t]) = force_at(i + t);
+                }
+                add_run(
+                    d,
+                    i,
+                    &fx[..run],
+                    &fy[..run],
+                    &self.weight[p0..p0 + run],
+                    &self.velocity[p0..p0 + run],
+                    &mut exchanged[p0 - first..p0 - first + run],
+                );
+                k += run;
+                continue;
+            }
             let out = &mut exchanged[p0 - first..p1 - first];
             if self.codes[k] & SOLID != 0 {
                 out.fill([0.0; 2]);
+                k += 1;
                 continue;
             }
             let mut f: [f64; 9] = std::array::from_fn(|q| d[q][i]);
@@ -278,6 +322,66 @@ impl SolidCover {
             for q in 0..9 {
                 d[q][i] = f[q];
             }
+            k += 1;
+        }
+    }
+
+    /// How many covered cells from `k` on (before `hi`, at most `cap`) are neighbours in the
+    /// row, plain (link code 0) and covered by one body each.
+    fn single_run(&self, k: usize, hi: usize, cap: usize) -> usize {
+        let c0 = self.cells[k];
+        let mut t = 0;
+        while t < cap
+            && k + t < hi
+            && self.cells[k + t] == c0 + t as u32
+            && self.codes[k + t] == 0
+            && self.pair_start[k + t + 1] - self.pair_start[k + t] == 1
+        {
+            t += 1;
+        }
+        t
+    }
+}
+
+/// The longest run of cells [`SolidCover::add_row`] takes at once.
+const RUN: usize = 64;
+/// The shortest run worth the vectorised loop.
+const MIN_RUN: usize = 4;
+
+/// [`add_solid_terms`] over the neighbouring cells `i0..i0 + fx.len()` of the rows `d`, one body
+/// each: the same arithmetic cell by cell, written as a loop over cells.
+#[inline(never)]
+fn add_run(
+    d: &mut [&mut [f64]; 9],
+    i0: usize,
+    fx: &[f64],
+    fy: &[f64],
+    weight: &[f64],
+    velocity: &[[f64; 2]],
+    exchanged: &mut [[f64; 2]],
+) {
+    let len = fx.len();
+    let (fy, weight, velocity, exchanged) = (
+        &fy[..len],
+        &weight[..len],
+        &velocity[..len],
+        &mut exchanged[..len],
+    );
+    let dd = d.each_mut().map(|p| &mut p[i0..i0 + len]);
+    for t in 0..len {
+        let mut f: [f64; 9] = std::array::from_fn(|q| dd[q][t]);
+        let mut out = [[0.0; 2]];
+        add_solid_terms(
+            &mut f,
+            fx[t],
+            fy[t],
+            &weight[t..t + 1],
+            &velocity[t..t + 1],
+            &mut out,
+        );
+        exchanged[t] = out[0];
+        for q in 0..9 {
+            dd[q][t] = f[q];
         }
     }
 }

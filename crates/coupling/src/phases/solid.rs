@@ -110,19 +110,29 @@ impl SolidBodies {
             *l = LatticeLoad::default();
         }
         self.internal_now.fill((DVec2::ZERO, 0.0));
+        let (half_x, half_y) = (0.5 * extent[0], 0.5 * extent[1]);
+        // The minimum image of an offset along a periodic axis (grains are far smaller than
+        // the lattice, so one wrap suffices).
+        let image = |x: f64, periodic: bool, half: f64, length: f64| {
+            if !periodic {
+                x
+            } else if x > half {
+                x - length
+            } else if x < -half {
+                x + length
+            } else {
+                x
+            }
+        };
         for e in lattice.solid_exchange() {
             let k = e.body as usize;
             let d = &self.disks[k];
-            let centre = [(e.cell % nx) as f64 + 0.5, (e.cell / nx) as f64 + 0.5];
-            // The offset from the grain's centre, the minimum image across periodic edges.
-            let r: [f64; 2] = std::array::from_fn(|a| {
-                let mut x = centre[a] - d.centre[a];
-                if periodic[a] {
-                    x -= extent[a] * (x / extent[a]).round();
-                }
-                x
-            });
-            let r = DVec2::from_array(r);
+            let (i, j) = (e.cell % nx, e.cell / nx);
+            // The offset from the grain's centre.
+            let r = DVec2::new(
+                image(i as f64 + 0.5 - d.centre[0], periodic[0], half_x, extent[0]),
+                image(j as f64 + 0.5 - d.centre[1], periodic[1], half_y, extent[1]),
+            );
             let m = DVec2::from_array(e.momentum);
             let load = &mut self.loads[k];
             load.force += m;
