@@ -262,3 +262,88 @@ fn a_falling_bed_closes_momentum_and_angular_momentum_with_the_fluid() {
         "the bed falls"
     );
 }
+
+/// Disks on partially saturated cells driven through each other, into a wall and out of the
+/// lattice through another keep finite, bounded loads: shared cells are scaled to a sum of 1,
+/// cells beyond a wall are dropped, and a disk that has left covers nothing. (Rigid disks on the
+/// grains' code path: the DEM itself refuses overlapping or escaping grains.)
+#[test]
+fn disks_driven_through_each_other_and_the_walls_keep_finite_bounded_loads() {
+    let h = 2.0e-4;
+    let l = 40.0 * h;
+    let mut s = empty("psm-hostile", l, l);
+    s.lattice = Some(lattice(h, 4.0e-5, 0.503));
+    let r = 1.0e-3;
+    // 0.05 m/s is 0.01 h/Δt (Mach 0.017): at a fixed speed into a wall the squeezed fluid
+    // leaves the gap at about U R/δ, and at 0.25 m/s that reaches the Mach limit (a clean
+    // `Diverged` at step 50 naming the cell).
+    let v = 0.05;
+    let disk = |x: f64, y: f64, vx: f64, vy: f64| {
+        crate::RigidDisk::new(DVec2::new(x, y), r, 2.65).with_motion(crate::Motion::Prescribed {
+            velocity: DVec2::new(vx, vy),
+            angular_velocity: 0.0,
+        })
+    };
+    let disks = vec![
+        // Two disks closing head on, through each other.
+        disk(0.3 * l, 0.6 * l, v, 0.0),
+        disk(0.3 * l + 2.2 * r, 0.6 * l, -v, 0.0),
+        // One into the bottom wall and through it.
+        disk(0.7 * l, 0.3 * l, 0.0, -v),
+        // One out through the right wall.
+        disk(0.8 * l, 0.5 * l, v, 0.0),
+    ];
+    let mut sim = Simulation::builder(&s)
+        .rigid_disks(disks)
+        .rigid_coupling(GrainCoupling::Psm)
+        .build()
+        .unwrap();
+    let units = *sim.units();
+    // Each covered cell exchanges B ρ |u − u_s| ≤ ρ (|u| + |u_s|) per step, both below the Mach
+    // limit: a bound of 2 ρ (0.3 c_s) per cell over a disk's area (and its ring of cut cells).
+    let cells = std::f64::consts::PI * (r / h + 1.0).powi(2);
+    let bound = units
+        .force_si(DVec2::new(2.0 * 0.3 / 3f64.sqrt() * cells, 0.0))
+        .x;
+    // Until the disk headed down is a radius below the wall.
+    let steps = ((0.3 * l + 1.1 * r) / v / sim.dt_s()) as usize;
+    let mut largest = [0.0f64; 4];
+    for n in 0..steps {
+        sim.step().unwrap();
+        for (k, d) in sim.rigid_disk_records().iter().enumerate() {
+            let f = DVec2::new(d.fx_hydro, d.fy_hydro);
+            assert!(
+                f.is_finite() && d.torque_hydro.is_finite(),
+                "step {n}, disk {k}: {f:?}"
+            );
+            assert!(
+                f.length() < bound,
+                "step {n}, disk {k}: |F| = {} ≥ {bound}",
+                f.length()
+            );
+            largest[k] = largest[k].max(f.length());
+        }
+        let lattice = &sim.fluid.as_ref().unwrap().lattice;
+        let mut per_cell = vec![0.0; lattice.nx() * lattice.ny()];
+        for e in lattice.solid_exchange() {
+            per_cell[e.cell] += e.weight;
+        }
+        assert!(
+            per_cell.iter().all(|&b| b <= 1.0 + 1e-12),
+            "step {n}: a cell over 1"
+        );
+    }
+    let records = sim.rigid_disk_records();
+    // By the end the first two have passed through each other and the others have left.
+    assert!(records[0].x > records[1].x, "{records:?}");
+    assert!(records[2].y < 0.0 && records[3].x > l + r, "{records:?}");
+    let lattice = &sim.fluid.as_ref().unwrap().lattice;
+    assert!(
+        lattice.solid_exchange().all(|e| e.body < 2),
+        "the disks that left cover nothing"
+    );
+    assert!(
+        largest.iter().all(|&f| f > 0.0),
+        "every disk met the fluid: {largest:?}"
+    );
+}
