@@ -28,3 +28,8 @@ fn psm_schafer_turek_2d1() {
 fn psm_settling_disk() {
     assert_passes("psm/settling-disk", Mode::Quick);
 }
+
+#[test]
+fn psm_lubrication() {
+    assert_passes("psm/lubrication", Mode::Quick);
+}

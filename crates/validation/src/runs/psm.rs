@@ -253,3 +253,76 @@ pub fn release_start(settings: &Release) -> Result<ReleaseStart, SimulationError
         confinement: PI * radius * radius / (side * side) as f64,
     })
 }
+
+/// The outcome of [`lubrication`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lubrication {
+    /// (gap δ in cells, the moving disk's fluid force F_x over μU) every `sample` steps, from the
+    /// first gap to the end (the disks overlapping by the last gap).
+    pub samples: Vec<(f64, f64)>,
+    /// The disks' radius, cells.
+    pub radius: f64,
+    /// The largest |F| over μU at any step after the start (4 R/c_s steps: the impulsive
+    /// start's added-mass spike left out), overlap included.
+    pub largest_after_start: f64,
+}
+
+/// Two equal disks of `radius` cells on partially saturated cells in a periodic box of
+/// 16 R × 8 R, one fixed, the other moving towards it along the line of centres at `speed` (lattice
+/// units) from a gap of R until they overlap by `overlap` cells; τ = 1 (TRT). Stokes flow when
+/// speed R/ν ≪ 1. Lubrication theory for equal cylinders closing at relative speed U gives
+/// F = (3π/2) μ U (R/δ)^{3/2} per unit length (Jeffrey & Onishi 1981).
+pub fn lubrication(radius: f64, speed: f64, overlap: f64) -> Result<Lubrication, SimulationError> {
+    let tau = 1.0;
+    let nu = (tau - 0.5) / 3.0;
+    let (nx, ny) = (
+        (16.0 * radius).round() as usize,
+        (8.0 * radius).round() as usize,
+    );
+    let scene = lattice_scene(
+        "psm-lubrication",
+        (nx, ny),
+        tau,
+        Collision::trt(),
+        (EdgePair::Periodic, EdgePair::Periodic),
+    )?;
+    let y = 0.5 * ny as f64;
+    let x_fixed = 0.5 * nx as f64 - 1.5 * radius;
+    let x_moving = x_fixed + 3.0 * radius;
+    let fixed = ebullition_coupling::RigidDisk::new(glam::DVec2::new(x_fixed, y), radius, 2.65)
+        .with_motion(ebullition_coupling::Motion::FIXED);
+    let moving = ebullition_coupling::RigidDisk::new(glam::DVec2::new(x_moving, y), radius, 2.65)
+        .with_motion(ebullition_coupling::Motion::Prescribed {
+            velocity: glam::DVec2::new(-speed, 0.0),
+            angular_velocity: 0.0,
+        });
+    let mut sim = Simulation::builder(&scene)
+        .rigid_disks(vec![fixed, moving])
+        .rigid_coupling(GrainCoupling::Psm)
+        .build()?;
+    let mu_u = nu * speed;
+    let steps = ((radius + overlap) / speed).ceil() as u64;
+    let sample = (steps / 400).max(1);
+    let mut out = Lubrication {
+        samples: Vec::new(),
+        radius,
+        largest_after_start: 0.0,
+    };
+    let start = (4.0 * radius * 3f64.sqrt()).ceil() as u64;
+    for n in 1..=steps {
+        sim.step()?;
+        let d = sim.rigid_disk_records()[1];
+        let f = d.fx_hydro / mu_u;
+        if n > start {
+            out.largest_after_start = out
+                .largest_after_start
+                .max(f.abs().max(d.fy_hydro.abs() / mu_u));
+        }
+        if n % sample == 0 {
+            // The gap of the disks as the fluid saw them in this step's collision.
+            let gap = d.x - x_fixed - 2.0 * radius;
+            out.samples.push((gap, f));
+        }
+    }
+    Ok(out)
+}

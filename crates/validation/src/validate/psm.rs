@@ -1,6 +1,6 @@
 //! Validation cases of the grains' partially saturated cells (`[coupling] grains = "psm"`).
 
-use super::{Case, Check, Mode};
+use super::{Case, Check, ErrorKind, Mode};
 use crate::runs::coupled::schafer_turek::{
     DRAG_REFERENCE, LIFT_REFERENCE, SchaferTurek, schafer_turek_2d1,
 };
@@ -8,7 +8,8 @@ use crate::runs::coupled::settling_disk::{
     SettlingDisk, TERMINAL_REYNOLDS_REFERENCE, settling_disk,
 };
 use crate::runs::psm::{
-    Release, SANGANI_ACRIVOS_SQUARE, drag_radius_slope, release_start, square_array_drag,
+    Release, SANGANI_ACRIVOS_SQUARE, drag_radius_slope, lubrication, release_start,
+    square_array_drag,
 };
 use ebullition_coupling::InternalFluidTerm;
 use ebullition_coupling::scene::GrainCoupling;
@@ -41,6 +42,11 @@ pub(crate) fn cases() -> Vec<Case> {
             id: "psm/settling-disk",
             summary: "disk settling in a channel on partially saturated cells: ρ_s U d/μ against 17.3, and its observed order over d = 10, 20, 40 (full)",
             run: settling,
+        },
+        Case {
+            id: "psm/lubrication",
+            summary: "two disks closing at Re ≪ 1: the force against (3π/2) μU (R/δ)^{3/2} (reported), finite and bounded through contact and overlap",
+            run: lubrication_case,
         },
         Case {
             id: "psm/release-start",
@@ -304,6 +310,74 @@ fn settling(mode: Mode) -> anyhow::Result<Vec<Check>> {
             Check::holds("observed_order_at_least_1", order >= 1.0)
                 .param("observed_order", order)
                 .param("reynolds_10_20_40", format!("{a:.4}, {b:.4}, {c:.4}")),
+        );
+    }
+    Ok(checks)
+}
+
+/// Two equal disks closing along their line of centres in Stokes flow (R = 8 cells quick, 16 full),
+/// against lubrication theory F = (3π/2) μ U (R/δ)^{3/2} (Jeffrey & Onishi 1981). At these
+/// resolutions the gap's lubrication region (√(R δ) long, δ thick) holds a few cells, so the
+/// lattice does not resolve the δ^{−3/2} growth: the ratio F/F_lub is reported at gaps of
+/// R/2, 4, 2, 1 and ½ cells, with the gap where the force crosses the law (above it the outer
+/// drag adds to it, below it the lattice departs from it). Checked: as the gap closes from R/2 to an overlap of a cell the force grows
+/// monotonically, and it stays finite and below the law's value at half a cell at every step
+/// after the start (no blow-up where contact forces take over).
+fn lubrication_case(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let radius = mode.pick(8.0, 16.0);
+    let speed = 2e-4;
+    let r = lubrication(radius, speed, 1.0)?;
+    let law = |gap: f64| 1.5 * std::f64::consts::PI * (radius / gap).powf(1.5);
+    let mut checks = Vec::new();
+    let closing: Vec<(f64, f64)> = r
+        .samples
+        .iter()
+        .copied()
+        .filter(|&(gap, _)| gap <= 0.5 * radius)
+        .collect();
+    let grows = closing.windows(2).all(|w| w[1].1 >= w[0].1);
+    checks.push(
+        Check::holds("force_grows_as_the_gap_closes", grows)
+            .param("radius_cells", radius)
+            .param("samples", closing.len() as u64),
+    );
+    let bound = law(0.5);
+    checks.push(
+        Check::at_most(
+            "largest_force_over_mu_u_after_the_start",
+            r.largest_after_start,
+            bound,
+            ErrorKind::Absolute,
+        )
+        .param("radius_cells", radius)
+        .param("bound", "the law at a gap of half a cell"),
+    );
+    let at = |gap: f64| {
+        r.samples
+            .iter()
+            .min_by(|a, b| (a.0 - gap).abs().total_cmp(&(b.0 - gap).abs()))
+            .map(|&(g, f)| (g, f / law(g)))
+    };
+    let mut gaps = vec![0.5 * radius, 4.0, 2.0, 1.0, 0.5];
+    gaps.dedup();
+    for gap in gaps {
+        if let Some((g, ratio)) = at(gap) {
+            checks.push(
+                Check::report("force_over_lubrication", ratio, Some(1.0))
+                    .param("gap_cells", g)
+                    .param("radius_cells", radius),
+            );
+        }
+    }
+    // Where the force meets the law, closing from R/2: above it the outer Stokes drag adds to the
+    // lubrication force, below it the lattice no longer resolves the gap.
+    if let Some(w) = closing
+        .windows(2)
+        .find(|w| w[0].1 >= law(w[0].0) && w[1].1 < law(w[1].0))
+    {
+        checks.push(
+            Check::report("law_crossing_gap_cells", 0.5 * (w[0].0 + w[1].0), None)
+                .param("radius_cells", radius),
         );
     }
     Ok(checks)
