@@ -33,3 +33,8 @@ fn psm_settling_disk() {
 fn psm_lubrication() {
     assert_passes("psm/lubrication", Mode::Quick);
 }
+
+#[test]
+fn psm_random_bed_permeability() {
+    assert_passes("psm/random-bed-permeability", Mode::Quick);
+}

@@ -199,6 +199,31 @@ fn grains_on_psm(scene: &Scene) -> Scene {
     s
 }
 
+/// Seconds per step of `sim` after `warm_up` steps: the median of `reps` timings of `steps`
+/// steps each (the first error, if any, instead).
+fn median_step_seconds(
+    sim: &mut Simulation,
+    warm_up: usize,
+    reps: usize,
+    steps: usize,
+) -> anyhow::Result<f64> {
+    for _ in 0..warm_up {
+        sim.step()?;
+    }
+    let mut failure = None;
+    let secs = median_seconds(reps, || {
+        for _ in 0..steps {
+            if let Err(e) = sim.step() {
+                failure.get_or_insert(e);
+            }
+        }
+    }) / steps as f64;
+    match failure {
+        Some(e) => Err(e.into()),
+        None => Ok(secs),
+    }
+}
+
 /// One variant of the scene: the 2-thread wall time per step (median), the 1-thread CPU time per
 /// step, and the profile of its stages.
 struct Variant {
@@ -212,20 +237,7 @@ fn variant(scene: &Scene, mode: Mode, warm_up: usize) -> anyhow::Result<Variant>
     let reps = mode.pick(5, 7);
     let (secs, profile) = with_threads(2, || -> anyhow::Result<_> {
         let mut sim = Simulation::from_scene(scene)?;
-        for _ in 0..warm_up {
-            sim.step()?;
-        }
-        let mut failure = None;
-        let secs = median_seconds(reps, || {
-            for _ in 0..steps {
-                if let Err(e) = sim.step() {
-                    failure.get_or_insert(e);
-                }
-            }
-        }) / steps as f64;
-        if let Some(e) = failure {
-            return Err(e.into());
-        }
+        let secs = median_step_seconds(&mut sim, warm_up, reps, steps)?;
         sim.set_profiling(true);
         for _ in 0..steps {
             sim.step()?;
@@ -282,20 +294,7 @@ fn sand(mode: Mode) -> anyhow::Result<Vec<Value>> {
     let (secs, substeps, parts, fluid_secs, records, frame) =
         with_threads(threads, || -> anyhow::Result<_> {
             let mut sim = Simulation::from_scene(&scene)?;
-            for _ in 0..warm_up {
-                sim.step()?;
-            }
-            let mut failure = None;
-            let secs = median_seconds(reps, || {
-                for _ in 0..steps {
-                    if let Err(e) = sim.step() {
-                        failure.get_or_insert(e);
-                    }
-                }
-            }) / steps as f64;
-            if let Some(e) = failure {
-                return Err(e.into());
-            }
+            let secs = median_step_seconds(&mut sim, warm_up, reps, steps)?;
             let parts = split(&sim, reps * steps)?;
             let records = per_call(reps, steps, || {
                 std::hint::black_box((sim.bubble_records(), sim.breakages().len()));

@@ -326,3 +326,119 @@ pub fn lubrication(radius: f64, speed: f64, overlap: f64) -> Result<Lubrication,
     }
     Ok(out)
 }
+
+/// The outcome of [`random_bed`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RandomBed {
+    /// The permeability K = μ U_s/(ρ g) over the grains' mean contact diameter squared.
+    pub permeability_over_d2: f64,
+    /// The porosity the fluid sees, 1 − Σ π (κR)²/A.
+    pub porosity: f64,
+    /// Kozeny–Carman's K/d² for the same bed: ε³/(5 S²)/d² with S = Σ 2π κR/A.
+    pub kozeny_carman_over_d2: f64,
+    /// The hydraulic radius factor (from the throat rule).
+    pub kappa: f64,
+    /// Grains in the bed.
+    pub grains: usize,
+    /// Steps to the steady state, and the last relative change of U_s.
+    pub steps: u64,
+    /// See `steps`.
+    pub residual: f64,
+}
+
+/// A random bed of fixed grains (radii 5–8 cells at `scale` 1, area fraction 0.45, a surface
+/// gap of at least a cell, seed 7) in a periodic box of 100 × 100 cells, every length × `scale`,
+/// on partially saturated cells at κ = 1 − 1/R_min (the throat rule: two cells of fluid between
+/// touching smallest grains at `scale` 1; the same κ at every scale, so the same bed), driven by a
+/// uniform force along x at τ = 1 to the steady state (U_s changing by less than 1e-7 relative
+/// over a check). U_s is the mean velocity over the whole box (the flux per unit width).
+/// `shift_cells` moves every grain's hydraulic radius by that many cells of the run (to measure
+/// how much half a cell of radius moves K).
+pub fn random_bed(scale: usize, shift_cells: f64) -> Result<RandomBed, SimulationError> {
+    let s = scale as f64;
+    let side = 100 * scale;
+    let (r_min, r_max) = (5.0, 8.0);
+    let mut spec = ebullition_dem::packing::PackingSpec::new(
+        glam::DVec2::ZERO,
+        glam::DVec2::splat(100.0),
+        r_min,
+        r_max,
+        2.65,
+        7,
+    );
+    spec.target = ebullition_dem::packing::PackingTarget::AreaFraction { fraction: 0.45 };
+    spec.gap_fraction = 1.0 / r_min;
+    let packed = ebullition_dem::packing::generate(&spec).map_err(|e| SimulationError::Setup {
+        what: format!("the random bed's packing: {e}"),
+    })?;
+    let kappa = 1.0 - 1.0 / r_min;
+    let disks: Vec<ebullition_coupling::RigidDisk> = (0..packed.len())
+        .map(|k| {
+            let radius = packed.radius[k] * s;
+            ebullition_coupling::RigidDisk::new(packed.position[k] * s, radius, 2.65)
+                .with_motion(ebullition_coupling::Motion::FIXED)
+                .with_kappa((kappa * radius + shift_cells) / radius)
+        })
+        .collect();
+    let tau = 1.0;
+    let nu = (tau - 0.5) / 3.0;
+    let scene = lattice_scene(
+        "psm-random-bed",
+        (side, side),
+        tau,
+        Collision::trt(),
+        (EdgePair::Periodic, EdgePair::Periodic),
+    )?;
+    // The same Reynolds number at every scale: g ∝ h³.
+    let g = 1e-6 / (s * s * s);
+    let mut sim = Simulation::builder(&scene)
+        .rigid_disks(disks)
+        .rigid_coupling(GrainCoupling::Psm)
+        .fluid_acceleration(glam::DVec2::new(g, 0.0))
+        .build()?;
+    let cells = (side * side) as f64;
+    let superficial = |sim: &Simulation| {
+        sim.fluid_fields()
+            .map_or(f64::NAN, |f| f.ux.iter().sum::<f64>() / cells)
+    };
+    let check = (500 * scale * scale) as u64;
+    let limit = 400 * check;
+    let (mut steps, mut u_old, mut residual) = (0u64, 0.0f64, f64::INFINITY);
+    while steps < limit {
+        for _ in 0..check {
+            sim.step()?;
+        }
+        steps += check;
+        let u = superficial(&sim);
+        residual = ((u - u_old) / u).abs();
+        u_old = u;
+        // A NaN ends the run too (the divergence check stops a real one first).
+        if residual < 1e-7 || !u.is_finite() {
+            break;
+        }
+    }
+    let area = 100.0 * 100.0;
+    let solid: f64 = packed
+        .radius
+        .iter()
+        .map(|r| std::f64::consts::PI * (kappa * r).powi(2))
+        .sum();
+    let surface: f64 = packed
+        .radius
+        .iter()
+        .map(|r| std::f64::consts::TAU * kappa * r)
+        .sum::<f64>()
+        / area;
+    let porosity = 1.0 - solid / area;
+    let d_mean = 2.0 * packed.radius.iter().sum::<f64>() / packed.len() as f64;
+    let k = nu * u_old / g / (s * s);
+    Ok(RandomBed {
+        permeability_over_d2: k / (d_mean * d_mean),
+        porosity,
+        kozeny_carman_over_d2: porosity.powi(3) / (5.0 * surface * surface) / (d_mean * d_mean),
+        kappa,
+        grains: packed.len(),
+        steps,
+        residual,
+    })
+}

@@ -8,7 +8,7 @@ use crate::runs::coupled::settling_disk::{
     SettlingDisk, TERMINAL_REYNOLDS_REFERENCE, settling_disk,
 };
 use crate::runs::psm::{
-    Release, SANGANI_ACRIVOS_SQUARE, drag_radius_slope, lubrication, release_start,
+    Release, SANGANI_ACRIVOS_SQUARE, drag_radius_slope, lubrication, random_bed, release_start,
     square_array_drag,
 };
 use ebullition_coupling::InternalFluidTerm;
@@ -47,6 +47,11 @@ pub(crate) fn cases() -> Vec<Case> {
             id: "psm/lubrication",
             summary: "two disks closing at Re ≪ 1: the force against (3π/2) μU (R/δ)^{3/2} (reported), finite and bounded through contact and overlap",
             run: lubrication_case,
+        },
+        Case {
+            id: "psm/random-bed-permeability",
+            summary: "a random bed at κ from the throat rule: K against the same bed at twice the resolution (within half a cell of radius); Kozeny–Carman as a plausibility check",
+            run: random_bed_case,
         },
         Case {
             id: "psm/release-start",
@@ -380,5 +385,61 @@ fn lubrication_case(mode: Mode) -> anyhow::Result<Vec<Check>> {
                 .param("radius_cells", radius),
         );
     }
+    Ok(checks)
+}
+
+/// The permeability of a random bed of 35 fixed grains (radii 5–8 cells at the coarsest scale,
+/// solid fraction 0.29 as the fluid sees it) at κ = 1 − 1/R_min from the throat rule, against
+/// the same bed at twice the resolution. The tolerance is what half a cell of hydraulic radius
+/// moves K by at the coarser scale, measured (the bed again with every grain 0.5 cells smaller).
+/// Kozeny–Carman (ε³/(5 S²)) is only a plausibility check: within a factor of 2 of the finest K
+/// (its constant 5 is for granular beds, and fibrous beds across the flow spread by about that).
+fn random_bed_case(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let scales: &[usize] = match mode {
+        Mode::Quick => &[1, 2],
+        Mode::Full => &[1, 2, 4],
+    };
+    let mut checks = Vec::new();
+    let runs = scales
+        .iter()
+        .map(|&s| random_bed(s, 0.0))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (k, pair) in runs.windows(2).enumerate() {
+        let (coarse, fine) = (&pair[0], &pair[1]);
+        let scale = scales[k];
+        let shifted = random_bed(scale, -RADIUS_UNCERTAINTY_CELLS)?;
+        let tolerance = ((shifted.permeability_over_d2 - coarse.permeability_over_d2)
+            / coarse.permeability_over_d2)
+            .abs();
+        checks.push(
+            Check::relative(
+                "permeability_over_d2",
+                coarse.permeability_over_d2,
+                fine.permeability_over_d2,
+                tolerance,
+            )
+            .param("scale", scale as u64)
+            .param("reference_scale", scales[k + 1] as u64)
+            .param("kappa", coarse.kappa)
+            .param("grains", coarse.grains as u64)
+            .param("steps", coarse.steps)
+            .param(
+                "permeability_half_cell_smaller",
+                shifted.permeability_over_d2,
+            ),
+        );
+    }
+    let finest = runs.last().expect("a run");
+    checks.push(
+        Check::within(
+            "permeability_over_kozeny_carman",
+            finest.permeability_over_d2 / finest.kozeny_carman_over_d2,
+            0.5,
+            2.0,
+        )
+        .param("porosity", finest.porosity)
+        .param("kozeny_carman_over_d2", finest.kozeny_carman_over_d2)
+        .param("scale", *scales.last().expect("a scale") as u64),
+    );
     Ok(checks)
 }
