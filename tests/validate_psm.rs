@@ -38,3 +38,8 @@ fn psm_lubrication() {
 fn psm_random_bed_permeability() {
     assert_passes("psm/random-bed-permeability", Mode::Quick);
 }
+
+#[test]
+fn psm_schafer_turek_2d2() {
+    assert_passes("psm/schafer-turek-2d2", Mode::Quick);
+}

@@ -2,7 +2,8 @@
 
 use super::{Case, Check, ErrorKind, Mode};
 use crate::runs::coupled::schafer_turek::{
-    DRAG_REFERENCE, LIFT_REFERENCE, SchaferTurek, schafer_turek_2d1,
+    DRAG_MAX_BAND_2D2, DRAG_REFERENCE, LIFT_MAX_BAND_2D2, LIFT_REFERENCE, STROUHAL_BAND_2D2,
+    SchaferTurek, schafer_turek_2d1, schafer_turek_2d2,
 };
 use crate::runs::coupled::settling_disk::{
     SettlingDisk, TERMINAL_REYNOLDS_REFERENCE, settling_disk,
@@ -37,6 +38,11 @@ pub(crate) fn cases() -> Vec<Case> {
             id: "psm/schafer-turek-2d1",
             summary: "Schäfer–Turek 2D-1 (Re = 20) with the cylinder on partially saturated cells: c_D within half a cell of radius of 5.5795",
             run: schafer_turek,
+        },
+        Case {
+            id: "psm/schafer-turek-2d2",
+            summary: "Schäfer–Turek 2D-2 (Re = 100, shedding) on partially saturated cells: c_D,max, c_L,max and St against the benchmark's bands, within half a cell of radius",
+            run: schafer_turek_2d2_case,
         },
         Case {
             id: "psm/settling-disk",
@@ -441,5 +447,108 @@ fn random_bed_case(mode: Mode) -> anyhow::Result<Vec<Check>> {
         .param("kozeny_carman_over_d2", finest.kozeny_carman_over_d2)
         .param("scale", *scales.last().expect("a scale") as u64),
     );
+    Ok(checks)
+}
+
+/// The distance of `value` outside the band `(lo, hi)`, relative to the nearer edge (0 inside).
+fn outside(value: f64, (lo, hi): (f64, f64)) -> f64 {
+    if value < lo {
+        (lo - value) / lo
+    } else if value > hi {
+        (value - hi) / hi
+    } else {
+        0.0
+    }
+}
+
+/// Schäfer–Turek 2D-2 (Re = 100) with the cylinder on partially saturated cells at D = 20 and
+/// 40, 60 convective times, the extremes over the last third.
+/// Each of c_D,max, c_L,max and St at D = 40 is checked against the benchmark's band: its distance
+/// outside the band (relative to the nearer edge) at most the Richardson estimate of its own
+/// remaining error under the method's first order, |q(40) − q(20)|/q(40). (Half a cell of
+/// radius alone moves c_D,max by only 0.4 % at D = 20, c_L,max by 13 %: the wake's resolution
+/// and the Mach number, 0.13 at the inflow's peak, weigh as much.) The immersed boundary's
+/// figures at the finer D (Roma 3, 3 passes) are reported beside (full only).
+fn schafer_turek_2d2_case(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let run = |d: usize, coupling: GrainCoupling| {
+        schafer_turek_2d2(&SchaferTurek {
+            diameter_cells: d,
+            kernel: DeltaKernel::Roma3,
+            forcing: Forcing::Passes { passes: 3 },
+            marker_radius_shift: 0.0,
+            max_convective_times: 60.0,
+            steady_tolerance: 0.0,
+            coupling,
+        })
+    };
+    // D = 10 is not a coarser level: at its τ = 0.515 the velocity inlet diverges (Mach 0.55 at
+    // step 1100), so both forms run D = 20 and 40.
+    let (coarse_d, fine_d) = (20, 40);
+    let mut checks = Vec::new();
+    let coarse = run(coarse_d, GrainCoupling::Psm)?;
+    let fine = run(fine_d, GrainCoupling::Psm)?;
+    let rows = [
+        (
+            "drag_max",
+            fine.drag_max,
+            coarse.drag_max,
+            DRAG_MAX_BAND_2D2,
+        ),
+        (
+            "lift_max",
+            fine.lift_max,
+            coarse.lift_max,
+            LIFT_MAX_BAND_2D2,
+        ),
+        (
+            "strouhal",
+            fine.strouhal,
+            coarse.strouhal,
+            STROUHAL_BAND_2D2,
+        ),
+    ];
+    for (quantity, value, at_coarse, band) in rows {
+        let tolerance = ((value - at_coarse) / value).abs();
+        checks.push(
+            Check::at_most(
+                &format!("{quantity}_outside_band"),
+                outside(value, band),
+                tolerance,
+                ErrorKind::Relative,
+            )
+            .param("value", value)
+            .param("band", format!("{} – {}", band.0, band.1))
+            .param("at_coarse", at_coarse)
+            .param("diameter_cells", fine_d as u64)
+            .param("coarse_diameter_cells", coarse_d as u64)
+            .param("periods", fine.periods as u64)
+            .param("tau", fine.tau),
+        );
+    }
+    checks.push(
+        Check::at_most(
+            "lift_max_change_last_period",
+            fine.lift_max_change,
+            0.01,
+            ErrorKind::Relative,
+        )
+        .param("diameter_cells", fine_d as u64),
+    );
+    let diameters = [fine_d];
+    if mode == Mode::Full {
+        let d = *diameters.last().expect("a diameter");
+        let ibm = run(d, GrainCoupling::Ibm)?;
+        for (quantity, value) in [
+            ("ibm_drag_max", ibm.drag_max),
+            ("ibm_lift_max", ibm.lift_max),
+            ("ibm_strouhal", ibm.strouhal),
+        ] {
+            checks.push(
+                Check::report(quantity, value, None)
+                    .param("diameter_cells", d as u64)
+                    .param("kernel", "roma3"),
+            );
+        }
+    }
     Ok(checks)
 }

@@ -60,8 +60,10 @@ pub struct SchaferTurekResult {
     pub tau: f64,
 }
 
-/// Runs benchmark 2D-1 to a steady state.
-pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, SimulationError> {
+/// The channel of benchmarks 2D-1 and 2D-2 at Reynolds number `reynolds` (Ū D/ν), started
+/// from the Poiseuille flow of the empty channel (only the cylinder's disturbance has to
+/// develop), with its width in cells and its τ.
+fn channel(s: &SchaferTurek, reynolds: f64) -> Result<(Simulation, usize, f64), SimulationError> {
     let d = s.diameter_cells;
     if d == 0 || !d.is_multiple_of(10) {
         return Err(SimulationError::Setup {
@@ -70,7 +72,7 @@ pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, Simulat
     }
     let (nx, ny) = (22 * d, 41 * d / 10);
     let u_mean = MEAN_INFLOW_LATTICE;
-    let nu = u_mean * d as f64 / 20.0;
+    let nu = u_mean * d as f64 / reynolds;
     let tau = 0.5 + 3.0 * nu;
     let u_max = 1.5 * u_mean;
     let edges = Edges {
@@ -82,7 +84,7 @@ pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, Simulat
         top: EdgeKind::Wall,
     };
     let walls = (EdgePair::Wall, EdgePair::Wall);
-    let scene = lattice_scene("schafer-turek-2d1", (nx, ny), tau, Collision::trt(), walls)?;
+    let scene = lattice_scene("schafer-turek", (nx, ny), tau, Collision::trt(), walls)?;
     let radius = 0.5 * d as f64;
     let disk = RigidDisk::new(DVec2::new(2.0 * d as f64, 2.0 * d as f64), radius, 1.0)
         .with_motion(Motion::FIXED)
@@ -94,8 +96,6 @@ pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, Simulat
         .rigid_coupling(s.coupling)
         .ibm_config(config)
         .build()?;
-    // Start from the Poiseuille flow of the empty channel: only the cylinder's disturbance has
-    // to develop.
     let n = nx * ny;
     let mut ux = vec![0.0; n];
     for j in 0..ny {
@@ -104,6 +104,14 @@ pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, Simulat
         ux[j * nx..(j + 1) * nx].fill(u);
     }
     sim.initialise_flow(&ux, &vec![0.0; n])?;
+    Ok((sim, nx, tau))
+}
+
+/// Runs benchmark 2D-1 to a steady state.
+pub fn schafer_turek_2d1(s: &SchaferTurek) -> Result<SchaferTurekResult, SimulationError> {
+    let d = s.diameter_cells;
+    let u_mean = MEAN_INFLOW_LATTICE;
+    let (mut sim, nx, tau) = channel(s, 20.0)?;
     // Averaging window: the acoustic round trip 2 L / c_s between the velocity inlet and the
     // pressure outlet, both of which reflect sound. The start-up pulse rings with this period and
     // decays only slowly; its mean over one period is nearly zero.
@@ -152,4 +160,89 @@ pub fn effective_diameter_offset(nominal: f64, shifted: f64, shift: f64) -> f64 
     let slope = (shifted - nominal) / shift;
     // The marker radius shift r* with c_D(r*) = reference; the offset is −2 r*.
     -2.0 * (DRAG_REFERENCE - nominal) / slope
+}
+
+/// Schäfer & Turek (1996) benchmark 2D-2, the same channel at Re = 100: periodic vortex shedding.
+/// Their bounds: c_D,max ∈ [3.22, 3.24], c_L,max ∈ [0.99, 1.01], St = D f/Ū ∈ [0.295, 0.305].
+pub const DRAG_MAX_BAND_2D2: (f64, f64) = (3.22, 3.24);
+/// See [`DRAG_MAX_BAND_2D2`].
+pub const LIFT_MAX_BAND_2D2: (f64, f64) = (0.99, 1.01);
+/// See [`DRAG_MAX_BAND_2D2`].
+pub const STROUHAL_BAND_2D2: (f64, f64) = (0.295, 0.305);
+
+/// The outcome of [`schafer_turek_2d2`]: the periodic state's extremes and frequency.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SheddingResult {
+    /// The largest drag coefficient over the measured periods.
+    pub drag_max: f64,
+    /// The largest lift coefficient over the measured periods.
+    pub lift_max: f64,
+    /// The Strouhal number D f/Ū from the mean period of the lift's upward zero crossings.
+    pub strouhal: f64,
+    /// How far the last two periods' lift maxima differ, relative (the shedding's settling).
+    pub lift_max_change: f64,
+    /// Periods measured, and steps run.
+    pub periods: usize,
+    /// See `periods`.
+    pub steps: u64,
+    /// Relaxation time used.
+    pub tau: f64,
+}
+
+/// Runs benchmark 2D-2 for `s.max_convective_times` convective times D/Ū and measures the
+/// extremes over the periods of the last third of the run (the shedding grows out of the
+/// channel's asymmetry and saturates in the first part).
+pub fn schafer_turek_2d2(s: &SchaferTurek) -> Result<SheddingResult, SimulationError> {
+    let d = s.diameter_cells as f64;
+    let u_mean = MEAN_INFLOW_LATTICE;
+    let (mut sim, _, tau) = channel(s, 100.0)?;
+    let steps = (s.max_convective_times * d / u_mean) as u64;
+    let start = 2 * steps / 3;
+    let coefficient = |f: DVec2| 2.0 * f / (u_mean * u_mean * d);
+    // Per period (between upward zero crossings of c_L − its running mean): the maxima.
+    let mut crossings = Vec::new();
+    let mut maxima: Vec<(f64, f64)> = Vec::new();
+    let (mut cd_max, mut cl_max) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let mut previous_lift = f64::NAN;
+    for n in 1..=steps {
+        let disk = super::step_disk(&mut sim)?;
+        let c = coefficient(DVec2::new(disk.fx_hydro, disk.fy_hydro));
+        if n < start {
+            continue;
+        }
+        cd_max = cd_max.max(c.x);
+        cl_max = cl_max.max(c.y);
+        // The lift's mean is nearly zero at Re = 100 in this channel (its asymmetry gives
+        // c_L a small offset): crossings of zero.
+        if previous_lift < 0.0 && c.y >= 0.0 {
+            // Interpolated crossing time.
+            let t = n as f64 - c.y / (c.y - previous_lift);
+            crossings.push(t);
+            if crossings.len() > 1 {
+                maxima.push((cd_max, cl_max));
+            }
+            (cd_max, cl_max) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        }
+        previous_lift = c.y;
+    }
+    let periods = crossings.len().saturating_sub(1);
+    if periods < 2 {
+        return Err(SimulationError::Setup {
+            what: format!("2D-2: {periods} shedding periods in the measured window; run longer"),
+        });
+    }
+    let period = (crossings[periods] - crossings[0]) / periods as f64;
+    let drag_max = maxima.iter().map(|m| m.0).fold(f64::NEG_INFINITY, f64::max);
+    let lift_max = maxima.iter().map(|m| m.1).fold(f64::NEG_INFINITY, f64::max);
+    let last = maxima[maxima.len() - 1].1;
+    let before = maxima[maxima.len() - 2].1;
+    Ok(SheddingResult {
+        drag_max,
+        lift_max,
+        strouhal: d / (period * u_mean),
+        lift_max_change: ((last - before) / last).abs(),
+        periods,
+        steps,
+        tau,
+    })
 }
