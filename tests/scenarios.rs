@@ -403,11 +403,20 @@ fn on_psm(mut scene: Scene) -> Scene {
     scene
 }
 
-/// The whole `sand-fast` preset with the grains on partially saturated cells.
+/// The whole `sand-psm` preset: `sand-fast` with the grains on partially saturated cells.
 #[test]
 #[ignore = "the whole preset: about a minute"]
 fn full_sand_fast_psm() {
-    let scene = on_psm(preset("sand-fast"));
+    let scene = preset("sand-psm");
+    assert_eq!(
+        scene,
+        Scene {
+            name: "sand-psm".into(),
+            description: scene.description.clone(),
+            ..on_psm(preset("sand-fast"))
+        },
+        "sand-psm is sand-fast on partially saturated cells"
+    );
     let t = std::time::Instant::now();
     let m = measure_sand(&scene, fluid_steps(&scene, scene.run.end_time)).expect("builds");
     println!("wall {:.1} s", t.elapsed().as_secs_f64());

@@ -1,7 +1,8 @@
 //! The built-in scenes: the paper's three scenarios as printed (`tube`, `sand`, `silt`) and a
 //! fast variant of each with consistent parameters (`tube-fast`, `sand-fast`, `silt-fast`), and
 //! `silt-bed`, silt's grains as a dense bonded bed under a stiff lattice fluid, the form in
-//! which its cracks appear (docs/scenarios.md).
+//! which its cracks appear (docs/scenarios.md), and `sand-psm`, `sand-fast` with the grains on
+//! partially saturated cells (docs/model.md §2b).
 //!
 //! Each preset is a commented TOML file (`crates/io/presets/*.toml`) compiled into the binary;
 //! the comments say which values are the paper's and which we chose (docs/model.md §5).
@@ -32,6 +33,10 @@ pub const PRESETS: &[Preset] = &[
     Preset {
         name: "sand-fast",
         toml: include_str!("../../presets/sand-fast.toml"),
+    },
+    Preset {
+        name: "sand-psm",
+        toml: include_str!("../../presets/sand-psm.toml"),
     },
     Preset {
         name: "silt",
