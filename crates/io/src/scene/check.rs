@@ -416,7 +416,7 @@ impl Checker<'_> {
         }
     }
 
-    /// Judges the DEM's critical step and sub-steps (PHYSICS.md §3).
+    /// Judges the DEM's critical step and sub-steps (docs/model.md §3).
     fn check_dem(&mut self) {
         let s = self.scene;
         let (Some(dem), Some(step)) = (&s.dem, self.d.dem.clone()) else {
@@ -514,7 +514,7 @@ mod tests {
     fn tube_derived_numbers_match_physics_md() {
         let r = report("tube");
         let d = &r.derived;
-        // PHYSICS.md §5: ν = 1.0e-6, 2.38 M steps × 45 k cells = 1.1e11 cell updates, 1.57 h markers.
+        // docs/model.md §5: ν = 1.0e-6, 2.38 M steps × 45 k cells = 1.1e11 cell updates, 1.57 h markers.
         assert!((d["nu_implied_m2_s"].as_f64().unwrap() / 1e-6 - 1.0).abs() < 1e-3);
         assert!((d["cell_updates"].as_f64().unwrap() / 1.07e11 - 1.0).abs() < 0.01);
         // 20 markers on R = 5 h: 2π·5/20 = π/2 lattice spacings apart.
@@ -525,7 +525,7 @@ mod tests {
 
     #[test]
     fn silt_needs_about_a_hundred_substeps() {
-        // PHYSICS.md §5: ≈ 120 sub-steps with C = 0.1 and m* = m/2 of the smallest grains.
+        // docs/model.md §5: ≈ 120 sub-steps with C = 0.1 and m* = m/2 of the smallest grains.
         let n = report("silt").derived["dem_substeps"].as_u64().unwrap();
         assert!((115..=125).contains(&n), "{n}");
     }
