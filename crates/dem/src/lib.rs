@@ -19,7 +19,8 @@
 //! - [`bond`]: the strain-softening bond, [`bond::strain_softening`].
 //! - [`neighbour`]: the cell list behind the Verlet list.
 //! - [`system`]: configuration, checks, critical step, velocity-Verlet integrator and
-//!   sub-cycling ([`Dem`]).
+//!   sub-cycling ([`Dem`]); bounds of the memory ([`memory_bound_bytes`]) and of the Verlet
+//!   pairs ([`candidate_pairs_bound`]).
 //! - [`packing`]: seeded packing generation, deposition under gravity, the paper's sand and
 //!   silt skeletons and the benchmark bed.
 //!
@@ -91,6 +92,6 @@ pub use force::{BodyView, ConstantForce, ForceSource, GravityBuoyancy, Loads, Vo
 pub use particles::Particles;
 pub use system::{
     BondCreation, CriticalStep, Dem, DemConfig, DemState, Domain, PairEntry, TimeStep, WallEntry,
-    critical_step,
+    candidate_pairs_bound, critical_step, memory_bound_bytes,
 };
 pub use wall::Wall;

@@ -24,7 +24,7 @@ pub fn bench_bed(n: usize, seed: u64, settle_steps: usize) -> Result<Dem, DemErr
     let mean_area = std::f64::consts::PI * (2.5f64.powi(3) - 1.5f64.powi(3)) / 3.0;
     let depth = 31.0 * 4.0;
     let width = (n as f64 * mean_area / (0.8 * depth)).max(40.0);
-    let (pos, radii) = sequential_bed(n, width, 1.5, 2.5, seed);
+    let (pos, radii) = sequential_bed(n, width, 1.5, 2.5, seed)?;
     let top = pos
         .iter()
         .zip(&radii)
@@ -80,22 +80,39 @@ enum Contact {
     Disk(usize, DVec2),
 }
 
+/// The most tries to lift a dropped disk clear of its neighbours (each by 5 % of its radius).
+const MAX_LIFTS: usize = 10_000;
+
 /// Builds a bed of `n` disks (radii uniform in [r_min, r_max], seeded) on the floor y = 0 in a
 /// strip of width `width` periodic in x, layer by layer from left to right: each disk starts on
 /// top of its left neighbour and rolls clockwise over it until it touches another disk (or
 /// the floor). No two disks overlap; most disks touch two earlier ones. Returns centres and
 /// radii, in placement order (rows from the bottom: neighbours are close in memory).
+///
+/// Bounded for any input: the width and radii must be finite and positive
+/// ([`DemError::Packing`] otherwise); the search grid has at most n columns and at most
+/// 64 (n + 1) cells (a bed that would need more, which a bed of n disks never does, is
+/// refused), and every loop has a fixed cap.
 pub fn sequential_bed(
     n: usize,
     width: f64,
     r_min: f64,
     r_max: f64,
     seed: u64,
-) -> (Vec<DVec2>, Vec<f64>) {
+) -> Result<(Vec<DVec2>, Vec<f64>), DemError> {
+    if !(width > 0.0 && width.is_finite() && r_min > 0.0 && r_max >= r_min && r_max.is_finite()) {
+        return Err(DemError::Packing {
+            reason: format!(
+                "bed of width {width} m with radii in [{r_min}, {r_max}] m: give a finite positive width and 0 < r_min ≤ r_max, finite"
+            ),
+        });
+    }
     let mut rng = Pcg64::seed_from_u64(seed);
     let cell = 2.0 * (2.0 * r_max);
-    let nx = ((width / cell).floor() as usize).max(1);
+    // Columns at least `cell` wide, at most one per disk.
+    let nx = ((width / cell).floor().min(n as f64) as usize).max(1);
     let cell_w = width / nx as f64;
+    let max_cells = 64usize.saturating_mul(n.saturating_add(1));
     let mut grid: Vec<Vec<u32>> = Vec::new(); // rows of nx cells, grown upwards
     let mut pos: Vec<DVec2> = Vec::with_capacity(n);
     let mut rad: Vec<f64> = Vec::with_capacity(n);
@@ -139,8 +156,12 @@ pub fn sequential_bed(
     let drop = |grid: &Vec<Vec<u32>>, pos: &[DVec2], rad: &[f64], x: f64, r: f64, top: f64| {
         let mut y = r;
         let mut probe = DVec2::new(x, top);
-        // Scan the column from the top of the bed down, cell row by cell row.
-        while probe.y >= -cell {
+        // Scan the column from the top of the bed down, cell row by cell row (at most every
+        // row, the one above and the floor's).
+        for _ in 0..grid.len() / nx + 3 {
+            if probe.y < -cell {
+                break;
+            }
             let mut best = f64::NEG_INFINITY;
             near(grid, probe, &mut |j| {
                 let dx = image(pos[j] - DVec2::new(x, 0.0)).x;
@@ -275,7 +296,17 @@ pub fn sequential_bed(
                 layer += 1;
                 layer_start_x = wrap(layer as f64 * 0.382 * width);
                 let mut p = drop(&grid, &pos, &rad, layer_start_x, r, top + 2.0 * r_max);
+                let mut lifts = 0;
                 while overlaps(&grid, &pos, &rad, p, r) {
+                    lifts += 1;
+                    if lifts > MAX_LIFTS {
+                        return Err(DemError::Packing {
+                            reason: format!(
+                                "disk {} (radius {r:.3e} m) still overlaps after {MAX_LIFTS} lifts of 5 % of its radius",
+                                pos.len()
+                            ),
+                        });
+                    }
                     p.y += 0.05 * r;
                 }
                 layer_first = Some(pos.len());
@@ -283,6 +314,16 @@ pub fn sequential_bed(
             }
         };
         let (cx, cy) = cell_of(p);
+        let cells = cy.checked_add(1).and_then(|rows| rows.checked_mul(nx));
+        if cells.is_none_or(|c| c > max_cells) {
+            return Err(DemError::Packing {
+                reason: format!(
+                    "disk {} at height {:.3e} m would need more than {max_cells} grid cells ({nx} columns): the bed grew taller than its disks can fill",
+                    pos.len(),
+                    p.y
+                ),
+            });
+        }
         while grid.len() <= cy * nx + cx {
             grid.extend((0..nx).map(|_| Vec::new()));
         }
@@ -292,5 +333,39 @@ pub fn sequential_bed(
         pos.push(p);
         rad.push(r);
     }
-    (pos, rad)
+    Ok((pos, rad))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bed_is_bounded_for_any_input() {
+        let (pos, rad) = sequential_bed(300, 60.0, 1.5, 2.5, 1).unwrap();
+        assert_eq!((pos.len(), rad.len()), (300, 300));
+        // Tiny radii in a wide strip: at most n columns, not width / radius of them.
+        for r in [1e-9, 1e-300] {
+            let (pos, _) = sequential_bed(50, 1.0, r, r, 1).unwrap();
+            assert_eq!(pos.len(), 50);
+        }
+        for (width, r_min, r_max) in [
+            (f64::NAN, 1.0, 1.0),
+            (f64::INFINITY, 1.0, 1.0),
+            (0.0, 1.0, 1.0),
+            (10.0, 0.0, 1.0),
+            (10.0, 2.0, 1.0),
+            (10.0, 1.0, f64::INFINITY),
+            (10.0, f64::NAN, 1.0),
+        ] {
+            assert!(
+                matches!(
+                    sequential_bed(10, width, r_min, r_max, 1),
+                    Err(DemError::Packing { .. })
+                ),
+                "{width} {r_min} {r_max}"
+            );
+        }
+        assert!(sequential_bed(0, 10.0, 1.0, 1.0, 1).unwrap().0.is_empty());
+    }
 }

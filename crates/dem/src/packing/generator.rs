@@ -12,24 +12,57 @@ use rand_pcg::Pcg64;
 /// The sweep limit of the rearrangement.
 const MAX_SWEEPS: usize = 20_000;
 
+/// The most disks [`generate`] makes: a region that would take more (a tiny radius in a large
+/// region) is refused before anything is drawn or allocated.
+pub const MAX_DISKS: usize = 10_000_000;
+
+/// A packing error with this reason.
+fn refuse(reason: String) -> DemError {
+    DemError::Packing { reason }
+}
+
 /// Generates a non-overlapping packing (see the module docs). Disks are returned at rest,
 /// ordered by cell (rows of cells from the bottom), which keeps neighbours close in memory.
+///
+/// Bounded for any input: the region, radii, gap and obstacles must be finite (positive
+/// where it matters), at most [`MAX_DISKS`] disks are made (checked before they are drawn),
+/// and the rearrangement stops after a fixed number of sweeps; each refusal is a
+/// [`DemError::Packing`] that names its cause.
 pub fn generate(spec: &PackingSpec) -> Result<Particles, DemError> {
     let (min, max) = (spec.region_min, spec.region_max);
     let size = max - min;
     let (r0, r1) = (spec.radius_min_m, spec.radius_max_m);
     if !(r0 > 0.0 && r1 >= r0 && r1.is_finite()) {
-        return Err(DemError::Packing {
-            reason: format!("radius range [{r0}, {r1}] m must satisfy 0 < min ≤ max"),
-        });
+        return Err(refuse(format!(
+            "radius range [{r0}, {r1}] m must satisfy 0 < min ≤ max, finite"
+        )));
+    }
+    if !(min.is_finite() && max.is_finite() && size.is_finite()) {
+        return Err(refuse(format!(
+            "region [{min:?}, {max:?}] m must be finite"
+        )));
+    }
+    if !(spec.gap_fraction >= 0.0 && spec.gap_fraction.is_finite()) {
+        return Err(refuse(format!(
+            "gap fraction {} must be finite and not negative",
+            spec.gap_fraction
+        )));
+    }
+    if let Some(o) = spec
+        .obstacles
+        .iter()
+        .find(|o| !(o.centre.is_finite() && o.radius_m >= 0.0 && o.radius_m.is_finite()))
+    {
+        return Err(refuse(format!(
+            "obstacle at {:?} m with radius {} m: give a finite centre and a finite, non-negative radius",
+            o.centre, o.radius_m
+        )));
     }
     let gap = spec.gap_fraction * r0;
     if !(size.x > 2.0 * (r1 + gap) && size.y > 2.0 * (r1 + gap)) {
-        return Err(DemError::Packing {
-            reason: format!(
-                "region {size:?} m is smaller than the largest disk with its gap from the edges"
-            ),
-        });
+        return Err(refuse(format!(
+            "region {size:?} m is smaller than the largest disk with its gap from the edges"
+        )));
     }
     crate::contact::linear_spring_dashpot::positive("density (kg/m^3)", spec.density_kg_m3)?;
     let mut rng = Pcg64::seed_from_u64(spec.seed);
@@ -39,19 +72,54 @@ pub fn generate(spec: &PackingSpec) -> Result<Particles, DemError> {
             .iter()
             .map(|o| std::f64::consts::PI * o.radius_m.powi(2))
             .sum::<f64>();
+    if !(free_area > 0.0 && free_area.is_finite()) {
+        return Err(refuse(format!(
+            "the obstacles cover the region (free area {free_area:.3e} m^2)"
+        )));
+    }
+    let too_many = |what: &str, count: f64| {
+        refuse(format!(
+            "{what} {count:.3e} disks, more than the generator's limit of {MAX_DISKS} (the radii are tiny for the region)"
+        ))
+    };
     let mut radii = Vec::new();
     match spec.target {
         PackingTarget::Count { count } => {
+            if count > MAX_DISKS {
+                return Err(too_many("the count asks for", count as f64));
+            }
+            // Even at the smallest radius these disks must fit (checked again below with
+            // the radii drawn).
+            let least = count as f64 * std::f64::consts::PI * r0 * r0;
+            if least > 0.86 * free_area {
+                return Err(refuse(format!(
+                    "{count} disks of radius at least {r0:.3e} m cover {:.3} of the free area, above what disks can reach without overlap",
+                    least / free_area
+                )));
+            }
+            radii.reserve_exact(count);
             radii.extend((0..count).map(|_| rng.random_range(r0..=r1)));
         }
         PackingTarget::AreaFraction { fraction } => {
             if !(fraction > 0.0 && fraction < 1.0) {
-                return Err(DemError::Packing {
-                    reason: format!("area fraction {fraction} must lie in (0, 1)"),
-                });
+                return Err(refuse(format!(
+                    "area fraction {fraction} must lie in (0, 1)"
+                )));
+            }
+            // The expected count, with the mean of R² over the uniform radius range.
+            let mean_area = std::f64::consts::PI * (r0 * r0 + r0 * r1 + r1 * r1) / 3.0;
+            let expected = fraction * free_area / mean_area;
+            if expected.is_nan() || expected > MAX_DISKS as f64 {
+                return Err(too_many("the area fraction needs about", expected));
             }
             let mut area = 0.0;
             while area < fraction * free_area {
+                if radii.len() == MAX_DISKS {
+                    return Err(too_many(
+                        "the area fraction needs more than",
+                        MAX_DISKS as f64,
+                    ));
+                }
                 let r = rng.random_range(r0..=r1);
                 area += std::f64::consts::PI * r * r;
                 radii.push(r);
@@ -60,20 +128,24 @@ pub fn generate(spec: &PackingSpec) -> Result<Particles, DemError> {
     }
     let solid: f64 = radii.iter().map(|r| std::f64::consts::PI * r * r).sum();
     if solid > 0.86 * free_area {
-        return Err(DemError::Packing {
-            reason: format!(
-                "area fraction {:.3} is above what disks can reach without overlap",
-                solid / free_area
-            ),
-        });
+        return Err(refuse(format!(
+            "area fraction {:.3} is above what disks can reach without overlap",
+            solid / free_area
+        )));
     }
+    // Uniform in [lo, hi], or lo where rounding left no room (huge coordinates, tiny disks).
+    let mut uniform = |lo: f64, hi: f64| {
+        if lo < hi {
+            rng.random_range(lo..=hi)
+        } else {
+            lo
+        }
+    };
     let mut pos: Vec<DVec2> = radii
         .iter()
         .map(|&r| {
-            DVec2::new(
-                rng.random_range(min.x + r + gap..=max.x - r - gap),
-                rng.random_range(min.y + r + gap..=max.y - r - gap),
-            )
+            let x = uniform(min.x + r + gap, max.x - r - gap);
+            DVec2::new(x, uniform(min.y + r + gap, max.y - r - gap))
         })
         .collect();
     relax(&mut pos, &radii, min, max, gap, &spec.obstacles, [false; 2])?;
@@ -127,7 +199,7 @@ fn relax(
         }
         d
     };
-    let mut cells = CellList::new(min, max, 2.0 * r_max + gap, periodic);
+    let mut cells = CellList::new(min, max, 2.0 * r_max + gap, periodic, n);
     let mut shift_idx: Vec<usize> = Vec::new();
     // Over-push by a little so that pairs do not creep towards contact forever.
     let target_gap = 1.5 * gap + 1e-12 * r_max;
@@ -146,7 +218,8 @@ fn relax(
                         p[axis] -= hi - lo;
                     }
                 } else {
-                    p[axis] = p[axis].clamp(lo + r + gap, hi - r - gap);
+                    // Not `clamp`, which panics where rounding leaves no room.
+                    p[axis] = p[axis].max(lo + r + gap).min(hi - r - gap);
                 }
             }
         };
@@ -195,11 +268,9 @@ fn relax(
             return Ok(());
         }
     }
-    Err(DemError::Packing {
-        reason: format!(
-            "overlaps remain after {MAX_SWEEPS} rearrangement sweeps (the region is too tight for these disks)"
-        ),
-    })
+    Err(refuse(format!(
+        "overlaps remain after {MAX_SWEEPS} rearrangement sweeps (the region is too tight for these disks)"
+    )))
 }
 
 #[cfg(test)]
@@ -256,6 +327,106 @@ mod tests {
             assert!(pair >= gap - eps, "pair gap {pair:e} m < {gap:e} m");
             // The generator used the edges: some disk sits at the gap (not far inside).
             assert!(wall < 1.01 * gap + eps, "no disk near an edge: {wall:e} m");
+        }
+    }
+
+    /// The smallest centre distance minus the radii over all pairs (m).
+    fn min_pair_gap(p: &Particles) -> f64 {
+        let n = p.len();
+        let mut gap = f64::INFINITY;
+        for i in 0..n {
+            for j in i + 1..n {
+                let d = (p.position[j] - p.position[i]).length();
+                gap = gap.min(d - p.radius[i] - p.radius[j]);
+            }
+        }
+        gap
+    }
+
+    #[test]
+    fn tiny_radii_neither_crash_nor_blow_up() {
+        // The reported crash: a packing radius of 1e-9 m (and 1e-300 m) in a 1 cm box made the
+        // rearrangement's cell list ask for 2.5e13 cells (an allocation failure), or overflow
+        // its cell count ("index out of bounds in cell_list.rs").
+        for r in [1e-9, 1e-300] {
+            let spec = PackingSpec {
+                target: PackingTarget::Count { count: 100 },
+                ..PackingSpec::new(DVec2::ZERO, DVec2::splat(0.01), r, r, 2650.0, 3)
+            };
+            let p = generate(&spec).unwrap();
+            assert_eq!(p.len(), 100);
+            assert!(min_pair_gap(&p) >= 0.0, "radius {r:e}");
+        }
+        // By area fraction the same radius would take 1.6e13 disks: refused at once.
+        let spec = PackingSpec::new(DVec2::ZERO, DVec2::splat(0.01), 1e-9, 1e-9, 2650.0, 3);
+        let err = generate(&spec).unwrap_err().to_string();
+        assert!(err.contains("limit of 10000000"), "{err}");
+        // 1e-300 m: πR² underflows, so the old loop never reached the area; refused too.
+        let spec = PackingSpec::new(DVec2::ZERO, DVec2::splat(0.01), 1e-300, 1e-300, 2650.0, 3);
+        assert!(matches!(generate(&spec), Err(DemError::Packing { .. })));
+    }
+
+    #[test]
+    fn bad_specs_are_refused() {
+        let good = PackingSpec {
+            target: PackingTarget::Count { count: 10 },
+            ..PackingSpec::new(DVec2::ZERO, DVec2::splat(0.01), 1e-4, 2e-4, 2650.0, 3)
+        };
+        assert_eq!(generate(&good).unwrap().len(), 10);
+        let mut specs = Vec::new();
+        for count in [usize::MAX, MAX_DISKS + 1, 1_000_000] {
+            specs.push(PackingSpec {
+                target: PackingTarget::Count { count },
+                ..good.clone()
+            });
+        }
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            specs.push(PackingSpec {
+                region_max: DVec2::new(x, 0.01),
+                ..good.clone()
+            });
+            specs.push(PackingSpec {
+                region_min: DVec2::new(x, 0.0),
+                ..good.clone()
+            });
+            specs.push(PackingSpec {
+                gap_fraction: x,
+                ..good.clone()
+            });
+            specs.push(PackingSpec {
+                radius_max_m: x,
+                ..good.clone()
+            });
+            specs.push(PackingSpec {
+                obstacles: vec![Obstacle {
+                    centre: DVec2::splat(0.005),
+                    radius_m: x,
+                }],
+                ..good.clone()
+            });
+            // An infinite region by area fraction used to loop for ever.
+            specs.push(PackingSpec {
+                region_max: DVec2::splat(x),
+                target: PackingTarget::AreaFraction { fraction: 0.5 },
+                ..good.clone()
+            });
+        }
+        specs.push(PackingSpec {
+            gap_fraction: -1.0,
+            ..good.clone()
+        });
+        specs.push(PackingSpec {
+            obstacles: vec![Obstacle {
+                centre: DVec2::splat(0.005),
+                radius_m: 1.0,
+            }],
+            ..good.clone()
+        });
+        for spec in &specs {
+            assert!(
+                matches!(generate(spec), Err(DemError::Packing { .. })),
+                "{spec:?}"
+            );
         }
     }
 }

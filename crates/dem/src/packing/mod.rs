@@ -30,8 +30,8 @@ mod deposition;
 mod generator;
 
 pub use bed::{bench_bed, sequential_bed};
-pub use deposition::{Deposition, deposit};
-pub use generator::generate;
+pub use deposition::{Deposition, MAX_DEPOSITION_STEPS, deposit};
+pub use generator::{MAX_DISKS, generate};
 
 use glam::DVec2;
 

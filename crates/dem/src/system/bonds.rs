@@ -28,8 +28,12 @@ pub(super) struct Bonds {
 
 impl Bonds {
     /// The bonds `creation` asks for (checked: a bond law is needed, indices in range, no
-    /// bond of a particle with itself), each starting unloaded at its current distance and
-    /// relative rotation. `r_max` is the largest radius (m).
+    /// bond of a particle with itself, a gap tolerance in [0, R_max]), each starting unloaded
+    /// at its current distance and relative rotation. `r_max` is the largest radius (m).
+    ///
+    /// The vectors are allocated at their final length (the gap search counts before it
+    /// collects), and the breakage record has room for every bond (each breaks at most once),
+    /// so none of them grows later: see [`memory_bound_bytes`](super::memory_bound_bytes).
     pub(super) fn create(
         creation: &BondCreation,
         config: &DemConfig,
@@ -39,18 +43,19 @@ impl Bonds {
     ) -> Result<Self, DemError> {
         let d = config.domain;
         let n = particles.len();
-        let mut bond_list = Vec::new();
         let mut pairs: Vec<(usize, usize)> = match creation {
             BondCreation::None => Vec::new(),
             BondCreation::Explicit { pairs } => pairs.clone(),
             BondCreation::GapTolerance { gap_m } => {
-                if !(*gap_m >= 0.0 && gap_m.is_finite()) {
+                let gap_m = *gap_m;
+                // See `BondCreation::GapTolerance` for why the limit is the largest radius.
+                if !(gap_m >= 0.0 && (gap_m <= r_max || n == 0)) {
                     return Err(DemError::OutOfRange {
                         what: "bond gap tolerance (m)",
-                        value: *gap_m,
+                        value: gap_m,
                         lo: 0.0,
-                        hi: f64::INFINITY,
-                        fix: "use a small non-negative gap",
+                        hi: r_max,
+                        fix: "a bond bridges grains that touch or nearly touch (its width is 2 min(R1, R2)); across a gap wider than the largest radius it is a beam, not a bond, and it bonds each grain to ever more others (all of them: O(N^2) work every step); use a gap of a few per cent of the radius",
                     });
                 }
                 let mut cl = CellList::new(
@@ -58,21 +63,28 @@ impl Bonds {
                     d.max,
                     (2.0 * r_max + gap_m).max(f64::MIN_POSITIVE),
                     periodic.on,
+                    n,
                 );
                 cl.build(&particles.position);
-                let mut out = Vec::new();
-                for i in 0..n {
-                    cl.for_each_near(particles.position[i], |j| {
-                        if j > i {
-                            let dist = periodic
-                                .image(particles.position[j] - particles.position[i])
-                                .length();
-                            if dist < particles.radius[i] + particles.radius[j] + gap_m {
-                                out.push((i, j));
+                // Every pair (i < j) with a surface gap below `gap_m`, in order.
+                let each = |f: &mut dyn FnMut(usize, usize)| {
+                    for i in 0..n {
+                        cl.for_each_near(particles.position[i], |j| {
+                            if j > i {
+                                let dist = periodic
+                                    .image(particles.position[j] - particles.position[i])
+                                    .length();
+                                if dist < particles.radius[i] + particles.radius[j] + gap_m {
+                                    f(i, j);
+                                }
                             }
-                        }
-                    });
-                }
+                        });
+                    }
+                };
+                let mut count = 0;
+                each(&mut |_, _| count += 1);
+                let mut out = Vec::with_capacity(count);
+                each(&mut |i, j| out.push((i, j)));
                 out
             }
         };
@@ -89,6 +101,7 @@ impl Bonds {
         }
         pairs.sort_unstable();
         pairs.dedup();
+        let mut bond_list = Vec::with_capacity(pairs.len());
         for &(i, j) in &pairs {
             let dist = periodic
                 .image(particles.position[j] - particles.position[i])
@@ -108,12 +121,13 @@ impl Bonds {
                 })
             })
             .collect();
+        let bond_list_len = bond_list.len();
         Ok(Self {
             law: config.bond,
             slot: vec![NO_BOND; bond_list.len()],
             list: bond_list,
             kr: bond_kr,
-            breakages: Vec::new(),
+            breakages: Vec::with_capacity(bond_list_len),
         })
     }
 }
@@ -222,5 +236,58 @@ impl Dem {
             self.integ.own_torque[i] += li * (ft + ftd) + tr;
             self.integ.own_torque[j] += lj * (ft + ftd) - tr;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::packing::{PackingSpec, PackingTarget, generate};
+    use crate::{BondCreation, Dem, DemConfig, DemError, Domain};
+    use glam::DVec2;
+
+    #[test]
+    fn the_gap_tolerance_is_at_most_the_largest_radius() {
+        // 300 grains of 1.5–2.5 mm: a gap as wide as the box used to bond all 44 850 pairs.
+        let side = 0.07;
+        let spec = PackingSpec {
+            target: PackingTarget::Count { count: 300 },
+            ..PackingSpec::new(DVec2::ZERO, DVec2::splat(side), 1.5e-3, 2.5e-3, 2650.0, 5)
+        };
+        let p = generate(&spec).unwrap();
+        let r_max = p.radius.iter().copied().fold(0.0, f64::max);
+        let mut config = DemConfig::new(Domain::new(DVec2::ZERO, DVec2::splat(side)));
+        config.bond = Some(Default::default());
+        let build = |gap_m: f64| {
+            Dem::new(
+                config.clone(),
+                p.clone(),
+                Vec::new(),
+                BondCreation::GapTolerance { gap_m },
+            )
+        };
+        for gap in [side, 1.0001 * r_max, f64::INFINITY, f64::NAN, -1e-9] {
+            match build(gap) {
+                Err(DemError::OutOfRange { hi, what, .. }) => {
+                    assert_eq!(hi, r_max);
+                    assert!(what.contains("gap"));
+                }
+                other => panic!("gap {gap}: {other:?}"),
+            }
+        }
+        // At the limit each grain has a bounded number of bonds: at most
+        // ⌊(π/√12)((3 R_max + R_min)/R_min)²⌋ − 1 partners (about 31 here).
+        let dem = build(r_max).unwrap();
+        let mut partners = vec![0usize; p.len()];
+        for b in dem.bonds() {
+            partners[b.i] += 1;
+            partners[b.j] += 1;
+        }
+        let r_min = p.radius.iter().copied().fold(f64::INFINITY, f64::min);
+        let most = (std::f64::consts::PI / 12f64.sqrt() * ((3.0 * r_max + r_min) / r_min).powi(2))
+            .floor() as usize
+            - 1;
+        assert!(partners.iter().all(|&k| k <= most), "{most}");
+        assert!(dem.bonds().len() < 300 * most / 2);
+        assert!(build(0.0).is_ok());
     }
 }

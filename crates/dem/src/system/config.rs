@@ -117,11 +117,22 @@ pub enum BondCreation {
     #[default]
     None,
     /// Bond every pair whose surfaces are closer than `gap_m` (m) (the silt set-up).
+    ///
+    /// **Limit: 0 ≤ `gap_m` ≤ R_max**, the largest radius of the particles; a larger gap is
+    /// refused with [`DemError::OutOfRange`] (its `hi` is R_max). Why: a bond stands for a
+    /// cement bridge between grains that touch or nearly touch (its width is 2 min(R₁, R₂),
+    /// see [`crate::bond::strain_softening`]); across a gap wider than a grain it would be a
+    /// beam, which the law does not describe. The limit also bounds the cost: bonded centres
+    /// are then at most 3 R_max apart, so each grain has a bounded number of bond partners
+    /// (at most ⌊(π/√12)((3R_max + R_min)/R_min)²⌋ − 1 for non-overlapping disks) and the bond
+    /// search's cells stay at most 3 R_max wide. Without it, a gap of the domain's size
+    /// bonded every pair (≈ 245 000 bonds for 700 grains): an O(N²) search, and O(N²) bond
+    /// forces and Verlet candidates every step (bonded pairs always are candidates).
     GapTolerance {
-        /// The largest surface gap bonded (m, ≥ 0).
+        /// The largest surface gap bonded (m, in [0, R_max]).
         gap_m: f64,
     },
-    /// Bond exactly these pairs.
+    /// Bond exactly these pairs (their cost is linear in their number; no gap limit).
     Explicit {
         /// Particle index pairs.
         pairs: Vec<(usize, usize)>,

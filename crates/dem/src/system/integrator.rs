@@ -368,7 +368,10 @@ impl Dem {
             self.integ.force[i] += self.loads.ext.force[i] - self.loads.last.force[i];
             self.integ.torque[i] += self.loads.ext.torque[i] - self.loads.last.torque[i];
         }
-        self.loads.last.clone_from(&self.loads.ext);
+        // Element-wise: `Loads::clone_from` would allocate a copy (the derived default).
+        let (ext, last) = (&self.loads.ext, &mut self.loads.last);
+        last.force.copy_from_slice(&ext.force);
+        last.torque.copy_from_slice(&ext.torque);
     }
 
     pub(super) fn fill_kin_at_rest(&mut self) {

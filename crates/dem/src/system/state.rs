@@ -185,6 +185,13 @@ impl Dem {
             .collect();
         self.bonds.list = bonds;
         self.bonds.breakages = breakages;
+        // Room for every bond to break, as at construction (see `memory_bound_bytes`).
+        let room = self
+            .bonds
+            .list
+            .len()
+            .saturating_sub(self.bonds.breakages.len());
+        self.bonds.breakages.reserve_exact(room);
         self.loads.ext.clone_from(&external);
         self.loads.last = external;
         self.loads.primed = sources_primed;

@@ -20,10 +20,22 @@ use rayon::prelude::*;
 /// The bond index of an unbonded pair.
 pub(super) const NO_BOND: u32 = u32::MAX;
 
-/// One chunk of a rebuild: pair counts and slots, wall counts and slots.
-type RebuildChunk = (Vec<u32>, Vec<PairSlot>, Vec<u32>, Vec<WallSlot>);
 /// Particles per task when rebuilding the neighbour list.
-const GRAIN: usize = 1024;
+pub(super) const GRAIN: usize = 1024;
+
+/// What the first pass of a rebuild finds for one chunk of [`GRAIN`] particles: each
+/// particle's number of candidate pairs and of wall candidates, and the candidates themselves
+/// in particle order, (partner, bond or [`NO_BOND`]) sorted by partner, and wall indices.
+pub(super) struct RebuildChunk {
+    /// Candidate pairs per particle.
+    pub(super) counts: Vec<u32>,
+    /// The candidate pairs: (partner, bond).
+    pub(super) pairs: Vec<(u32, u32)>,
+    /// Wall candidates per particle.
+    pub(super) wcounts: Vec<u32>,
+    /// The wall candidates: wall indices.
+    pub(super) walls: Vec<u32>,
+}
 
 /// A candidate pair, stored with its lower particle `i`.
 #[derive(Clone, Copy, Debug, Default)]
@@ -130,7 +142,7 @@ impl VerletList {
     /// An empty list for `n` particles in `domain`, with cells of `range` (m).
     pub(super) fn new(domain: &Domain, range: f64, periodic: Periodic, n: usize) -> Self {
         Self {
-            cells: CellList::new(domain.min, domain.max, range, periodic.on),
+            cells: CellList::new(domain.min, domain.max, range, periodic.on, n),
             x_ref: Vec::new(),
             nb_start: vec![0; n + 1],
             nb: Vec::new(),
@@ -193,21 +205,27 @@ impl Dem {
 
     /// Rebuilds the Verlet list (candidate pairs, wall candidates, reverse index), carrying the
     /// contact history of pairs that stay candidates.
+    ///
+    /// Two passes, both parallel over chunks of particles: the first finds each chunk's
+    /// candidates (8 bytes a pair, 4 a wall candidate), the second writes the new list, of
+    /// exactly its final length, with the histories carried from the old one. The pair loads
+    /// and the reverse index are freed first and rebuilt exactly after: what this holds at its
+    /// peak is what [`memory_bound_bytes`](super::memory_bound_bytes) counts.
     pub(super) fn rebuild(&mut self) {
         let n = self.particles.len();
         self.verlet.rebuilds += 1;
+        // Rewritten by `index_pairs` (and the pair loads by the next force evaluation).
+        self.verlet.pair_load = Vec::new();
+        self.verlet.rev = Vec::new();
         self.verlet.cells.build(&self.particles.position);
-        // Intact bonds per lower particle, sorted by partner (bonds are sorted by (i, j)).
+        // Bonds per lower particle (bonds are sorted by (i, j)); broken ones are skipped.
         let mut bond_start = vec![0u32; n + 1];
-        for b in self.bonds.list.iter().filter(|b| !b.broken) {
+        for b in &self.bonds.list {
             bond_start[b.i + 1] += 1;
         }
         for i in 0..n {
             bond_start[i + 1] += bond_start[i];
         }
-        let intact: Vec<u32> = (0..self.bonds.list.len() as u32)
-            .filter(|&b| !self.bonds.list[b as usize].broken)
-            .collect();
         let skin = self.settings.skin;
         let (cells, p, periodic, walls) = (
             &self.verlet.cells,
@@ -215,112 +233,139 @@ impl Dem {
             self.settings.periodic,
             &self.settings.walls,
         );
-        let (old_start, old_nb, old_wl_start, old_wl) = (
-            &self.verlet.nb_start,
-            &self.verlet.nb,
-            &self.verlet.wl_start,
-            &self.verlet.wl,
-        );
         let bonds = &self.bonds.list;
-        let zeta = self.settings.prepared.zeta;
-        let kn = self.settings.prepared.kn;
         let chunks: Vec<RebuildChunk> = (0..n.div_ceil(GRAIN))
             .into_par_iter()
             .map(|c| {
                 let (i0, i1) = (c * GRAIN, ((c + 1) * GRAIN).min(n));
-                let mut counts = Vec::with_capacity(i1 - i0);
-                let mut slots = Vec::new();
-                let mut wcounts = Vec::with_capacity(i1 - i0);
-                let mut wslots = Vec::new();
-                let mut cand: Vec<(u32, u32)> = Vec::new();
+                let mut ch = RebuildChunk {
+                    counts: Vec::with_capacity(i1 - i0),
+                    pairs: Vec::new(),
+                    wcounts: Vec::with_capacity(i1 - i0),
+                    walls: Vec::new(),
+                };
                 for i in i0..i1 {
-                    cand.clear();
+                    let first = ch.pairs.len();
                     let xi = p.position[i];
                     let ri = p.radius[i];
+                    let own = &bonds[bond_start[i] as usize..bond_start[i + 1] as usize];
+                    let bond_of = |j: usize| {
+                        own.binary_search_by_key(&j, |b| b.j)
+                            .ok()
+                            .filter(|&k| !own[k].broken)
+                            .map(|k| bond_start[i] + k as u32)
+                    };
+                    // The intact bonds, then the close pairs that are not bonded.
+                    for (k, b) in own.iter().enumerate() {
+                        if !b.broken {
+                            ch.pairs.push((b.j as u32, bond_start[i] + k as u32));
+                        }
+                    }
                     cells.for_each_near(xi, |j| {
-                        if j > i {
+                        if j > i && bond_of(j).is_none() {
                             let cut = ri + p.radius[j] + skin;
                             if periodic.image(p.position[j] - xi).length_squared() < cut * cut {
-                                cand.push((j as u32, NO_BOND));
+                                ch.pairs.push((j as u32, NO_BOND));
                             }
                         }
                     });
-                    for &b in &intact[bond_start[i] as usize..bond_start[i + 1] as usize] {
-                        cand.push((bonds[b as usize].j as u32, b));
-                    }
-                    // Canonical order: by partner; a bonded entry wins over a plain duplicate.
-                    cand.sort_unstable_by_key(|&(j, b)| (j, b != NO_BOND));
-                    cand.dedup_by(|next, prev| {
-                        if next.0 == prev.0 {
-                            prev.1 = prev.1.min(next.1);
-                            true
-                        } else {
-                            false
+                    // Canonical order: by partner (each partner once).
+                    ch.pairs[first..].sort_unstable_by_key(|&(j, _)| j);
+                    ch.counts.push((ch.pairs.len() - first) as u32);
+                    let first = ch.walls.len();
+                    for (w, wall) in walls.iter().enumerate() {
+                        let dist2 = (wall.nearest_point(xi) - xi).length_squared();
+                        if dist2 < (ri + skin) * (ri + skin) {
+                            ch.walls.push(w as u32);
                         }
-                    });
+                    }
+                    ch.wcounts.push((ch.walls.len() - first) as u32);
+                }
+                ch
+            })
+            .collect();
+        drop(bond_start);
+        // The new starts; the old ones locate the histories to carry.
+        let old_start = std::mem::replace(&mut self.verlet.nb_start, vec![0; n + 1]);
+        let old_wl_start = std::mem::replace(&mut self.verlet.wl_start, vec![0; n + 1]);
+        let (nb_start, wl_start) = (&mut self.verlet.nb_start, &mut self.verlet.wl_start);
+        let mut i = 0;
+        for ch in &chunks {
+            for (&c, &w) in ch.counts.iter().zip(&ch.wcounts) {
+                nb_start[i + 1] = nb_start[i] + c;
+                wl_start[i + 1] = wl_start[i] + w;
+                i += 1;
+            }
+        }
+        let mut nb = vec![PairSlot::default(); nb_start[n] as usize];
+        let mut wl = vec![WallSlot::default(); wl_start[n] as usize];
+        // Each chunk's part of the new lists.
+        let mut nb_parts = Vec::with_capacity(chunks.len());
+        let mut wl_parts = Vec::with_capacity(chunks.len());
+        let (mut nb_rest, mut wl_rest) = (nb.as_mut_slice(), wl.as_mut_slice());
+        for ch in &chunks {
+            let (a, rest) = nb_rest.split_at_mut(ch.pairs.len());
+            nb_parts.push(a);
+            nb_rest = rest;
+            let (a, rest) = wl_rest.split_at_mut(ch.walls.len());
+            wl_parts.push(a);
+            wl_rest = rest;
+        }
+        let (old_nb, old_wl) = (&self.verlet.nb, &self.verlet.wl);
+        let zeta = self.settings.prepared.zeta;
+        let kn = self.settings.prepared.kn;
+        chunks
+            .par_iter()
+            .zip(nb_parts)
+            .zip(wl_parts)
+            .enumerate()
+            .for_each(|(c, ((ch, out), wout))| {
+                let (mut k, mut kw) = (0, 0);
+                for (o, (&count, &wcount)) in ch.counts.iter().zip(&ch.wcounts).enumerate() {
+                    let i = c * GRAIN + o;
                     // Carry the history of surviving pairs (both lists sorted by partner).
                     let old = &old_nb[old_start[i] as usize..old_start[i + 1] as usize];
-                    let mut o = 0;
-                    for &(j, b) in &cand {
-                        while o < old.len() && old[o].j < j {
-                            o += 1;
+                    let mut q = 0;
+                    for &(j, b) in &ch.pairs[k..k + count as usize] {
+                        while q < old.len() && old[q].j < j {
+                            q += 1;
                         }
-                        let hist = if o < old.len()
-                            && old[o].j == j
-                            && old[o].bond == NO_BOND
+                        let hist = if q < old.len()
+                            && old[q].j == j
+                            && old[q].bond == NO_BOND
                             && b == NO_BOND
                         {
-                            old[o].hist
+                            old[q].hist
                         } else {
                             History::default()
                         };
                         let ju = j as usize;
                         let m_red = reduced_mass(p.mass[i], p.fixed[i], p.mass[ju], p.fixed[ju]);
-                        slots.push(PairSlot {
+                        out[k] = PairSlot {
                             j,
                             bond: b,
                             damp: lsd::dashpot(zeta, m_red, kn),
                             hist,
-                        });
+                        };
+                        k += 1;
                     }
-                    counts.push(cand.len() as u32);
-                    // Walls.
                     let oldw = &old_wl[old_wl_start[i] as usize..old_wl_start[i + 1] as usize];
-                    let mut nw = 0;
-                    for (w, wall) in walls.iter().enumerate() {
-                        let dist2 = (wall.nearest_point(xi) - xi).length_squared();
-                        if dist2 < (ri + skin) * (ri + skin) {
-                            let hist = oldw
-                                .iter()
-                                .find(|s| s.wall as usize == w)
-                                .map_or(History::default(), |s| s.hist);
-                            wslots.push(WallSlot {
-                                wall: w as u32,
-                                damp: lsd::dashpot(zeta, p.mass[i], kn),
-                                hist,
-                            });
-                            nw += 1;
-                        }
+                    for &w in &ch.walls[kw..kw + wcount as usize] {
+                        let hist = oldw
+                            .iter()
+                            .find(|s| s.wall == w)
+                            .map_or(History::default(), |s| s.hist);
+                        wout[kw] = WallSlot {
+                            wall: w,
+                            damp: lsd::dashpot(zeta, p.mass[i], kn),
+                            hist,
+                        };
+                        kw += 1;
                     }
-                    wcounts.push(nw);
                 }
-                (counts, slots, wcounts, wslots)
-            })
-            .collect();
-        let mut nb = Vec::with_capacity(self.verlet.nb.len());
-        let mut wl = Vec::with_capacity(self.verlet.wl.len());
-        let mut i = 0;
-        self.verlet.nb_start[0] = 0;
-        self.verlet.wl_start[0] = 0;
-        for (counts, slots, wcounts, wslots) in chunks {
-            for (c, w) in counts.into_iter().zip(wcounts) {
-                self.verlet.nb_start[i + 1] = self.verlet.nb_start[i] + c;
-                self.verlet.wl_start[i + 1] = self.verlet.wl_start[i] + w;
-                i += 1;
-            }
-            nb.extend(slots);
-            wl.extend(wslots);
-        }
+            });
+        drop(chunks);
+        drop((old_start, old_wl_start));
         self.verlet.nb = nb;
         self.verlet.wl = wl;
         self.index_pairs();
@@ -332,10 +377,8 @@ impl Dem {
     /// slot. Called by `rebuild` and when a saved state is restored.
     pub(super) fn index_pairs(&mut self) {
         let n = self.particles.len();
-        self.verlet.pair_load.clear();
-        self.verlet
-            .pair_load
-            .resize(self.verlet.nb.len(), PairLoad::default());
+        let pairs = self.verlet.nb.len();
+        exact(&mut self.verlet.pair_load, pairs, PairLoad::default());
         // Reverse index: for each particle, the pairs where it is the partner, in pair order.
         self.verlet.rev_start.fill(0);
         for s in &self.verlet.nb {
@@ -344,8 +387,7 @@ impl Dem {
         for i in 0..n {
             self.verlet.rev_start[i + 1] += self.verlet.rev_start[i];
         }
-        self.verlet.rev.clear();
-        self.verlet.rev.resize(self.verlet.nb.len(), 0);
+        exact(&mut self.verlet.rev, pairs, 0);
         let mut next: Vec<u32> = self.verlet.rev_start[..n].to_vec();
         for (k, s) in self.verlet.nb.iter().enumerate() {
             let slot = &mut next[s.j as usize];
@@ -358,5 +400,17 @@ impl Dem {
                 self.bonds.slot[s.bond as usize] = k as u32;
             }
         }
+    }
+}
+
+/// Makes `v` `len` copies of `x` in an allocation of exactly `len` (freeing the old one first
+/// when its capacity differs), so that it neither over-allocates nor holds two buffers.
+fn exact<T: Clone>(v: &mut Vec<T>, len: usize, x: T) {
+    if v.capacity() == len {
+        v.clear();
+        v.resize(len, x);
+    } else {
+        *v = Vec::new();
+        *v = vec![x; len];
     }
 }
