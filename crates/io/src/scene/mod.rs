@@ -5,7 +5,10 @@
 //! the collision operator, the immersed-boundary settings, the run length and the outputs.
 //! Every table is read with `deny_unknown_fields`: a misspelt key is an error that names the
 //! file, the line and the key. Values outside their domain (a non-positive size, τ ≤ ½, NaN) are
-//! rejected by [`Scene::validate`], again with the file, line and key.
+//! rejected by [`Scene::validate`], again with the file, line and key. So are TOML errors (a
+//! duplicate key, a wrong type, an unknown variant, a missing field: `bubble[1].radius`) and a
+//! file that is not UTF-8 (with the column of the first bad byte). A file or text over
+//! [`MAX_SCENE_BYTES`] is refused without reading more than that.
 //!
 //! The paper's scenarios ship as presets ([`presets`]); `ebullition scenes show NAME` prints one.
 //!
@@ -21,10 +24,22 @@
 //! ```
 
 pub mod check;
+mod locate;
 pub mod presets;
 
 pub use ebullition_coupling::scene::*;
+use locate::{error_key, key_line, line_key, line_of};
+use std::io::Read;
 use std::path::Path;
+
+/// The largest scene file (or text) read, in bytes: 1 MiB.
+///
+/// The largest preset is under 4 kB (`silt-bed`, 3 946 B). Grains are the only entries a scene
+/// lists by the thousand: a hand-written `[[grain]]` entry (`x = 0.01234` and so on) takes
+/// 50–60 B, so 1 MiB holds 17 000–20 000 of them, and about 11 600 as [`to_toml`] writes them
+/// (full precision, ~90 B each); a larger bed is a `[packing]`. The limit keeps a wrong path
+/// (a log, a device such as `/dev/zero`) from being read into memory without end.
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
 
 /// Why a scene could not be read: the file, the line (1-based, when known), the key and what
 /// was expected.
@@ -41,36 +56,89 @@ pub struct SceneError {
     pub message: String,
 }
 
-/// Parses and validates a scene; `file` names it in errors.
+/// Parses and validates a scene; `file` names it in errors. A text longer than
+/// [`MAX_SCENE_BYTES`] is refused.
 pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
-    let scene: Scene = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| line_of(text, s.start));
-        SceneError {
-            file: file.into(),
-            line,
-            key: String::new(),
-            message: e.message().trim().to_string(),
-        }
-    })?;
-    scene.validate().map_err(|(key, message)| SceneError {
+    let error = |line, key, message| SceneError {
         file: file.into(),
-        line: key_line(text, &key),
+        line,
         key,
         message,
+    };
+    if text.len() as u64 > MAX_SCENE_BYTES {
+        return Err(error(
+            None,
+            String::new(),
+            too_large(Some(text.len() as u64)),
+        ));
+    }
+    let scene: Scene = toml::from_str(text).map_err(|e| {
+        let line = e.span().map(|s| line_of(text, s.start));
+        error(line, error_key(text, &e), e.message().trim().to_string())
     })?;
+    scene
+        .validate()
+        .map_err(|(key, message)| error(key_line(text, &key), key, message))?;
     Ok(scene)
 }
 
-/// Reads a scene from a file.
+/// Reads a scene from a file, refusing one larger than [`MAX_SCENE_BYTES`] (at most that many
+/// bytes and one more are read, from a device or a pipe too) or one that is not UTF-8 text.
 pub fn read(path: &Path) -> Result<Scene, SceneError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+    let error = |line, key, message| SceneError {
         file: file.clone(),
-        line: None,
-        key: String::new(),
-        message: format!("cannot read the scene file: {e}"),
+        line,
+        key,
+        message,
+    };
+    let io_error = |e: std::io::Error| {
+        error(
+            None,
+            String::new(),
+            format!("cannot read the scene file: {e}"),
+        )
+    };
+    let f = std::fs::File::open(path).map_err(io_error)?;
+    let size = f.metadata().ok().filter(|m| m.is_file()).map(|m| m.len());
+    if let Some(size) = size.filter(|&s| s > MAX_SCENE_BYTES) {
+        return Err(error(None, String::new(), too_large(Some(size))));
+    }
+    let mut bytes = Vec::new();
+    f.take(MAX_SCENE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io_error)?;
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        return Err(error(None, String::new(), too_large(None)));
+    }
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let bytes = e.as_bytes();
+        let at = e.utf8_error().valid_up_to();
+        let line_start = bytes[..at]
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |n| n + 1);
+        let lossy = String::from_utf8_lossy(bytes);
+        error(
+            Some(line_of(&lossy, at)),
+            line_key(&lossy, at),
+            format!(
+                "the file is not UTF-8 text: byte 0x{:02x} at column {} is not valid UTF-8",
+                bytes[at],
+                at - line_start + 1
+            ),
+        )
     })?;
     parse(&text, &file)
+}
+
+/// The message for a scene of `size` bytes (`None`: not known, but more than the limit).
+fn too_large(size: Option<u64>) -> String {
+    let size = size.map_or(format!("more than {MAX_SCENE_BYTES}"), |s| s.to_string());
+    format!(
+        "the scene is {size} bytes, over the limit of {MAX_SCENE_BYTES} bytes (1 MiB); \
+         list many grains with a `[packing]` instead"
+    )
 }
 
 /// Resolves a preset name or a path (a name is tried first; a path must exist).
@@ -102,46 +170,6 @@ pub fn load(name_or_path: &str) -> Result<Scene, SceneError> {
 /// Writes the scene as TOML (`[section]` and `[[array]]` headers, no inline tables).
 pub fn to_toml(scene: &Scene) -> String {
     toml::to_string(scene).expect("a scene always serialises")
-}
-
-/// 1-based line of a byte offset.
-fn line_of(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())]
-        .bytes()
-        .filter(|&b| b == b'\n')
-        .count()
-        + 1
-}
-
-/// Finds the line of a dotted key (`lattice.tau`, `bubble[1].radius`) in the TOML text, by
-/// walking the parsed, span-carrying document.
-fn key_line(text: &str, key: &str) -> Option<usize> {
-    let doc: toml::Spanned<toml::de::DeTable<'_>> = toml::de::DeTable::parse(text).ok()?;
-    let mut table = doc.get_ref();
-    let mut last_span = None;
-    let parts: Vec<&str> = key.split('.').collect();
-    for (n, part) in parts.iter().enumerate() {
-        let (name, index) = match part.split_once('[') {
-            Some((name, rest)) => (name, rest.trim_end_matches(']').parse::<usize>().ok()),
-            None => (*part, None),
-        };
-        let (k, v) = table.get_key_value(name)?;
-        last_span = Some(k.span());
-        let mut value = v.get_ref();
-        if let Some(i) = index {
-            let toml::de::DeValue::Array(items) = value else {
-                break;
-            };
-            let item = items.get(i)?;
-            last_span = Some(item.span());
-            value = item.get_ref();
-        }
-        match value {
-            toml::de::DeValue::Table(t) if n + 1 < parts.len() => table = t,
-            _ => break,
-        }
-    }
-    last_span.map(|s| line_of(text, s.start))
 }
 
 #[cfg(test)]
@@ -191,7 +219,7 @@ end_time = 0.1
     fn a_missing_key_is_named() {
         let e = error_of(&MINIMAL.replace("tau = 0.8\n", ""));
         assert!(e.to_string().contains("missing field `tau`"), "{e}");
-        assert!(e.line.is_some());
+        assert_eq!((e.key.as_str(), e.line), ("lattice.tau", Some(7)));
     }
 
     #[test]
@@ -234,6 +262,141 @@ end_time = 0.1
         let text = MINIMAL.replace("[lattice]\nspacing = 1.0e-4\ndt = 1.0e-3\ntau = 0.8\n", "")
             + "\n[[bubble]]\nx = 0.005\ny = 0.005\nradius = 0.001\n";
         assert_eq!(error_of(&text).key, "run.dt");
+    }
+
+    /// `MINIMAL` and two `[[bubble]]` entries; the second one's `radius` is on line 23.
+    fn two_bubbles(second_radius: &str) -> String {
+        format!(
+            "{MINIMAL}\n[[bubble]]\nx = 0.005\ny = 0.005\nradius = 0.001\n\n[[bubble]]\nx = 0.005\ny = 0.01\n{second_radius}\n"
+        )
+    }
+
+    fn key_and_line(e: &SceneError) -> (&str, Option<usize>) {
+        (e.key.as_str(), e.line)
+    }
+
+    #[test]
+    fn a_duplicate_key_names_its_table_and_line() {
+        let e = error_of(&MINIMAL.replace("tau = 0.8", "tau = 0.8\ntau = 0.9"));
+        assert_eq!(key_and_line(&e), ("lattice.tau", Some(11)), "{e}");
+        assert_eq!(e.to_string(), "scene.toml:11: `lattice.tau`: duplicate key");
+        let e = error_of(&two_bubbles("radius = 0.001\nx = 0.006"));
+        assert_eq!(key_and_line(&e), ("bubble[1].x", Some(24)), "{e}");
+        let e = error_of(&format!("{MINIMAL}\n[lattice]\ntau = 0.9\n"));
+        assert_eq!(key_and_line(&e), ("lattice", Some(15)), "{e}");
+    }
+
+    #[test]
+    fn a_wrong_type_names_the_key() {
+        let e = error_of(&MINIMAL.replace("tau = 0.8", "tau = \"x\""));
+        assert_eq!(key_and_line(&e), ("lattice.tau", Some(10)), "{e}");
+        assert!(e.message.contains("expected f64"), "{e}");
+        let e = error_of(&two_bubbles("radius = \"big\""));
+        assert_eq!(key_and_line(&e), ("bubble[1].radius", Some(23)), "{e}");
+        assert_eq!(
+            e.to_string(),
+            "scene.toml:23: `bubble[1].radius`: invalid type: string \"big\", expected f64"
+        );
+    }
+
+    #[test]
+    fn an_unknown_variant_or_key_names_the_key() {
+        let e = error_of(&MINIMAL.replace("tau = 0.8", "tau = 0.8\ncollision = \"xyz\""));
+        assert_eq!(key_and_line(&e), ("lattice.collision", Some(11)), "{e}");
+        assert!(e.message.contains("unknown variant `xyz`"), "{e}");
+        let e = error_of(&MINIMAL.replace("tau = 0.8", "tau = 0.8\ntaux = 1.0"));
+        assert_eq!(key_and_line(&e), ("lattice.taux", Some(11)), "{e}");
+    }
+
+    #[test]
+    fn a_missing_field_names_its_table_and_the_field() {
+        let e = error_of(&MINIMAL.replace("tau = 0.8\n", ""));
+        assert_eq!(key_and_line(&e), ("lattice.tau", Some(7)), "{e}");
+        let e = error_of(&two_bubbles(""));
+        assert_eq!(key_and_line(&e), ("bubble[1].radius", Some(20)), "{e}");
+        let e = error_of(&MINIMAL.replace("[run]\nend_time = 0.1\n", ""));
+        assert_eq!(key_and_line(&e), ("run", Some(1)), "{e}");
+    }
+
+    /// A file under the temporary directory, unique to this process and `name`.
+    fn temp_file(name: &str, bytes: &[u8]) -> std::path::PathBuf {
+        let path = std::env::temp_dir().join(format!(
+            "ebullition-scene-{}-{name}.toml",
+            std::process::id()
+        ));
+        std::fs::write(&path, bytes).unwrap();
+        path
+    }
+
+    #[test]
+    fn a_file_that_is_not_utf8_names_line_column_and_key() {
+        let mut bytes = MINIMAL.as_bytes().to_vec();
+        bytes[9] = 0xff; // `name = "b` then 0xff: line 1, column 10
+        let path = temp_file("not-utf8", &bytes);
+        let e = read(&path).unwrap_err();
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(key_and_line(&e), ("name", Some(1)), "{e}");
+        assert_eq!(
+            e.message,
+            "the file is not UTF-8 text: byte 0xff at column 10 is not valid UTF-8"
+        );
+        assert!(
+            e.to_string()
+                .starts_with(&format!("{}:1: `name`: ", path.display()))
+        );
+    }
+
+    #[test]
+    fn an_oversized_file_or_text_is_refused() {
+        let big = format!("{MINIMAL}{}", "#".repeat(MAX_SCENE_BYTES as usize));
+        let path = temp_file("oversized", big.as_bytes());
+        let e = read(&path).unwrap_err();
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(key_and_line(&e), ("", None), "{e}");
+        assert_eq!(e.file, path.display().to_string());
+        let size = big.len();
+        assert!(e.message.contains(&format!("is {size} bytes")), "{e}");
+        assert!(e.message.contains("limit of 1048576 bytes"), "{e}");
+        let e = error_of(&big);
+        assert_eq!(key_and_line(&e), ("", None), "{e}");
+        assert!(e.message.contains(&format!("is {size} bytes")), "{e}");
+        assert!(parse(&MINIMAL.replace("box", &"b".repeat(1 << 19)), "s").is_ok());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_is_read_no_further_than_the_limit() {
+        let e = read(Path::new("/dev/zero")).unwrap_err();
+        assert_eq!(key_and_line(&e), ("", None), "{e}");
+        assert_eq!(e.file, "/dev/zero");
+        assert!(
+            e.message
+                .contains("more than 1048576 bytes, over the limit"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_size_limit_holds_thousands_of_grains() {
+        let largest = presets::PRESETS.iter().map(|p| p.toml.len()).max().unwrap();
+        assert!(largest < 4_000, "{largest}");
+        let by_hand = "[[grain]]\nx = 0.01234\ny = 0.00567\nradius = 0.00075\n\n".len();
+        let base = parse(MINIMAL, "s").unwrap();
+        let grain = Grain {
+            x: 0.1 / 3.0,
+            y: 0.2 / 3.0,
+            radius: 1e-3 / 3.0,
+        };
+        let bytes = |n| {
+            let scene = Scene {
+                grain: vec![grain.clone(); n],
+                ..base.clone()
+            };
+            to_toml(&scene).len()
+        };
+        let written = (bytes(1000) - bytes(0)) / 1000;
+        assert!(MAX_SCENE_BYTES as usize / by_hand > 15_000);
+        assert!(MAX_SCENE_BYTES as usize / written > 10_000);
     }
 }
 
