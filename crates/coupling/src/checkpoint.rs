@@ -51,16 +51,31 @@
 //! UTF-8), the step (u64), the time (f64), Δt (f64), [`Simulation::state_hash`] at the save
 //! (u64), the phases present (u8: 1 fluid, 2 immersed boundary, 4 grains, 8 bubbles) and the
 //! sizes: lattice nx and ny, grains, bubbles, rigid disks (u64 each). [`Checkpoint::restore`]
-//! checks the phases and sizes against the simulation built from the scene before it decodes
-//! anything else. The rest of the payload is the state (module `state`) encoded with serde and
-//! [`postcard`]: the fluid (lattice populations, step counter and force field, moment
-//! buffers, and with bodies the immersed boundary's kinematics of the last step,
-//! internal-fluid history, loads and report), the grains ([`ebullition_dem::DemState`], then
+//! checks the sizes against the scene before it builds it, and the phases against the
+//! simulation built from the scene before it decodes anything else. The rest of the payload
+//! is the state (module `state`) encoded with serde and [`postcard`]: the fluid (lattice
+//! populations, step counter and force field, moment buffers, and with bodies the immersed
+//! boundary's kinematics of the last step, internal-fluid history, loads and report), the
+//! grains ([`ebullition_dem::DemState`], then
 //! the held, marker, previous and virtual loads, acceleration histories, breakage steps,
 //! implicit response masses and the implicit load carried into the next step) and the bubbles
 //! (states, integrator added masses and extra loads, contact, held, marker and previous loads,
 //! acceleration histories, wall damping, implicit response masses and loads, contact-dashpot
 //! masses). postcard writes each `f64` as its IEEE bits, so values come back exactly.
+//!
+//! # Limits: what a file can make the reader allocate
+//!
+//! [`Checkpoint::open`] refuses anything but a regular file (a directory, `/dev/zero`, a
+//! pipe), reads the 32-byte header and refuses a payload length over [`MAX_CHECKPOINT_BYTES`]
+//! or other than the file's size, then reads the scene length, refusing one over
+//! [`MAX_SCENE_BYTES`], and the scene text. The caller parses the scene and hands
+//! [`Checkpoint::state_limit`] of it to [`OpenedCheckpoint::finish`], which refuses a longer
+//! state before it reads the rest ([`Checkpoint::read`] finishes with the absolute cap
+//! only). Every refusal ([`CheckpointError::TooLarge`], [`CheckpointError::Format`]) names
+//! the file, the byte offset and the figures, and comes before anything of the announced
+//! length is allocated. [`Checkpoint::decode`] checks the same of bytes in memory, and
+//! [`Checkpoint::restore`] checks the sizes and the state's length against its scene before
+//! the build.
 //!
 //! # What is not saved, and why restoring is still exact
 //!
@@ -92,10 +107,12 @@ mod state;
 
 pub use error::CheckpointError;
 
+use crate::derived::{grain_count, grain_radius_range};
 use crate::scene::Scene;
 use crate::simulation::Simulation;
-use fixed::{Reader, Sizes, fnv1a};
+use fixed::{FIXED_AFTER_SCENE, Header, Reader, Sizes, fnv1a};
 use state::{Failure, State};
+use std::io::Read;
 use std::path::Path;
 
 /// The file's first eight bytes.
@@ -107,6 +124,19 @@ pub const FORMAT_VERSION: u32 = 4;
 
 /// Bytes before the payload.
 pub const HEADER_LEN: usize = 32;
+
+/// The most bytes a checkpoint file may hold (16 GiB), whatever its scene: a header that
+/// announces a longer payload is refused before anything more is read
+/// ([`CheckpointError::TooLarge`]). [`Checkpoint::state_limit`] is the tighter limit its scene
+/// sets.
+pub const MAX_CHECKPOINT_BYTES: u64 = 16 << 30;
+
+/// The longest scene text a checkpoint may hold (1 MiB, the limit of a scene file).
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
+
+/// What [`Checkpoint::state_limit`] is, for messages.
+const STATE_LIMIT_IS: &str = "what its scene can need (Checkpoint::state_limit: twice the \
+                              build's buffers, 2 KiB per body, the contact lists, plus 1 MiB)";
 
 /// A checkpoint read back: the scene text, the step and time it was taken at, the sizes, and
 /// the state, decoded by [`Checkpoint::restore`] into a simulation built from the scene.
@@ -179,90 +209,166 @@ impl Checkpoint {
         out
     }
 
-    /// Reads a checkpoint file (see [`Checkpoint::decode`]).
+    /// Reads a checkpoint file with [`MAX_CHECKPOINT_BYTES`] as the only limit on its state:
+    /// [`Checkpoint::open`], then [`OpenedCheckpoint::finish`]. Where the scene can be parsed
+    /// (the CLI parses its TOML), open the file, parse [`OpenedCheckpoint::scene`] and finish
+    /// with [`Checkpoint::state_limit`] of the scene instead: then the file cannot make the
+    /// reader allocate beyond what the scene needs.
     pub fn read(path: &Path) -> Result<Self, CheckpointError> {
-        let file = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|source| CheckpointError::Io {
-            file: file.clone(),
-            source,
-        })?;
-        Self::decode(&bytes, &file)
+        Self::open(path)?.finish(MAX_CHECKPOINT_BYTES)
     }
 
-    /// Checks the header (magic, version, payload length, checksum) and reads the fixed part
-    /// (scene text, step, time, sizes); `file` names the source in errors. The state itself
-    /// is decoded by [`Checkpoint::restore`].
-    pub fn decode(bytes: &[u8], file: &str) -> Result<Self, CheckpointError> {
-        let format = |offset: usize, message: String| CheckpointError::Format {
-            file: file.to_string(),
-            offset: offset as u64,
-            message,
+    /// Opens a checkpoint file and reads it up to the end of its scene text, bounded: it
+    /// refuses anything but a regular file, reads the header and checks it (magic, version,
+    /// reserved bytes, the payload length against [`MAX_CHECKPOINT_BYTES`] and against the
+    /// file's size), then the scene length (at most [`MAX_SCENE_BYTES`]) and the scene text.
+    /// Nothing of an announced length is read or allocated before that length is checked; the
+    /// rest of the payload is left for [`OpenedCheckpoint::finish`]. The scene text is not
+    /// checked against the checksum yet (a corrupt one may fail to parse).
+    pub fn open(path: &Path) -> Result<OpenedCheckpoint, CheckpointError> {
+        let file = path.display().to_string();
+        let io = |source| CheckpointError::Io {
+            file: file.clone(),
+            source,
         };
-        let foreign = || format(0, "not an ebullition checkpoint (no EBULCKPT magic)".into());
-        if !bytes.starts_with(&MAGIC[..bytes.len().min(MAGIC.len())]) {
-            return Err(foreign());
-        }
-        if bytes.len() < HEADER_LEN {
-            return Err(format(
-                bytes.len(),
-                format!(
-                    "the file ends inside its {HEADER_LEN}-byte header ({} bytes): truncated",
-                    bytes.len()
-                ),
+        let mut reader = std::fs::File::open(path).map_err(io)?;
+        let meta = reader.metadata().map_err(io)?;
+        if !meta.is_file() {
+            return Err(CheckpointError::format(
+                &file,
+                0,
+                "not a regular file (a directory, device or pipe): a checkpoint is the file \
+                 `checkpoint.bin` a run wrote"
+                    .into(),
             ));
         }
-        let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
-        let long = |at: usize| u64::from_le_bytes(bytes[at..at + 8].try_into().expect("8 bytes"));
-        let version = word(8);
-        if version != FORMAT_VERSION {
-            return Err(CheckpointError::Version {
-                file: file.to_string(),
-                found: version,
-                expected: FORMAT_VERSION,
-            });
+        let mut head = Vec::with_capacity(HEADER_LEN);
+        (&mut reader)
+            .take(HEADER_LEN as u64)
+            .read_to_end(&mut head)
+            .map_err(io)?;
+        let header = Header::parse(&head, &file)?;
+        header.extent(meta.len(), &file)?;
+        let mut payload = Vec::with_capacity(8);
+        let word = header.len.min(8);
+        (&mut reader)
+            .take(word)
+            .read_to_end(&mut payload)
+            .map_err(io)?;
+        if (payload.len() as u64) < word {
+            return Err(header.truncated((HEADER_LEN + payload.len()) as u64, &file));
         }
-        if word(12) != 0 {
-            return Err(format(
-                12,
-                "reserved header bytes are not zero: corrupt".into(),
-            ));
+        let n = header.scene_length(&payload, &file)?;
+        payload
+            .try_reserve_exact(n as usize)
+            .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::OutOfMemory, e)))?;
+        (&mut reader)
+            .take(n)
+            .read_to_end(&mut payload)
+            .map_err(io)?;
+        if (payload.len() as u64) < 8 + n {
+            return Err(header.truncated((HEADER_LEN + payload.len()) as u64, &file));
         }
-        let (len, have) = (long(16), (bytes.len() - HEADER_LEN) as u64);
-        if have < len {
-            return Err(format(
-                bytes.len(),
-                format!(
-                    "the file ends after {} bytes, but its header announces {} \
-                     ({HEADER_LEN} + {len}): truncated",
-                    bytes.len(),
-                    HEADER_LEN as u64 + len
-                ),
-            ));
+        let scene = std::str::from_utf8(&payload[8..])
+            .map_err(|e| {
+                CheckpointError::format(
+                    &file,
+                    (HEADER_LEN + 8) as u64,
+                    format!("the scene text is not UTF-8: {e}"),
+                )
+            })?
+            .to_string();
+        Ok(OpenedCheckpoint {
+            file,
+            reader,
+            header,
+            payload,
+            scene,
+        })
+    }
+
+    /// The most bytes the state of a checkpoint of `scene` can take (the state: the payload
+    /// after the scene text and the fixed part), at most [`MAX_CHECKPOINT_BYTES`]: twice the
+    /// buffers the build allocates ([`crate::derived::Derived::memory_bytes`]), plus 2 KiB per
+    /// grain and bubble (their per-body arrays), plus per grain the contact candidates and bonds
+    /// it can have (each pair counted at its smaller grain, which sees at most (4 + g/r_min)²
+    /// partners with a gap under g: the Verlet skin, 0.2 r_max, at 40 bytes each, and the bond
+    /// tolerance at 136 bytes each with the breakage records), plus 1 MiB. The three `-fast`
+    /// presets' states take under half their `memory_bytes`; a dense bed of grains without a
+    /// lattice nearly twice, as its contact lists are not among the build's buffers.
+    pub fn state_limit(scene: &Scene) -> u64 {
+        const SLACK: u64 = 1 << 20;
+        const PER_BODY: u64 = 2048;
+        const PER_PAIR: u64 = 40;
+        const PER_BOND: u64 = 136;
+        let cells = scene
+            .lattice_size()
+            .map_or(0.0, |(nx, ny)| nx as f64 * ny as f64);
+        if cells > u32::MAX as f64 {
+            // No lattice of this size builds (cell numbers are 32-bit): the cap stands.
+            return MAX_CHECKPOINT_BYTES;
         }
-        if have > len {
-            return Err(format(
-                HEADER_LEN + len as usize,
-                format!(
-                    "{} bytes follow the end of the payload that the header announces: corrupt",
-                    have - len
-                ),
-            ));
-        }
-        let payload = &bytes[HEADER_LEN..];
-        let sum = fnv1a(payload);
-        if sum != long(24) {
+        let memory = crate::derived::derived(scene).memory_bytes as u64;
+        let grains = grain_count(scene) as u64;
+        let bodies = grains.saturating_add(scene.bubble.len() as u64);
+        let (r_min, r_max) = grain_radius_range(scene);
+        let within = |gap_over_r_min: f64| -> u64 {
+            let k = (4.0 + gap_over_r_min).powi(2).ceil();
+            if k.is_finite() && k >= 0.0 {
+                (k as u64).min(grains)
+            } else {
+                grains
+            }
+        };
+        let skin = crate::phases::grains::dem_config(scene).map_or(0.2, |c| c.skin_fraction);
+        let (partners, bonded) = if grains > 0 {
+            let bonded = scene.bonds.as_ref().map_or(0, |b| within(b.gap_tolerance));
+            (within(skin * r_max / r_min), bonded)
+        } else {
+            (0, 0)
+        };
+        let per_grain = partners
+            .saturating_mul(PER_PAIR)
+            .saturating_add(bonded.saturating_mul(PER_BOND));
+        memory
+            .saturating_mul(2)
+            .saturating_add(SLACK)
+            .saturating_add(bodies.saturating_mul(PER_BODY))
+            .saturating_add(grains.saturating_mul(per_grain))
+            .min(MAX_CHECKPOINT_BYTES)
+    }
+
+    /// Checks the header (magic, version, payload length against [`MAX_CHECKPOINT_BYTES`] and
+    /// the bytes there are, checksum), the scene length (at most [`MAX_SCENE_BYTES`]) and reads
+    /// the fixed part (scene text, step, time, sizes); `file` names the source in errors. The
+    /// state itself is decoded by [`Checkpoint::restore`], which checks its length against the
+    /// scene's [`Checkpoint::state_limit`].
+    pub fn decode(bytes: &[u8], file: &str) -> Result<Self, CheckpointError> {
+        let header = Header::parse(&bytes[..bytes.len().min(HEADER_LEN)], file)?;
+        header.extent(bytes.len() as u64, file)?;
+        Self::from_payload(header, bytes[HEADER_LEN..].to_vec(), file)
+    }
+
+    /// Checks the payload (the whole of it, as the header announced) against the checksum,
+    /// then reads its fixed part.
+    fn from_payload(header: Header, payload: Vec<u8>, file: &str) -> Result<Self, CheckpointError> {
+        let format =
+            |offset: usize, message: String| CheckpointError::format(file, offset as u64, message);
+        let sum = fnv1a(&payload);
+        if sum != header.checksum {
             return Err(format(
                 24,
                 format!(
                     "the payload (bytes {HEADER_LEN}–{}) has checksum {sum:#018x}, the header \
                      says {:#018x}: corrupt",
-                    bytes.len(),
-                    long(24)
+                    HEADER_LEN + payload.len(),
+                    header.checksum
                 ),
             ));
         }
+        header.scene_length(&payload, file)?;
         let mut r = Reader {
-            bytes: payload,
+            bytes: &payload,
             pos: 0,
         };
         let mut fixed = || -> Result<_, (usize, String)> {
@@ -299,6 +405,7 @@ impl Checkpoint {
         };
         let (scene, step, time_s, dt_s, state_hash, sizes) =
             fixed().map_err(|(at, m)| format(HEADER_LEN + at, m))?;
+        let state_at = r.pos;
         Ok(Checkpoint {
             file: file.to_string(),
             scene,
@@ -307,17 +414,18 @@ impl Checkpoint {
             dt_s,
             state_hash,
             sizes,
-            state_at: r.pos,
-            payload: payload.to_vec(),
+            state_at,
+            payload,
         })
     }
 
-    /// Builds the simulation of `scene` (which must be the checkpoint's scene, parsed),
-    /// checks the checkpoint's phases, sizes and step against it, and puts the saved state
-    /// into it. The result steps bit for bit as the simulation that was saved; its
-    /// [`Simulation::state_hash`] is checked against the saved one. A checkpoint of a
-    /// simulation with rigid disks is refused first ([`CheckpointError::RigidDisks`]): a
-    /// scene cannot describe them yet.
+    /// Checks the checkpoint's sizes (lattice, grains, bubbles) against `scene` (which must be
+    /// the checkpoint's scene, parsed) and its state's length against the scene's
+    /// [`Checkpoint::state_limit`], then builds the simulation of the scene, checks the
+    /// phases and step against it, and puts the saved state into it. The result steps bit for
+    /// bit as the simulation that was saved; its [`Simulation::state_hash`] is checked against
+    /// the saved one. A checkpoint of a simulation with rigid disks is refused first
+    /// ([`CheckpointError::RigidDisks`]): a scene cannot describe them yet.
     pub fn restore(&self, scene: &Scene) -> Result<Simulation, CheckpointError> {
         if self.sizes.rigid > 0 {
             return Err(CheckpointError::RigidDisks {
@@ -334,6 +442,29 @@ impl Checkpoint {
             offset: (HEADER_LEN + at) as u64,
             message,
         };
+        // The sizes against the scene's, before anything is built: a checkpoint of another
+        // lattice, grains or bubbles is refused without the build's allocations.
+        let expected = Sizes::of_scene(scene, self.sizes.phases);
+        if let Some(message) = self.sizes.differences(&expected) {
+            return Err(mismatch(message));
+        }
+        // Its values are checked before its limit is figured (as the build would first).
+        scene.validate().map_err(|(key, message)| {
+            let e = crate::SimulationError::Scene { key, message };
+            mismatch(format!("its scene does not build: {e}"))
+        })?;
+        let state = (self.payload.len() - self.state_at) as u64;
+        let limit = Self::state_limit(scene);
+        if state > limit {
+            return Err(CheckpointError::TooLarge {
+                file: self.file.clone(),
+                offset: 16,
+                what: "the header announces a state".into(),
+                announced: state,
+                limit,
+                limit_is: STATE_LIMIT_IS.into(),
+            });
+        }
         let mut sim = Simulation::from_scene(scene)
             .map_err(|e| mismatch(format!("its scene does not build: {e}")))?;
         if let Some(message) = self.sizes.differences(&Sizes::of(&sim)) {
@@ -375,5 +506,98 @@ impl Checkpoint {
             )));
         }
         Ok(sim)
+    }
+}
+
+/// A checkpoint file read up to the end of its scene text ([`Checkpoint::open`]): parse
+/// [`OpenedCheckpoint::scene`], then read the rest with [`OpenedCheckpoint::finish`].
+pub struct OpenedCheckpoint {
+    file: String,
+    reader: std::fs::File,
+    header: Header,
+    /// The payload read so far: the scene length and the scene text.
+    payload: Vec<u8>,
+    scene: String,
+}
+
+/// The file, the payload length and the scene text's size.
+impl std::fmt::Debug for OpenedCheckpoint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OpenedCheckpoint")
+            .field("file", &self.file)
+            .field("payload_bytes", &self.header.len)
+            .field("scene_bytes", &self.scene.len())
+            .finish()
+    }
+}
+
+impl OpenedCheckpoint {
+    /// The scene as the writer gave it (the CLI: TOML), not yet checked against the checksum.
+    pub fn scene(&self) -> &str {
+        &self.scene
+    }
+
+    /// The payload length the header announces (bytes, at most [`MAX_CHECKPOINT_BYTES`]).
+    pub fn payload_len(&self) -> u64 {
+        self.header.len
+    }
+
+    /// Reads the rest of the payload, refusing a state (the payload after the scene text and
+    /// the fixed part) longer than `max_state_bytes` ([`Checkpoint::state_limit`] of the
+    /// parsed scene, or [`MAX_CHECKPOINT_BYTES`]) before reading or allocating it, and a file
+    /// that ends before the announced length or goes on after it; then checks the checksum
+    /// and reads the fixed part as [`Checkpoint::decode`] does.
+    pub fn finish(mut self, max_state_bytes: u64) -> Result<Checkpoint, CheckpointError> {
+        let file = self.file;
+        let io = |source| CheckpointError::Io {
+            file: file.clone(),
+            source,
+        };
+        let len = self.header.len;
+        let read = self.payload.len() as u64;
+        let state = len.saturating_sub(read + FIXED_AFTER_SCENE);
+        if state > max_state_bytes {
+            let limit_is = if max_state_bytes == MAX_CHECKPOINT_BYTES {
+                "MAX_CHECKPOINT_BYTES, 16 GiB".to_string()
+            } else {
+                STATE_LIMIT_IS.to_string()
+            };
+            return Err(CheckpointError::TooLarge {
+                file,
+                offset: 16,
+                what: format!(
+                    "the header announces a payload of {len} bytes: after the scene ({} bytes \
+                     of text and its length) and the {FIXED_AFTER_SCENE} bytes of the fixed \
+                     part, a state",
+                    read - 8
+                ),
+                announced: state,
+                limit: max_state_bytes,
+                limit_is,
+            });
+        }
+        let rest = len - read;
+        self.payload
+            .try_reserve_exact(usize::try_from(rest).unwrap_or(usize::MAX))
+            .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::OutOfMemory, e)))?;
+        (&mut self.reader)
+            .take(rest)
+            .read_to_end(&mut self.payload)
+            .map_err(io)?;
+        if (self.payload.len() as u64) < len {
+            let at = (HEADER_LEN + self.payload.len()) as u64;
+            return Err(self.header.truncated(at, &file));
+        }
+        // The size was checked when the file was opened; a file that grew since is refused too.
+        let mut more = [0u8; 1];
+        if self.reader.read(&mut more).map_err(io)? > 0 {
+            let end = HEADER_LEN as u64 + len;
+            return Err(CheckpointError::format(
+                &file,
+                end,
+                format!("the file goes on after the {end} bytes its header announces: corrupt"),
+            ));
+        }
+        Checkpoint::from_payload(self.header, self.payload, &file)
     }
 }

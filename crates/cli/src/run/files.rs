@@ -112,8 +112,12 @@ pub(super) enum Reuse {
 
 /// Reads a checkpoint and the scene inside it.
 pub(super) fn read_checkpoint(path: &Path) -> Result<(Scene, Checkpoint), String> {
-    let ck = Checkpoint::read(path).map_err(|e| e.to_string())?;
-    let scene = scene::parse(&ck.scene, &format!("{} (its scene)", path.display()))
+    // The header and the scene first, bounded; the rest only up to what the scene can need.
+    let opened = Checkpoint::open(path).map_err(|e| e.to_string())?;
+    let scene = scene::parse(opened.scene(), &format!("{} (its scene)", path.display()))
+        .map_err(|e| e.to_string())?;
+    let ck = opened
+        .finish(Checkpoint::state_limit(&scene))
         .map_err(|e| e.to_string())?;
     Ok((scene, ck))
 }

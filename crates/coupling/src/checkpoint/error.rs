@@ -28,6 +28,29 @@ pub enum CheckpointError {
         /// What is wrong.
         message: String,
     },
+    /// A length the file announces is over its limit: the payload over
+    /// [`super::MAX_CHECKPOINT_BYTES`], the scene text over [`super::MAX_SCENE_BYTES`], or the
+    /// state over what its scene can need ([`super::Checkpoint::state_limit`]). Refused before
+    /// anything of that length is read or allocated.
+    #[error(
+        "{file}: byte {offset}: {what} of {announced} bytes, over the limit of {limit} bytes \
+         ({limit_is}); the checkpoint cannot be used (resume from an intact checkpoint, or \
+         start the run afresh)"
+    )]
+    TooLarge {
+        /// The file.
+        file: String,
+        /// Where the length was announced (the header's payload length, the scene length).
+        offset: u64,
+        /// What announced which length.
+        what: String,
+        /// The announced length (bytes).
+        announced: u64,
+        /// The limit (bytes).
+        limit: u64,
+        /// What the limit is.
+        limit_is: String,
+    },
     /// The file was written in another format version.
     #[error(
         "{file}: checkpoint format version {found}, but this build of ebullition reads version \
@@ -64,4 +87,15 @@ pub enum CheckpointError {
         /// What differs.
         message: String,
     },
+}
+
+impl CheckpointError {
+    /// A [`CheckpointError::Format`] of `file` at `offset`.
+    pub(super) fn format(file: &str, offset: u64, message: String) -> Self {
+        CheckpointError::Format {
+            file: file.to_string(),
+            offset,
+            message,
+        }
+    }
 }

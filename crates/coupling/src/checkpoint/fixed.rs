@@ -1,7 +1,159 @@
-//! The payload's fixed part: the phases and array sizes a reader checks against the scene
-//! before it decodes the state, the reader of the fixed part, and the payload checksum.
+//! The header and the payload's fixed part: the header's checks, the limits on the lengths
+//! they announce, the phases and array sizes a reader checks against the scene before it
+//! builds the scene or decodes the state, the reader of the fixed part, and the payload
+//! checksum.
 
+use super::{
+    CheckpointError, FORMAT_VERSION, HEADER_LEN, MAGIC, MAX_CHECKPOINT_BYTES, MAX_SCENE_BYTES,
+};
+use crate::derived::grain_count;
+use crate::scene::Scene;
 use crate::simulation::Simulation;
+
+/// Bytes of the fixed part after the scene text: step, time, Δt, state hash (u64 each), the
+/// phase flags (u8) and five sizes (u64 each).
+pub(super) const FIXED_AFTER_SCENE: u64 = 4 * 8 + 1 + 5 * 8;
+
+/// The header's payload length and checksum, once magic, version, reserved bytes and the
+/// length's absolute limit are checked.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Header {
+    /// The payload length (bytes, at most [`MAX_CHECKPOINT_BYTES`]).
+    pub(super) len: u64,
+    /// FNV-1a 64 of the payload.
+    pub(super) checksum: u64,
+}
+
+impl Header {
+    /// Checks the file's first bytes (`bytes`: up to [`HEADER_LEN`] of them, fewer when the
+    /// file is shorter): the magic, a whole header, the version, the reserved bytes, and the
+    /// payload length against [`MAX_CHECKPOINT_BYTES`].
+    pub(super) fn parse(bytes: &[u8], file: &str) -> Result<Self, CheckpointError> {
+        if !bytes.starts_with(&MAGIC[..bytes.len().min(MAGIC.len())]) {
+            return Err(CheckpointError::format(
+                file,
+                0,
+                "not an ebullition checkpoint (no EBULCKPT magic)".into(),
+            ));
+        }
+        if bytes.len() < HEADER_LEN {
+            return Err(CheckpointError::format(
+                file,
+                bytes.len() as u64,
+                format!(
+                    "the file ends inside its {HEADER_LEN}-byte header ({} bytes): truncated",
+                    bytes.len()
+                ),
+            ));
+        }
+        let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
+        let long = |at: usize| u64::from_le_bytes(bytes[at..at + 8].try_into().expect("8 bytes"));
+        let version = word(8);
+        if version != FORMAT_VERSION {
+            return Err(CheckpointError::Version {
+                file: file.to_string(),
+                found: version,
+                expected: FORMAT_VERSION,
+            });
+        }
+        if word(12) != 0 {
+            return Err(CheckpointError::format(
+                file,
+                12,
+                "reserved header bytes are not zero: corrupt".into(),
+            ));
+        }
+        let len = long(16);
+        if len > MAX_CHECKPOINT_BYTES {
+            return Err(CheckpointError::TooLarge {
+                file: file.to_string(),
+                offset: 16,
+                what: "the header announces a payload".into(),
+                announced: len,
+                limit: MAX_CHECKPOINT_BYTES,
+                limit_is: "MAX_CHECKPOINT_BYTES, 16 GiB".into(),
+            });
+        }
+        Ok(Header {
+            len,
+            checksum: long(24),
+        })
+    }
+
+    /// Checks the file's size (`size` bytes) against the header's: a shorter file is
+    /// truncated, a longer one corrupt.
+    pub(super) fn extent(&self, size: u64, file: &str) -> Result<(), CheckpointError> {
+        let end = HEADER_LEN as u64 + self.len;
+        if size < end {
+            return Err(self.truncated(size, file));
+        }
+        if size > end {
+            return Err(CheckpointError::format(
+                file,
+                end,
+                format!(
+                    "{} bytes follow the end of the payload that the header announces: corrupt",
+                    size - end
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The error of a file that ends after `size` bytes, short of the header's length.
+    pub(super) fn truncated(&self, size: u64, file: &str) -> CheckpointError {
+        CheckpointError::format(
+            file,
+            size,
+            format!(
+                "the file ends after {size} bytes, but its header announces {} \
+                 ({HEADER_LEN} + {}): truncated",
+                HEADER_LEN as u64 + self.len,
+                self.len
+            ),
+        )
+    }
+
+    /// The scene length the payload's first eight bytes announce (`head`: the payload's start,
+    /// at least its first eight bytes or the whole payload if it is shorter), checked against
+    /// [`MAX_SCENE_BYTES`] and against the payload: the scene text and the rest of the fixed
+    /// part lie within it.
+    pub(super) fn scene_length(&self, head: &[u8], file: &str) -> Result<u64, CheckpointError> {
+        let at = HEADER_LEN as u64;
+        let Some(word) = head.get(..8) else {
+            return Err(CheckpointError::format(
+                file,
+                at,
+                format!(
+                    "the payload ends inside the scene length (8 bytes needed, {} left)",
+                    self.len
+                ),
+            ));
+        };
+        let n = u64::from_le_bytes(word.try_into().expect("8 bytes"));
+        if n > MAX_SCENE_BYTES {
+            return Err(CheckpointError::TooLarge {
+                file: file.to_string(),
+                offset: at,
+                what: "the payload announces a scene text".into(),
+                announced: n,
+                limit: MAX_SCENE_BYTES,
+                limit_is: "1 MiB, the limit of a scene file".into(),
+            });
+        }
+        if 8 + n > self.len {
+            return Err(CheckpointError::format(
+                file,
+                at + 8,
+                format!(
+                    "the payload ends inside the scene ({n} bytes needed, {} left)",
+                    self.len - 8
+                ),
+            ));
+        }
+        Ok(n)
+    }
+}
 
 /// The phase bits of the fixed part.
 const FLUID: u8 = 1;
@@ -44,6 +196,32 @@ impl Sizes {
                 .map_or(0, |g| g.dem.particles().len() as u64),
             bubbles: sim.bubbles.as_ref().map_or(0, |b| b.bubbles.len() as u64),
             rigid: sim.rigid.as_ref().map_or(0, |r| r.disks.len() as u64),
+        }
+    }
+
+    /// The phases and sizes the simulation built from `scene` has, without building it: a
+    /// fluid and its lattice ([`Scene::lattice_size`]) with a `[lattice]`, the grains
+    /// ([`grain_count`]) and the bubbles of the scene, no rigid disks. Whether the build has
+    /// an immersed boundary takes the build to know; `immersed` is taken from the checkpoint
+    /// (its phase flags), and the build checks it.
+    pub(super) fn of_scene(scene: &Scene, immersed: u8) -> Self {
+        let (nx, ny) = scene.lattice_size().unwrap_or((0, 0));
+        let grains = grain_count(scene);
+        Sizes {
+            phases: [
+                (scene.lattice.is_some(), FLUID),
+                (immersed & IMMERSED != 0, IMMERSED),
+                (scene.has_grains(), GRAINS),
+                (!scene.bubble.is_empty(), BUBBLES),
+            ]
+            .into_iter()
+            .filter(|&(present, _)| present)
+            .fold(0, |phases, (_, bit)| phases | bit),
+            nx: nx as u64,
+            ny: ny as u64,
+            grains: grains as u64,
+            bubbles: scene.bubble.len() as u64,
+            rigid: 0,
         }
     }
 
