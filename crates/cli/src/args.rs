@@ -87,3 +87,36 @@ pub fn folder_name(name: &str) -> String {
         None => kept,
     }
 }
+
+/// `--max-memory BYTES`: a positive byte count, plain or with a suffix K, M, G, T (powers of
+/// 1024; `KiB`, `MB`, … read the same).
+///
+/// ```
+/// use ebullition::args::bytes;
+/// assert_eq!(bytes("4G"), Ok(4 << 30));
+/// assert_eq!(bytes("1500"), Ok(1500));
+/// assert!(bytes("0").is_err() && bytes("-1G").is_err() && bytes("lots").is_err());
+/// ```
+pub fn bytes(text: &str) -> Result<u64, String> {
+    let t = text.trim();
+    let digits = t.trim_end_matches(|c: char| c.is_ascii_alphabetic());
+    let suffix = t[digits.len()..].to_ascii_uppercase();
+    let scale: u64 = match suffix.trim_end_matches("IB").trim_end_matches('B') {
+        "" => 1,
+        "K" => 1 << 10,
+        "M" => 1 << 20,
+        "G" => 1 << 30,
+        "T" => 1 << 40,
+        _ => return Err(format!("{text}: give bytes, or a number with K, M, G or T")),
+    };
+    let n: u64 = digits
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text}: give a positive whole number of bytes, e.g. 4G"))?;
+    match n.checked_mul(scale) {
+        Some(b) if b > 0 => Ok(b),
+        _ => Err(format!(
+            "{text}: give a positive number of bytes below 16 EiB"
+        )),
+    }
+}

@@ -3,8 +3,9 @@
 //! Exit codes: 0 success; 1 a scene with error findings; 2 a scene that cannot be read (missing
 //! file, bad TOML, unknown or missing key, a value outside its domain).
 
+use ebullition_coupling::derived::derived;
 use ebullition_io::scene::check::{self, BUILT_IN_THROUGHPUT, Severity, Throughput};
-use ebullition_io::scene::{self, presets};
+use ebullition_io::scene::{self, Scene, presets};
 
 /// `ebullition scenes`: one line per preset.
 pub fn scenes_list() -> i32 {
@@ -32,17 +33,59 @@ pub fn scenes_show(name: &str) -> i32 {
     }
 }
 
-/// `ebullition check SCENE [--json]`.
-pub fn check(scene: &str, json: bool) -> i32 {
-    let scene = match scene::load(scene) {
+/// What `check` was asked to do.
+#[derive(Clone, Debug)]
+pub struct CheckOptions {
+    /// A preset name or a scene file.
+    pub scene: String,
+    /// Print JSON only.
+    pub json: bool,
+    /// Steps of the trial (0: no trial).
+    pub trial_steps: u64,
+    /// The user's cap on the memory a run may use (bytes).
+    pub max_memory: Option<u64>,
+}
+
+/// The report of `scene` on this machine: [`check::check`], the memory bound against this
+/// machine's limits ([`check::resources::memory_limit`]), and, where nothing so far is an
+/// error, the trial of `trial_steps` steps ([`check::trial`]), whose figures go into the
+/// derived quantities as `trial_steps` and `trial_wall_s`.
+pub fn machine_report(scene: &Scene, max_memory: Option<u64>, trial_steps: u64) -> check::Report {
+    let (throughput, source) = throughput();
+    let mut report = check::check(scene, throughput, &source);
+    let limit = check::resources::memory_limit(max_memory);
+    if let Some(l) = &limit {
+        report
+            .derived
+            .insert("memory_limit_bytes".into(), l.bytes.into());
+    }
+    if let Some(f) = check::resources::memory_finding(&derived(scene), limit.as_ref()) {
+        report.add(f);
+    }
+    if trial_steps > 0 && !report.has_errors() {
+        let t = check::trial::trial(scene, trial_steps, check::trial::TRIAL_BUDGET);
+        report.derived.insert("trial_steps".into(), t.steps.into());
+        report
+            .derived
+            .insert("trial_wall_s".into(), t.wall_s.into());
+        if let Some(f) = t.finding {
+            report.add(f);
+        }
+    }
+    report
+}
+
+/// `ebullition check SCENE [--json] [--trial-steps N] [--max-memory BYTES]`.
+pub fn check(opts: &CheckOptions) -> i32 {
+    let scene = match scene::load(&opts.scene) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
             return 2;
         }
     };
-    let (throughput, source) = throughput();
-    let report = check::check(&scene, throughput, &source);
+    let json = opts.json;
+    let report = machine_report(&scene, opts.max_memory, opts.trial_steps);
     if json {
         println!(
             "{}",

@@ -114,9 +114,13 @@ pub enum Command {
         /// written at the end and on SIGINT, SIGTERM and SIGHUP, which exit with 130, 143, 129).
         #[arg(long, value_name = "N")]
         checkpoint_every: Option<u64>,
-        /// Run even if `check` reports errors.
+        /// Run even if `check` reports errors (never past a resource refusal: memory).
         #[arg(long)]
         force: bool,
+        /// Refuse the scene when its memory bound exceeds this cap (bytes, or with a suffix:
+        /// 512M, 4G), besides the machine's own limits.
+        #[arg(long, value_name = "BYTES", value_parser = args::bytes)]
+        max_memory: Option<u64>,
     },
     /// Derived lattice quantities and verdicts on a scene, before any cost is paid.
     Check {
@@ -125,6 +129,13 @@ pub enum Command {
         /// Print only JSON on stdout: `{"scene", "derived", "estimate_source", "findings"}`.
         #[arg(long)]
         json: bool,
+        /// Build the scene as `run` would and step it this many steps (within 20 s); a build
+        /// that fails or a run that diverges is an error finding. 0: no trial.
+        #[arg(long, value_name = "N", default_value_t = ebullition_io::scene::check::trial::TRIAL_STEPS)]
+        trial_steps: u64,
+        /// Judge the memory bound against this cap too (bytes, or with a suffix: 512M, 4G).
+        #[arg(long, value_name = "BYTES", value_parser = args::bytes)]
+        max_memory: Option<u64>,
     },
     /// Run a scene over a set of settings and measure error against wall time: a table (CSV,
     /// Markdown, JSON) and a plot with the Pareto front.
@@ -169,7 +180,17 @@ pub fn run(cli: Cli) -> i32 {
         Command::Scenes {
             action: Some(ScenesAction::Show { name }),
         } => commands::scenes_show(&name),
-        Command::Check { scene, json } => commands::check(&scene, json),
+        Command::Check {
+            scene,
+            json,
+            trial_steps,
+            max_memory,
+        } => commands::check(&commands::CheckOptions {
+            scene,
+            json,
+            trial_steps,
+            max_memory,
+        }),
         Command::Study {
             scene,
             quick,
@@ -193,6 +214,7 @@ pub fn run(cli: Cli) -> i32 {
             checkpoint_every,
             force,
             overwrite,
+            max_memory,
         } => run::command(&run::RunOptions {
             scene,
             resume,
@@ -203,6 +225,7 @@ pub fn run(cli: Cli) -> i32 {
             checkpoint_every,
             force,
             overwrite,
+            max_memory,
         }),
     }
 }

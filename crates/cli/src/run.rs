@@ -33,14 +33,15 @@ use crate::progress::Progress;
 use crate::{args, commands, signals};
 use ebullition_coupling::BreakMode;
 use ebullition_coupling::checkpoint::Checkpoint;
-use ebullition_coupling::{Simulation, SimulationError};
+use ebullition_coupling::{Advance, Simulation, SimulationError};
 use ebullition_io::output::csv::{self as csv_out, BondMode, BrokenBondRow, BubbleRow, CsvWriter};
 use ebullition_io::output::vtk::{self, FluidFrame, PvdSeries};
 use ebullition_io::output::{self, frame_file_name, snapshot};
 use ebullition_io::scene::{self, Scene, check};
 use ebullition_validation::thread_pool;
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 mod files;
@@ -71,7 +72,12 @@ pub struct RunOptions {
     pub force: bool,
     /// Run into a non-empty `out`, removing the files of an earlier run first ([`is_run_file`]).
     pub overwrite: bool,
+    /// Refuse a scene whose memory bound exceeds this (bytes), besides the machine's limits.
+    pub max_memory: Option<u64>,
 }
+
+/// The finding that `run` refuses whatever `--force` says.
+const RESOURCE_REFUSAL: &str = "memory-exceeds";
 
 /// The checkpoint's file name in the output folder.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
@@ -116,12 +122,20 @@ pub fn command(opts: &RunOptions) -> i32 {
             }
         },
     };
-    let (throughput, source) = commands::throughput();
-    let report = check::check(&scene, throughput, &source);
+    let report = commands::machine_report(&scene, opts.max_memory, 0);
     for f in &report.findings {
-        if f.severity != check::Severity::Info {
-            eprintln!("{:?} [{}] {}", f.severity, f.code, f.message);
+        match f.severity {
+            check::Severity::Error => eprintln!("  error [{}] {}", f.code, f.message),
+            check::Severity::Warning => eprintln!("warning [{}] {}", f.code, f.message),
+            check::Severity::Info => {}
         }
+    }
+    if report.has(RESOURCE_REFUSAL) {
+        eprintln!(
+            "error: {label} needs more memory than this run may use (above); --force does not \
+             override a resource refusal"
+        );
+        return 2;
     }
     if report.has_errors() && !opts.force {
         eprintln!(
@@ -267,29 +281,39 @@ fn run_scene(
             "{bar:40} {pos}/{len} steps  {msg}  elapsed {elapsed}  ETA {eta}",
         );
         let t0 = Instant::now();
-        while sim.step_count() < end {
-            if interrupted.load(Ordering::SeqCst) {
-                return Err(INTERRUPTED.into());
-            }
-            sim.step().map_err(|e| e.to_string())?;
-            let step = sim.step_count();
-            let due = step.is_multiple_of(scene.run.output_interval) || step == end;
-            out.record(&sim, snapshot_steps.contains(&step), due)?;
-            if opts
-                .checkpoint_every
-                .is_some_and(|n| step.is_multiple_of(n))
-                && step != end
-            {
-                checkpoint(&sim)?;
-            }
-            let t = sim.time_s();
-            let message = step.is_multiple_of(64).then(|| format!("t = {t:.4} s"));
-            progress.update((step - start) as f64, message, step == end, |done, el, eta| {
-                format!(
-                    "step {step}/{end} ({:.1} %), t = {t:.4} s, elapsed {el:.0} s, ETA {eta:.0} s",
-                    100.0 * done
-                )
-            });
+        let mut failed = None;
+        let outcome = sim
+            .advance(end, interrupted, |sim| {
+                let step = sim.step_count();
+                let due = step.is_multiple_of(scene.run.output_interval) || step == end;
+                let written = out.record(sim, snapshot_steps.contains(&step), due).and_then(|()| {
+                    if opts.checkpoint_every.is_some_and(|n| step.is_multiple_of(n)) && step != end
+                    {
+                        checkpoint(sim)
+                    } else {
+                        Ok(())
+                    }
+                });
+                if let Err(e) = written {
+                    failed = Some(e);
+                    return ControlFlow::Break(());
+                }
+                let t = sim.time_s();
+                let message = step.is_multiple_of(64).then(|| format!("t = {t:.4} s"));
+                progress.update((step - start) as f64, message, step == end, |done, el, eta| {
+                    format!(
+                        "step {step}/{end} ({:.1} %), t = {t:.4} s, elapsed {el:.0} s, ETA {eta:.0} s",
+                        100.0 * done
+                    )
+                });
+                ControlFlow::Continue(())
+            })
+            .map_err(|e| e.to_string())?;
+        if let Some(e) = failed {
+            return Err(e);
+        }
+        if outcome == Advance::Interrupted {
+            return Err(INTERRUPTED.into());
         }
         checkpoint(&sim)?;
         progress.finish();

@@ -2,8 +2,8 @@
 //! tells which one came: 130, 143 and 129 (128 + the signal's number, as shells report it).
 //!
 //! Only the command line installs handlers (the libraries take a flag), once per process, on
-//! the first call of [`install`]. The first signal sets the flag: the run stops after its current
-//! step and writes its checkpoint. A second one, while the first is being served (a step that
+//! the first call of [`install`]. The first signal sets the flag, and a thread says so on stderr
+//! within a tenth of a second: the run stops after its current step and writes its checkpoint. A second one, while the first is being served (a step that
 //! does not finish, a checkpoint that does not get written), ends the process at once with the
 //! same code.
 
@@ -21,6 +21,10 @@ pub const EXIT_SIGHUP: i32 = 129;
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 /// The number of the last signal that came (0: none).
 static SIGNAL: AtomicUsize = AtomicUsize::new(0);
+/// Whether the first signal has been acknowledged on stderr.
+static ACKNOWLEDGED: AtomicBool = AtomicBool::new(false);
+/// How often the acknowledging thread looks at the flag.
+const ACKNOWLEDGE_POLL: std::time::Duration = std::time::Duration::from_millis(100);
 /// Whether the handlers were installed (and the error if they could not be).
 static INSTALLED: OnceLock<Result<(), String>> = OnceLock::new();
 
@@ -49,12 +53,32 @@ pub fn install() -> Result<&'static AtomicBool, String> {
                 .and_then(|_| signal_hook::flag::register(signal, &INTERRUPTED))
                 .map_err(|e| format!("cannot install the handler of signal {signal}: {e}"))?;
         }
+        std::thread::Builder::new()
+            .name("signal-acknowledge".into())
+            .spawn(acknowledge)
+            .map_err(|e| format!("cannot start the thread that acknowledges signals: {e}"))?;
         Ok(())
     });
     installed.clone()?;
     INTERRUPTED.store(false, Ordering::SeqCst);
     SIGNAL.store(0, Ordering::SeqCst);
+    ACKNOWLEDGED.store(false, Ordering::SeqCst);
     Ok(&INTERRUPTED)
+}
+
+/// Says on stderr, within [`ACKNOWLEDGE_POLL`] of the first signal, that it was seen: a step
+/// may take long, and the run stops only after it.
+fn acknowledge() {
+    loop {
+        std::thread::sleep(ACKNOWLEDGE_POLL);
+        if INTERRUPTED.load(Ordering::SeqCst) && !ACKNOWLEDGED.swap(true, Ordering::SeqCst) {
+            eprintln!(
+                "\n{} received: stopping after the step in progress and writing the checkpoint \
+                 (send it again to stop at once, without one)",
+                name()
+            );
+        }
+    }
 }
 
 /// The exit code for the signal that came: 130 (SIGINT, also when none is recorded), 143

@@ -215,12 +215,22 @@ impl DiskCover {
                     );
                     cover_row(disks, row, jj, nx, periodic[0], out);
                 }
+                // A block's vector grows by doubling; keep it within a quarter of its length
+                // so that the cover's memory stays what `derived` bounds.
+                if out.capacity() > out.len() + out.len() / 4 + BLOCK_SLACK {
+                    out.shrink_to(out.len() + out.len() / 8);
+                }
             });
+        // Exactly the entries' count: the cover's memory is then what `derived` bounds.
+        entries.reserve_exact(self.blocks.iter().map(|(b, _)| b.len()).sum());
         for (b, _) in &self.blocks {
             entries.extend_from_slice(b);
         }
     }
 }
+
+/// Entries a block's vector may hold beyond 1.25 × its length before it is shrunk.
+const BLOCK_SLACK: usize = 64;
 
 /// Rows per parallel task of [`disk_cover`].
 const ROWS_PER_TASK: usize = 8;

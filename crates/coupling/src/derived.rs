@@ -322,7 +322,8 @@ fn immersed_boundary(s: &Scene, units: &SceneUnits, d: &mut Derived) {
 pub const PSM_THROAT_CELLS: f64 = 2.0;
 
 /// Markers of every body as the immersed boundary places them (`MarkerSpacing::count` on κR
-/// for grains, R for bubbles; packed grains at the mean of their radius range).
+/// for grains, R for bubbles; packed grains at the top of their radius range, so that the
+/// count bounds the build's), saturating at `usize::MAX`.
 fn marker_count(s: &Scene, units: &SceneUnits) -> usize {
     let per_body = |radius_m: f64| match s.ibm.markers {
         Some(n) => n as usize,
@@ -335,14 +336,21 @@ fn marker_count(s: &Scene, units: &SceneUnits) -> usize {
         (0, 0)
     } else {
         (
-            s.grain.iter().map(|g| per_body(kappa * g.radius)).sum(),
+            s.grain
+                .iter()
+                .map(|g| per_body(kappa * g.radius))
+                .fold(0, usize::saturating_add),
             s.packing.as_ref().map_or(0, |p| {
-                p.count as usize * per_body(kappa * 0.5 * (p.radius_min + p.radius_max))
+                (p.count as usize).saturating_mul(per_body(kappa * p.radius_max))
             }),
         )
     };
-    let bubbles: usize = s.bubble.iter().map(|b| per_body(b.radius)).sum();
-    grains + packed + bubbles
+    let bubbles = s
+        .bubble
+        .iter()
+        .map(|b| per_body(b.radius))
+        .fold(0, usize::saturating_add);
+    grains.saturating_add(packed).saturating_add(bubbles)
 }
 
 /// The stress a bond carries before it fails against the lattice fluid's pressure scale

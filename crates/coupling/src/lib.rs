@@ -125,7 +125,7 @@ pub use readout::{
     BreakageRecord, BubbleRecord, Composition, FluidFields, GrainRecord, Half, RigidDiskRecord,
 };
 pub use rigid::{Motion, RigidAddedMass, RigidDisk};
-pub use simulation::{Simulation, SimulationBuilder, StepProfile};
+pub use simulation::{Advance, MAX_SUBSTEPS, Simulation, SimulationBuilder, StepProfile};
 pub use units::SceneUnits;
 
 #[cfg(test)]

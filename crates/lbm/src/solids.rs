@@ -161,17 +161,17 @@ impl SolidCover {
         let m = entries.len();
         for v in [&mut self.cells, &mut self.pair_cell, &mut self.codes] {
             v.clear();
-            v.reserve(m);
+            v.reserve_exact(m);
         }
         self.pair_start.clear();
-        self.pair_start.reserve(m + 1);
+        self.pair_start.reserve_exact(m + 1);
         self.row_start.clear();
         self.body.clear();
-        self.body.reserve(m);
+        self.body.reserve_exact(m);
         self.weight.clear();
-        self.weight.reserve(m);
+        self.weight.reserve_exact(m);
         self.velocity.clear();
-        self.velocity.reserve(m);
+        self.velocity.reserve_exact(m);
         let mut sum = 0.0;
         let mut last: Option<(usize, u32)> = None;
         for e in entries.iter() {
@@ -250,6 +250,7 @@ impl SolidCover {
             self.row_start.push(k as u32);
         }
         self.exchanged.clear();
+        self.exchanged.reserve_exact(self.body.len());
         self.exchanged.resize(self.body.len(), [0.0; 2]);
         Ok(())
     }

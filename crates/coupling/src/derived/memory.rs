@@ -25,7 +25,8 @@ pub struct Memory {
     /// The immersed boundaries' per-cell scratch (2 f64 per cell each) and the implicit
     /// correction's fields (4 f64 per cell).
     pub ibm_cells_bytes: usize,
-    /// Markers, their stencils and the forcing's per-marker workspace.
+    /// Markers, their stencils and the forcing's per-marker workspace, and each body's state on
+    /// the immersed boundary.
     pub ibm_markers_bytes: usize,
     /// The DEM's particle arrays and the grain phase's per-grain state.
     pub grains_bytes: usize,
@@ -33,26 +34,47 @@ pub struct Memory {
     /// entry and the lattice's cover (cell, body, weight, velocity, exchange), for the disks'
     /// areas plus their ring of cut cells.
     pub psm_cover_bytes: usize,
+    /// The phases' small state, not itemised: the divergence guard, the step's bookkeeping,
+    /// each bubble's own state ([`SMALL_STATE_BYTES`] plus [`PER_BUBBLE_BYTES`] each).
+    pub small_state_bytes: usize,
 }
 
+/// The small state of every build, not itemised. Measured: 47–63 kB beyond the itemised
+/// buffers on `tube` and `tube-fast` (two bubbles); rounded up.
+pub const SMALL_STATE_BYTES: usize = 128 << 10;
+
+/// The small state of one bubble, not itemised (its marker ring, stencils and history are
+/// itemised; this covers the rest, rounded up from the `tube` measurement).
+pub const PER_BUBBLE_BYTES: usize = 16 << 10;
+
 impl Memory {
-    /// All buffers together.
+    /// All buffers together, saturating at `usize::MAX` (which then means: too many to count).
     pub fn total_bytes(&self) -> usize {
-        self.populations_bytes
-            + self.force_field_bytes
-            + self.solid_mask_bytes
-            + self.links_bytes
-            + self.moment_buffers_bytes
-            + self.ibm_cells_bytes
-            + self.ibm_markers_bytes
-            + self.grains_bytes
-            + self.psm_cover_bytes
+        [
+            self.populations_bytes,
+            self.force_field_bytes,
+            self.solid_mask_bytes,
+            self.links_bytes,
+            self.moment_buffers_bytes,
+            self.ibm_cells_bytes,
+            self.ibm_markers_bytes,
+            self.grains_bytes,
+            self.psm_cover_bytes,
+            self.small_state_bytes,
+        ]
+        .into_iter()
+        .fold(0, usize::saturating_add)
     }
 }
 
 /// f64 values per marker in the forcing's workspace (ρ, u, the strengths, the residuals and
 /// the search directions: `ebullition_ibm`'s `Workspace`).
 const WORKSPACE_F64_PER_MARKER: usize = 13;
+/// Bytes per body on the immersed boundary, besides its markers: 64 f64 of kinematics, loads,
+/// response and history (the paper's `sand`, 20 markers on each of 717 bodies, needs about
+/// 400 B per body beyond its markers).
+const IBM_BODY_BYTES: usize = 64 * size_of::<f64>();
+
 /// f64 values per marker in `ebullition_ibm::Markers` (x, y, v, ds, n̂).
 const MARKER_F64: usize = 7;
 
@@ -60,11 +82,11 @@ const MARKER_F64: usize = 7;
 pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
     let f64s = size_of::<f64>();
     let grains = grain_count(s);
-    // The DEM's particle arrays (`ebullition_dem::Particles`): position, velocity, extra force
-    // (DVec2); angle, ω, R, m, I, added mass and inertia, extra torque (f64); material (u16);
-    // fixed (bool). The grain phase: acceleration history, response mass, start velocity,
-    // base added mass, breakage step, initial half.
-    let particle = 3 * size_of::<glam::DVec2>() + 8 * f64s + size_of::<u16>() + size_of::<bool>();
+    // The DEM's own bound (its particles, Verlet list, bonds, walls, cell list), from the
+    // counts the 2D packing-density bound allows: candidate pairs within 2 R_max + skin, bonds
+    // within 2 R_max + gap. The grain phase adds per grain: acceleration history, response
+    // mass, start velocity, base added mass, breakage step, initial half, and the bond list it
+    // hands over.
     let phase = size_of::<ebullition_ibm::AccelerationHistory>()
         + size_of::<[[f64; 3]; 3]>()
         + size_of::<(glam::DVec2, f64)>()
@@ -72,17 +94,49 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
         + size_of::<u64>()
         + size_of::<bool>();
     let mut m = Memory {
-        grains_bytes: if s.dem.is_some() {
-            grains * (particle + phase)
-        } else {
-            0
-        },
+        small_state_bytes: SMALL_STATE_BYTES
+            .saturating_add(s.bubble.len().saturating_mul(PER_BUBBLE_BYTES)),
         ..Memory::default()
     };
+    if s.dem.is_some() && grains > 0 {
+        let (r_min, r_max) = super::grain_radius_range(s);
+        let skin = ebullition_dem::DemConfig::new(ebullition_dem::Domain::new(
+            glam::DVec2::ZERO,
+            glam::DVec2::ONE,
+        ))
+        .skin_fraction;
+        let bonds = s.bonds.as_ref().map_or(0, |b| {
+            ebullition_dem::candidate_pairs_bound(grains, r_min, r_max, b.gap_tolerance)
+        });
+        let pairs =
+            ebullition_dem::candidate_pairs_bound(grains, r_min, r_max, skin).saturating_add(bonds);
+        // The DEM counts `walls` candidates per grain. A grain is a candidate of a wall within
+        // 2 R_max + skin of it, so of one wall of each pair where the domain is wider than
+        // twice that; of both where it is not.
+        let reach = 2.0 * (2.0 + skin) * r_max;
+        let per_pair = |walls: bool, length: f64| match (walls, length > reach) {
+            (false, _) => 0,
+            (true, true) => 1,
+            (true, false) => 2,
+        };
+        let walls = per_pair(
+            s.domain.x_edges == crate::scene::EdgePair::Wall,
+            s.domain.width,
+        ) + per_pair(
+            s.domain.y_edges == crate::scene::EdgePair::Wall,
+            s.domain.height,
+        );
+        m.grains_bytes = ebullition_dem::memory_bound_bytes(grains, pairs, bonds, walls)
+            .unwrap_or(usize::MAX)
+            .saturating_add(grains.saturating_mul(phase))
+            .saturating_add(bonds.saturating_mul(size_of::<(usize, usize)>()));
+    }
     let Some((nx, ny)) = s.lattice_size() else {
         return m;
     };
-    let n = nx * ny;
+    // At most `scene::MAX_CELLS` cells in a valid scene, so the per-cell products below fit;
+    // the counts that scale with bodies saturate.
+    let n = nx.saturating_mul(ny);
     m.populations_bytes = 2 * 9 * n * f64s;
     m.force_field_bytes = 2 * n * f64s;
     m.solid_mask_bytes = n * size_of::<bool>();
@@ -103,24 +157,7 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
         + 2 * (nx + ny) * size_of::<[f64; 2]>();
     m.moment_buffers_bytes = 3 * n * f64s;
     if s.coupling.grains == GrainCoupling::Psm && grains > 0 {
-        let h = s.lattice.as_ref().map_or(1.0, |l| l.spacing);
-        let kappa = s.ibm.hydraulic_radius_factor;
-        let pairs_of = |r_m: f64| {
-            let r = kappa * r_m / h;
-            PI * r * r + 2.0 * PI * r
-        };
-        let pairs: f64 = s.grain.iter().map(|g| pairs_of(g.radius)).sum::<f64>()
-            + s.packing.as_ref().map_or(0.0, |p| {
-                p.count as f64 * pairs_of(0.5 * (p.radius_min + p.radius_max))
-            });
-        // SolidEntry (cell, body, fraction, velocity) and, per pair, the cover's cell, body,
-        // weight, velocity and exchange, and per cell its index, code and pair start.
-        let per_pair = size_of::<ebullition_lbm::SolidEntry>()
-            + 2 * size_of::<u32>()
-            + f64s
-            + 2 * size_of::<[f64; 2]>()
-            + 3 * size_of::<u32>();
-        m.psm_cover_bytes = (pairs * per_pair as f64) as usize;
+        m.psm_cover_bytes = psm_cover_bytes(s);
     }
     if markers > 0 {
         let implicit = implicit_grains(s) || (s.ibm.implicit_added_mass && !s.bubble.is_empty());
@@ -135,7 +172,57 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
         // Markers (7 f64), stencil (base and row u32, support weights in x and y), the
         // forcing's workspace and the marker's band entry (u32).
         let per_marker = (MARKER_F64 + WORKSPACE_F64_PER_MARKER + 2 * support) * f64s + 3 * u32s;
-        m.ibm_markers_bytes = markers * per_marker;
+        // Per body on the immersed boundary: its kinematics, loads, response and history in
+        // the boundary and in the coupling.
+        let bodies = s
+            .bubble
+            .len()
+            .saturating_add(if s.coupling.grains == GrainCoupling::Psm {
+                0
+            } else {
+                grains
+            });
+        m.ibm_markers_bytes = markers
+            .saturating_mul(per_marker)
+            .saturating_add(bodies.saturating_mul(IBM_BODY_BYTES));
     }
     m
+}
+
+/// The partially saturated cells' memory, bounded: a disk of radius r cells meets at most
+/// π (r + √2)² cells (every such cell's centre lies within r + √2/2 of the disk's centre, and
+/// each cell centre owns a unit square), and at most π r² + 8 r + 4 (the cells wholly inside
+/// cover at most its area; its circle crosses each of the ≤ 2r + 1 grid lines of either
+/// direction at most twice, so it passes through at most 4 (2r + 1) cells), at the top of the
+/// packing's radius range. Per (cell,
+/// disk) pair: the coupling's entry, its parallel block's copy, the lattice's cover (cell, body, weight, velocity, exchange) and
+/// the covered cell's index, code and pair start; per disk and row it reaches, its row entry.
+/// The block's copy is counted at 1.25 × (the cover shrinks a block's vector beyond that).
+fn psm_cover_bytes(s: &Scene) -> usize {
+    let h = s.lattice.as_ref().map_or(1.0, |l| l.spacing);
+    let kappa = s.ibm.hydraulic_radius_factor;
+    let disk = |r_m: f64| {
+        let r = kappa * r_m / h;
+        let pairs = (PI * (r + std::f64::consts::SQRT_2).powi(2)).min(PI * r * r + 8.0 * r + 4.0);
+        let rows = 2.0 * r + 2.0;
+        (pairs, rows)
+    };
+    let (mut pairs, mut rows) = (0.0, 0.0);
+    for g in &s.grain {
+        let (p, r) = disk(g.radius);
+        pairs += p;
+        rows += r;
+    }
+    if let Some(p) = &s.packing {
+        let (pp, r) = disk(p.radius_max);
+        pairs += p.count as f64 * pp;
+        rows += p.count as f64 * r;
+    }
+    let entry = size_of::<ebullition_lbm::SolidEntry>();
+    let u32s = size_of::<u32>();
+    let per_pair =
+        entry + entry * 5 / 4 + 2 * u32s + size_of::<f64>() + 2 * size_of::<[f64; 2]>() + 3 * u32s;
+    let per_row = 2 * size_of::<(u32, i64)>();
+    // f64 to usize saturates: an absurd count reads as usize::MAX.
+    (pairs * per_pair as f64 + rows * per_row as f64) as usize
 }

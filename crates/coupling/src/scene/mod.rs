@@ -35,6 +35,9 @@ mod sections;
 mod validate;
 
 pub use sections::*;
+pub use validate::{
+    MAX_CELLS, MAX_IBM_PASSES, MAX_MARKERS_PER_BODY, MAX_STEPS, MIN_MARKER_SPACING_H,
+};
 
 use defaults::*;
 use serde::{Deserialize, Serialize};

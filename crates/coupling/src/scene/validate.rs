@@ -2,6 +2,22 @@
 
 use super::*;
 
+/// The most lattice cells a scene may ask for: cell indices are 32-bit.
+pub const MAX_CELLS: u64 = u32::MAX as u64;
+
+/// The most multi-direct forcing passes (or CG iterations) of `ibm.passes`.
+pub const MAX_IBM_PASSES: u32 = 100;
+
+/// The most markers per body of `ibm.markers`.
+pub const MAX_MARKERS_PER_BODY: u32 = 100_000;
+
+/// The closest marker spacing of `ibm.marker_spacing`, in lattice spacings.
+pub const MIN_MARKER_SPACING_H: f64 = 0.1;
+
+/// The most fluid steps a scene may ask for (10¹²): step counts stay exact in f64 and far from
+/// u64's end, and no machine finishes more.
+pub const MAX_STEPS: u64 = 1_000_000_000_000;
+
 impl Scene {
     /// Checks every value against its type's domain; returns the dotted key and what is expected.
     pub fn validate(&self) -> Result<(), (String, String)> {
@@ -34,7 +50,7 @@ impl Scene {
                     "lattice.tau".into(),
                     format!(
                         "must exceed 0.5 (got {}): ν = (τ − ½)/3 would not be positive",
-                        l.tau
+                        shown(l.tau)
                     ),
                 ));
             }
@@ -46,6 +62,18 @@ impl Scene {
                 return Err(("lattice.mrt_bulk_rate".into(), "must lie in (0, 2)".into()));
             }
             positive("lattice.mach_limit", l.mach_limit)?;
+            let cells = (d.width / l.spacing).round() * (d.height / l.spacing).round();
+            if cells > MAX_CELLS as f64 {
+                return Err((
+                    "lattice.spacing".into(),
+                    format!(
+                        "gives {cells:.3e} cells over the {} × {} m domain, more than the \
+                         {MAX_CELLS} a lattice can index (32-bit cell indices); raise the spacing",
+                        shown(d.width),
+                        shown(d.height)
+                    ),
+                ));
+            }
             for (key, len) in [("domain.width", d.width), ("domain.height", d.height)] {
                 let n = len / l.spacing;
                 if (n - n.round()).abs() > 1e-6 * n.max(1.0) || n.round() < 2.0 {
@@ -58,7 +86,22 @@ impl Scene {
                     ));
                 }
             }
-        } else if self.run.dt.is_none() && (self.has_grains() || !self.bubble.is_empty()) {
+            if self.run.dt.is_some() {
+                return Err((
+                    "run.dt".into(),
+                    "must be left out when the scene has a [lattice]: lattice.dt is the step of \
+                     every phase"
+                        .into(),
+                ));
+            }
+        } else if !self.has_grains() && self.bubble.is_empty() {
+            return Err((
+                "lattice".into(),
+                "the scene has no phase to step: add a [lattice] (a fluid), grains ([[grain]] or \
+                 [packing]) or [[bubble]] entries"
+                    .into(),
+            ));
+        } else if self.run.dt.is_none() {
             return Err((
                 "run.dt".into(),
                 "is required when the scene has no [lattice] (it sets the step of the bodies)"
@@ -69,19 +112,36 @@ impl Scene {
             positive("run.dt", dt)?;
         }
         let ibm = &self.ibm;
-        if ibm.passes == 0 {
-            return Err(("ibm.passes".into(), "must be at least 1".into()));
+        if ibm.passes == 0 || ibm.passes > MAX_IBM_PASSES {
+            return Err((
+                "ibm.passes".into(),
+                format!(
+                    "must lie in 1 to {MAX_IBM_PASSES} (got {}): the forcing converges in a few \
+                     passes, and CG to its tolerance in tens of iterations",
+                    ibm.passes
+                ),
+            ));
         }
         positive("ibm.tolerance", ibm.tolerance)?;
         if let Some(m) = ibm.markers
-            && m < 3
+            && !(3..=MAX_MARKERS_PER_BODY).contains(&m)
         {
             return Err((
                 "ibm.markers".into(),
-                format!("must be at least 3 (got {m})"),
+                format!("must lie in 3 to {MAX_MARKERS_PER_BODY} (got {m})"),
             ));
         }
-        positive("ibm.marker_spacing", ibm.marker_spacing)?;
+        if !(ibm.marker_spacing >= MIN_MARKER_SPACING_H && ibm.marker_spacing.is_finite()) {
+            return Err((
+                "ibm.marker_spacing".into(),
+                format!(
+                    "must be finite and at least {MIN_MARKER_SPACING_H} lattice spacings (got {}): \
+                     it is in lattice spacings h, not metres; the kernel spreads each marker over \
+                     2–4 h, so closer markers add cost and no accuracy",
+                    shown(ibm.marker_spacing)
+                ),
+            ));
+        }
         if !(ibm.hydraulic_radius_factor > 0.0 && ibm.hydraulic_radius_factor <= 1.0) {
             return Err((
                 "ibm.hydraulic_radius_factor".into(),
@@ -146,6 +206,18 @@ impl Scene {
         }
         if let Some(b) = &self.bonds {
             non_negative("bonds.gap_tolerance", b.gap_tolerance)?;
+            if b.gap_tolerance > 1.0 {
+                return Err((
+                    "bonds.gap_tolerance".into(),
+                    format!(
+                        "must be at most 1 (got {}): it is a fraction of the smaller radius, and a \
+                         bond stands for a bridge between grains that touch or nearly touch; \
+                         across a gap wider than a radius it would be a beam the law does not \
+                         describe (and every grain would bond to most others)",
+                        shown(b.gap_tolerance)
+                    ),
+                ));
+            }
             positive("bonds.tensile_strength", b.tensile_strength)?;
             positive("bonds.shear_strength", b.shear_strength)?;
             positive("bonds.normal_stiffness", b.normal_stiffness)?;
@@ -172,6 +244,18 @@ impl Scene {
             finite(&format!("bubble[{k}].drive_value"), b.drive_value)?;
         }
         positive("run.end_time", self.run.end_time)?;
+        let steps = self.run.end_time / self.dt();
+        if steps > MAX_STEPS as f64 {
+            return Err((
+                "run.end_time".into(),
+                format!(
+                    "is {steps:.3e} steps of {} s, more than the {MAX_STEPS:.0e} a run can count \
+                     (at 10⁸ cell updates per second that is over 3 years on the smallest \
+                     lattice); shorten the run or raise the step",
+                    self.dt()
+                ),
+            ));
+        }
         if self.run.output_interval == 0 {
             return Err((
                 "run.output_interval".into(),
@@ -185,6 +269,16 @@ impl Scene {
                     "must be a non-negative time in seconds".into(),
                 ));
             }
+            if *t > self.run.end_time {
+                return Err((
+                    format!("run.snapshot_times[{k}]"),
+                    format!(
+                        "is {t} s, after run.end_time = {} s: no frame would be written there; \
+                         drop it or lengthen the run",
+                        self.run.end_time
+                    ),
+                ));
+            }
         }
         Ok(())
     }
@@ -194,7 +288,10 @@ fn positive(key: &str, v: f64) -> Result<(), (String, String)> {
     if v > 0.0 && v.is_finite() {
         Ok(())
     } else {
-        Err((key.into(), format!("must be positive and finite (got {v})")))
+        Err((
+            key.into(),
+            format!("must be positive and finite (got {})", shown(v)),
+        ))
     }
 }
 
@@ -204,7 +301,7 @@ fn non_negative(key: &str, v: f64) -> Result<(), (String, String)> {
     } else {
         Err((
             key.into(),
-            format!("must be non-negative and finite (got {v})"),
+            format!("must be non-negative and finite (got {})", shown(v)),
         ))
     }
 }
@@ -213,6 +310,102 @@ fn finite(key: &str, v: f64) -> Result<(), (String, String)> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err((key.into(), format!("must be finite (got {v})")))
+        Err((key.into(), format!("must be finite (got {})", shown(v))))
+    }
+}
+
+/// A value as a message shows it: plain where that is short, in exponent form where it is not
+/// (1e-300 is not written out in 300 digits).
+pub(crate) fn shown(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 1 × 1 cm box of water on a 0.5 mm lattice, one bubble, 10 ms.
+    fn scene() -> Scene {
+        Scene::new("box", Domain::new(0.01, 0.01), Run::new(0.01))
+            .with_lattice(LatticeSection::new(5e-4, 1e-4, 0.53))
+            .with_bubble(BubbleEntry::new(0.005, 0.005, 1e-3))
+    }
+
+    fn key_of(s: &Scene) -> String {
+        s.validate().expect_err("refused").0
+    }
+
+    #[test]
+    fn the_base_scene_is_valid() {
+        assert_eq!(scene().validate(), Ok(()));
+    }
+
+    #[test]
+    fn run_dt_beside_a_lattice_is_refused() {
+        let mut s = scene();
+        s.run.dt = Some(1e-4);
+        assert_eq!(key_of(&s), "run.dt");
+    }
+
+    #[test]
+    fn a_snapshot_after_the_end_is_refused() {
+        let mut s = scene();
+        s.run.snapshot_times = vec![0.0, 0.02];
+        assert_eq!(key_of(&s), "run.snapshot_times[1]");
+    }
+
+    #[test]
+    fn an_end_time_past_the_step_count_limit_is_refused() {
+        let mut s = scene();
+        s.run.end_time = 1e308;
+        assert_eq!(key_of(&s), "run.end_time");
+        s.run.end_time = 1e-4 * MAX_STEPS as f64;
+        assert_eq!(s.validate(), Ok(()), "exactly the limit passes");
+    }
+
+    #[test]
+    fn a_scene_without_phases_is_refused() {
+        let s = Scene::new(
+            "empty",
+            Domain::new(0.01, 0.01),
+            Run::new(1.0).with_dt(1e-3),
+        );
+        assert_eq!(key_of(&s), "lattice");
+    }
+
+    #[test]
+    fn lattices_beyond_32_bit_indices_are_refused() {
+        let mut s = scene();
+        s.domain.width = 40.0;
+        s.domain.height = 40.0;
+        s.lattice.as_mut().unwrap().spacing = 5e-4;
+        assert_eq!(key_of(&s), "lattice.spacing", "80 000² cells");
+    }
+
+    #[test]
+    fn forcing_and_marker_counts_are_bounded() {
+        let mut s = scene();
+        s.ibm.passes = MAX_IBM_PASSES + 1;
+        assert_eq!(key_of(&s), "ibm.passes");
+        let mut s = scene();
+        s.ibm.markers = Some(MAX_MARKERS_PER_BODY + 1);
+        assert_eq!(key_of(&s), "ibm.markers");
+        let mut s = scene();
+        s.ibm.marker_spacing = 6.25e-5;
+        let (key, message) = s.validate().unwrap_err();
+        assert_eq!(key, "ibm.marker_spacing");
+        assert!(message.contains("not metres"), "{message}");
+    }
+
+    #[test]
+    fn messages_write_extreme_values_in_exponent_form() {
+        assert_eq!(shown(1e-300), "1e-300");
+        assert_eq!(shown(2.5), "2.5");
+        assert_eq!(shown(f64::NAN), "NaN");
     }
 }

@@ -61,6 +61,10 @@ pub struct SimulationBuilder {
     ibm: Option<IbmConfig>,
 }
 
+/// The most sub-steps of the bodies per fluid step: a step stays bounded in time (the silt
+/// presets take about a hundred, `check`'s `step-slow` warns long before this).
+pub const MAX_SUBSTEPS: usize = 10_000;
+
 impl SimulationBuilder {
     /// A builder of what `scene` enables, and nothing more.
     pub fn new(scene: &Scene) -> Self {
@@ -214,6 +218,23 @@ impl SimulationBuilder {
         } else {
             1
         };
+        if substeps > MAX_SUBSTEPS {
+            let key = if scene.lattice.is_some() {
+                "lattice.dt"
+            } else {
+                "run.dt"
+            };
+            return Err(SimulationError::Scene {
+                key: key.into(),
+                message: format!(
+                    "= {dt_s:.3e} s needs {substeps} sub-steps of the bodies per step (their \
+                     critical step is {critical:.3e} s, safety factor {safety}), more than \
+                     {MAX_SUBSTEPS}: lower the step, soften the contacts (dem.normal_stiffness, \
+                     capillary.contact_reduction) or check the masses (domain.thickness, the \
+                     densities)"
+                ),
+            });
+        }
         let dt_sub_s = if substeps > 0 {
             dt_s / substeps as f64
         } else {

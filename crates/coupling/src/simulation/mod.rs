@@ -34,6 +34,7 @@
 //! impulse given to the bodies then equals that given to the fluid up to half of one step's
 //! load at the ends of the run (no drift); [`Simulation::set_load_filter`] switches it off.
 
+mod advance;
 mod builder;
 mod checks;
 mod implicit;
@@ -41,7 +42,8 @@ mod loads;
 mod profile;
 mod sources;
 
-pub use builder::SimulationBuilder;
+pub use advance::Advance;
+pub use builder::{MAX_SUBSTEPS, SimulationBuilder};
 pub use profile::StepProfile;
 
 use profile::Lap;

@@ -4,7 +4,16 @@
 //! Finding codes are an interface (scripts read them): `viscosity-mismatch`, `tau-near-half`,
 //! `mach-high`, `marker-spacing`, `grain-underresolved`, `light-body`, `dem-substeps`,
 //! `dem-unstable`, `overlap`, `outside-domain`, `pore-sealed`, `capillary-negligible`,
-//! `hydrostatic-compressibility`, `packing-infeasible`, `fluid-softer-than-bonds`.
+//! `hydrostatic-compressibility`, `packing-infeasible`, `fluid-softer-than-bonds`,
+//! `step-slow`, `memory-exceeds` ([`resources`]), `build-failed`, `diverges-early`,
+//! `trial-short` ([`trial`]).
+//!
+//! [`check`] judges the scene alone. The commands add what depends on the machine and on a
+//! build: [`resources::memory_finding`] against the machine's limits, and the [`trial`], which
+//! builds the scene as `run` would and steps it.
+
+pub mod resources;
+pub mod trial;
 
 use super::{EdgePair, GrainCoupling, Scene};
 use ebullition_coupling::derived::{Derived, derived};
@@ -52,6 +61,12 @@ impl Report {
     /// True when a finding is an error.
     pub fn has_errors(&self) -> bool {
         self.findings.iter().any(|f| f.severity == Severity::Error)
+    }
+
+    /// Adds a finding, keeping errors first.
+    pub fn add(&mut self, finding: Finding) {
+        self.findings.push(finding);
+        self.findings.sort_by_key(|f| std::cmp::Reverse(f.severity));
     }
 
     /// True when a finding with this code exists.
@@ -224,6 +239,20 @@ impl Checker<'_> {
         let wall = d.cell_updates / (throughput.mlups * 1e6)
             + d.dem_particle_steps / throughput.particle_steps_per_s;
         self.put("estimated_wall_s", wall);
+        let step_s = if d.steps > 0 {
+            wall / d.steps as f64
+        } else {
+            0.0
+        };
+        self.put("estimated_step_s", step_s);
+        if let Some(f) = resources::step_time_finding(step_s) {
+            self.findings.push(f);
+        }
+        if d.memory_bytes == usize::MAX
+            && let Some(f) = resources::memory_finding(&d, None)
+        {
+            self.findings.push(f);
+        }
         self.check_capillary();
         // The documented keys are always present; null where the scene has no such phase.
         for key in DERIVED_KEYS {
