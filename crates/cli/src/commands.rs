@@ -93,8 +93,9 @@ pub fn check(opts: &CheckOptions) -> i32 {
         );
     } else {
         println!("scene {}", report.scene);
+        let width = report.derived.keys().map(String::len).max().unwrap_or(0);
         for (k, v) in &report.derived {
-            println!("  {k:<28} {v}");
+            println!("  {k:<width$}  {}", human(k, v));
         }
         println!("  (estimated_wall_s from {})", report.estimate_source);
         if report.findings.is_empty() {
@@ -150,4 +151,79 @@ pub fn throughput() -> (Throughput, String) {
         t,
         format!("this machine's bench results at {}", path.display()),
     )
+}
+
+/// A derived value for people: its unit from the key's suffix (`_m_s` m/s, `_m2_s` m²/s, `_s`
+/// s, `_pa` Pa, `_n` N, `_m` m, `_h` h, `_bytes` in kB/MB/GB), four significant digits,
+/// integers whole, `—` for a phase the scene does not have; τ to nine digits.
+///
+/// ```
+/// use ebullition::commands::human;
+/// use serde_json::json;
+/// assert_eq!(human("grid_reynolds", &json!(26.577013716938954)), "26.58");
+/// assert_eq!(human("cell_updates", &json!(5349330000.0)), "5.349e9");
+/// assert_eq!(human("dt_s", &json!(2.6667e-5)), "2.667e-5 s");
+/// assert_eq!(human("memory_bytes", &json!(71446824)), "71.447 MB");
+/// assert_eq!(human("dem_substeps", &json!(null)), "—");
+/// assert_eq!(human("nx", &json!(500)), "500");
+/// assert_eq!(human("tau_for_fluid", &json!(0.502000025)), "0.502000025");
+/// ```
+pub fn human(key: &str, v: &serde_json::Value) -> String {
+    use serde_json::Value;
+    const UNITS: [(&str, &str); 8] = [
+        ("_m_s", " m/s"),
+        ("_m2_s", " m²/s"),
+        ("_pa", " Pa"),
+        ("_n", " N"),
+        ("_s", " s"),
+        ("_m", " m"),
+        ("_h", " h"),
+        ("_bytes", ""),
+    ];
+    let unit = UNITS
+        .iter()
+        .find(|(suffix, _)| key.ends_with(suffix))
+        .map_or("", |(_, unit)| unit);
+    match v {
+        Value::Null => "—".into(),
+        Value::String(s) => s.clone(),
+        Value::Number(n) if key.ends_with("_bytes") => n.as_u64().map_or_else(
+            || n.to_string(),
+            |b| check::resources::bytes_text(usize::try_from(b).unwrap_or(usize::MAX)),
+        ),
+        Value::Number(n) if n.is_u64() || n.is_i64() => format!("{n}{unit}"),
+        Value::Number(n) => {
+            let x = n.as_f64().unwrap_or(f64::NAN);
+            // τ is set to many digits (0.502000025): show them.
+            let digits = if key.starts_with("tau") { 9 } else { 4 };
+            format!("{}{unit}", significant(x, digits))
+        }
+        other => other.to_string(),
+    }
+}
+
+/// `digits` significant digits: plain between 10⁻³ and 10⁵, else in exponent form.
+fn significant(x: f64, digits: i32) -> String {
+    let a = x.abs();
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    if (1e-3..1e5).contains(&a) {
+        let decimals = (digits - 1 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{x:.*e}", (digits - 1) as usize);
+        // 5.349e9, not 5.349e9 with trailing zeros in the mantissa (1.000e-5 → 1e-5).
+        match s.split_once('e') {
+            Some((m, e)) if m.contains('.') => {
+                format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+            }
+            _ => s,
+        }
+    }
 }

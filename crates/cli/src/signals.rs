@@ -3,7 +3,7 @@
 //!
 //! Only the command line installs handlers (the libraries take a flag), once per process, on
 //! the first call of [`install`]. The first signal sets the flag, and a thread says so on stderr
-//! within a tenth of a second: the run stops after its current step and writes its checkpoint. A second one, while the first is being served (a step that
+//! within a hundredth of a second: the run stops after its current step and writes its checkpoint. A second one, while the first is being served (a step that
 //! does not finish, a checkpoint that does not get written), ends the process at once with the
 //! same code.
 
@@ -24,7 +24,7 @@ static SIGNAL: AtomicUsize = AtomicUsize::new(0);
 /// Whether the first signal has been acknowledged on stderr.
 static ACKNOWLEDGED: AtomicBool = AtomicBool::new(false);
 /// How often the acknowledging thread looks at the flag.
-const ACKNOWLEDGE_POLL: std::time::Duration = std::time::Duration::from_millis(100);
+const ACKNOWLEDGE_POLL: std::time::Duration = std::time::Duration::from_millis(10);
 /// Whether the handlers were installed (and the error if they could not be).
 static INSTALLED: OnceLock<Result<(), String>> = OnceLock::new();
 

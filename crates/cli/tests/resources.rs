@@ -93,3 +93,28 @@ fn the_trial_finds_an_early_divergence() {
     let (code, _) = common::binary_stdout(&["check", path.to_str().unwrap(), "--trial-steps", "0"]);
     assert_eq!(code, 0, "without the trial nothing is found");
 }
+
+/// The address-space limit (`ulimit -v`) is one of the limits: sand-fast's bound (about
+/// 71 MB) is above 60 MB, and the refusal names the limit's source.
+#[cfg(unix)]
+#[test]
+fn the_address_space_limit_is_one_of_the_limits() {
+    let dir = temp_dir("ulimit");
+    let out = dir.join("out");
+    let run = format!(
+        "ulimit -v 60000 && exec '{}' run sand-fast --force --steps 1 --out '{}'",
+        env!("CARGO_BIN_EXE_ebullition"),
+        out.display()
+    );
+    let done = std::process::Command::new("bash")
+        .args(["-c", &run])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(done.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("ulimit -v") && err.contains("memory-exceeds"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}

@@ -109,5 +109,7 @@ fn no_lattice_no_fluid_quantities() {
     let d = derived(&tube_like(false));
     assert_eq!((d.nu_si, d.mach, d.markers), (None, None, None));
     assert_eq!(d.cell_updates, 0.0);
-    assert_eq!(d.memory_bytes, 0);
+    // Only the small state of the bodies: no per-cell buffer.
+    assert_eq!(d.memory_bytes, d.memory.small_state_bytes);
+    assert_eq!(d.memory.populations_bytes + d.memory.ibm_cells_bytes, 0);
 }

@@ -256,10 +256,20 @@ impl Scene {
                 ),
             ));
         }
-        if self.run.output_interval == 0 {
+        if self.run.output_interval == 0 || self.run.output_interval > MAX_STEPS {
             return Err((
                 "run.output_interval".into(),
-                "must be at least 1 step".into(),
+                format!("must lie in 1 to {MAX_STEPS:.0e} steps"),
+            ));
+        }
+        if let Some(p) = &self.packing
+            && p.seed > i64::MAX as u64
+        {
+            // A scene file's integers are 64-bit signed: a larger seed could not be written
+            // back into the run's `scene.toml` or its checkpoint.
+            return Err((
+                "packing.seed".into(),
+                format!("must be at most {} (a TOML integer)", i64::MAX),
             ));
         }
         for (k, t) in self.run.snapshot_times.iter().enumerate() {

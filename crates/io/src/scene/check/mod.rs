@@ -115,6 +115,10 @@ pub const DERIVED_KEYS: &[&str] = &[
 /// the packing lifted.
 pub const BOND_STRESS_LIMIT: f64 = 0.25;
 
+/// Marker spacing (in lattice spacings) below which `marker-spacing` warns that markers are
+/// denser than the kernel can use: four per cell of perimeter.
+pub const DENSE_MARKERS_H: f64 = 0.25;
+
 /// Checks a scene; `throughput` (and its description) sets the wall-time estimate.
 pub fn check(scene: &Scene, throughput: Throughput, estimate_source: &str) -> Report {
     let mut c = Checker {
@@ -276,6 +280,13 @@ impl Checker<'_> {
         if spacing_h > 1.0 {
             self.find(Severity::Warning, "marker-spacing", format!("markers lie {spacing_h:.2} h apart on the largest body (R = {r_max_h:.2} h): above 1 h the fluid leaks through the boundary; use ibm.marker_spacing = 1 or ≥ {} markers", (2.0 * PI * r_max_h).ceil()));
         }
+        // The closest markers: on the smallest body when a count is given, else the spacing.
+        let closest_h = ibm
+            .markers
+            .map_or(spacing_h, |n| 2.0 * PI * r_min_h / f64::from(n));
+        if closest_h < DENSE_MARKERS_H {
+            self.find(Severity::Warning, "marker-spacing", format!("markers lie {closest_h:.3} h apart on the smallest body (R = {r_min_h:.2} h), more than {:.0} per cell of its perimeter: the kernel spreads each over {} h, so they add cost, not accuracy (was a spacing given in metres? it is in lattice spacings); use ibm.marker_spacing = 1", 1.0 / closest_h, s.ibm.kernel.support_h()));
+        }
         for (k, b) in s.bubble.iter().enumerate() {
             let ratio = b.density / s.fluid.density;
             if ratio < 1.2 {
@@ -317,7 +328,7 @@ impl Checker<'_> {
         }
         if let (Some(throat), Some(needed)) = (throat, needed) {
             self.put("pore_throat_h", throat);
-            if throat < needed {
+            if throat < needed && self.grains_can_face(needed) {
                 let why = match coupling {
                     GrainCoupling::Ibm => format!(
                         "two {:?} kernel half-widths plus a cell ({needed:.1} h): the pores stay sealed to the fluid; lower ibm.hydraulic_radius_factor or use a narrower kernel",
@@ -330,6 +341,28 @@ impl Checker<'_> {
                 self.find(Severity::Warning, "pore-sealed", format!("the throat between touching grains, 2R(1 − κ) = {throat:.2} h, is narrower than {why}"));
             }
         }
+    }
+
+    /// Whether two grains face each other across a throat narrower than `needed_h` cells: a
+    /// packing of two or more grains (its grains touch), or two explicit grains whose
+    /// hydraulic surfaces (radius κR) are closer than `needed_h` cells. A single grain seals
+    /// no pore.
+    fn grains_can_face(&self, needed_h: f64) -> bool {
+        let s = self.scene;
+        if s.packing.as_ref().is_some_and(|p| p.count >= 2)
+            || (s.packing.as_ref().is_some_and(|p| p.count >= 1) && !s.grain.is_empty())
+        {
+            return true;
+        }
+        let h = s.lattice.as_ref().map_or(1.0, |l| l.spacing);
+        let kappa = s.ibm.hydraulic_radius_factor;
+        let g = &s.grain;
+        (0..g.len()).any(|i| {
+            (i + 1..g.len()).any(|j| {
+                let d = ((g[i].x - g[j].x).powi(2) + (g[i].y - g[j].y).powi(2)).sqrt();
+                (d - kappa * (g[i].radius + g[j].radius)) / h < needed_h
+            })
+        })
     }
 
     /// Judges the stress a bond carries before it fails against the lattice fluid's pressure
@@ -584,6 +617,37 @@ mod tests {
                 "{name}: check {n}, simulation {m}"
             );
         }
+    }
+
+    /// `pore-sealed` needs two grains that face each other: a lone grain seals no pore, two
+    /// touching ones do.
+    #[test]
+    fn pore_sealed_needs_two_grains_that_face_each_other() {
+        let mut scene = crate::scene::load("sand-fast").unwrap();
+        scene.packing = None;
+        scene.ibm.hydraulic_radius_factor = 1.0;
+        let g = crate::scene::Grain::new(0.05, 0.05, 1.5e-3);
+        scene.grain = vec![g.clone()];
+        assert!(!check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("pore-sealed"));
+        scene
+            .grain
+            .push(crate::scene::Grain::new(0.05 + 3.0e-3, 0.05, 1.5e-3));
+        assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("pore-sealed"));
+        scene.grain[1].x = 0.06;
+        assert!(
+            !check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("pore-sealed"),
+            "far apart"
+        );
+    }
+
+    /// Markers far denser than the perimeter's cells are found (a spacing typed in metres
+    /// is refused outright; 0.2 h passes validation and is found here).
+    #[test]
+    fn markers_denser_than_the_kernel_uses_are_found() {
+        let mut scene = crate::scene::load("tube-fast").unwrap();
+        assert!(!check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("marker-spacing"));
+        scene.ibm.marker_spacing = 0.2;
+        assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("marker-spacing"));
     }
 
     /// On partially saturated cells the coupling and the resolution per grain are reported, a
