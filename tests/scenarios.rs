@@ -492,6 +492,7 @@ fn shrunk(
     scene.bubble[0].x = 0.5 * w;
     scene.bubble[0].y = bubble_y(w, t);
     scene.run.end_time = end_time;
+    scene.run.snapshot_times.retain(|&t| t <= end_time);
     scene
 }
 

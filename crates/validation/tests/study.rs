@@ -84,13 +84,14 @@ fn three_level_plan(
 
 fn small_plan() -> Plan {
     let base = scene::parse(SMALL_TUBE, "small-tube").expect("the test scene parses");
-    // Δt 40 times too large at the same τ: the lattice force and speeds blow past the Mach
-    // limit within a few steps.
+    // The divergence guard at Mach 1e-6: the rising bubble trips it within its first steps.
+    // (Δt 40 times too large, the earlier form, is now refused at the build: its bubble would
+    // need more than 10 000 contact sub-steps per step.)
     let mut unstable = base.clone();
-    unstable.lattice.as_mut().unwrap().dt *= 40.0;
+    unstable.lattice.as_mut().unwrap().mach_limit = 1e-6;
     let more = vec![
         setting("tau=0.52", Axis::Tau, study::with_tau(&base, 0.52)),
-        setting("dt x40", Axis::Tau, unstable),
+        setting("guard 1e-6", Axis::Tau, unstable),
     ];
     three_level_plan("small-tube", &base, 0.016, ["h=0.8mm", "h=0.2mm"], more)
 }

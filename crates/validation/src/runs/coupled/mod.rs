@@ -56,7 +56,8 @@ pub fn lattice_scene(
         }
     }
     let domain = Domain::new(nx as f64, ny as f64).with_edges(x_edges, y_edges);
-    let mut scene = Scene::new(name, domain, Run::new(f64::MAX)).with_lattice(lattice);
+    // The case steps the simulation itself; the end time (10⁹ steps of Δt = 1) is not used.
+    let mut scene = Scene::new(name, domain, Run::new(1e9)).with_lattice(lattice);
     scene.fluid.density = 1.0;
     scene.fluid.viscosity = (tau - 0.5) / 3.0;
     scene.environment.gravity = 0.0;
