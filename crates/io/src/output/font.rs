@@ -1,275 +1,118 @@
-//! A small bitmap font, embedded as data: printable ASCII (32–126), each glyph
-//! [`GLYPH_WIDTH`] × [`GLYPH_HEIGHT`] pixels (capitals and digits on the top 7 rows, two rows of
-//! descender below), drawn at an integer scale by [`Canvas::text`](super::raster::Canvas::text).
+//! The font of the figures: DejaVu Sans 2.37, embedded in the binary (`include_bytes!` of
+//! `crates/io/fonts/DejaVuSans.ttf`, Bitstream Vera licence beside it), so that snapshots and
+//! plots draw Greek letters, super- and subscripts and units (τ, µ, ρ, ², ₓ, Δ, −, …) the same
+//! on every machine, with no system font and no font configuration.
 //!
-//! Each glyph is written as its rows from the top, `#` for ink and `.` for paper, separated by
-//! `|`, so the table can be read and edited as it looks. A character outside the table draws
-//! as `?`.
+//! [`register`] hands the font to plotters (its `ab_glyph` text backend) under the family
+//! name [`FAMILY`]; the figure writers call it before they draw. In SVG files the text stays
+//! text (`<text font-family="sans-serif">`), drawn by the viewer's own sans-serif font.
 
-/// Glyph width in pixels (at scale 1).
-pub const GLYPH_WIDTH: usize = 5;
-/// Glyph height in pixels (at scale 1), descenders included.
-pub const GLYPH_HEIGHT: usize = 9;
-/// Horizontal distance from one character to the next (pixels at scale 1).
-pub const ADVANCE: usize = GLYPH_WIDTH + 1;
-/// Vertical distance from one line to the next (pixels at scale 1).
-pub const LINE_HEIGHT: usize = GLYPH_HEIGHT + 2;
+use ab_glyph::{Font, FontRef, PxScale, ScaleFont, point};
+use std::sync::OnceLock;
 
-/// The first character in the table.
-const FIRST: u8 = b' ';
-/// The last character in the table.
-const LAST: u8 = b'~';
+/// DejaVu Sans (regular), the TrueType file.
+pub const DEJAVU_SANS: &[u8] = include_bytes!("../../fonts/DejaVuSans.ttf");
 
-/// True when pixel (`col`, `row`) of the glyph of `c` is ink; `row` 0 is the top. Out of the
-/// glyph's box is paper.
-pub fn ink(c: char, col: usize, row: usize) -> bool {
-    if col >= GLYPH_WIDTH || row >= GLYPH_HEIGHT {
-        return false;
+/// The family name the font is registered under, plotters' default family for labels.
+pub const FAMILY: &str = "sans-serif";
+
+/// Registers [`DEJAVU_SANS`] with plotters as [`FAMILY`] (bold and italic fall back to it).
+/// Idempotent and thread-safe; panics only if the embedded file were not a font (a test reads
+/// it).
+pub fn register() {
+    static DONE: OnceLock<()> = OnceLock::new();
+    DONE.get_or_init(|| {
+        let ok =
+            plotters::style::register_font(FAMILY, plotters::style::FontStyle::Normal, DEJAVU_SANS)
+                .is_ok();
+        assert!(ok, "the embedded DejaVu Sans does not parse");
+    });
+}
+
+/// The parsed font, for drawing text into bitmaps ([`raster::Bitmap`](super::raster::Bitmap)).
+pub fn face() -> &'static FontRef<'static> {
+    static FACE: OnceLock<FontRef<'static>> = OnceLock::new();
+    FACE.get_or_init(|| {
+        FontRef::try_from_slice(DEJAVU_SANS).expect("the embedded DejaVu Sans parses")
+    })
+}
+
+/// A line of text laid out at `size` (plotters' size: the font's ascent-to-descent height in
+/// pixels): its coverage pixels relative to the top-left corner of its box, the box's width
+/// and height, and the baseline's and the capitals' middle's distance from the top.
+pub struct Line {
+    /// (x, y, coverage in [0, 1]) of each inked pixel.
+    pub pixels: Vec<(i32, i32, f32)>,
+    /// The advance width (px).
+    pub width: i32,
+    /// Ascent minus descent (px).
+    pub height: i32,
+    /// The middle of the capitals and digits, from the top (px).
+    pub middle: i32,
+}
+
+/// Lays out `text` on one line at `size`, each glyph at its own sub-pixel position with its
+/// side bearing and kerning.
+pub fn lay_out(text: &str, size: f64) -> Line {
+    let font = face();
+    let scale = PxScale::from(size as f32);
+    let scaled = font.as_scaled(scale);
+    let ascent = scaled.ascent();
+    let cap = font
+        .outline_glyph(scaled.scaled_glyph('H'))
+        .map_or(0.7 * ascent, |g| -g.px_bounds().min.y);
+    let mut pixels = Vec::new();
+    let mut caret = 0.0f32;
+    let mut previous = None;
+    for c in text.chars() {
+        let id = font.glyph_id(c);
+        if let Some(p) = previous {
+            caret += scaled.kern(p, id);
+        }
+        let glyph = id.with_scale_and_position(scale, point(caret, ascent));
+        if let Some(outline) = font.outline_glyph(glyph) {
+            let b = outline.px_bounds();
+            let (x0, y0) = (b.min.x as i32, b.min.y as i32);
+            outline.draw(|x, y, coverage| {
+                if coverage > 0.0 {
+                    pixels.push((x0 + x as i32, y0 + y as i32, coverage.min(1.0)));
+                }
+            });
+        }
+        caret += scaled.h_advance(id);
+        previous = Some(id);
     }
-    let code = u8::try_from(c)
-        .ok()
-        .filter(|b| (FIRST..=LAST).contains(b))
-        .unwrap_or(b'?');
-    GLYPHS[(code - FIRST) as usize].as_bytes()[row * (GLYPH_WIDTH + 1) + col] == b'#'
+    Line {
+        pixels,
+        width: caret.round() as i32,
+        height: (ascent - scaled.descent()).round() as i32,
+        middle: (ascent - 0.5 * cap).round() as i32,
+    }
 }
-
-/// Width in pixels of `text` drawn at `scale` (no trailing gap).
-pub fn text_width(text: &str, scale: usize) -> usize {
-    let n = text.chars().count();
-    (n * ADVANCE).saturating_sub(1) * scale
-}
-
-/// The glyphs of characters 32 to 126, in order.
-const GLYPHS: [&str; (LAST - FIRST + 1) as usize] = [
-    // ' '
-    ".....|.....|.....|.....|.....|.....|.....|.....|.....",
-    // '!'
-    "..#..|..#..|..#..|..#..|..#..|.....|..#..|.....|.....",
-    // '"'
-    ".#.#.|.#.#.|.....|.....|.....|.....|.....|.....|.....",
-    // '#'
-    ".#.#.|.#.#.|#####|.#.#.|#####|.#.#.|.#.#.|.....|.....",
-    // '$'
-    "..#..|.####|#.#..|.###.|..#.#|####.|..#..|.....|.....",
-    // '%'
-    "##...|##..#|...#.|..#..|.#...|#..##|...##|.....|.....",
-    // '&'
-    ".##..|#..#.|#.#..|.#...|#.#.#|#..#.|.##.#|.....|.....",
-    // '\''
-    "..#..|..#..|.....|.....|.....|.....|.....|.....|.....",
-    // '('
-    "...#.|..#..|.#...|.#...|.#...|..#..|...#.|.....|.....",
-    // ')'
-    ".#...|..#..|...#.|...#.|...#.|..#..|.#...|.....|.....",
-    // '*'
-    ".....|..#..|#.#.#|.###.|#.#.#|..#..|.....|.....|.....",
-    // '+'
-    ".....|..#..|..#..|#####|..#..|..#..|.....|.....|.....",
-    // ','
-    ".....|.....|.....|.....|.....|..#..|..#..|.#...|.....",
-    // '-'
-    ".....|.....|.....|#####|.....|.....|.....|.....|.....",
-    // '.'
-    ".....|.....|.....|.....|.....|.##..|.##..|.....|.....",
-    // '/'
-    "....#|...#.|...#.|..#..|.#...|.#...|#....|.....|.....",
-    // '0'
-    ".###.|#...#|#..##|#.#.#|##..#|#...#|.###.|.....|.....",
-    // '1'
-    "..#..|.##..|..#..|..#..|..#..|..#..|.###.|.....|.....",
-    // '2'
-    ".###.|#...#|....#|...#.|..#..|.#...|#####|.....|.....",
-    // '3'
-    "#####|...#.|..#..|...#.|....#|#...#|.###.|.....|.....",
-    // '4'
-    "...#.|..##.|.#.#.|#..#.|#####|...#.|...#.|.....|.....",
-    // '5'
-    "#####|#....|####.|....#|....#|#...#|.###.|.....|.....",
-    // '6'
-    "..##.|.#...|#....|####.|#...#|#...#|.###.|.....|.....",
-    // '7'
-    "#####|....#|...#.|..#..|.#...|.#...|.#...|.....|.....",
-    // '8'
-    ".###.|#...#|#...#|.###.|#...#|#...#|.###.|.....|.....",
-    // '9'
-    ".###.|#...#|#...#|.####|....#|...#.|.##..|.....|.....",
-    // ':'
-    ".....|.##..|.##..|.....|.##..|.##..|.....|.....|.....",
-    // ';'
-    ".....|.##..|.##..|.....|.##..|..#..|.#...|.....|.....",
-    // '<'
-    "...#.|..#..|.#...|#....|.#...|..#..|...#.|.....|.....",
-    // '='
-    ".....|.....|#####|.....|#####|.....|.....|.....|.....",
-    // '>'
-    ".#...|..#..|...#.|....#|...#.|..#..|.#...|.....|.....",
-    // '?'
-    ".###.|#...#|....#|...#.|..#..|.....|..#..|.....|.....",
-    // '@'
-    ".###.|#...#|....#|.##.#|#.#.#|#.#.#|.###.|.....|.....",
-    // 'A'
-    ".###.|#...#|#...#|#####|#...#|#...#|#...#|.....|.....",
-    // 'B'
-    "####.|#...#|#...#|####.|#...#|#...#|####.|.....|.....",
-    // 'C'
-    ".###.|#...#|#....|#....|#....|#...#|.###.|.....|.....",
-    // 'D'
-    "###..|#..#.|#...#|#...#|#...#|#..#.|###..|.....|.....",
-    // 'E'
-    "#####|#....|#....|####.|#....|#....|#####|.....|.....",
-    // 'F'
-    "#####|#....|#....|####.|#....|#....|#....|.....|.....",
-    // 'G'
-    ".###.|#...#|#....|#.###|#...#|#...#|.####|.....|.....",
-    // 'H'
-    "#...#|#...#|#...#|#####|#...#|#...#|#...#|.....|.....",
-    // 'I'
-    ".###.|..#..|..#..|..#..|..#..|..#..|.###.|.....|.....",
-    // 'J'
-    "..###|...#.|...#.|...#.|...#.|#..#.|.##..|.....|.....",
-    // 'K'
-    "#...#|#..#.|#.#..|##...|#.#..|#..#.|#...#|.....|.....",
-    // 'L'
-    "#....|#....|#....|#....|#....|#....|#####|.....|.....",
-    // 'M'
-    "#...#|##.##|#.#.#|#.#.#|#...#|#...#|#...#|.....|.....",
-    // 'N'
-    "#...#|#...#|##..#|#.#.#|#..##|#...#|#...#|.....|.....",
-    // 'O'
-    ".###.|#...#|#...#|#...#|#...#|#...#|.###.|.....|.....",
-    // 'P'
-    "####.|#...#|#...#|####.|#....|#....|#....|.....|.....",
-    // 'Q'
-    ".###.|#...#|#...#|#...#|#.#.#|#..#.|.##.#|.....|.....",
-    // 'R'
-    "####.|#...#|#...#|####.|#.#..|#..#.|#...#|.....|.....",
-    // 'S'
-    ".####|#....|#....|.###.|....#|....#|####.|.....|.....",
-    // 'T'
-    "#####|..#..|..#..|..#..|..#..|..#..|..#..|.....|.....",
-    // 'U'
-    "#...#|#...#|#...#|#...#|#...#|#...#|.###.|.....|.....",
-    // 'V'
-    "#...#|#...#|#...#|#...#|#...#|.#.#.|..#..|.....|.....",
-    // 'W'
-    "#...#|#...#|#...#|#.#.#|#.#.#|#.#.#|.#.#.|.....|.....",
-    // 'X'
-    "#...#|#...#|.#.#.|..#..|.#.#.|#...#|#...#|.....|.....",
-    // 'Y'
-    "#...#|#...#|.#.#.|..#..|..#..|..#..|..#..|.....|.....",
-    // 'Z'
-    "#####|....#|...#.|..#..|.#...|#....|#####|.....|.....",
-    // '['
-    ".###.|.#...|.#...|.#...|.#...|.#...|.###.|.....|.....",
-    // '\\'
-    "#....|.#...|.#...|..#..|...#.|...#.|....#|.....|.....",
-    // ']'
-    ".###.|...#.|...#.|...#.|...#.|...#.|.###.|.....|.....",
-    // '^'
-    "..#..|.#.#.|#...#|.....|.....|.....|.....|.....|.....",
-    // '_'
-    ".....|.....|.....|.....|.....|.....|.....|#####|.....",
-    // '`'
-    ".#...|..#..|.....|.....|.....|.....|.....|.....|.....",
-    // 'a'
-    ".....|.....|.###.|....#|.####|#...#|.####|.....|.....",
-    // 'b'
-    "#....|#....|#.##.|##..#|#...#|#...#|####.|.....|.....",
-    // 'c'
-    ".....|.....|.###.|#....|#....|#...#|.###.|.....|.....",
-    // 'd'
-    "....#|....#|.##.#|#..##|#...#|#...#|.####|.....|.....",
-    // 'e'
-    ".....|.....|.###.|#...#|#####|#....|.###.|.....|.....",
-    // 'f'
-    "..##.|.#..#|.#...|###..|.#...|.#...|.#...|.....|.....",
-    // 'g'
-    ".....|.....|.####|#...#|#...#|#...#|.####|....#|.###.",
-    // 'h'
-    "#....|#....|#.##.|##..#|#...#|#...#|#...#|.....|.....",
-    // 'i'
-    "..#..|.....|.##..|..#..|..#..|..#..|.###.|.....|.....",
-    // 'j'
-    "...#.|.....|..##.|...#.|...#.|...#.|...#.|#..#.|.##..",
-    // 'k'
-    "#....|#....|#..#.|#.#..|##...|#.#..|#..#.|.....|.....",
-    // 'l'
-    ".##..|..#..|..#..|..#..|..#..|..#..|.###.|.....|.....",
-    // 'm'
-    ".....|.....|##.#.|#.#.#|#.#.#|#.#.#|#.#.#|.....|.....",
-    // 'n'
-    ".....|.....|#.##.|##..#|#...#|#...#|#...#|.....|.....",
-    // 'o'
-    ".....|.....|.###.|#...#|#...#|#...#|.###.|.....|.....",
-    // 'p'
-    ".....|.....|####.|#...#|#...#|#...#|####.|#....|#....",
-    // 'q'
-    ".....|.....|.####|#...#|#...#|#...#|.####|....#|....#",
-    // 'r'
-    ".....|.....|#.##.|##..#|#....|#....|#....|.....|.....",
-    // 's'
-    ".....|.....|.###.|#....|.###.|....#|####.|.....|.....",
-    // 't'
-    ".#...|.#...|###..|.#...|.#...|.#..#|..##.|.....|.....",
-    // 'u'
-    ".....|.....|#...#|#...#|#...#|#..##|.##.#|.....|.....",
-    // 'v'
-    ".....|.....|#...#|#...#|#...#|.#.#.|..#..|.....|.....",
-    // 'w'
-    ".....|.....|#...#|#...#|#.#.#|#.#.#|.#.#.|.....|.....",
-    // 'x'
-    ".....|.....|#...#|.#.#.|..#..|.#.#.|#...#|.....|.....",
-    // 'y'
-    ".....|.....|#...#|#...#|#...#|#...#|.####|....#|.###.",
-    // 'z'
-    ".....|.....|#####|...#.|..#..|.#...|#####|.....|.....",
-    // '{'
-    "...##|..#..|..#..|.#...|..#..|..#..|...##|.....|.....",
-    // '|'
-    "..#..|..#..|..#..|..#..|..#..|..#..|..#..|..#..|.....",
-    // '}'
-    "##...|..#..|..#..|...#.|..#..|..#..|##...|.....|.....",
-    // '~'
-    ".....|.....|.#...|#.#.#|...#.|.....|.....|.....|.....",
-];
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn every_glyph_is_well_formed_and_all_but_space_have_ink() {
-        for (k, g) in GLYPHS.iter().enumerate() {
-            let c = char::from(FIRST + k as u8);
-            let rows: Vec<&str> = g.split('|').collect();
-            assert_eq!(rows.len(), GLYPH_HEIGHT, "{c:?}");
-            assert!(rows.iter().all(|r| r.len() == GLYPH_WIDTH), "{c:?}");
-            assert!(g.bytes().all(|b| b"#.|".contains(&b)), "{c:?}");
-            let inked = (0..GLYPH_HEIGHT)
-                .flat_map(|r| (0..GLYPH_WIDTH).map(move |col| (col, r)))
-                .filter(|&(col, r)| ink(c, col, r))
-                .count();
-            assert_eq!(inked == 0, c == ' ', "{c:?}");
+    fn the_embedded_font_parses_and_has_the_symbols_the_figures_use() {
+        let font = ab_glyph::FontRef::try_from_slice(DEJAVU_SANS).expect("a TrueType font");
+        for c in "τµμρΔν²³ₓ−×≥|u|(m/s) t = 0.667 s".chars() {
+            assert_ne!(font.glyph_id(c).0, 0, "no glyph for {c:?}");
         }
+        register();
+        register();
     }
 
     #[test]
-    fn glyphs_are_distinct_and_unknown_characters_draw_as_question_mark() {
-        for (a, ga) in GLYPHS.iter().enumerate() {
-            for gb in &GLYPHS[a + 1..] {
-                assert_ne!(ga, gb, "{:?}", char::from(FIRST + a as u8));
-            }
-        }
-        let question = |c: char| -> Vec<bool> {
-            (0..GLYPH_HEIGHT * GLYPH_WIDTH)
-                .map(|k| ink(c, k % GLYPH_WIDTH, k / GLYPH_WIDTH))
-                .collect()
-        };
-        assert_eq!(question('³'), question('?'));
-        assert_ne!(question('A'), question('?'));
-        // The top-left of `L` is ink, its top-right is paper; outside the box is paper.
-        assert!(ink('L', 0, 0) && !ink('L', 4, 0) && !ink('L', 5, 0));
-        assert_eq!(text_width("ab", 2), 22);
-        assert_eq!(text_width("", 3), 0);
+    fn glyphs_keep_their_side_bearings() {
+        // "=" starts well right of the caret: its ink begins at its left side bearing.
+        let line = lay_out("=", 40.0);
+        let left = line.pixels.iter().map(|p| p.0).min().unwrap();
+        assert!(left >= 3, "ink from x = {left}");
+        let wide = lay_out("t = 0.667 s", 24.0);
+        assert!(wide.width > lay_out("t=0.667s", 24.0).width);
+        assert!(wide.height >= 24 && wide.middle > 0 && wide.middle < wide.height);
+        assert!(lay_out("", 10.0).pixels.is_empty());
     }
 }

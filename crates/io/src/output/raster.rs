@@ -1,13 +1,25 @@
-//! An RGB canvas to draw the snapshots and plots on, the viridis colour map, and PNG encoding.
+//! The figures' pixels and files: an RGB [`Canvas`] with deterministic PNG encoding, the viridis
+//! colour map, and the two targets every figure is drawn on with plotters: a bitmap (written as
+//! PNG through the `png` crate, so the same figure gives the same bytes) and an SVG document
+//! (written beside the PNG, same name with `.svg`; text stays text).
 //!
-//! Pixel coordinates start at the top-left corner, x to the right and y down; positions are
-//! `f64` so that shapes can sit between pixels (pixel (i, j) covers [i, i+1) × [j, j+1), its
-//! centre is (i + ½, j + ½)). Everything outside the canvas is clipped. Circles have a crisp or
-//! an anti-aliased edge ([`Edge`]); lines and rectangles are crisp.
+//! Pixel coordinates start at the top-left corner, x to the right and y down. Raster content
+//! inside a figure (the fluid field of a snapshot, a colour bar) is an [`Image`]: copied into
+//! the bitmap pixel by pixel, and embedded in the SVG as a PNG scaled to its box, so the SVG of
+//! a 500 × 500 lattice stays a few hundred kB instead of a quarter of a million rectangles.
 
-use super::OutputError;
-use super::font;
-use std::path::Path;
+use super::{OutputError, font};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
+};
+use std::path::{Path, PathBuf};
+
+/// The plotting library the figures are drawn with, for figures drawn outside this crate (the
+/// speed–accuracy study's plot) with [`render_png`], [`render_svg`] and [`write_figure`].
+pub use plotters;
 
 /// An RGB colour, 8 bits per channel.
 pub type Rgb = [u8; 3];
@@ -17,14 +29,9 @@ pub const WHITE: Rgb = [255, 255, 255];
 /// Black.
 pub const BLACK: Rgb = [0, 0, 0];
 
-/// How a filled circle's edge is drawn.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Edge {
-    /// Pixels whose centre is inside take the colour, the others keep theirs.
-    Crisp,
-    /// Edge pixels are blended by the fraction of the pixel inside (approximated by the
-    /// distance of its centre to the circle).
-    Smooth,
+/// The plotters colour of `c`.
+pub fn colour(c: Rgb) -> RGBColor {
+    RGBColor(c[0], c[1], c[2])
 }
 
 /// An image of `width` × `height` RGB pixels.
@@ -34,8 +41,6 @@ pub struct Canvas {
     height: usize,
     /// Row-major from the top, 3 bytes per pixel.
     pixels: Vec<u8>,
-    /// Drawing is limited to x0 ≤ x < x1, y0 ≤ y < y1: [x0, y0, x1, y1].
-    clip: [i64; 4],
 }
 
 impl Canvas {
@@ -45,25 +50,7 @@ impl Canvas {
             width,
             height,
             pixels: background.repeat(width * height),
-            clip: [0, 0, width as i64, height as i64],
         }
-    }
-
-    /// Limits all drawing to the pixels `x0 ≤ x < x0 + w`, `y0 ≤ y < y0 + h` (within the
-    /// canvas), e.g. bodies to the domain of a snapshot.
-    pub fn set_clip(&mut self, x0: i64, y0: i64, w: i64, h: i64) {
-        let (cw, ch) = (self.width as i64, self.height as i64);
-        self.clip = [
-            x0.clamp(0, cw),
-            y0.clamp(0, ch),
-            (x0 + w).clamp(0, cw),
-            (y0 + h).clamp(0, ch),
-        ];
-    }
-
-    /// Lets drawing reach the whole canvas again.
-    pub fn reset_clip(&mut self) {
-        self.clip = [0, 0, self.width as i64, self.height as i64];
     }
 
     /// Width in pixels.
@@ -91,37 +78,17 @@ impl Canvas {
         [self.pixels[k], self.pixels[k + 1], self.pixels[k + 2]]
     }
 
-    /// Sets pixel (`x`, `y`) if it is on the canvas (and inside the clip rectangle).
+    /// Sets pixel (`x`, `y`) if it is on the canvas.
     pub fn set(&mut self, x: i64, y: i64, colour: Rgb) {
-        self.blend(x, y, colour, 1.0);
+        self.fill_rect(x, y, 1, 1, colour);
     }
 
-    /// Mixes `colour` into pixel (`x`, `y`) with weight `alpha` in [0, 1] (1: replace), if the
-    /// pixel is on the canvas (and inside the clip rectangle).
-    pub fn blend(&mut self, x: i64, y: i64, colour: Rgb, alpha: f64) {
-        let [x0, y0, x1, y1] = self.clip;
-        if x < x0 || y < y0 || x >= x1 || y >= y1 {
-            return;
-        }
-        let k = 3 * (y as usize * self.width + x as usize);
-        let a = alpha.clamp(0.0, 1.0);
-        for (p, c) in self.pixels[k..k + 3].iter_mut().zip(colour) {
-            *p = (f64::from(*p) * (1.0 - a) + f64::from(c) * a).round() as u8;
-        }
-    }
-
-    /// Fills the whole canvas (ignoring the clip rectangle).
-    pub fn fill(&mut self, colour: Rgb) {
-        for p in self.pixels.chunks_exact_mut(3) {
-            p.copy_from_slice(&colour);
-        }
-    }
-
-    /// Fills the rectangle of pixels `x0 ≤ x < x0 + w`, `y0 ≤ y < y0 + h`.
+    /// Fills the rectangle of pixels `x0 ≤ x < x0 + w`, `y0 ≤ y < y0 + h` (clipped to the
+    /// canvas).
     pub fn fill_rect(&mut self, x0: i64, y0: i64, w: i64, h: i64, colour: Rgb) {
-        let [cx0, cy0, cx1, cy1] = self.clip;
-        let (xa, xb) = (x0.clamp(cx0, cx1), (x0 + w).clamp(cx0, cx1));
-        let (ya, yb) = (y0.clamp(cy0, cy1), (y0 + h).clamp(cy0, cy1));
+        let (cw, ch) = (self.width as i64, self.height as i64);
+        let (xa, xb) = (x0.clamp(0, cw), (x0 + w).clamp(0, cw));
+        let (ya, yb) = (y0.clamp(0, ch), (y0 + h).clamp(0, ch));
         for y in ya..yb {
             let row = 3 * y as usize * self.width;
             for x in xa..xb {
@@ -131,99 +98,7 @@ impl Canvas {
         }
     }
 
-    /// The one-pixel outline of the rectangle `x0 ≤ x < x0 + w`, `y0 ≤ y < y0 + h`.
-    pub fn rect(&mut self, x0: i64, y0: i64, w: i64, h: i64, colour: Rgb) {
-        if w <= 0 || h <= 0 {
-            return;
-        }
-        self.fill_rect(x0, y0, w, 1, colour);
-        self.fill_rect(x0, y0 + h - 1, w, 1, colour);
-        self.fill_rect(x0, y0, 1, h, colour);
-        self.fill_rect(x0 + w - 1, y0, 1, h, colour);
-    }
-
-    /// A straight line from (`x0`, `y0`) to (`x1`, `y1`), `width` pixels wide: the pixels
-    /// whose centre lies within `width / 2` of the segment (at least the pixels the segment
-    /// passes through, so a thin line has no gaps).
-    pub fn line(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, width: f64, colour: Rgb) {
-        if ![x0, y0, x1, y1, width].iter().all(|v| v.is_finite()) {
-            return;
-        }
-        // Half the width, but at least half a pixel diagonal so that steps connect.
-        let half = (0.5 * width).max(std::f64::consts::FRAC_1_SQRT_2 * 0.75);
-        let (dx, dy) = (x1 - x0, y1 - y0);
-        let len2 = dx * dx + dy * dy;
-        let xa = (x0.min(x1) - half).floor().max(0.0) as i64;
-        let xb = (x0.max(x1) + half).ceil().min(self.width as f64) as i64;
-        let ya = (y0.min(y1) - half).floor().max(0.0) as i64;
-        let yb = (y0.max(y1) + half).ceil().min(self.height as f64) as i64;
-        for py in ya..yb {
-            for px in xa..xb {
-                let (cx, cy) = (px as f64 + 0.5, py as f64 + 0.5);
-                let s = if len2 > 0.0 {
-                    (((cx - x0) * dx + (cy - y0) * dy) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let (ex, ey) = (cx - (x0 + s * dx), cy - (y0 + s * dy));
-                if ex * ex + ey * ey <= half * half {
-                    self.set(px, py, colour);
-                }
-            }
-        }
-    }
-
-    /// A filled circle of centre (`cx`, `cy`) and radius `r` (pixels).
-    pub fn fill_circle(&mut self, cx: f64, cy: f64, r: f64, colour: Rgb, edge: Edge) {
-        self.ring(cx, cy, r, f64::INFINITY, colour, edge);
-    }
-
-    /// The band of a circle between radius `r − thickness` and `r` (pixels); an infinite
-    /// thickness fills the disk.
-    pub fn ring(&mut self, cx: f64, cy: f64, r: f64, thickness: f64, colour: Rgb, edge: Edge) {
-        if !(cx.is_finite() && cy.is_finite() && r.is_finite()) || r <= 0.0 {
-            return;
-        }
-        let inner = r - thickness;
-        let xa = (cx - r - 1.0).floor().max(0.0) as i64;
-        let xb = (cx + r + 1.0).ceil().min(self.width as f64) as i64;
-        let ya = (cy - r - 1.0).floor().max(0.0) as i64;
-        let yb = (cy + r + 1.0).ceil().min(self.height as f64) as i64;
-        for py in ya..yb {
-            for px in xa..xb {
-                let d = (px as f64 + 0.5 - cx).hypot(py as f64 + 0.5 - cy);
-                let coverage = match edge {
-                    Edge::Crisp => f64::from(u8::from(d <= r && d >= inner)),
-                    // The fraction of a unit pixel inside, by its centre's distance.
-                    Edge::Smooth => (r + 0.5 - d)
-                        .clamp(0.0, 1.0)
-                        .min((d - inner + 0.5).clamp(0.0, 1.0)),
-                };
-                if coverage > 0.0 {
-                    self.blend(px, py, colour, coverage);
-                }
-            }
-        }
-    }
-
-    /// Draws `text` with its top-left corner at pixel (`x`, `y`), each font pixel a
-    /// `scale` × `scale` square (see [`font`]). Returns the width drawn, in pixels.
-    pub fn text(&mut self, x: i64, y: i64, text: &str, scale: usize, colour: Rgb) -> usize {
-        let s = scale.max(1) as i64;
-        for (k, c) in text.chars().enumerate() {
-            let left = x + (k * font::ADVANCE) as i64 * s;
-            for row in 0..font::GLYPH_HEIGHT {
-                for col in 0..font::GLYPH_WIDTH {
-                    if font::ink(c, col, row) {
-                        self.fill_rect(left + col as i64 * s, y + row as i64 * s, s, s, colour);
-                    }
-                }
-            }
-        }
-        font::text_width(text, scale.max(1))
-    }
-
-    /// The canvas as a PNG file (8-bit RGB), in memory.
+    /// The canvas as a PNG file (8-bit RGB), in memory: the same pixels give the same bytes.
     pub fn encode_png(&self) -> Result<Vec<u8>, png::EncodingError> {
         let mut bytes = Vec::new();
         let mut encoder = png::Encoder::new(&mut bytes, self.width as u32, self.height as u32);
@@ -243,6 +118,347 @@ impl Canvas {
         })?;
         super::write_file(path, &bytes)
     }
+}
+
+/// Which of the two files a figure is being drawn for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Target {
+    /// The bitmap, written as PNG.
+    Png,
+    /// The SVG document.
+    Svg,
+}
+
+/// What drawing a figure returns: plotters' error, as text.
+pub type DrawResult = Result<(), String>;
+
+/// Plotters' error (or any other) as the text of a [`DrawResult`].
+pub fn drawing_error(e: impl std::fmt::Display) -> String {
+    format!("drawing failed: {e}")
+}
+
+/// Raster content of a figure: `src_width` × `src_height` RGB pixels (row-major from the top)
+/// shown in the box of `width` × `height` pixels at (`x`, `y`), each box pixel taking the
+/// source pixel its centre falls in.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// The box's left edge (px).
+    pub x: i32,
+    /// The box's top edge (px).
+    pub y: i32,
+    /// The box's width (px).
+    pub width: u32,
+    /// The box's height (px).
+    pub height: u32,
+    /// The source's width (px).
+    pub src_width: u32,
+    /// The source's height (px).
+    pub src_height: u32,
+    /// The source pixels, 3 bytes each.
+    pub rgb: Vec<u8>,
+}
+
+impl Image {
+    /// The source scaled to the box (nearest source pixel).
+    fn scaled(&self) -> Vec<u8> {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let (sw, sh) = (self.src_width as usize, self.src_height as usize);
+        let mut out = Vec::with_capacity(3 * w * h);
+        for py in 0..h {
+            let sy = (((py as f64 + 0.5) * sh as f64 / h as f64) as usize).min(sh - 1);
+            for px in 0..w {
+                let sx = (((px as f64 + 0.5) * sw as f64 / w as f64) as usize).min(sw - 1);
+                let k = 3 * (sx + sw * sy);
+                out.extend_from_slice(&self.rgb[k..k + 3]);
+            }
+        }
+        out
+    }
+
+    /// Draws the image, the `index`-th of its figure: its pixels in a bitmap; in an SVG a
+    /// placeholder rectangle that [`render_svg`] replaces with the embedded PNG.
+    pub fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        target: Target,
+        index: usize,
+    ) -> DrawResult {
+        if self.width == 0 || self.height == 0 || self.src_width == 0 || self.src_height == 0 {
+            return Ok(());
+        }
+        let (x, y) = (self.x, self.y);
+        match target {
+            Target::Png => {
+                let pixels = self.scaled();
+                let element: BitMapElement<'_, _> =
+                    BitMapElement::with_owned_buffer((x, y), (self.width, self.height), pixels)
+                        .ok_or("image buffer of the wrong size")?;
+                root.draw(&element).map_err(drawing_error)
+            }
+            Target::Svg => root
+                .draw(&Rectangle::new(
+                    [(x, y), (x + self.width as i32, y + self.height as i32)],
+                    colour(placeholder(index)).filled(),
+                ))
+                .map_err(drawing_error),
+        }
+    }
+
+    /// The SVG element that shows the image.
+    fn svg_element(&self) -> Result<String, String> {
+        let mut source = Canvas::new(self.src_width as usize, self.src_height as usize, WHITE);
+        source.pixels.copy_from_slice(&self.rgb);
+        let png = source.encode_png().map_err(drawing_error)?;
+        Ok(format!(
+            "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" \
+             image-rendering=\"pixelated\" style=\"image-rendering:pixelated\" \
+             href=\"data:image/png;base64,{}\"/>\n",
+            self.x,
+            self.y,
+            self.width,
+            self.height,
+            base64(&png)
+        ))
+    }
+}
+
+/// The fill colour of the SVG placeholder of image `index` (colours no figure uses otherwise).
+fn placeholder(index: usize) -> Rgb {
+    [0xFE, 0x01 + (index % 200) as u8, 0xFD]
+}
+
+/// Standard base64 (RFC 4648, with padding).
+pub fn base64(bytes: &[u8]) -> String {
+    const DIGITS: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for k in 0..4 {
+            if k <= chunk.len() {
+                out.push(DIGITS[((n >> (18 - 6 * k)) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+/// Plotters' bitmap backend with the text drawn by [`font::lay_out`]: plotters' own bitmap
+/// text (its `ab_glyph` backend, 0.3.7) places each glyph at the caret without its left side
+/// bearing, so "t = 1" reads "t= 1". Everything else goes to [`BitMapBackend`] unchanged.
+pub struct Bitmap<'a> {
+    inner: BitMapBackend<'a>,
+}
+
+impl<'a> Bitmap<'a> {
+    /// Draws into `buffer`, `width` × `height` RGB pixels.
+    pub fn with_buffer(buffer: &'a mut [u8], (width, height): (u32, u32)) -> Self {
+        Bitmap {
+            inner: BitMapBackend::with_buffer(buffer, (width, height)),
+        }
+    }
+}
+
+type BitmapError = <BitMapBackend<'static> as DrawingBackend>::ErrorType;
+
+impl DrawingBackend for Bitmap<'_> {
+    type ErrorType = BitmapError;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.inner.get_size()
+    }
+
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<BitmapError>> {
+        self.inner.ensure_prepared()
+    }
+
+    fn present(&mut self) -> Result<(), DrawingErrorKind<BitmapError>> {
+        self.inner.present()
+    }
+
+    fn draw_pixel(
+        &mut self,
+        point: BackendCoord,
+        colour: BackendColor,
+    ) -> Result<(), DrawingErrorKind<BitmapError>> {
+        self.inner.draw_pixel(point, colour)
+    }
+
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<BitmapError>> {
+        self.inner.draw_line(from, to, style)
+    }
+
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<BitmapError>> {
+        self.inner.draw_rect(upper_left, bottom_right, style, fill)
+    }
+
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<BitmapError>> {
+        self.inner.draw_path(path, style)
+    }
+
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<BitmapError>> {
+        self.inner.draw_circle(center, radius, style, fill)
+    }
+
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vertices: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<BitmapError>> {
+        self.inner.fill_polygon(vertices, style)
+    }
+
+    fn blit_bitmap(
+        &mut self,
+        pos: BackendCoord,
+        size: (u32, u32),
+        src: &[u8],
+    ) -> Result<(), DrawingErrorKind<BitmapError>> {
+        self.inner.blit_bitmap(pos, size, src)
+    }
+
+    fn estimate_text_size<S: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &S,
+    ) -> Result<(u32, u32), DrawingErrorKind<BitmapError>> {
+        let line = font::lay_out(text, style.size());
+        Ok((line.width.max(0) as u32, line.height.max(0) as u32))
+    }
+
+    /// The text with its anchor: left, centre or right of its advance width; top of its box,
+    /// middle of its capitals (so numbers sit centred on a tick), or bottom of its box.
+    fn draw_text<S: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &S,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<BitmapError>> {
+        let colour = style.color();
+        if colour.alpha == 0.0 {
+            return Ok(());
+        }
+        let line = font::lay_out(text, style.size());
+        let anchor = style.anchor();
+        let dx = match anchor.h_pos {
+            HPos::Left => 0,
+            HPos::Center => -line.width / 2,
+            HPos::Right => -line.width,
+        };
+        let dy = match anchor.v_pos {
+            VPos::Top => 0,
+            VPos::Center => -line.middle,
+            VPos::Bottom => -line.height,
+        };
+        let transform = style.transform();
+        let (w, h) = self.get_size();
+        for (x, y, coverage) in line.pixels {
+            let (x, y) = transform.transform(x + dx, y + dy);
+            let (x, y) = (pos.0 + x, pos.1 + y);
+            if x >= 0 && y >= 0 && (x as u32) < w && (y as u32) < h {
+                let ink = BackendColor {
+                    alpha: colour.alpha * f64::from(coverage),
+                    rgb: colour.rgb,
+                };
+                self.inner.draw_pixel((x, y), ink)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Draws a figure of `width` × `height` pixels on a white bitmap.
+pub fn render_png(
+    width: u32,
+    height: u32,
+    draw: impl FnOnce(&DrawingArea<Bitmap<'_>, Shift>) -> DrawResult,
+) -> Result<Canvas, String> {
+    font::register();
+    let mut canvas = Canvas::new(width as usize, height as usize, WHITE);
+    {
+        let root = Bitmap::with_buffer(&mut canvas.pixels, (width, height)).into_drawing_area();
+        draw(&root)?;
+        root.present().map_err(drawing_error)?;
+    }
+    Ok(canvas)
+}
+
+/// Draws a figure of `width` × `height` pixels as an SVG document (white background), with
+/// `images` (drawn by the figure with [`Image::draw`] at their index) embedded as PNG.
+pub fn render_svg(
+    width: u32,
+    height: u32,
+    images: &[Image],
+    draw: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> DrawResult,
+) -> Result<String, String> {
+    font::register();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        root.fill(&colour(WHITE)).map_err(drawing_error)?;
+        draw(&root)?;
+        root.present().map_err(drawing_error)?;
+    }
+    for (k, image) in images.iter().enumerate() {
+        let [r, g, b] = placeholder(k);
+        let marker = format!("fill=\"#{r:02X}{g:02X}{b:02X}\"");
+        let Some(at) = svg.find(&marker) else {
+            continue; // an empty image draws no placeholder
+        };
+        let start = svg[..at].rfind('<').unwrap_or(at);
+        let end = svg[at..].find('\n').map_or(svg.len(), |e| at + e + 1);
+        svg.replace_range(start..end, &image.svg_element()?);
+    }
+    Ok(svg)
+}
+
+/// The SVG file written beside the PNG file `png`: the same name with `.svg`.
+pub fn svg_path(png: &Path) -> PathBuf {
+    png.with_extension("svg")
+}
+
+/// Writes a figure drawn both ways: the PNG at `path` and the SVG beside it ([`svg_path`]),
+/// each atomically. A drawing error is reported as an I/O error of the file.
+pub fn write_figure(
+    path: &Path,
+    png: Result<Canvas, String>,
+    svg: Result<String, String>,
+) -> Result<(), OutputError> {
+    let failed = |path: &Path, e: String| OutputError::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e),
+    };
+    png.map_err(|e| failed(path, e))?.write_png(path)?;
+    let svg_file = svg_path(path);
+    let svg = svg.map_err(|e| failed(&svg_file, e))?;
+    super::write_file(&svg_file, svg.as_bytes())
 }
 
 /// The viridis colour map (van der Walt and Smith, matplotlib 1.5+; perceptually uniform,
@@ -323,78 +539,116 @@ mod tests {
         let mut c = Canvas::new(37, 21, WHITE);
         c.fill_rect(3, 4, 5, 6, [10, 20, 30]);
         c.set(36, 20, [1, 2, 3]);
+        c.set(-1, 0, BLACK);
+        c.fill_rect(30, 15, 3, 3, [4, 5, 6]);
+        c.fill_rect(35, 19, 100, 100, [7, 8, 9]);
         let (w, h, pixels) = decode(&c.encode_png().unwrap());
         assert_eq!((w, h), (37, 21));
         assert_eq!(pixels, c.pixels());
         assert_eq!(c.pixel(3, 4), [10, 20, 30]);
         assert_eq!(c.pixel(8, 4), WHITE);
-        assert_eq!(c.pixel(36, 20), [1, 2, 3]);
+        assert_eq!(c.pixel(36, 20), [7, 8, 9]);
+        assert_eq!(c.pixel(31, 16), [4, 5, 6]);
+        assert_eq!(c.pixel(33, 16), WHITE);
+        assert_eq!(c.encode_png().unwrap(), c.clone().encode_png().unwrap());
     }
 
     #[test]
-    fn drawing_clips_at_the_edges_and_a_glyph_changes_pixels() {
-        let mut c = Canvas::new(20, 20, WHITE);
-        c.fill_rect(-5, -5, 100, 3, BLACK);
-        c.line(-10.0, 30.0, 30.0, -10.0, 1.0, BLACK);
-        c.fill_circle(19.0, 19.0, 50.0, BLACK, Edge::Smooth);
-        c.set(-1, 0, WHITE);
-        // Clipped drawing stays inside its rectangle.
-        let mut c = Canvas::new(20, 20, WHITE);
-        c.set_clip(5, 5, 10, 10);
-        c.fill_circle(10.0, 10.0, 30.0, BLACK, Edge::Crisp);
-        c.fill_rect(0, 0, 20, 20, BLACK);
-        assert_eq!(c.pixel(4, 10), WHITE);
-        assert_eq!(c.pixel(15, 10), WHITE);
-        assert_eq!(c.pixel(5, 14), BLACK);
-        c.reset_clip();
-        c.set(0, 0, BLACK);
-        assert_eq!(c.pixel(0, 0), BLACK);
-        let mut c = Canvas::new(20, 20, WHITE);
-        let w = c.text(2, 2, "A", 2, BLACK);
-        assert_eq!(w, 10);
-        let inked = c.pixels().chunks(3).filter(|p| p == &BLACK).count();
-        // `A` has 18 ink pixels, each 2×2 at scale 2.
-        assert_eq!(inked, 18 * 4);
-        // Its top-left pixel is paper, the one below is ink.
-        assert_eq!(c.pixel(2, 2), WHITE);
-        assert_eq!(c.pixel(2, 4), BLACK);
+    fn base64_matches_rfc_4648() {
+        assert_eq!(base64(b""), "");
+        assert_eq!(base64(b"f"), "Zg==");
+        assert_eq!(base64(b"fo"), "Zm8=");
+        assert_eq!(base64(b"foo"), "Zm9v");
+        assert_eq!(base64(b"foobar"), "Zm9vYmFy");
+        assert_eq!(base64(&[0xFF, 0xEF]), "/+8=");
+    }
+
+    fn two_images() -> Vec<Image> {
+        vec![
+            Image {
+                x: 2,
+                y: 3,
+                width: 6,
+                height: 4,
+                src_width: 2,
+                src_height: 1,
+                rgb: vec![10, 20, 30, 40, 50, 60],
+            },
+            Image {
+                x: 12,
+                y: 1,
+                width: 2,
+                height: 8,
+                src_width: 1,
+                src_height: 2,
+                rgb: vec![1, 1, 1, 2, 2, 2],
+            },
+        ]
+    }
+
+    fn draw_images<DB: DrawingBackend>(
+        root: &DrawingArea<DB, Shift>,
+        images: &[Image],
+        target: Target,
+    ) -> DrawResult {
+        for (k, image) in images.iter().enumerate() {
+            image.draw(root, target, k)?;
+        }
+        let style = (font::FAMILY, 8).into_font().color(&plotters::style::BLACK);
+        root.draw_text("τ", &style, (0, 10)).map_err(drawing_error)
     }
 
     #[test]
-    fn lines_connect_their_ends_and_circles_cover_their_area() {
-        let mut c = Canvas::new(50, 50, WHITE);
-        c.line(5.5, 5.5, 44.5, 30.5, 1.0, BLACK);
-        assert_eq!(c.pixel(5, 5), BLACK);
-        assert_eq!(c.pixel(44, 30), BLACK);
-        // Every column between the ends has ink (no gaps).
-        for x in 5..=44 {
-            assert!((0..50).any(|y| c.pixel(x, y) == BLACK), "gap at x = {x}");
-        }
-        for edge in [Edge::Crisp, Edge::Smooth] {
-            let mut c = Canvas::new(50, 50, WHITE);
-            c.fill_circle(25.0, 25.0, 10.0, BLACK, edge);
-            let ink: f64 = c
-                .pixels()
-                .chunks(3)
-                .map(|p| 1.0 - f64::from(p[0]) / 255.0)
-                .sum();
-            let area = std::f64::consts::PI * 100.0;
-            assert!(
-                (ink - area).abs() < 0.03 * area,
-                "{edge:?}: {ink} vs {area}"
-            );
-            assert_eq!(c.pixel(25, 25), BLACK);
-            assert_eq!(c.pixel(25, 36), WHITE);
-        }
-        // Smooth edges have intermediate shades, crisp ones do not.
-        let mut c = Canvas::new(50, 50, WHITE);
-        c.fill_circle(25.0, 25.0, 10.3, BLACK, Edge::Smooth);
-        assert!(c.pixels().iter().any(|&v| v > 0 && v < 255));
-        let mut c = Canvas::new(50, 50, WHITE);
-        c.ring(25.0, 25.0, 10.0, 2.0, BLACK, Edge::Crisp);
-        assert_eq!(c.pixel(25, 25), WHITE);
-        assert_eq!(c.pixel(25, 34), BLACK);
-        assert!(c.pixels().iter().all(|&v| v == 0 || v == 255));
+    fn images_are_copied_into_the_bitmap_and_embedded_in_the_svg() {
+        let images = two_images();
+        let draw_png =
+            |root: &DrawingArea<Bitmap<'_>, Shift>| draw_images(root, &images, Target::Png);
+        let png = render_png(20, 20, draw_png).unwrap();
+        // Each box pixel takes the source pixel its centre is in.
+        assert_eq!(png.pixel(2, 3), [10, 20, 30]);
+        assert_eq!(png.pixel(4, 6), [10, 20, 30]);
+        assert_eq!(png.pixel(5, 3), [40, 50, 60]);
+        assert_eq!(png.pixel(7, 6), [40, 50, 60]);
+        assert_eq!(png.pixel(8, 3), WHITE);
+        assert_eq!(png.pixel(13, 4), [1, 1, 1]);
+        assert_eq!(png.pixel(12, 5), [2, 2, 2]);
+        let svg = render_svg(20, 20, &images, |root| {
+            draw_images(root, &images, Target::Svg)
+        })
+        .unwrap();
+        assert_eq!(svg.matches("<image ").count(), 2, "{svg}");
+        assert!(
+            !svg.contains("#FE01FD") && !svg.contains("#FE02FD"),
+            "{svg}"
+        );
+        assert!(
+            svg.contains("x=\"2\" y=\"3\" width=\"6\" height=\"4\""),
+            "{svg}"
+        );
+        assert!(svg.contains("data:image/png;base64,iVBORw0KGgo"), "{svg}");
+        assert!(svg.contains(">\nτ\n</text>"), "{svg}");
+        // The same figure gives the same bytes.
+        let again = render_png(20, 20, draw_png).unwrap();
+        assert_eq!(again.encode_png().unwrap(), png.encode_png().unwrap());
+    }
+
+    #[test]
+    fn a_figure_writes_its_png_and_the_svg_beside_it() {
+        let dir = crate::output::test_dir("figure");
+        let path = dir.join("f.png");
+        let png = render_png(30, 10, |_| Ok(()));
+        let svg = render_svg(30, 10, &[], |_| Ok(()));
+        write_figure(&path, png, svg).unwrap();
+        let (w, h, _) = decode(&std::fs::read(&path).unwrap());
+        assert_eq!((w, h), (30, 10));
+        let svg = std::fs::read_to_string(dir.join("f.svg")).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{svg}"
+        );
+        let err = write_figure(&path, Err("no".into()), Ok(String::new())).unwrap_err();
+        assert!(err.to_string().contains("f.png") && err.to_string().contains("no"));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

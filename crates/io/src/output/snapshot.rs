@@ -1,25 +1,46 @@
-//! Snapshots like the paper's Figs. 3, 8 and 13: the fluid speed as a viridis colour map with
-//! a colour bar (min and max in m/s), grains in two colours by initial region (lower half
-//! white, upper half dark grey, thin black outlines), intact bonds as red links between grain
-//! centres, bubbles in yellow, and the simulated time above (`t = 0.667 s`).
+//! Snapshots like the paper's Figs. 3, 8 and 13, drawn with plotters as PNG and SVG: the fluid
+//! speed |u| as a viridis colour map with a colour bar `|u| (m/s)`, grains in two greys by
+//! initial region (lower half light, upper half dark, black outlines), intact bonds as red
+//! links between grain centres, bubbles white with a magenta rim (none of these colours is in
+//! viridis), axes in mm with tick labels, and the simulated time as the title (`t = 0.667 s`).
 //!
-//! The picture is drawn y up, at a whole number of pixels per lattice cell where the lattice
+//! The colour range is the frame's own (0 to its largest speed) unless the caller fixes one
+//! for a whole run ([`write_snapshot_with_range`]); speeds above a fixed range saturate, and
+//! the bar then ends in a triangle. A still fluid (t = 0) gets the range 0 to
+//! [`MIN_SPEED_SPAN`], not 0 to 0.
+//!
+//! The domain is drawn y up, at a whole number of pixels per lattice cell where the lattice
 //! allows it ([`pixels_per_cell`]: a 150 × 300 lattice gets 3 px per cell, 500 × 500 gets 2),
 //! so the longest side of the domain is close to 1000 px. Without a fluid (DEM-only scenes)
-//! the background is white and there is no colour bar.
+//! the background is white and there is no colour bar. The SVG holds the field as an embedded
+//! PNG of one pixel per cell, the bodies as circles and lines, and the text as text.
 
-use super::raster::{BLACK, Canvas, Edge, Rgb, WHITE, viridis};
-use super::{Bond, Bubble, Grain, OutputError, Region, font};
+use super::font::FAMILY;
+use super::plot::{Axis, AxisTicks};
+use super::raster::{self, Canvas, DrawResult, Image, Rgb, Target, colour};
+use super::raster::{drawing_error, viridis};
+use super::{Bond, Bubble, Grain, OutputError, Region};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// Colour of the grains that started in the lower half.
-pub const LOWER_GRAIN: Rgb = WHITE;
+pub const LOWER_GRAIN: Rgb = [200, 200, 200];
 /// Colour of the grains that started in the upper half.
-pub const UPPER_GRAIN: Rgb = [80, 80, 80];
+pub const UPPER_GRAIN: Rgb = [90, 90, 90];
+/// Colour of the grains' outlines.
+pub const GRAIN_EDGE: Rgb = raster::BLACK;
 /// Colour of the bonds.
 pub const BOND: Rgb = [220, 20, 20];
-/// Colour of the bubbles.
-pub const BUBBLE: Rgb = [255, 230, 0];
+/// Colour of the bubbles' inside.
+pub const BUBBLE: Rgb = raster::WHITE;
+/// Colour of the bubbles' rim.
+pub const BUBBLE_EDGE: Rgb = [255, 0, 200];
+/// Colour of cells whose speed is not finite.
+pub const NOT_FINITE: Rgb = raster::BLACK;
+/// The colour range of a still fluid (m/s): 0 to this.
+pub const MIN_SPEED_SPAN: f64 = 1e-3;
 
 /// The longest side of the domain in the picture aims at this many pixels.
 const TARGET_PX: f64 = 1000.0;
@@ -64,178 +85,21 @@ pub fn time_label(t: f64) -> String {
     }
 }
 
-/// Where the domain sits on the canvas: the scale and the domain's box in pixels.
-#[derive(Clone, Copy, Debug)]
-struct Layout {
-    /// Pixels per lattice cell.
-    s: f64,
-    /// Text scale.
-    ts: usize,
-    /// Margin (px).
-    pad: i64,
-    /// The domain's left and top edges (px).
-    left: i64,
-    top: i64,
-    /// The domain's width and height (px).
-    dw: i64,
-    dh: i64,
+/// The colour range the frame's own data give (m/s): 0 (or a negative minimum) to the largest
+/// finite speed, at least [`MIN_SPEED_SPAN`] wide when the speeds are all equal.
+pub fn speed_range(speed: &[f64]) -> (f64, f64) {
+    let (lo, hi) = finite_range(speed);
+    valid_range((lo.min(0.0), hi))
 }
 
-impl Layout {
-    fn of(nx: usize, ny: usize) -> Self {
-        let (nx, ny) = (nx.max(1), ny.max(1));
-        let s = pixels_per_cell(nx, ny);
-        let (dw, dh) = (
-            (nx as f64 * s).round() as i64,
-            (ny as f64 * s).round() as i64,
-        );
-        let ts: usize = if dh >= 300 { 2 } else { 1 };
-        let pad = 8 * ts as i64;
-        let top = 2 * pad + (font::LINE_HEIGHT * ts) as i64;
-        Layout {
-            s,
-            ts,
-            pad,
-            left: pad,
-            top,
-            dw,
-            dh,
-        }
+/// `range` made drawable: finite, and at least [`MIN_SPEED_SPAN`] wide when it is empty.
+fn valid_range((lo, hi): (f64, f64)) -> (f64, f64) {
+    let lo = if lo.is_finite() { lo } else { 0.0 };
+    if hi.is_finite() && hi - lo > 1e-12 * lo.abs().max(hi.abs()) && hi > lo {
+        (lo, hi)
+    } else {
+        (lo, lo + MIN_SPEED_SPAN)
     }
-
-    /// World point (x, y) in metres, y up, to canvas pixels, y down.
-    fn to_px(self, h: f64, x: f64, y: f64) -> (f64, f64) {
-        let ppm = self.s / h;
-        (
-            self.left as f64 + x * ppm,
-            (self.top + self.dh) as f64 - y * ppm,
-        )
-    }
-}
-
-/// Where the world point (`x`, `y`) (m, from the domain's lower-left corner, y up) lands on
-/// the canvas that [`render`] draws for `snap` (pixels from the top-left corner, y down).
-pub fn world_to_pixel(snap: &Snapshot<'_>, x: f64, y: f64) -> (f64, f64) {
-    Layout::of(snap.nx, snap.ny).to_px(snap.h, x, y)
-}
-
-/// Draws the snapshot. Panics when `speed` does not hold `nx * ny` values.
-pub fn render(snap: &Snapshot<'_>) -> Canvas {
-    if let Some(speed) = snap.speed {
-        assert_eq!(speed.len(), snap.nx * snap.ny, "speed field is not nx * ny");
-    }
-    let (nx, ny) = (snap.nx, snap.ny);
-    let layout = Layout::of(nx, ny);
-    let Layout {
-        s,
-        ts,
-        pad,
-        left,
-        top,
-        dw,
-        dh,
-    } = layout;
-    let line = (font::LINE_HEIGHT * ts) as i64;
-
-    // The colour bar's range and labels, when there is a fluid.
-    let range = snap.speed.map(|speed| {
-        // A speed is not negative: the bar starts at 0 unless the data say otherwise.
-        let (lo, hi) = finite_range(speed);
-        let lo = lo.min(0.0);
-        let labels = [
-            super::plot::format_sig(hi, 3),
-            super::plot::format_sig(lo, 3),
-        ];
-        (lo, hi, labels)
-    });
-    let bar_w = 16 * ts as i64;
-    let unit = "|u| (m/s)";
-    let right = match &range {
-        Some((_, _, labels)) => {
-            let label_w = labels
-                .iter()
-                .map(|l| font::text_width(l, ts))
-                .max()
-                .unwrap_or(0) as i64;
-            let unit_w = font::text_width(unit, ts) as i64;
-            2 * pad + (bar_w + pad + label_w).max(unit_w) + pad
-        }
-        None => pad,
-    };
-    let width = (left + dw + right).max(font::text_width(&time_label(snap.t), ts) as i64 + 2 * pad);
-    let height = top + dh.max(2 * line) + pad;
-    let mut canvas = Canvas::new(width as usize, height as usize, WHITE);
-
-    // The fluid, one cell per s × s block (nearest cell for each pixel).
-    if let (Some(speed), Some((lo, hi, _))) = (snap.speed.filter(|v| !v.is_empty()), &range) {
-        let scale = if hi > lo { 1.0 / (hi - lo) } else { 0.0 };
-        for py in 0..dh {
-            let j = ny - 1 - (((py as f64 + 0.5) / s) as usize).min(ny - 1);
-            for px in 0..dw {
-                let i = (((px as f64 + 0.5) / s) as usize).min(nx - 1);
-                let v = speed[i + nx * j];
-                let c = if v.is_finite() {
-                    viridis((v - lo) * scale)
-                } else {
-                    BLACK
-                };
-                canvas.set(left + px, top + py, c);
-            }
-        }
-    }
-
-    // World (m) to canvas pixels, y up.
-    let ppm = s / snap.h;
-    let to_px = |x: f64, y: f64| layout.to_px(snap.h, x, y);
-    let outline = |r_px: f64| if r_px >= 3.0 { 1.0 } else { 0.0 };
-    canvas.set_clip(left, top, dw, dh);
-
-    for g in snap.grains {
-        let (cx, cy) = to_px(g.x, g.y);
-        let r = g.radius * ppm;
-        let fill = match g.region {
-            Region::Lower => LOWER_GRAIN,
-            Region::Upper => UPPER_GRAIN,
-        };
-        canvas.fill_circle(cx, cy, r, fill, Edge::Smooth);
-        canvas.ring(cx, cy, r, outline(r), BLACK, Edge::Smooth);
-    }
-    let bond_w = ts as f64;
-    for b in snap.bonds {
-        let (x0, y0) = to_px(b.a[0], b.a[1]);
-        let (x1, y1) = to_px(b.b[0], b.b[1]);
-        canvas.line(x0, y0, x1, y1, bond_w, BOND);
-    }
-    for b in snap.bubbles {
-        let (cx, cy) = to_px(b.x, b.y);
-        let r = b.radius * ppm;
-        canvas.fill_circle(cx, cy, r, BUBBLE, Edge::Smooth);
-        canvas.ring(cx, cy, r, outline(r), BLACK, Edge::Smooth);
-    }
-
-    canvas.reset_clip();
-
-    // Frame, time label, colour bar.
-    canvas.rect(left - 1, top - 1, dw + 2, dh + 2, BLACK);
-    canvas.text(left, pad, &time_label(snap.t), ts, BLACK);
-    if let Some((_, _, labels)) = &range {
-        let bx = left + dw + 2 * pad;
-        for py in 0..dh {
-            let c = viridis(1.0 - (py as f64 + 0.5) / dh as f64);
-            canvas.fill_rect(bx, top + py, bar_w, 1, c);
-        }
-        canvas.rect(bx - 1, top - 1, bar_w + 2, dh + 2, BLACK);
-        canvas.text(bx, pad, unit, ts, BLACK);
-        canvas.text(bx + bar_w + pad, top, &labels[0], ts, BLACK);
-        let glyph_h = (font::GLYPH_HEIGHT * ts) as i64;
-        canvas.text(bx + bar_w + pad, top + dh - glyph_h, &labels[1], ts, BLACK);
-    }
-    canvas
-}
-
-/// Draws the snapshot and writes it as a PNG file, atomically.
-pub fn write_snapshot(path: &Path, snap: &Snapshot<'_>) -> Result<(), OutputError> {
-    render(snap).write_png(path)
 }
 
 /// The smallest and largest finite values (0, 0 when there are none).
@@ -249,39 +113,421 @@ fn finite_range(values: &[f64]) -> (f64, f64) {
     if lo > hi { (0.0, 0.0) } else { (lo, hi) }
 }
 
+/// Font sizes at full scale.
+const TITLE_SIZE: f64 = 24.0;
+const LABEL_SIZE: f64 = 19.0;
+const TICK_SIZE: f64 = 16.0;
+
+/// Where everything sits on the canvas (px).
+#[derive(Clone, Debug)]
+struct Layout {
+    /// Pixels per lattice cell.
+    s: f64,
+    /// Text and margin scale (smaller for small domains).
+    fs: f64,
+    /// The domain's left and top edges and its size.
+    left: i32,
+    top: i32,
+    dw: i32,
+    dh: i32,
+    /// The space for the y axis' labels, left of the domain, and the x axis' below it.
+    y_area: i32,
+    x_area: i32,
+    /// The canvas.
+    width: i32,
+    height: i32,
+    /// The axes' ticks, in mm.
+    x_ticks: AxisTicks,
+    y_ticks: AxisTicks,
+}
+
+/// The pixel width of `text` at `size` (plotters' estimate with the embedded font).
+fn text_width(text: &str, size: f64) -> i32 {
+    super::font::register();
+    (FAMILY, size)
+        .into_font()
+        .box_size(text)
+        .map_or(0, |(w, _)| w as i32)
+}
+
+impl Layout {
+    fn of(snap: &Snapshot<'_>) -> Self {
+        let (nx, ny) = (snap.nx.max(1), snap.ny.max(1));
+        let s = pixels_per_cell(nx, ny);
+        let dw = ((nx as f64 * s).round() as i32).max(1);
+        let dh = ((ny as f64 * s).round() as i32).max(1);
+        let fs = if dh >= 300 { 1.0 } else { 0.75 };
+        let px = |v: i32| (f64::from(v) * fs).round() as i32;
+        let mm = 1e3 * snap.h;
+        let x_ticks = AxisTicks::new(
+            0.0,
+            snap.nx as f64 * mm,
+            (dw / 90).max(2) as usize,
+            &Axis::fixed("x", "mm"),
+        );
+        let y_ticks = AxisTicks::new(
+            0.0,
+            snap.ny as f64 * mm,
+            (dh / 90).max(2) as usize,
+            &Axis::fixed("y", "mm"),
+        );
+        let y_label_w = y_ticks
+            .labels
+            .iter()
+            .map(|l| text_width(l, TICK_SIZE * fs))
+            .max()
+            .unwrap_or(0);
+        let y_area = y_label_w + px(48);
+        let x_area = px(58);
+        let left = px(8) + y_area;
+        let top = px(52);
+        let width = left + dw + px(16);
+        let height = top + dh + x_area;
+        Layout {
+            s,
+            fs,
+            left,
+            top,
+            dw,
+            dh,
+            y_area,
+            x_area,
+            width: width.max(left + px(170)),
+            height,
+            x_ticks,
+            y_ticks,
+        }
+    }
+
+    fn px(&self, v: f64) -> i32 {
+        (v * self.fs).round() as i32
+    }
+
+    /// World point (x, y) in metres, y up, to canvas pixels, y down.
+    fn to_px(&self, h: f64, x: f64, y: f64) -> (f64, f64) {
+        let ppm = self.s / h;
+        (
+            f64::from(self.left) + x * ppm,
+            f64::from(self.top + self.dh) - y * ppm,
+        )
+    }
+}
+
+/// The colour bar: its range, ticks and place.
+#[derive(Clone, Debug)]
+struct Bar {
+    lo: f64,
+    hi: f64,
+    /// The data exceed the range (the bar ends in a triangle).
+    saturated: bool,
+    ticks: AxisTicks,
+    x: i32,
+    w: i32,
+}
+
+impl Bar {
+    /// The bar for `speed` in `range` (the data's when `None`), right of the domain; widens
+    /// the layout's canvas to hold it.
+    fn new(speed: &[f64], range: Option<(f64, f64)>, layout: &mut Layout) -> Bar {
+        let (lo, hi) = valid_range(range.unwrap_or_else(|| speed_range(speed)));
+        let (_, max) = finite_range(speed);
+        let saturated = max > hi + 1e-9 * hi.abs();
+        let ticks = AxisTicks::new(lo, hi, 5, &Axis::fixed("|u|", "m/s"));
+        let fs = layout.fs;
+        let label_w = ticks
+            .labels
+            .iter()
+            .map(|l| text_width(l, TICK_SIZE * fs))
+            .max()
+            .unwrap_or(0);
+        let title_w = text_width(&ticks.title, LABEL_SIZE * fs);
+        let x = layout.left + layout.dw + layout.px(24.0);
+        let w = layout.px(22.0);
+        let right = (w + layout.px(10.0) + label_w).max(title_w) + layout.px(16.0);
+        layout.width = layout.width.max(x + right);
+        Bar {
+            lo,
+            hi,
+            saturated,
+            ticks,
+            x,
+            w,
+        }
+    }
+}
+
+/// Where the world point (`x`, `y`) (m, from the domain's lower-left corner, y up) lands on
+/// the canvas that [`render`] draws for `snap` (pixels from the top-left corner, y down).
+pub fn world_to_pixel(snap: &Snapshot<'_>, x: f64, y: f64) -> (f64, f64) {
+    Layout::of(snap).to_px(snap.h, x, y)
+}
+
+/// The figure: its layout, colour bar and raster images (field, bar gradient).
+struct Figure<'s, 'a> {
+    snap: &'s Snapshot<'a>,
+    layout: Layout,
+    bar: Option<Bar>,
+    images: Vec<Image>,
+}
+
+impl<'s, 'a> Figure<'s, 'a> {
+    fn new(snap: &'s Snapshot<'a>, range: Option<(f64, f64)>) -> Self {
+        if let Some(speed) = snap.speed {
+            assert_eq!(speed.len(), snap.nx * snap.ny, "speed field is not nx * ny");
+        }
+        let mut layout = Layout::of(snap);
+        let bar = snap.speed.map(|speed| Bar::new(speed, range, &mut layout));
+        let mut images = Vec::new();
+        if let (Some(speed), Some(bar)) = (snap.speed.filter(|v| !v.is_empty()), &bar) {
+            let (nx, ny) = (snap.nx, snap.ny);
+            let scale = 1.0 / (bar.hi - bar.lo);
+            let mut rgb = Vec::with_capacity(3 * nx * ny);
+            for j in (0..ny).rev() {
+                for i in 0..nx {
+                    let v = speed[i + nx * j];
+                    rgb.extend_from_slice(&if v.is_finite() {
+                        viridis((v - bar.lo) * scale)
+                    } else {
+                        NOT_FINITE
+                    });
+                }
+            }
+            images.push(Image {
+                x: layout.left,
+                y: layout.top,
+                width: layout.dw as u32,
+                height: layout.dh as u32,
+                src_width: nx as u32,
+                src_height: ny as u32,
+                rgb,
+            });
+            let steps = 256;
+            images.push(Image {
+                x: bar.x,
+                y: layout.top,
+                width: bar.w as u32,
+                height: layout.dh as u32,
+                src_width: 1,
+                src_height: steps,
+                rgb: (0..steps)
+                    .flat_map(|k| viridis(1.0 - (f64::from(k) + 0.5) / f64::from(steps)))
+                    .collect(),
+            });
+        }
+        Figure {
+            snap,
+            layout,
+            bar,
+            images,
+        }
+    }
+
+    fn size(&self) -> (u32, u32) {
+        (self.layout.width as u32, self.layout.height as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        target: Target,
+    ) -> DrawResult {
+        let l = &self.layout;
+        let snap = self.snap;
+        let (w, h) = (l.width, l.height);
+        let d = |r: Result<(), DrawingAreaErrorKind<DB::ErrorType>>| r.map_err(drawing_error);
+        if let Some(field) = self.images.first() {
+            field.draw(root, target, 0)?;
+        }
+
+        // The bodies, in pixels, then white over whatever reaches out of the domain.
+        let ppm = l.s / snap.h;
+        let at = |x: f64, y: f64| {
+            let (px, py) = l.to_px(snap.h, x, y);
+            (px.round() as i32, py.round() as i32)
+        };
+        let radius = |r: f64| (r * ppm).round().max(1.0) as u32;
+        for g in snap.grains {
+            let (c, r) = (at(g.x, g.y), radius(g.radius));
+            let fill = match g.region {
+                Region::Lower => LOWER_GRAIN,
+                Region::Upper => UPPER_GRAIN,
+            };
+            d(root.draw(&Circle::new(c, r, colour(fill).filled())))?;
+            if r >= 3 {
+                d(root.draw(&Circle::new(c, r, colour(GRAIN_EDGE).stroke_width(1))))?;
+            }
+        }
+        let bond_w = l.px(2.0).max(1) as u32;
+        for b in snap.bonds {
+            let style = colour(BOND).stroke_width(bond_w);
+            d(root.draw(&PathElement::new(
+                vec![at(b.a[0], b.a[1]), at(b.b[0], b.b[1])],
+                style,
+            )))?;
+        }
+        for b in snap.bubbles {
+            let (c, r) = (at(b.x, b.y), radius(b.radius));
+            let rim = (l.px(3.0) as u32).clamp(1, r.max(1));
+            d(root.draw(&Circle::new(c, r, colour(BUBBLE).filled())))?;
+            d(root.draw(&Circle::new(c, r, colour(BUBBLE_EDGE).stroke_width(rim))))?;
+        }
+        let paper = WHITE.filled();
+        let (x0, y0, x1, y1) = (l.left, l.top, l.left + l.dw, l.top + l.dh);
+        for rect in [
+            [(0, 0), (w, y0 - 1)],
+            [(0, y1), (w, h)],
+            [(0, y0 - 1), (x0 - 1, y1)],
+            [(x1, y0 - 1), (w, y1)],
+        ] {
+            d(root.draw(&Rectangle::new(rect, paper)))?;
+        }
+
+        // Axes in mm, the frame, the time.
+        let fs = l.fs;
+        let tick_style = (FAMILY, TICK_SIZE * fs).into_font().color(&BLACK);
+        let label_style = (FAMILY, LABEL_SIZE * fs).into_font().color(&BLACK);
+        let area = root.clone().shrink(
+            (l.left - l.y_area, l.top),
+            ((l.y_area + l.dw) as u32, (l.dh + l.x_area) as u32),
+        );
+        let x_mm = snap.nx as f64 * snap.h * 1e3;
+        let y_mm = snap.ny as f64 * snap.h * 1e3;
+        let mut chart = ChartBuilder::on(&area)
+            .y_label_area_size(l.y_area)
+            .x_label_area_size(l.x_area)
+            .build_cartesian_2d(l.x_ticks.coord(0.0, x_mm), l.y_ticks.coord(0.0, y_mm))
+            .map_err(drawing_error)?;
+        let x_label = |v: &f64| l.x_ticks.label(*v);
+        let y_label = |v: &f64| l.y_ticks.label(*v);
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .axis_style(TRANSPARENT)
+            .set_all_tick_mark_size(l.px(6.0))
+            .x_desc(l.x_ticks.title.as_str())
+            .y_desc(l.y_ticks.title.as_str())
+            .x_label_formatter(&x_label)
+            .y_label_formatter(&y_label)
+            .label_style(tick_style.clone())
+            .axis_desc_style(label_style.clone())
+            .draw()
+            .map_err(drawing_error)?;
+        let frame = BLACK.stroke_width(1);
+        d(root.draw(&Rectangle::new([(x0 - 1, y0 - 1), (x1, y1)], frame)))?;
+        let title = (FAMILY, TITLE_SIZE * fs)
+            .into_font()
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Bottom));
+        d(root.draw_text(
+            &time_label(snap.t),
+            &title,
+            ((x0 + x1) / 2, y0 - l.px(14.0)),
+        ))?;
+
+        // The colour bar.
+        if let Some(bar) = &self.bar {
+            if let Some(gradient) = self.images.get(1) {
+                gradient.draw(root, target, 1)?;
+            }
+            let (bx, bw) = (bar.x, bar.w);
+            d(root.draw(&Rectangle::new([(bx - 1, y0 - 1), (bx + bw, y1)], frame)))?;
+            let tick_at = |v: f64| {
+                let f = (v - bar.lo) / (bar.hi - bar.lo);
+                y1 - 1 - (f * f64::from(l.dh - 1)).round() as i32
+            };
+            let label = tick_style.pos(Pos::new(HPos::Left, VPos::Center));
+            for (&v, text) in bar.ticks.values.iter().zip(&bar.ticks.labels) {
+                let y = tick_at(v);
+                d(root.draw(&PathElement::new(
+                    vec![(bx + bw, y), (bx + bw + l.px(6.0), y)],
+                    frame,
+                )))?;
+                d(root.draw_text(text, &label, (bx + bw + l.px(10.0), y)))?;
+            }
+            let mut title_y = y0 - l.px(14.0);
+            if bar.saturated {
+                let tri = l.px(14.0);
+                let top_colour = colour(viridis(1.0));
+                let corners = vec![
+                    (bx - 1, y0 - 2),
+                    (bx + bw, y0 - 2),
+                    (bx + bw / 2, y0 - 2 - tri),
+                ];
+                d(root.draw(&Polygon::new(corners.clone(), top_colour.filled())))?;
+                let mut outline = corners.clone();
+                outline.push(corners[0]);
+                d(root.draw(&PathElement::new(outline, frame)))?;
+                title_y -= tri - l.px(4.0);
+            }
+            let bar_title = label_style.pos(Pos::new(HPos::Left, VPos::Bottom));
+            d(root.draw_text(&bar.ticks.title, &bar_title, (bx - 1, title_y)))?;
+        }
+        Ok(())
+    }
+}
+
+/// Draws the snapshot with the colour range of its own data. Panics when `speed` does not
+/// hold `nx * ny` values.
+pub fn render(snap: &Snapshot<'_>) -> Canvas {
+    render_with_range(snap, None)
+}
+
+/// Draws the snapshot with the colour range `range` (m/s, lowest and highest; the data's own
+/// when `None`). Panics when `speed` does not hold `nx * ny` values.
+pub fn render_with_range(snap: &Snapshot<'_>, range: Option<(f64, f64)>) -> Canvas {
+    let figure = Figure::new(snap, range);
+    let (w, h) = figure.size();
+    raster::render_png(w, h, |root| figure.draw(root, Target::Png))
+        .expect("drawing a snapshot in memory")
+}
+
+/// The snapshot as an SVG document, colour range as in [`render_with_range`].
+pub fn render_svg(snap: &Snapshot<'_>, range: Option<(f64, f64)>) -> Result<String, String> {
+    let figure = Figure::new(snap, range);
+    let (w, h) = figure.size();
+    raster::render_svg(w, h, &figure.images, |root| figure.draw(root, Target::Svg))
+}
+
+/// Draws the snapshot (colour range from its own data) and writes it as a PNG file, with the
+/// SVG beside it (same name, `.svg`), each atomically.
+pub fn write_snapshot(path: &Path, snap: &Snapshot<'_>) -> Result<(), OutputError> {
+    write_snapshot_with_range(path, snap, None)
+}
+
+/// [`write_snapshot`] with the colour range `range` (m/s, lowest and highest), e.g. one fixed
+/// for all the frames of a run; `None` takes the frame's own ([`speed_range`]).
+pub fn write_snapshot_with_range(
+    path: &Path,
+    snap: &Snapshot<'_>,
+    range: Option<(f64, f64)>,
+) -> Result<(), OutputError> {
+    let figure = Figure::new(snap, range);
+    let (w, h) = figure.size();
+    let png = raster::render_png(w, h, |root| figure.draw(root, Target::Png));
+    let svg = raster::render_svg(w, h, &figure.images, |root| figure.draw(root, Target::Svg));
+    raster::write_figure(path, png, svg)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// A 150 × 300 column (0.05 m × 0.1 m) with a shear flow, two grains (one per region), a bond and a bubble.
+    /// A 150 × 300 column (0.05 m × 0.1 m) with a shear flow, four grains (both regions), a
+    /// bond and a bubble.
     fn column() -> (Vec<f64>, Vec<Grain>, Vec<Bond>, Vec<Bubble>) {
         let (nx, ny) = (150, 300);
         let speed = (0..nx * ny).map(|k| (k % nx) as f64 * 1e-4).collect();
+        let grain = |x, y, radius, region| Grain {
+            x,
+            y,
+            radius,
+            region,
+        };
         let grains = vec![
-            Grain {
-                x: 0.01,
-                y: 0.02,
-                radius: 0.003,
-                region: Region::Lower,
-            },
-            Grain {
-                x: 0.025,
-                y: 0.07,
-                radius: 0.003,
-                region: Region::Upper,
-            },
-            Grain {
-                x: 0.035,
-                y: 0.02,
-                radius: 0.004,
-                region: Region::Lower,
-            },
-            Grain {
-                x: 0.035,
-                y: 0.03,
-                radius: 0.004,
-                region: Region::Lower,
-            },
+            grain(0.01, 0.02, 0.003, Region::Lower),
+            grain(0.025, 0.07, 0.003, Region::Upper),
+            grain(0.035, 0.02, 0.004, Region::Lower),
+            grain(0.035, 0.03, 0.004, Region::Lower),
         ];
         let bonds = vec![Bond {
             a: [0.035, 0.02],
@@ -296,10 +542,37 @@ mod tests {
         (speed, grains, bonds, bubbles)
     }
 
+    fn snapshot<'a>(
+        speed: Option<&'a [f64]>,
+        grains: &'a [Grain],
+        bonds: &'a [Bond],
+        bubbles: &'a [Bubble],
+        t: f64,
+    ) -> Snapshot<'a> {
+        Snapshot {
+            nx: 150,
+            ny: 300,
+            h: 1e-3 / 3.0,
+            speed,
+            grains,
+            bonds,
+            bubbles,
+            t,
+        }
+    }
+
     /// The canvas pixel at world point (x, y).
     fn pixel_at(c: &Canvas, snap: &Snapshot<'_>, x: f64, y: f64) -> Rgb {
         let (px, py) = world_to_pixel(snap, x, y);
         c.pixel(px as usize, py as usize)
+    }
+
+    fn texts(svg: &str) -> Vec<String> {
+        svg.split("<text")
+            .skip(1)
+            .filter_map(|t| t.split_once(">\n").map(|(_, rest)| rest))
+            .filter_map(|t| t.split_once("\n</text>").map(|(text, _)| text.to_string()))
+            .collect()
     }
 
     #[test]
@@ -311,45 +584,117 @@ mod tests {
         assert_eq!(time_label(2.0 / 3.0), "t = 0.667 s");
         assert_eq!(time_label(0.0), "t = 0.000 s");
         assert_eq!(time_label(2.5e-4), "t = 2.5e-4 s");
+        assert_eq!(speed_range(&[0.0, 0.0]), (0.0, MIN_SPEED_SPAN));
+        assert_eq!(speed_range(&[0.1, f64::NAN, 0.3]), (0.0, 0.3));
+        assert_eq!(speed_range(&[]), (0.0, MIN_SPEED_SPAN));
+        assert_eq!(valid_range((0.2, 0.2)), (0.2, 0.2 + MIN_SPEED_SPAN));
+        assert_eq!(valid_range((0.0, f64::NAN)), (0.0, MIN_SPEED_SPAN));
     }
 
     #[test]
     fn snapshot_has_its_size_and_the_bodies_in_their_colours() {
         let (speed, grains, bonds, bubbles) = column();
-        let snap = Snapshot {
-            nx: 150,
-            ny: 300,
-            h: 1e-3 / 3.0,
-            speed: Some(&speed),
-            grains: &grains,
-            bonds: &bonds,
-            bubbles: &bubbles,
-            t: 2.0 / 3.0,
-        };
+        let snap = snapshot(Some(&speed), &grains, &bonds, &bubbles, 2.0 / 3.0);
         let c = render(&snap);
-        // 3 px per cell: a 450 × 900 domain plus margins, within about 1000 px.
-        assert!(c.width() > 450 && c.width() < 700, "{}", c.width());
-        assert!(c.height() > 900 && c.height() < 1000, "{}", c.height());
+        // 3 px per cell: a 450 × 900 domain plus axes and colour bar, within about 1000 px.
+        assert!(c.width() > 450 && c.width() < 750, "{}", c.width());
+        assert!(c.height() > 900 && c.height() < 1050, "{}", c.height());
         assert_eq!(pixel_at(&c, &snap, 0.02, 0.085), BUBBLE);
+        let near = |x: f64, y: f64, colour: Rgb| {
+            let (px, py) = world_to_pixel(&snap, x, y);
+            (-2..=2).any(|d| c.pixel((px as i64 + d) as usize, py as usize) == colour)
+        };
+        assert!(near(0.02 + 0.004, 0.085, BUBBLE_EDGE), "the bubble's rim");
         assert_eq!(pixel_at(&c, &snap, 0.01, 0.02), LOWER_GRAIN);
         assert_eq!(pixel_at(&c, &snap, 0.025, 0.07), UPPER_GRAIN);
+        assert!(near(0.01 + 0.003, 0.02, GRAIN_EDGE), "the grain's outline");
         // The bond's midpoint is red.
-        assert_eq!(pixel_at(&c, &snap, 0.035, 0.025), BOND);
+        let (bx, by) = world_to_pixel(&snap, 0.035, 0.025);
+        assert!(
+            (-1..=1).any(|dx| c.pixel((bx as i64 + dx) as usize, by as usize) == BOND),
+            "no bond at ({bx}, {by})"
+        );
         // The fluid, clear of the bodies: slowest in the first column, fastest in the last.
         assert_eq!(pixel_at(&c, &snap, 0.0001, 0.05), viridis(0.0)); // speed 0
         assert_eq!(pixel_at(&c, &snap, 0.0004, 0.05), viridis(1.0 / 149.0));
         assert_eq!(pixel_at(&c, &snap, 0.0499, 0.05), viridis(1.0));
-        // Not blank, and the PNG decodes to the same size.
+        // None of the bodies' colours is in the colour map.
+        for body in [LOWER_GRAIN, UPPER_GRAIN, BOND, BUBBLE, BUBBLE_EDGE] {
+            assert!(
+                (0..=1000).all(|k| viridis(k as f64 / 1000.0) != body),
+                "{body:?}"
+            );
+        }
+        // The PNG decodes to the same size, and the same snapshot gives the same bytes.
         let png = c.encode_png().unwrap();
-        let reader = png::Decoder::new(std::io::Cursor::new(png))
+        let reader = png::Decoder::new(std::io::Cursor::new(&png))
             .read_info()
             .unwrap();
         assert_eq!(reader.info().size(), (c.width() as u32, c.height() as u32));
+        assert_eq!(render(&snap).encode_png().unwrap(), png);
+    }
+
+    #[test]
+    fn the_svg_has_the_field_as_an_image_and_the_labels_as_text() {
+        let (speed, grains, bonds, bubbles) = column();
+        let snap = snapshot(Some(&speed), &grains, &bonds, &bubbles, 2.0 / 3.0);
+        let svg = render_svg(&snap, None).unwrap();
+        assert_eq!(svg.matches("<image ").count(), 2, "field and colour bar");
+        assert!(svg.contains("data:image/png;base64,"));
+        let texts = texts(&svg);
+        for want in [
+            "t = 0.667 s",
+            "|u| (m/s)",
+            "x (mm)",
+            "y (mm)",
+            "0",
+            "50",
+            "100",
+            "0.010",
+        ] {
+            assert!(texts.iter().any(|t| t == want), "{want} not in {texts:?}");
+        }
+        // Grains, bubbles (fill and rim) as circles; the bond as a line.
+        assert!(svg.matches("<circle").count() >= 2 * grains.len() + 2);
+        assert!(svg.contains("stroke=\"#DC1414\""), "the bond");
+        // The file pair, the PNG at the size render gives.
+        let dir = crate::output::test_dir("snapshot");
+        let path = dir.join("snapshot_00000040.png");
+        write_snapshot(&path, &snap).unwrap();
+        let reader =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&path).unwrap()))
+                .read_info()
+                .unwrap();
+        let c = render(&snap);
+        assert_eq!(reader.info().size(), (c.width() as u32, c.height() as u32));
+        assert_eq!(
+            std::fs::read_to_string(dir.join("snapshot_00000040.svg")).unwrap(),
+            svg
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_fixed_range_saturates_and_marks_the_bar() {
+        let (speed, grains, bonds, bubbles) = column();
+        let snap = snapshot(Some(&speed), &grains, &bonds, &bubbles, 1.0);
+        let half = 0.5 * 149e-4;
+        let c = render_with_range(&snap, Some((0.0, half)));
+        assert_eq!(pixel_at(&c, &snap, 0.0001, 0.05), viridis(0.0));
+        assert_eq!(pixel_at(&c, &snap, 0.0499, 0.05), viridis(1.0));
+        assert_eq!(pixel_at(&c, &snap, 0.03, 0.05), viridis(1.0), "saturated");
+        assert_eq!(pixel_at(&c, &snap, 0.0124, 0.05), viridis(37.0 / 74.5));
+        let svg = render_svg(&snap, Some((0.0, half))).unwrap();
+        assert!(svg.contains("<polygon"), "the bar ends in a triangle");
+        assert!(!render_svg(&snap, None).unwrap().contains("<polygon"));
+        // A wider fixed range: the same speed is a darker colour than in its own range.
+        let wide = render_with_range(&snap, Some((0.0, 1.0)));
+        assert_eq!(pixel_at(&wide, &snap, 0.0499, 0.05), viridis(149e-4));
     }
 
     #[test]
     fn dem_only_snapshot_has_a_white_background_and_no_colour_bar() {
-        let (_, mut grains, bonds, bubbles) = column();
+        let (speed, mut grains, bonds, bubbles) = column();
         // A grain across the top edge is cut at the frame, not drawn over the time label.
         grains.push(Grain {
             x: 0.025,
@@ -357,46 +702,50 @@ mod tests {
             radius: 0.01,
             region: Region::Upper,
         });
-        let snap = Snapshot {
-            nx: 150,
-            ny: 300,
-            h: 1e-3 / 3.0,
-            speed: None,
-            grains: &grains,
-            bonds: &bonds,
-            bubbles: &bubbles,
-            t: 0.0,
-        };
+        let snap = snapshot(None, &grains, &bonds, &bubbles, 0.0);
         let c = render(&snap);
-        assert_eq!(pixel_at(&c, &snap, 0.01, 0.05), WHITE);
+        assert_eq!(pixel_at(&c, &snap, 0.01, 0.05), raster::WHITE);
         assert_eq!(pixel_at(&c, &snap, 0.025, 0.099), UPPER_GRAIN);
-        assert_eq!(pixel_at(&c, &snap, 0.025, 0.104), WHITE);
+        assert_eq!(pixel_at(&c, &snap, 0.017, 0.1015), raster::WHITE);
         assert_eq!(pixel_at(&c, &snap, 0.025, 0.07), UPPER_GRAIN);
         assert_eq!(pixel_at(&c, &snap, 0.02, 0.085), BUBBLE);
         // Narrower than with a colour bar, and some ink (outlines, text) besides the bodies.
-        assert!(c.width() < 500, "{}", c.width());
-        assert!(c.pixels().chunks(3).any(|p| p == BLACK));
+        let with_fluid = render(&snapshot(Some(&speed), &grains, &bonds, &bubbles, 0.0));
+        assert!(
+            c.width() + 60 < with_fluid.width(),
+            "{} vs {}",
+            c.width(),
+            with_fluid.width()
+        );
+        assert!(c.pixels().chunks(3).any(|p| p == raster::BLACK));
+        let svg = render_svg(&snap, None).unwrap();
+        assert!(!svg.contains("<image") && !texts(&svg).contains(&"|u| (m/s)".to_string()));
     }
 
     #[test]
     fn uniform_or_non_finite_speed_does_not_divide_by_zero() {
         let speed = vec![0.0; 20 * 10];
         let mut with_nan = speed.clone();
-        with_nan[3] = f64::NAN;
+        with_nan[3 + 20 * 9] = f64::NAN;
+        let snap = |field| Snapshot {
+            nx: 20,
+            ny: 10,
+            h: 0.01,
+            speed: Some(field),
+            grains: &[],
+            bonds: &[],
+            bubbles: &[],
+            t: 0.0,
+        };
         for field in [&speed, &with_nan] {
-            let snap = Snapshot {
-                nx: 20,
-                ny: 10,
-                h: 0.01,
-                speed: Some(field),
-                grains: &[],
-                bonds: &[],
-                bubbles: &[],
-                t: 1.0,
-            };
-            let c = render(&snap);
-            assert_eq!(pixel_at(&c, &snap, 0.15, 0.05), viridis(0.0));
+            let c = render(&snap(field));
+            assert_eq!(pixel_at(&c, &snap(field), 0.15, 0.05), viridis(0.0));
+            // The still fluid's bar runs from 0 to MIN_SPEED_SPAN, not from 0 to 0.
+            let texts = texts(&render_svg(&snap(field), None).unwrap());
+            assert!(texts.contains(&"0.0010".to_string()), "{texts:?}");
         }
+        let c = render(&snap(&with_nan));
+        assert_eq!(pixel_at(&c, &snap(&with_nan), 0.035, 0.095), NOT_FINITE);
         // An empty lattice draws an empty frame.
         let empty = Snapshot {
             nx: 0,
@@ -409,5 +758,6 @@ mod tests {
             t: 0.0,
         };
         assert!(render(&empty).width() > 0);
+        assert!(render_svg(&empty, None).is_ok());
     }
 }

@@ -1,4 +1,5 @@
-//! The study's plot: error (%) against wall time (s), both axes logarithmic, one dot per
+//! The study's plot, drawn with plotters as PNG and SVG (`study.png`, `study.svg`): error (%)
+//! against wall time (s), both axes logarithmic, one dot per
 //! finished setting coloured by its axis, the Pareto front joined by a line and ringed, the
 //! settings that diverged or failed as crosses in a strip above the axes (at their wall time to
 //! the divergence), and the reference's own estimated error as a dashed line. The reference
@@ -6,9 +7,13 @@
 
 use super::{Axis, Outcome, StudyResult};
 use ebullition_io::output::OutputError;
-use ebullition_io::output::font;
-use ebullition_io::output::plot::{PALETTE, format_sig};
-use ebullition_io::output::raster::{BLACK, Canvas, Edge, Rgb, WHITE};
+use ebullition_io::output::font::FAMILY;
+use ebullition_io::output::plot::{PALETTE, Ticked, format_sig};
+use ebullition_io::output::raster::plotters::coord::Shift;
+use ebullition_io::output::raster::plotters::element::DashedPathElement;
+use ebullition_io::output::raster::plotters::prelude::*;
+use ebullition_io::output::raster::plotters::style::text_anchor::{HPos, Pos, VPos};
+use ebullition_io::output::raster::{self, Canvas, DrawResult, Rgb, colour, drawing_error};
 use std::path::Path;
 
 /// Width of the plot (px).
@@ -56,7 +61,7 @@ const AXES: [Axis; 9] = [
 ];
 
 /// The colour of an axis.
-fn colour(axis: Axis) -> Rgb {
+fn colour_of(axis: Axis) -> Rgb {
     let k = AXES.iter().position(|&a| a == axis).unwrap_or(0);
     PALETTE[k % PALETTE.len()]
 }
@@ -123,14 +128,26 @@ fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
     t
 }
 
+/// Grey of the secondary text and the reference line.
+const GREY: Rgb = [90, 90, 90];
+/// Grey of the labels of points off the Pareto front.
+const LIGHT: Rgb = [110, 110, 110];
+
 impl StudyPlot {
-    /// Draws the plot on a [`WIDTH`] × [`HEIGHT`] canvas.
+    /// Draws the plot on a [`WIDTH`] × [`HEIGHT`] canvas. Panics only if plotters fails on an
+    /// in-memory bitmap.
     pub fn render(&self) -> Canvas {
-        let mut c = Canvas::new(WIDTH, HEIGHT, WHITE);
-        let ts = 2;
-        let line = (font::LINE_HEIGHT * ts) as i64;
-        let glyph_h = (font::GLYPH_HEIGHT * ts) as i64;
-        let (w, h) = (WIDTH as i64, HEIGHT as i64);
+        raster::render_png(WIDTH as u32, HEIGHT as u32, |root| self.draw(root))
+            .expect("drawing the study plot in memory")
+    }
+
+    /// The plot as an SVG document of [`WIDTH`] × [`HEIGHT`] px.
+    pub fn render_svg(&self) -> Result<String, String> {
+        raster::render_svg(WIDTH as u32, HEIGHT as u32, &[], |root| self.draw(root))
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let d = |r: Result<(), DrawingAreaErrorKind<DB::ErrorType>>| r.map_err(drawing_error);
         let errors: Vec<f64> = self
             .points
             .iter()
@@ -141,114 +158,118 @@ impl StudyPlot {
         let (x_lo, x_hi) = log_range(self.points.iter().map(|p| p.wall_s));
         let (y_lo, y_hi) = log_range(errors.iter().copied());
         let floor = 10f64.powf(y_lo);
+        let tick_style = (FAMILY, 15.0).into_font().color(&BLACK);
+        let small = (FAMILY, 12.0).into_font();
 
-        let left = 110;
-        let right = w - 200; // the legend sits to the right of the axes
-        let strip = 28; // the "diverged" strip above the axes
-        let top = 12 + line + 8 + strip;
-        let bottom = h - (2 * line + 24);
-        let (pw, ph) = ((right - left) as f64, (bottom - top) as f64);
-        let px = |x: f64| left as f64 + (x.max(1e-300).log10() - x_lo) / (x_hi - x_lo) * pw;
-        let py = |y: f64| bottom as f64 - (y.max(floor).log10() - y_lo) / (y_hi - y_lo) * ph;
-
-        let grid: Rgb = [225, 225, 225];
-        for v in log_ticks(y_lo, y_hi) {
-            let y = py(v).round() as i64;
-            c.fill_rect(left, y, right - left, 1, grid);
-            c.fill_rect(left - 5, y, 5, 1, BLACK);
-            let label = format_sig(v, 2);
-            let lw = font::text_width(&label, ts) as i64;
-            c.text(left - 9 - lw, y - glyph_h / 2, &label, ts, BLACK);
-        }
-        for v in log_ticks(x_lo, x_hi) {
-            let x = px(v).round() as i64;
-            c.fill_rect(x, top, 1, bottom - top, grid);
-            c.fill_rect(x, bottom, 1, 5, BLACK);
-            let label = format_sig(v, 2);
-            let lw = font::text_width(&label, ts) as i64;
-            c.text(x - lw / 2, bottom + 8, &label, ts, BLACK);
-        }
+        // The axes: the left part of the canvas, the legend to the right of them, the
+        // "diverged" strip between the title and the axes.
+        let strip = 30;
+        let (axes_area, _) = root.split_horizontally(WIDTH as i32 - 200);
+        let title = (FAMILY, 19.0)
+            .into_font()
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Top));
+        d(root.draw_text(&self.title, &title, (WIDTH as i32 / 2, 10)))?;
+        let mut chart = ChartBuilder::on(&axes_area)
+            .margin(10)
+            .margin_top(40 + strip)
+            .x_label_area_size(50)
+            .y_label_area_size(70)
+            .build_cartesian_2d(
+                Ticked::log(10f64.powf(x_lo), 10f64.powf(x_hi), log_ticks(x_lo, x_hi)),
+                Ticked::log(floor, 10f64.powf(y_hi), log_ticks(y_lo, y_hi)),
+            )
+            .map_err(drawing_error)?;
+        let label = |v: &f64| format_sig(*v, 2);
+        chart
+            .configure_mesh()
+            .bold_line_style(colour([225, 225, 225]))
+            .light_line_style(TRANSPARENT)
+            .axis_style(BLACK)
+            .x_desc("wall time (s)")
+            .y_desc("error (%)")
+            .x_label_formatter(&label)
+            .y_label_formatter(&label)
+            .label_style(tick_style.clone())
+            .axis_desc_style((FAMILY, 17.0).into_font().color(&BLACK))
+            .draw()
+            .map_err(drawing_error)?;
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        let (left, right, top, bottom) = (xr.start, xr.end, yr.start, yr.end);
+        let at = |x: f64, y: f64| chart.backend_coord(&(x, y.max(floor)));
 
         // The reference's own error, dashed.
         if let Some(e) = self.reference_error_pct {
-            let y = py(e);
-            let mut x = left as f64;
-            while x < right as f64 {
-                c.line(x, y, (x + 8.0).min(right as f64), y, 1.5, [90, 90, 90]);
-                x += 16.0;
-            }
-            c.text(
-                left + 6,
-                y as i64 - font::LINE_HEIGHT as i64 - 2,
+            let (_, y) = at(1.0, e);
+            let grey = colour(GREY).stroke_width(2);
+            d(root.draw(&DashedPathElement::new(
+                vec![(left, y), (right, y)],
+                8,
+                8,
+                grey,
+            )))?;
+            let text = small
+                .color(&colour(GREY))
+                .pos(Pos::new(HPos::Left, VPos::Bottom));
+            d(root.draw_text(
                 "reference's own error (Richardson)",
-                1,
-                [90, 90, 90],
-            );
+                &text,
+                (left + 6, y - 3),
+            ))?;
         }
 
         // The Pareto front, in order of cost.
-        let mut front: Vec<(f64, f64)> = self
+        let mut front: Vec<(i32, i32)> = self
             .points
             .iter()
             .filter(|p| p.pareto)
-            .filter_map(|p| p.error_pct.map(|e| (px(p.wall_s), py(e))))
+            .filter_map(|p| p.error_pct.map(|e| at(p.wall_s, e)))
             .collect();
-        front.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for pair in front.windows(2) {
-            c.line(pair[0].0, pair[0].1, pair[1].0, pair[1].1, 2.0, BLACK);
+        front.sort_by_key(|p| p.0);
+        if front.len() > 1 {
+            d(root.draw(&PathElement::new(front, BLACK.stroke_width(2))))?;
         }
 
-        // The points and their labels.
-        let strip_y = (top - strip / 2) as f64;
+        // The points and their labels; the settings that did not finish in the strip.
+        let strip_y = top - strip / 2;
+        let label_at = |ink: Rgb| {
+            small
+                .color(&colour(ink))
+                .pos(Pos::new(HPos::Left, VPos::Center))
+        };
         for p in &self.points {
-            let x = px(p.wall_s);
-            let col = colour(p.axis);
+            let col = colour(colour_of(p.axis));
             match p.error_pct {
                 Some(e) => {
-                    let y = py(e);
+                    let (x, y) = at(p.wall_s, e);
                     if p.pareto {
-                        c.ring(x, y, 8.0, 2.0, BLACK, Edge::Smooth);
+                        d(root.draw(&Circle::new((x, y), 8, BLACK.stroke_width(2))))?;
                     }
-                    c.fill_circle(x, y, 5.0, col, Edge::Smooth);
-                    let ink = if p.pareto { BLACK } else { [110, 110, 110] };
-                    c.text(x as i64 + 9, y as i64 - 4, &p.label, 1, ink);
+                    d(root.draw(&Circle::new((x, y), 5, col.filled())))?;
+                    let ink = if p.pareto { [0, 0, 0] } else { LIGHT };
+                    d(root.draw_text(&p.label, &label_at(ink), (x + 11, y)))?;
                 }
                 None => {
-                    c.line(x - 5.0, strip_y - 5.0, x + 5.0, strip_y + 5.0, 2.0, col);
-                    c.line(x - 5.0, strip_y + 5.0, x + 5.0, strip_y - 5.0, 2.0, col);
-                    c.text(
-                        x as i64 + 8,
-                        strip_y as i64 - 4,
-                        &p.label,
-                        1,
-                        [110, 110, 110],
-                    );
+                    let (x, _) = at(p.wall_s, floor);
+                    let y = strip_y;
+                    let pen = col.stroke_width(2);
+                    d(root.draw(&PathElement::new(vec![(x - 5, y - 5), (x + 5, y + 5)], pen)))?;
+                    d(root.draw(&PathElement::new(vec![(x - 5, y + 5), (x + 5, y - 5)], pen)))?;
+                    d(root.draw_text(&p.label, &label_at(LIGHT), (x + 9, y)))?;
                 }
             }
         }
-        c.rect(left, top, right - left + 1, bottom - top + 1, BLACK);
-        c.text(
-            right + 12,
-            strip_y as i64 - 4,
-            "<- diverged / failed",
-            1,
-            [110, 110, 110],
-        );
+        d(root.draw(&Rectangle::new(
+            [(left, top), (right, bottom)],
+            BLACK.stroke_width(1),
+        )))?;
+        d(root.draw_text(
+            "← diverged / failed",
+            &label_at(LIGHT),
+            (right + 14, strip_y),
+        ))?;
 
-        // Axis labels, title, legend.
-        let x_label = "wall time (s)";
-        let xw = font::text_width(x_label, ts) as i64;
-        c.text(
-            left + (right - left - xw) / 2,
-            bottom + 8 + line + 4,
-            x_label,
-            ts,
-            BLACK,
-        );
-        c.text(12, 12 + line, "error (%)", ts, BLACK);
-        let tw = font::text_width(&self.title, ts) as i64;
-        c.text((w - tw) / 2, 8, &self.title, ts, BLACK);
-
+        // The legend, right of the axes.
         let present: Vec<Axis> = AXES
             .iter()
             .copied()
@@ -256,34 +277,37 @@ impl StudyPlot {
             .collect();
         let entries: Vec<(String, Option<Rgb>)> = present
             .iter()
-            .map(|a| (a.name().to_string(), Some(colour(*a))))
+            .map(|a| (a.name().to_string(), Some(colour_of(*a))))
             .chain(std::iter::once(("ringed: Pareto front".to_string(), None)))
             .collect();
-        let lw = entries
-            .iter()
-            .map(|(l, _)| font::text_width(l, 1))
-            .max()
-            .unwrap_or(0) as i64
-            + 30;
-        let lh = entries.len() as i64 * (font::LINE_HEIGHT as i64 + 3) + 8;
-        let (lx, ly) = (right + 12, top);
-        c.fill_rect(lx, ly, lw, lh, WHITE);
-        c.rect(lx, ly, lw, lh, BLACK);
-        for (k, (label, col)) in entries.iter().enumerate() {
-            let y = ly + 5 + k as i64 * (font::LINE_HEIGHT as i64 + 3);
-            let mid = (y + font::GLYPH_HEIGHT as i64 / 2) as f64;
+        let row = 20;
+        let (lx, ly) = (right + 14, top);
+        let lw = 172;
+        let lh = entries.len() as i32 * row + 10;
+        d(root.draw(&Rectangle::new(
+            [(lx, ly), (lx + lw, ly + lh)],
+            WHITE.filled(),
+        )))?;
+        d(root.draw(&Rectangle::new(
+            [(lx, ly), (lx + lw, ly + lh)],
+            BLACK.stroke_width(1),
+        )))?;
+        for (k, (name, col)) in entries.iter().enumerate() {
+            let y = ly + 5 + row / 2 + k as i32 * row;
             match col {
-                Some(col) => c.fill_circle(lx as f64 + 12.0, mid, 4.0, *col, Edge::Smooth),
-                None => c.ring(lx as f64 + 12.0, mid, 6.0, 2.0, BLACK, Edge::Smooth),
+                Some(col) => d(root.draw(&Circle::new((lx + 14, y), 5, colour(*col).filled())))?,
+                None => d(root.draw(&Circle::new((lx + 14, y), 7, BLACK.stroke_width(2))))?,
             }
-            c.text(lx + 24, y, label, 1, BLACK);
+            d(root.draw_text(name, &label_at([0, 0, 0]), (lx + 28, y)))?;
         }
-        c
+        Ok(())
     }
 
-    /// Draws the plot and writes it as a PNG file, atomically.
+    /// Draws the plot and writes it as a PNG file, with the SVG beside it (same name, `.svg`),
+    /// each atomically.
     pub fn write_png(&self, path: &Path) -> Result<(), OutputError> {
-        self.render().write_png(path)
+        let png = raster::render_png(WIDTH as u32, HEIGHT as u32, |root| self.draw(root));
+        raster::write_figure(path, png, self.render_svg())
     }
 }
 
@@ -333,7 +357,22 @@ mod tests {
         };
         let c = p.render();
         assert_eq!((c.width(), c.height()), (WIDTH, HEIGHT));
-        // Something other than white was drawn inside the axes.
+        // Something other than white was drawn inside the axes, the axes' colours among it.
         assert!(c.pixels().iter().any(|&b| b != 255));
+        let has = |rgb: Rgb| c.pixels().chunks(3).any(|px| px == rgb);
+        assert!(has(colour_of(Axis::Tau)) && has(colour_of(Axis::Kernel)));
+        let svg = p.render_svg().unwrap();
+        for text in [
+            "wall time (s)",
+            "error (%)",
+            "a",
+            "b",
+            "ringed: Pareto front",
+        ] {
+            assert!(
+                svg.contains(&format!(">\n{text}\n</text>")),
+                "{text} missing"
+            );
+        }
     }
 }
