@@ -59,7 +59,11 @@ pub fn machine_report(scene: &Scene, max_memory: Option<u64>, trial_steps: u64) 
             .derived
             .insert("memory_limit_bytes".into(), l.bytes.into());
     }
-    if let Some(f) = check::resources::memory_finding(&derived(scene), limit.as_ref()) {
+    let outputs = check::resources::output_bytes(scene);
+    report
+        .derived
+        .insert("output_memory_bytes".into(), outputs.into());
+    if let Some(f) = check::resources::memory_finding(&derived(scene), outputs, limit.as_ref()) {
         report.add(f);
     }
     if trial_steps > 0 && !report.has_errors() {

@@ -96,8 +96,8 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<std::path::PathBuf>,
         /// Run into a non-empty --out: first remove the files a run writes there (scene.toml,
-        /// bubbles.csv, bonds_broken.csv, checkpoint.bin, the .pvd series and their .vti/.vtp
-        /// frames, snapshot_*.png, bubble_*.png); other files stay.
+        /// bubbles.csv, grains.csv, bonds_broken.csv, run.json, checkpoint.bin, the .pvd series
+        /// and their .vti/.vtp frames, the snapshot and bubble figures); other files stay.
         #[arg(long)]
         overwrite: bool,
         /// Stop at this absolute simulated time (s; positive and finite).
@@ -121,6 +121,14 @@ pub enum Command {
         /// 512M, 4G), besides the machine's own limits.
         #[arg(long, value_name = "BYTES", value_parser = args::bytes)]
         max_memory: Option<u64>,
+        /// Also write ParaView frames every N steps, at least 1 (overrides the scene's
+        /// `output.frame_every_steps`; kept in scene.toml and the checkpoint).
+        #[arg(long, value_name = "N")]
+        frame_every: Option<u64>,
+        /// The binary ParaView frames' precision: f64 (default) or f32, about half the size
+        /// (overrides the scene's `output.precision`).
+        #[arg(long, value_name = "f32|f64")]
+        precision: Option<ebullition_io::scene::FramePrecision>,
     },
     /// Derived lattice quantities and verdicts on a scene, before any cost is paid.
     Check {
@@ -215,17 +223,25 @@ pub fn run(cli: Cli) -> i32 {
             force,
             overwrite,
             max_memory,
-        } => run::command(&run::RunOptions {
-            scene,
-            resume,
-            out,
-            until,
-            steps,
-            threads,
-            checkpoint_every,
-            force,
-            overwrite,
-            max_memory,
-        }),
+            frame_every,
+            precision,
+        } => run::command_with(
+            &run::RunOptions {
+                scene,
+                resume,
+                out,
+                until,
+                steps,
+                threads,
+                checkpoint_every,
+                force,
+                overwrite,
+                max_memory,
+            },
+            &run::OutputFlags {
+                frame_every,
+                precision,
+            },
+        ),
     }
 }

@@ -1,13 +1,14 @@
 //! A run made in chunks leaves the same files as one run: `run --steps 110`, then `run --resume
 //! DIR/checkpoint.bin --steps 190` into the same folder, writes every file of `run --steps 300`
-//! byte for byte (CSVs, `.pvd` series, frames, plots, checkpoint), though 110 is not a multiple
-//! of the output interval (25) and the first invocation wrote a row there as its end.
+//! byte for byte (CSVs, `.pvd` series, frames, plots, checkpoint; `run.json` aside), though 110 is
+//! not a multiple of the output interval (25) and the first invocation wrote a row and a final
+//! frame there as its end. So does a scene with an `[output]` section of its own intervals.
 
 mod common;
 
 use common::{names, small_sand, temp_dir};
 use ebullition::run::{CHECKPOINT_FILE, RunOptions, command};
-use ebullition_io::output::csv::{BubbleRow, read_rows};
+use ebullition_io::output::csv::{BubbleRow, GrainRow, read_rows};
 use std::path::Path;
 
 fn fresh(scene: &Path, out: &Path, steps: u64) -> RunOptions {
@@ -30,9 +31,10 @@ fn resume(dir: &Path, steps: Option<u64>, until: Option<f64>) -> RunOptions {
     }
 }
 
+/// The same files with the same bytes, `run.json` aside (it holds times and the command line).
 fn assert_same_files(a: &Path, b: &Path) {
     assert_eq!(names(a), names(b));
-    for f in names(a) {
+    for f in names(a).into_iter().filter(|f| f != "run.json") {
         let (x, y) = (
             std::fs::read(a.join(&f)).unwrap(),
             std::fs::read(b.join(&f)).unwrap(),
@@ -76,5 +78,38 @@ fn a_run_in_two_chunks_writes_the_files_of_one_run() {
     );
     assert!(chunked.join("snapshot_00000290.png").is_file());
     assert_same_files(&whole, &chunked);
+    // The final frames: the end's, not the first chunk's.
+    assert!(chunked.join("fluid_00000300.vti").is_file());
+    assert!(!chunked.join("fluid_00000110.vti").exists());
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(chunked.join("run.json")).unwrap()).unwrap();
+    assert_eq!(
+        (&json["first_step"], &json["last_step"], &json["status"]),
+        (&110.into(), &300.into(), &"done".into())
+    );
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn a_run_in_chunks_with_its_own_frame_and_grain_intervals_writes_the_files_of_one_run() {
+    let root = temp_dir("chunked-output");
+    let scene = small_sand(&root, "small", &[0]);
+    let mut text = std::fs::read_to_string(&scene).unwrap();
+    text.push_str("\n[output]\nframe_every_steps = 100\ngrains_every_steps = 40\n");
+    std::fs::write(&scene, text).unwrap();
+    let (whole, chunked) = (root.join("whole"), root.join("chunked"));
+    assert_eq!(command(&fresh(&scene, &whole, 230)), 0);
+    // Ends at 100 (a frame step) and at 150 (neither a frame nor a grain step).
+    assert_eq!(command(&fresh(&scene, &chunked, 100)), 0);
+    assert_eq!(command(&resume(&chunked, Some(50), None)), 0);
+    assert!(chunked.join("fluid_00000150.vti").is_file());
+    assert_eq!(command(&resume(&chunked, Some(80), None)), 0);
+    assert_same_files(&whole, &chunked);
+    assert!(chunked.join("fluid_00000100.vti").is_file());
+    assert!(!chunked.join("fluid_00000150.vti").exists());
+    let rows: Vec<GrainRow> = read_rows(&chunked.join("grains.csv")).unwrap();
+    let mut steps: Vec<u64> = rows.iter().map(|r| r.step).collect();
+    steps.dedup();
+    assert_eq!(steps, [0, 40, 80, 120, 160, 200, 230]);
     let _ = std::fs::remove_dir_all(&root);
 }

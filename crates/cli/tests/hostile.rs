@@ -113,7 +113,7 @@ fn one_case(preset: &str, line: usize, value: &str) -> Result<End, String> {
         bytes: TEST_MEMORY_LIMIT,
         source: "the test's limit".into(),
     };
-    if memory_finding(&d, Some(&limit)).is_some() {
+    if memory_finding(&d, 0, Some(&limit)).is_some() {
         return Ok(End::MemoryRefused);
     }
     drop(report);

@@ -126,7 +126,7 @@ fn a_non_empty_out_is_refused_unless_overwrite_which_clears_the_earlier_run() {
     expected.extend(["analysis".to_string(), "notes.txt".to_string()]);
     expected.sort();
     assert_eq!(after, expected);
-    for f in names(&fresh) {
+    for f in names(&fresh).into_iter().filter(|f| f != "run.json") {
         assert_eq!(
             std::fs::read(fresh.join(&f)).unwrap(),
             std::fs::read(out.join(&f)).unwrap(),

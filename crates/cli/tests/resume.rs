@@ -133,7 +133,10 @@ fn resuming_after_n_steps_writes_the_uninterrupted_runs_files() {
     let after: Vec<BubbleRow> = read_rows(&other.join("bubbles.csv")).unwrap();
     let tail: Vec<BubbleRow> = rows.into_iter().filter(|r| r.step > 50).collect();
     assert_eq!(after, tail);
-    assert_eq!(pvd_files(&other.join("fluid.pvd")), ["fluid_00000080.vti"]);
+    assert_eq!(
+        pvd_files(&other.join("fluid.pvd")),
+        ["fluid_00000080.vti", "fluid_00000100.vti"]
+    );
     assert_series_complete(&other);
     let _ = std::fs::remove_dir_all(&root);
 }

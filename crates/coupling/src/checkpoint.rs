@@ -19,6 +19,7 @@
 //! #     bubble: vec![BubbleEntry { x: 0.002, y: 0.0015, radius: 5e-4, density: 100.0,
 //! #         drive: DriveKind::VerticalVelocity, drive_value: 0.01 }],
 //! #     run: Run { end_time: 1e-2, output_interval: 10, snapshot_times: vec![], dt: None },
+//! #     output: Default::default(),
 //! # };
 //! let mut sim = Simulation::from_scene(&scene)?;
 //! for _ in 0..5 {

@@ -30,6 +30,7 @@
 //!     capillary: Capillary::default(),
 //!     bubble: vec![],
 //!     run: Run { end_time: 1.0, output_interval: 10, snapshot_times: vec![], dt: None },
+//!     output: Default::default(),
 //! };
 //! let d = derived(&scene);
 //! assert_eq!((d.nx, d.ny), (Some(40), Some(20)));
@@ -395,7 +396,9 @@ fn dem_step(s: &Scene) -> Option<DemStep> {
     }
     let dt = s.dt();
     let b = s.domain.thickness;
-    let m_min = dem.density * PI * r_min * r_min * b;
+    // The lightest grain bounds the mass from below: the smallest radius at the smallest density.
+    let rho_min = crate::phases::grains::lightest_grain_density(s).unwrap_or(dem.density);
+    let m_min = rho_min * PI * r_min * r_min * b;
     let i_min = 0.5 * m_min * r_min * r_min;
     // Two of the smallest grains bound m* of a pair (m/2); a lone grain meets only walls (m).
     let grains = grain_count(s);

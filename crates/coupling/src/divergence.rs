@@ -127,30 +127,98 @@ pub enum SimulationError {
     },
 }
 
+/// What a divergence message may name as a remedy: only what the scene has.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct CauseHints {
+    /// A bubble has a drive (its velocity or acceleration is held).
+    pub driven: bool,
+    /// TRT or MRT with the odd rates' τ⁻ allowed above 1 and bodies that meet: the setting
+    /// under which bodies in contact were seen to diverge (MRT at τ ≈ 0.51, τ⁻ up to 10),
+    /// where τ⁻ ≤ 1, the presets' value, held.
+    pub loose_odd_rates: bool,
+}
+
+impl CauseHints {
+    /// The hints of `scene`.
+    pub(crate) fn of(scene: &crate::scene::Scene) -> Self {
+        use crate::scene::{DriveKind, Operator};
+        let bodies = scene.has_grains() || scene.bubble.len() > 1;
+        CauseHints {
+            driven: scene.bubble.iter().any(|b| b.drive != DriveKind::None),
+            loose_odd_rates: scene
+                .lattice
+                .as_ref()
+                .is_some_and(|l| l.collision != Operator::Bgk && l.tau_minus_max > 1.0 && bodies),
+        }
+    }
+}
+
 /// Causes for a fluid cell that failed the check, as the message the error carries.
-pub(crate) fn fluid_cause(rho: f64, speed: f64, mach_limit: f64) -> (String, String) {
+pub(crate) fn fluid_cause(
+    rho: f64,
+    speed: f64,
+    mach_limit: f64,
+    hints: CauseHints,
+) -> (String, String) {
     let mach = speed / CS;
+    let odd = if hints.loose_odd_rates {
+        "; with bodies in contact, also set lattice.tau_minus_max = 1 (the presets' value)"
+    } else {
+        ""
+    };
+    let drive = if hints.driven { " or the drive" } else { "" };
     if !(rho.is_finite() && speed.is_finite()) {
         (
             format!("density {rho:e} or velocity {speed:e} not finite"),
-            "NaN in the fluid: τ too close to ½ for the forcing (raise lattice.tau with a \
-             smaller lattice.dt, or use collision = \"mrt\")"
-                .into(),
+            format!(
+                "NaN in the fluid: τ too close to ½ for the forcing (raise lattice.tau with a \
+                 smaller lattice.dt, or use collision = \"mrt\"){odd}"
+            ),
         )
     } else if rho <= 0.0 {
         (
             format!("density {rho:e} ≤ 0"),
-            "negative density: pressure waves too strong (lower lattice.dt or the drive)".into(),
+            format!("negative density: pressure waves too strong (lower lattice.dt{drive}){odd}"),
         )
     } else {
         (
             format!("Mach {mach:.3} > limit {mach_limit}"),
             format!(
                 "Mach {mach:.2} > limit {mach_limit}: lower lattice.dt (the lattice speed scales \
-                 with it) or the drive velocity"
+                 with it){}{odd}",
+                if hints.driven {
+                    " or the drive velocity"
+                } else {
+                    ""
+                }
             ),
         )
     }
 }
 
 const CS: f64 = crate::units::CS_LATTICE;
+
+#[cfg(test)]
+mod hint_tests {
+    use super::*;
+
+    /// A hint names only what the scene has: no drive in a scene without one, τ⁻ where the
+    /// odd rates are loose and bodies meet.
+    #[test]
+    fn hints_name_only_what_the_scene_has() {
+        let plain = CauseHints::default();
+        let (_, cause) = fluid_cause(1.0, 0.5, 0.3, plain);
+        assert!(
+            !cause.contains("drive") && !cause.contains("tau_minus_max"),
+            "{cause}"
+        );
+        let driven = CauseHints {
+            driven: true,
+            loose_odd_rates: true,
+        };
+        let (_, cause) = fluid_cause(1.0, 0.5, 0.3, driven);
+        assert!(cause.contains("drive velocity") && cause.contains("tau_minus_max = 1"));
+        let (_, cause) = fluid_cause(f64::NAN, 0.5, 0.3, driven);
+        assert!(cause.contains("tau_minus_max = 1"), "{cause}");
+    }
+}

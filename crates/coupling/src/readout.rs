@@ -97,6 +97,45 @@ pub struct RigidDiskRecord {
     pub implicit_added_mass: f64,
 }
 
+/// One grain's motion and loads at the current step ([`Simulation::grain_dynamics`]; SI, per
+/// disk of thickness b).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GrainDynamics {
+    /// Velocity x (m/s).
+    pub vx: f64,
+    /// Velocity y (m/s).
+    pub vy: f64,
+    /// Angular velocity, counter-clockwise (rad/s).
+    pub omega: f64,
+    /// Total force x (N): contacts, bonds, gravity and buoyancy, the fluid's load.
+    pub fx: f64,
+    /// Total force y (N).
+    pub fy: f64,
+    /// Total torque (N·m).
+    pub torque: f64,
+    /// The grains it touches unbonded (overlap ≥ 0) plus those it is bonded to intact; walls
+    /// not counted.
+    pub contacts: u32,
+}
+
+/// One bond at the current step ([`Simulation::bond_records`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BondRecord {
+    /// Lower grain index.
+    pub i: usize,
+    /// Higher grain index.
+    pub j: usize,
+    /// Normal force at the last evaluation (N, compression positive).
+    pub normal_force: f64,
+    /// Tangential force at the last evaluation (N).
+    pub tangential_force: f64,
+    /// Damage: the most tensile overlap reached over the breaking overlap δ₂, in [0, 1]
+    /// (1 once broken).
+    pub damage: f64,
+    /// Whether it has broken.
+    pub broken: bool,
+}
+
 /// The phases a simulation has, and their sizes ([`Simulation::composition`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Composition {
@@ -250,6 +289,93 @@ impl Simulation {
     pub fn grain_velocities(&self) -> Vec<DVec2> {
         self.grains()
             .map_or_else(Vec::new, |g| g.dem.particles().velocity.clone())
+    }
+
+    /// Every grain's velocity, spin, total force and torque and contact count, in DEM order.
+    pub fn grain_dynamics(&self) -> Vec<GrainDynamics> {
+        let Some(g) = self.grains() else {
+            return Vec::new();
+        };
+        let (p, dem) = (g.dem.particles(), &g.dem);
+        let mut contacts = vec![0u32; p.len()];
+        let intact = dem.bonds().iter().filter(|b| !b.broken).map(|b| (b.i, b.j));
+        for (i, j) in dem.touching_pairs().into_iter().chain(intact) {
+            contacts[i] += 1;
+            contacts[j] += 1;
+        }
+        (0..p.len())
+            .map(|i| GrainDynamics {
+                vx: p.velocity[i].x,
+                vy: p.velocity[i].y,
+                omega: p.angular_velocity[i],
+                fx: dem.forces()[i].x,
+                fy: dem.forces()[i].y,
+                torque: dem.torques()[i],
+                contacts: contacts[i],
+            })
+            .collect()
+    }
+
+    /// Every bond, intact or broken, in canonical order, with its forces and damage.
+    pub fn bond_records(&self) -> Vec<BondRecord> {
+        let Some(g) = self.grains() else {
+            return Vec::new();
+        };
+        let breaking = g.dem.config().bond.map(|law| law.breaking_overlap());
+        g.dem
+            .bonds()
+            .iter()
+            .map(|b| BondRecord {
+                i: b.i,
+                j: b.j,
+                normal_force: b.normal_force_n,
+                tangential_force: b.tangential_force_n,
+                damage: match breaking {
+                    _ if b.broken => 1.0,
+                    Some(d2) if d2 < 0.0 => (b.min_overlap_m / d2).clamp(0.0, 1.0),
+                    _ => 0.0,
+                },
+                broken: b.broken,
+            })
+            .collect()
+    }
+
+    /// The dynamic pressure (ρ − ρ_f) c_s² (Pa, c_s = h/(√3 Δt)) of `fields` (this
+    /// simulation's [`fluid_fields`](Self::fluid_fields)): the lattice's pressure, which holds
+    /// no hydrostatic part.
+    pub fn dynamic_pressure(&self, fields: &FluidFields) -> Vec<f64> {
+        let u = self.units();
+        let cs2 = (crate::units::CS_LATTICE * u.h_si / u.dt_si).powi(2);
+        fields
+            .density
+            .iter()
+            .map(|&r| (r - u.rho_si) * cs2)
+            .collect()
+    }
+
+    /// The fraction of each lattice cell (index `i + nx * j`) covered by the grains at their
+    /// hydraulic radius κR and by the rigid disks on partially saturated cells, in [0, 1]: on
+    /// partially saturated cells, the cover the lattice holds after the step. `None` without a
+    /// fluid.
+    pub fn solid_fraction_field(&self) -> Option<Vec<f64>> {
+        use crate::phases::solid::SolidBodies;
+        let f = self.fluid()?;
+        let (nx, ny, u) = (f.lattice.nx(), f.lattice.ny(), self.units());
+        let mut disks = Vec::new();
+        if let Some(g) = self.grains() {
+            let p = g.dem.particles();
+            disks.extend((0..p.len()).map(|k| SolidBodies::grain_disk(p, k, g.kappa, u)));
+        }
+        if let Some(r) = self.rigid.as_ref().filter(|r| r.on_cells) {
+            disks.extend(r.disks.iter().map(|d| SolidBodies::rigid_disk(d, u)));
+        }
+        let mut entries = Vec::new();
+        crate::cover::disk_cover(&disks, nx, ny, self.periodic, &mut entries);
+        let mut fraction = vec![0.0; nx * ny];
+        for e in entries {
+            fraction[e.cell] += e.fraction;
+        }
+        Some(fraction.into_iter().map(|v: f64| v.min(1.0)).collect())
     }
 
     /// The intact bonds as grain index pairs (lower first), in canonical order.

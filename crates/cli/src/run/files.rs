@@ -10,8 +10,9 @@ use ebullition_io::scene::{self, Scene};
 use std::path::{Path, PathBuf};
 
 /// The series stems and extensions of the frames a run writes ([`frame_file_name`]).
-const FRAME_KINDS: [(&str, &str); 5] = [
+const FRAME_KINDS: [(&str, &str); 6] = [
     ("snapshot", "png"),
+    ("snapshot", "svg"),
     ("fluid", "vti"),
     ("grains", "vtp"),
     ("bonds", "vtp"),
@@ -38,16 +39,20 @@ pub(super) fn is_temporary(name: &str) -> bool {
             !pid.is_empty()
                 && pid.bytes().all(|b| b.is_ascii_digit())
                 && (target == CHECKPOINT_FILE
-                    || [".pvd", ".png", ".vti", ".vtp", ".toml", ".csv"]
-                        .iter()
-                        .any(|ext| target.ends_with(ext)))
+                    || [
+                        ".pvd", ".png", ".svg", ".vti", ".vtp", ".toml", ".csv", ".json",
+                    ]
+                    .iter()
+                    .any(|ext| target.ends_with(ext)))
         })
 }
 
 /// The series a run writes beside its frames.
-const SERIES_FILES: [&str; 7] = [
+const SERIES_FILES: [&str; 9] = [
     "bubbles.csv",
+    "grains.csv",
     "bonds_broken.csv",
+    "run.json",
     "fluid.pvd",
     "grains.pvd",
     "bonds.pvd",
@@ -56,16 +61,17 @@ const SERIES_FILES: [&str; 7] = [
 ];
 
 /// Whether a file of this name is one that `run` writes, and so one that `--overwrite` removes:
-/// `scene.toml`, `bubbles.csv`, `bonds_broken.csv`, `checkpoint.bin`, the `.pvd` series and
-/// their frames (`fluid_*.vti`, `grains_*.vtp`, `bonds_*.vtp`, `bubbles_*.vtp`), the snapshots
-/// (`snapshot_*.png`), the bubble plots (`bubble_*.png`), and the temporaries of interrupted
-/// writes of these (`.NAME.tmp.PID`).
+/// `scene.toml`, `run.json`, `bubbles.csv`, `grains.csv`, `bonds_broken.csv`, `checkpoint.bin`,
+/// the `.pvd` series and their frames (`fluid_*.vti`, `grains_*.vtp`, `bonds_*.vtp`,
+/// `bubbles_*.vtp`), the snapshots (`snapshot_*.png`, `snapshot_*.svg`), the bubble plots (PNG
+/// and SVG), and
+/// the temporaries of interrupted writes of these (`.NAME.tmp.PID`).
 pub fn is_run_file(name: &str) -> bool {
     name == CHECKPOINT_FILE
         || SERIES_FILES.contains(&name)
-        || output::plot::bubble_plots(&[])
-            .iter()
-            .any(|(file, _)| *file == name)
+        || output::plot::bubble_plots(&[]).iter().any(|(file, _)| {
+            *file == name || output::raster::svg_path(Path::new(file)).as_os_str() == name
+        })
         || frame_step(name).is_some()
         || is_temporary(name)
 }
@@ -96,6 +102,14 @@ fn remove_run_files(dir: &Path) -> Result<(), String> {
 pub(super) fn remove_frames_after(dir: &Path, step: u64) -> Result<(), String> {
     remove_files(dir, |name| {
         frame_step(name).is_some_and(|s| s > step) || is_temporary(name)
+    })
+}
+
+/// Removes the ParaView frames of `step` itself (not its PNG snapshot) from `dir`: those an
+/// invocation wrote only because it ended there, which an uninterrupted run does not have.
+pub(super) fn remove_unscheduled_frames_at(dir: &Path, step: u64) -> Result<(), String> {
+    remove_files(dir, |name| {
+        frame_step(name) == Some(step) && !name.starts_with("snapshot_")
     })
 }
 

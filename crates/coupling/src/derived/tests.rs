@@ -49,6 +49,7 @@ fn tube_like(lattice: bool) -> Scene {
             snapshot_times: vec![],
             dt: if lattice { None } else { Some(1e-4) },
         },
+        output: Default::default(),
     }
 }
 

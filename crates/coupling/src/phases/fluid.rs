@@ -7,7 +7,7 @@
 
 use crate::InternalFluidTerm;
 use crate::adapter::FluidBuffers;
-use crate::divergence::{Place, SimulationError, fluid_cause};
+use crate::divergence::{CauseHints, Place, SimulationError, fluid_cause};
 use crate::scene::{EdgePair, IbmMethod, KernelChoice, Operator, Scene};
 use crate::units::{CS_LATTICE, SceneUnits};
 use ebullition_ibm::{
@@ -167,6 +167,8 @@ pub struct FluidPhase {
     pub immersed: Option<Immersed>,
     /// The divergence guard's Mach limit.
     pub mach_limit: f64,
+    /// What the divergence messages may name: only what the scene has.
+    pub hints: CauseHints,
     /// Gravity's force density on the fluid (lattice units; zero unless the scene lets
     /// gravity act on the fluid).
     pub gravity_force: [f64; 2],
@@ -308,11 +310,13 @@ impl FluidPhase {
             Some(im)
         };
         let mach_limit = scene.lattice.as_ref().map_or(0.3, |l| l.mach_limit);
+        let hints = CauseHints::of(scene);
         Ok(Some(FluidPhase {
             lattice,
             buffers,
             immersed,
             mach_limit,
+            hints,
             gravity_force: gravity,
         }))
     }
@@ -555,7 +559,8 @@ impl FluidPhase {
             let (r, x, y) = (b.rho[cell], b.ux[cell], b.uy[cell]);
             let (i, j) = (cell % nx, cell / nx);
             let c = units.cell_centre_si(i, j);
-            let (quantity, cause) = fluid_cause(r, (x * x + y * y).sqrt(), self.mach_limit);
+            let (quantity, cause) =
+                fluid_cause(r, (x * x + y * y).sqrt(), self.mach_limit, self.hints);
             return Err(SimulationError::Diverged {
                 step,
                 time_s,

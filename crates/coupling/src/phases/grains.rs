@@ -78,7 +78,15 @@ pub fn grain_particles(scene: &Scene) -> Result<Particles, SimulationError> {
     let b = scene.domain.thickness;
     let mut particles = Particles::new(b);
     for g in &scene.grain {
-        particles.push_disk(DVec2::new(g.x, g.y), g.radius, dem.density);
+        particles.push_disk(
+            DVec2::new(g.x, g.y),
+            g.radius,
+            g.density.unwrap_or(dem.density),
+        );
+        let k = particles.len() - 1;
+        particles.velocity[k] = DVec2::from(g.velocity);
+        particles.angular_velocity[k] = g.spin;
+        particles.fixed[k] = g.fixed;
     }
     if let Some(p) = scene.packing.as_ref().filter(|p| p.count > 0) {
         let [x0, y0, x1, y1] =
@@ -195,10 +203,21 @@ pub fn dem_config(scene: &Scene) -> Option<DemConfig> {
 pub fn implicit_grains(scene: &Scene) -> bool {
     scene.lattice.is_some()
         && scene.ibm.implicit_added_mass
-        && scene
-            .dem
-            .as_ref()
-            .is_some_and(|d| d.density / scene.fluid.density < LIGHT_BODY_RATIO)
+        && lightest_grain_density(scene)
+            .is_some_and(|rho| rho / scene.fluid.density < LIGHT_BODY_RATIO)
+}
+
+/// The smallest density of the scene's grains (kg/m³): `dem.density`, or a grain's own where it
+/// is lower; `None` without grains or `[dem]`.
+pub fn lightest_grain_density(scene: &Scene) -> Option<f64> {
+    let dem = scene.dem.as_ref()?;
+    if !scene.has_grains() {
+        return None;
+    }
+    let packed = scene.packing.as_ref().is_some_and(|p| p.count > 0);
+    let own = scene.grain.iter().map(|g| g.density.unwrap_or(dem.density));
+    let all = own.chain(packed.then_some(dem.density));
+    Some(all.fold(f64::INFINITY, f64::min))
 }
 
 /// What the grain phase needs before the sub-step is known: particles (with the virtual mass's

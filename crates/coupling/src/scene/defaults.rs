@@ -77,3 +77,14 @@ pub(super) fn default_alpha() -> f64 {
 pub(super) fn default_output_interval() -> u64 {
     1000
 }
+
+// What serialisation leaves out: the defaults of the optional per-grain keys.
+pub(super) fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+pub(super) fn is_zero_vector(v: &[f64; 2]) -> bool {
+    v[0] == 0.0 && v[1] == 0.0
+}
+pub(super) fn is_false(v: &bool) -> bool {
+    !*v
+}

@@ -31,9 +31,11 @@
 //! - `defaults.rs`: the defaults of the optional keys, shared by serde and the constructors.
 
 mod defaults;
+mod output;
 mod sections;
 mod validate;
 
+pub use output::*;
 pub use sections::*;
 pub use validate::{
     MAX_CELLS, MAX_IBM_PASSES, MAX_MARKERS_PER_BODY, MAX_STEPS, MIN_MARKER_SPACING_H,
@@ -136,6 +138,10 @@ pub struct Scene {
     pub bubble: Vec<BubbleEntry>,
     /// Run length and outputs.
     pub run: Run,
+    /// What `run` writes besides the rows and snapshots of `run` (frames, fields, precision,
+    /// `grains.csv`); all defaults: not written.
+    #[serde(default, skip_serializing_if = "Output::is_default")]
+    pub output: Output,
 }
 
 impl Domain {
@@ -196,6 +202,7 @@ impl Scene {
             capillary: Capillary::default(),
             bubble: Vec::new(),
             run,
+            output: Output::default(),
         }
     }
 

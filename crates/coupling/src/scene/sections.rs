@@ -247,6 +247,19 @@ pub struct Grain {
     pub y: f64,
     /// Radius, m.
     pub radius: f64,
+    /// The grain's own density, kg/m³; absent: `dem.density`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// Initial velocity [v_x, v_y], m/s. Default `[0, 0]`.
+    #[serde(default, skip_serializing_if = "is_zero_vector")]
+    pub velocity: [f64; 2],
+    /// Initial spin ω, rad/s (counter-clockwise). Default `0`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub spin: f64,
+    /// Held in place: the grain neither moves nor turns (its contacts and the fluid still act
+    /// on others). Default `false`.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub fixed: bool,
 }
 
 /// A seeded random packing of grains.
@@ -411,7 +424,15 @@ impl Dem {
 impl Grain {
     /// A grain of `radius` (m) centred at (`x`, `y`) (m).
     pub fn new(x: f64, y: f64, radius: f64) -> Self {
-        Grain { x, y, radius }
+        Grain {
+            x,
+            y,
+            radius,
+            density: None,
+            velocity: [0.0; 2],
+            spin: 0.0,
+            fixed: false,
+        }
     }
 }
 

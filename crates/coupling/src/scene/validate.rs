@@ -150,16 +150,17 @@ impl Scene {
         }
         non_negative("ibm.virtual_mass", ibm.virtual_mass)?;
         if self.coupling.grains == GrainCoupling::Psm
-            && let Some(dem) = &self.dem
+            && self.dem.is_some()
             && self.lattice.is_some()
-            && dem.density < crate::phases::grains::LIGHT_BODY_RATIO * self.fluid.density
+            && let Some(lightest) = crate::phases::grains::lightest_grain_density(self)
+            && lightest < crate::phases::grains::LIGHT_BODY_RATIO * self.fluid.density
         {
             return Err((
                 "coupling.grains".into(),
                 format!(
-                    "\"psm\" needs grains at least {} times as dense as the fluid (dem.density {} kg/m³ against {} kg/m³): the solid term is explicit, and a light grain answers its own lagged load; use \"ibm\", whose implicit added mass holds light bodies",
+                    "\"psm\" needs grains at least {} times as dense as the fluid (the lightest grain {} kg/m³ against {} kg/m³): the solid term is explicit, and a light grain answers its own lagged load; use \"ibm\", whose implicit added mass holds light bodies",
                     crate::phases::grains::LIGHT_BODY_RATIO,
-                    dem.density,
+                    lightest,
                     self.fluid.density
                 ),
             ));
@@ -184,6 +185,12 @@ impl Scene {
             finite(&format!("grain[{k}].x"), g.x)?;
             finite(&format!("grain[{k}].y"), g.y)?;
             positive(&format!("grain[{k}].radius"), g.radius)?;
+            if let Some(rho) = g.density {
+                positive(&format!("grain[{k}].density"), rho)?;
+            }
+            finite(&format!("grain[{k}].velocity"), g.velocity[0])?;
+            finite(&format!("grain[{k}].velocity"), g.velocity[1])?;
+            finite(&format!("grain[{k}].spin"), g.spin)?;
         }
         if let Some(p) = &self.packing {
             positive("packing.radius_min", p.radius_min)?;
@@ -272,6 +279,7 @@ impl Scene {
                 format!("must be at most {} (a TOML integer)", i64::MAX),
             ));
         }
+        self.output.validate(&self.run)?;
         for (k, t) in self.run.snapshot_times.iter().enumerate() {
             if !(t.is_finite() && *t >= 0.0) {
                 return Err((

@@ -55,6 +55,7 @@ fn scene(sand: bool) -> Scene {
             snapshot_times: vec![],
             dt: None,
         },
+        output: Default::default(),
     };
     if sand {
         s.ibm.hydraulic_radius_factor = 0.65;

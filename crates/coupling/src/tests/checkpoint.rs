@@ -16,11 +16,7 @@ fn three_phase() -> Scene {
     let mut scene = sand_fast(80.0, 12);
     scene.bubble[0].drive_value = 0.05;
     let b = scene.bubble[0].clone();
-    scene.grain = vec![Grain {
-        x: b.x,
-        y: b.y + b.radius + 1.5e-3 + 2e-5,
-        radius: 1.5e-3,
-    }];
+    scene.grain = vec![Grain::new(b.x, b.y + b.radius + 1.5e-3 + 2e-5, 1.5e-3)];
     scene
 }
 

@@ -32,6 +32,7 @@ pub fn empty(name: &str, width: f64, height: f64) -> Scene {
             snapshot_times: vec![],
             dt: None,
         },
+        output: Default::default(),
     }
 }
 

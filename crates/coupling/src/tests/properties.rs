@@ -45,11 +45,7 @@ fn scene(
         s.dem = Some(sand_dem());
         s.ibm.hydraulic_radius_factor = 0.8;
         s.grain = (0..grains)
-            .map(|k| Grain {
-                x: (0.25 + 0.5 * k as f64) * w,
-                y: 0.75 * hh,
-                radius: 1e-3,
-            })
+            .map(|k| Grain::new((0.25 + 0.5 * k as f64) * w, 0.75 * hh, 1e-3))
             .collect();
     }
     s

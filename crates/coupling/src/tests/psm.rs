@@ -30,18 +30,7 @@ fn bubble_beside_grains() -> Scene {
         ..bubble(xb, yb, rb)
     }];
     let d = rb + rg + gap;
-    s.grain = vec![
-        Grain {
-            x: xb,
-            y: yb + d,
-            radius: rg,
-        },
-        Grain {
-            x: xb + d,
-            y: yb,
-            radius: rg,
-        },
-    ];
+    s.grain = vec![Grain::new(xb, yb + d, rg), Grain::new(xb + d, yb, rg)];
     s
 }
 

@@ -11,16 +11,8 @@ fn dem_only_scene_allocates_no_lattice() {
     let mut s = empty("dem", 0.02, 0.02);
     s.dem = Some(sand_dem());
     s.grain = vec![
-        Grain {
-            x: 0.01,
-            y: 0.005,
-            radius: 2e-3,
-        },
-        Grain {
-            x: 0.0149,
-            y: 0.005,
-            radius: 2e-3,
-        },
+        Grain::new(0.01, 0.005, 2e-3),
+        Grain::new(0.0149, 0.005, 2e-3),
     ];
     s.run.dt = Some(1e-4);
     let mut sim = Simulation::from_scene(&s).unwrap();
@@ -66,11 +58,7 @@ fn closed_box_with_a_neutral_grain_stays_at_rest() {
         density: 1000.0,
         ..sand_dem()
     });
-    s.grain = vec![Grain {
-        x: 0.002,
-        y: 0.002,
-        radius: 5e-4,
-    }];
+    s.grain = vec![Grain::new(0.002, 0.002, 5e-4)];
     let mut sim = Simulation::from_scene(&s).unwrap();
     let g = sim.grains().unwrap();
     assert!(
@@ -309,11 +297,7 @@ fn one_and_two_threads_are_bit_identical() {
     let mut scene = sand_fast(80.0, 12);
     scene.bubble[0].drive_value = 0.05;
     let b = scene.bubble[0].clone();
-    scene.grain = vec![Grain {
-        x: b.x,
-        y: b.y + b.radius + 1.5e-3 + 2e-5,
-        radius: 1.5e-3,
-    }];
+    scene.grain = vec![Grain::new(b.x, b.y + b.radius + 1.5e-3 + 2e-5, 1.5e-3)];
     let run = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -342,11 +326,7 @@ fn bubble_grain_contact_conserves_momentum() {
     let mut s = empty("contact", 0.02, 0.02);
     s.environment.gravity = 0.0;
     s.dem = Some(sand_dem());
-    s.grain = vec![Grain {
-        x: 0.01,
-        y: 0.0125 - 2e-5,
-        radius: 1.5e-3,
-    }];
+    s.grain = vec![Grain::new(0.01, 0.0125 - 2e-5, 1.5e-3)];
     s.bubble = vec![BubbleEntry {
         drive: DriveKind::InitialVelocity,
         drive_value: 0.05,
@@ -438,11 +418,7 @@ fn a_light_grain_rises_like_a_bubble() {
         density: 100.0,
         ..sand_dem()
     });
-    grain_scene.grain = vec![Grain {
-        x: b.x,
-        y: b.y,
-        radius: b.radius,
-    }];
+    grain_scene.grain = vec![Grain::new(b.x, b.y, b.radius)];
     let mut with_bubble = Simulation::from_scene(&bubble_scene).unwrap();
     let mut with_grain = Simulation::from_scene(&grain_scene).unwrap();
     assert!(with_grain.grains().unwrap().implicit);
@@ -457,4 +433,52 @@ fn a_light_grain_rises_like_a_bubble() {
         (vg / vb - 1.0).abs() < 0.02,
         "grain {vg} m/s vs bubble {vb} m/s"
     );
+}
+
+/// A grain's own density, initial velocity and spin, and a fixed grain: the fixed one stays
+/// where it is, the moving one starts at its velocity (gravity and buoyancy change it by
+/// (1 − ρ_f/ρ) g Δt per step) and carries the mass of its own density.
+#[test]
+fn grains_take_their_own_density_velocity_and_fixing() {
+    let mut s = empty("grains", 0.04, 0.04);
+    s.dem = Some(sand_dem());
+    let fixed = Grain {
+        fixed: true,
+        ..Grain::new(0.01, 0.01, 2e-3)
+    };
+    let thrown = Grain {
+        density: Some(7800.0),
+        velocity: [0.05, 0.02],
+        spin: 3.0,
+        ..Grain::new(0.03, 0.03, 2e-3)
+    };
+    s.grain = vec![fixed, thrown];
+    s.run.dt = Some(1e-5);
+    let mut sim = Simulation::from_scene(&s).unwrap();
+    let steps = 10;
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    let p = sim.grains().unwrap().dem.particles();
+    assert_eq!(
+        p.position[0],
+        DVec2::new(0.01, 0.01),
+        "the fixed grain does not move"
+    );
+    assert_eq!(p.velocity[0], DVec2::ZERO);
+    let volume = std::f64::consts::PI * 2e-3 * 2e-3 * s.domain.thickness;
+    assert!((p.mass[1] / (7800.0 * volume) - 1.0).abs() < 1e-12);
+    let g = s.environment.gravity * (1.0 - s.fluid.density / 7800.0);
+    let t = steps as f64 * 1e-5;
+    assert!(
+        (p.velocity[1].x - 0.05).abs() < 1e-12,
+        "{}",
+        p.velocity[1].x
+    );
+    assert!(
+        (p.velocity[1].y - (0.02 - g * t)).abs() < 1e-9,
+        "{}",
+        p.velocity[1].y
+    );
+    assert!((p.angular_velocity[1] - 3.0).abs() < 1e-12);
 }

@@ -1,5 +1,5 @@
-//! The CSV time series of a run: `bubbles.csv` ([`BubbleRow`]) and `bonds_broken.csv`
-//! ([`BrokenBondRow`]).
+//! The CSV time series of a run: `bubbles.csv` ([`BubbleRow`]), `grains.csv` ([`GrainRow`])
+//! and `bonds_broken.csv` ([`BrokenBondRow`]).
 //!
 //! Use [`CsvWriter::create`] for a fresh run and [`CsvWriter::resume`] after a checkpoint: it
 //! cuts the file back to the rows at or before the checkpoint's step (dropping a torn last
@@ -21,6 +21,8 @@ use std::path::{Path, PathBuf};
 
 /// The header of `bubbles.csv` (more columns may follow these in later versions).
 pub const BUBBLES_HEADER: &str = "t,step,id,x,y,vx,vy,radius,fx_hydro,fy_hydro";
+/// The header of `grains.csv`.
+pub const GRAINS_HEADER: &str = "t,step,id,x,y,vx,vy,omega,radius,fx,fy,torque,contacts";
 /// The header of `bonds_broken.csv`.
 pub const BONDS_BROKEN_HEADER: &str = "t,step,i,j,x,y,mode";
 
@@ -71,6 +73,37 @@ pub struct BubbleRow {
     pub fx_hydro: f64,
     /// Hydrodynamic force on the bubble, y (N).
     pub fy_hydro: f64,
+}
+
+/// One grain at one output step (`grains.csv`), SI units, per disk of thickness b.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GrainRow {
+    /// Simulated time (s).
+    pub t: f64,
+    /// Time step (absolute).
+    pub step: u64,
+    /// The grain's index (0-based, DEM order: explicit grains, then the packing).
+    pub id: u64,
+    /// Centre x (m).
+    pub x: f64,
+    /// Centre y (m).
+    pub y: f64,
+    /// Velocity x (m/s).
+    pub vx: f64,
+    /// Velocity y (m/s).
+    pub vy: f64,
+    /// Angular velocity, counter-clockwise (rad/s).
+    pub omega: f64,
+    /// Radius (m).
+    pub radius: f64,
+    /// Total force x (N).
+    pub fx: f64,
+    /// Total force y (N).
+    pub fy: f64,
+    /// Total torque (N·m).
+    pub torque: f64,
+    /// Grains touched or bonded to.
+    pub contacts: u64,
 }
 
 /// Why a bond broke.
@@ -173,6 +206,53 @@ impl CsvRow for BubbleRow {
             radius: f.next()?,
             fx_hydro: f.next()?,
             fy_hydro: f.next()?,
+        })
+    }
+}
+
+impl CsvRow for GrainRow {
+    const HEADER: &'static str = GRAINS_HEADER;
+
+    fn step(&self) -> u64 {
+        self.step
+    }
+
+    fn push_fields(&self, out: &mut String) {
+        push_f64(out, self.t);
+        let _ = write!(out, ",{},{}", self.step, self.id);
+        for v in [
+            self.x,
+            self.y,
+            self.vx,
+            self.vy,
+            self.omega,
+            self.radius,
+            self.fx,
+            self.fy,
+            self.torque,
+        ] {
+            out.push(',');
+            push_f64(out, v);
+        }
+        let _ = write!(out, ",{}", self.contacts);
+    }
+
+    fn parse(line: &str) -> Result<Self, String> {
+        let mut f = Fields::new(line, Self::HEADER);
+        Ok(GrainRow {
+            t: f.next()?,
+            step: f.next()?,
+            id: f.next()?,
+            x: f.next()?,
+            y: f.next()?,
+            vx: f.next()?,
+            vy: f.next()?,
+            omega: f.next()?,
+            radius: f.next()?,
+            fx: f.next()?,
+            fy: f.next()?,
+            torque: f.next()?,
+            contacts: f.next()?,
         })
     }
 }
@@ -453,6 +533,33 @@ mod tests {
             BubbleRow::parse(&format!("{},9", line_of(&row))).unwrap(),
             row
         );
+    }
+
+    #[test]
+    fn grain_rows_round_trip_bitwise() {
+        let row = GrainRow {
+            t: 0.5,
+            step: 7,
+            id: 526,
+            x: 0.1 + 0.2,
+            y: 1e-5,
+            vx: -0.0,
+            vy: 2.5e-9,
+            omega: -3.25,
+            radius: 1.5e-3,
+            fx: 1e20,
+            fy: -0.125,
+            torque: 4e-12,
+            contacts: 5,
+        };
+        let line = line_of(&row);
+        assert_eq!(line.split(',').count(), GRAINS_HEADER.split(',').count());
+        assert!(
+            line.starts_with("0.5,7,526,") && line.ends_with(",5"),
+            "{line}"
+        );
+        assert_eq!(GrainRow::parse(&line).unwrap(), row);
+        assert!(GrainRow::parse("0.5,7,526,0,0").is_err());
     }
 
     #[test]

@@ -6,11 +6,13 @@
 //! | file | writer | content |
 //! |---|---|---|
 //! | `bubbles.csv` | [`csv::CsvWriter`]`<`[`csv::BubbleRow`]`>` | one row per bubble per output step: `t,step,id,x,y,vx,vy,radius,fx_hydro,fy_hydro` |
+//! | `grains.csv` | [`csv::CsvWriter`]`<`[`csv::GrainRow`]`>` | one row per grain per grain output step: `t,step,id,x,y,vx,vy,omega,radius,fx,fy,torque,contacts` |
 //! | `bonds_broken.csv` | [`csv::CsvWriter`]`<`[`csv::BrokenBondRow`]`>` | one row per bond that broke: `t,step,i,j,x,y,mode` |
 //! | `snapshot_STEP.png` | [`snapshot::write_snapshot`] | fluid speed, grains, bonds, bubbles, colour bar, time (paper Figs. 3, 8, 13) |
 //! | `bubble_x.png`, `bubble_y.png`, `bubble_vx.png`, `bubble_radius.png`, `bubble_fy_hydro.png` | [`plot::write_bubble_plots`] | bubble quantities against time (paper Figs. 4–7) |
 //! | `fluid_STEP.vti`, `grains_STEP.vtp`, `bonds_STEP.vtp`, `bubbles_STEP.vtp` | [`vtk`] | ParaView frames |
 //! | `fluid.pvd`, `grains.pvd`, `bonds.pvd`, `bubbles.pvd` | [`vtk::PvdSeries`] | ParaView time series (timestep → frame file) |
+//! | `run.json` | [`write_atomically`] (by the command line) | how, where and how far the run went |
 //!
 //! `STEP` is the absolute time step, zero-padded by [`frame_file_name`] so the names sort in
 //! time order.
@@ -203,8 +205,8 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     std::fs::rename(&tmp, path)
 }
 
-/// [`write_atomically`] with the path in the error.
-pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+/// [`write_atomically`] with the path in the error (for the bytes of the frame writers).
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     write_atomically(path, bytes).map_err(OutputError::io(path))
 }
 

@@ -25,11 +25,14 @@
 //!
 //! - Fluid ([`FluidFrame`], `.vti`): one VTK cell per lattice cell, `Origin` 0 and `Spacing`
 //!   h (m), so cell (i, j) covers [i h, (i + 1) h] × [j h, (j + 1) h]; cell data `velocity`
-//!   (m/s, 3 components with z = 0), `density` (kg/m³) and, when given, `pressure` (Pa).
+//!   (m/s, 3 components with z = 0), `density` (kg/m³) and, when given, `pressure` (Pa);
+//!   [`image_vti_with`] writes any list of [`FrameArray`]s instead (`run`'s `[output] fields`).
 //! - Grains and bubbles (`.vtp`): one vertex per body at its centre, point data `radius` (m)
-//!   and `region` (grains: 0 lower half, 1 upper half) or `id` (bubbles). In ParaView, a
-//!   Glyph filter with a sphere source scaled by `radius` draws them as disks.
-//! - Bonds (`.vtp`): one line per bond between the two grain centres.
+//!   and `region` (grains: 0 lower half, 1 upper half) and `index`, or `id` (bubbles), and
+//!   with [`grains_vtp_extra`] more point arrays (velocity, force, …). In ParaView, a Glyph
+//!   filter with a sphere source scaled by `radius` draws them as disks.
+//! - Bonds (`.vtp`): one line per bond between the two grain centres, with
+//!   [`bonds_vtp_extra`] cell arrays per bond (forces, damage).
 //!
 //! Every file is written with [`write_atomically`](super::write_atomically), and
 //! [`PvdSeries::add`] rewrites the whole `.pvd` each time, so a killed run leaves valid files.
@@ -168,34 +171,142 @@ pub fn fluid_vti(f: &FluidFrame<'_>) -> String {
     text(fluid_vti_with(f, &VtkOptions::default()))
 }
 
-/// The `.vti` file of a fluid frame, written as `options` say. Panics when a field does not
-/// hold `nx * ny` values.
+/// The `.vti` file of a fluid frame, written as `options` say: `velocity`, `density` and the
+/// pressure when given ([`image_vti_with`]). Panics when a field does not hold `nx * ny` values.
 pub fn fluid_vti_with(f: &FluidFrame<'_>, options: &VtkOptions) -> Vec<u8> {
-    let n = f.nx * f.ny;
-    assert!(
-        f.ux.len() == n && f.uy.len() == n && f.density.len() == n,
-        "fluid fields must hold nx * ny values"
-    );
+    let mut arrays = vec![
+        FrameArray::vectors("velocity", "m/s", f.ux, f.uy),
+        FrameArray::scalars("density", "kg/m^3", f.density),
+    ];
     if let Some(p) = f.pressure {
-        assert_eq!(p.len(), n, "pressure must hold nx * ny values");
+        arrays.push(FrameArray::scalars("pressure", "Pa", p));
     }
-    let h = num(f.h);
-    let extent = format!("0 {} 0 {} 0 0", f.nx, f.ny);
+    image_vti_with(f.nx, f.ny, f.h, &arrays, options)
+}
+
+/// The values of one [`FrameArray`], one entry per cell or point.
+#[derive(Clone, Copy, Debug)]
+pub enum ArrayValues<'a> {
+    /// A float each, in the options' precision.
+    Scalars(&'a [f64]),
+    /// A vector each, from its x and y components, written as 3 components with z = 0.
+    Vectors(&'a [f64], &'a [f64]),
+    /// An integer each (Int64, whatever the precision).
+    Ints(&'a [i64]),
+}
+
+/// A named array of a frame: per cell of image data, per line of bonds (`CellData`) or per
+/// vertex of bodies (`PointData`), with its unit as the `Units` attribute.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameArray<'a> {
+    /// The array's name (`velocity`, `force`, …).
+    pub name: &'a str,
+    /// Its unit (`m/s`, `N`, …); `None` for counts and flags.
+    pub unit: Option<&'a str>,
+    /// The values.
+    pub values: ArrayValues<'a>,
+}
+
+impl<'a> FrameArray<'a> {
+    /// A scalar array.
+    pub fn scalars(name: &'a str, unit: &'a str, values: &'a [f64]) -> Self {
+        let values = ArrayValues::Scalars(values);
+        FrameArray {
+            name,
+            unit: Some(unit),
+            values,
+        }
+    }
+
+    /// A vector array of components `x` and `y` (z = 0).
+    pub fn vectors(name: &'a str, unit: &'a str, x: &'a [f64], y: &'a [f64]) -> Self {
+        let values = ArrayValues::Vectors(x, y);
+        FrameArray {
+            name,
+            unit: Some(unit),
+            values,
+        }
+    }
+
+    /// An integer array without a unit.
+    pub fn ints(name: &'a str, values: &'a [i64]) -> Self {
+        let values = ArrayValues::Ints(values);
+        FrameArray {
+            name,
+            unit: None,
+            values,
+        }
+    }
+
+    /// The number of tuples (cells or points).
+    pub fn len(&self) -> usize {
+        match self.values {
+            ArrayValues::Scalars(v) => v.len(),
+            ArrayValues::Vectors(x, y) => x.len().min(y.len()),
+            ArrayValues::Ints(v) => v.len(),
+        }
+    }
+
+    /// Whether it has no tuple.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn write(&self, doc: &mut Doc) {
+        match self.values {
+            ArrayValues::Scalars(v) => doc.floats(Some(self.name), self.unit, 1, v),
+            ArrayValues::Vectors(x, y) => {
+                let xyz: Vec<f64> = x.iter().zip(y).flat_map(|(&a, &b)| [a, b, 0.0]).collect();
+                doc.floats(Some(self.name), self.unit, 3, &xyz);
+            }
+            ArrayValues::Ints(v) => doc.ints(self.name, v),
+        }
+    }
+}
+
+/// `<TAG Vectors="…" Scalars="…">` naming the first vector and scalar arrays, then the arrays
+/// and `</TAG>`.
+fn data_section(doc: &mut Doc, tag: &str, arrays: &[FrameArray<'_>]) {
+    let mut open = format!("<{tag}");
+    let first = |vector: bool| {
+        arrays.iter().find(|a| match a.values {
+            ArrayValues::Vectors(..) => vector,
+            ArrayValues::Scalars(_) => !vector,
+            ArrayValues::Ints(_) => false,
+        })
+    };
+    for (key, found) in [("Vectors", first(true)), ("Scalars", first(false))] {
+        if let Some(a) = found {
+            let _ = write!(open, " {key}=\"{}\"", a.name);
+        }
+    }
+    doc.push(&format!("{open}>\n"));
+    arrays.iter().for_each(|a| a.write(doc));
+    doc.push(&format!("</{tag}>\n"));
+}
+
+/// The `.vti` file of image data on `nx` × `ny` cells of spacing `h` (m) with these cell
+/// arrays, written as `options` say. Panics when an array does not hold `nx * ny` tuples.
+pub fn image_vti_with(
+    nx: usize,
+    ny: usize,
+    h: f64,
+    arrays: &[FrameArray<'_>],
+    options: &VtkOptions,
+) -> Vec<u8> {
+    for a in arrays {
+        assert_eq!(a.len(), nx * ny, "{} must hold nx * ny values", a.name);
+    }
+    let h = num(h);
+    let extent = format!("0 {nx} 0 {ny} 0 0");
     let mut doc = Doc::new("ImageData", options);
     doc.push(&format!(
         "<ImageData WholeExtent=\"{extent}\" Origin=\"0 0 0\" Spacing=\"{h} {h} {h}\">\n"
     ));
     doc.time_field();
     doc.push(&format!("<Piece Extent=\"{extent}\">\n"));
-    doc.push("<CellData Vectors=\"velocity\" Scalars=\"density\">\n");
-    let velocity: Vec<f64> = (0..n).flat_map(|k| [f.ux[k], f.uy[k], 0.0]).collect();
-    doc.floats(Some("velocity"), Some("m/s"), 3, &velocity);
-    drop(velocity);
-    doc.floats(Some("density"), Some("kg/m^3"), 1, f.density);
-    if let Some(p) = f.pressure {
-        doc.floats(Some("pressure"), Some("Pa"), 1, p);
-    }
-    doc.push("</CellData>\n</Piece>\n</ImageData>\n");
+    data_section(&mut doc, "CellData", arrays);
+    doc.push("</Piece>\n</ImageData>\n");
     doc.finish()
 }
 
@@ -213,16 +324,13 @@ pub fn write_fluid_vti_with(
     write_file(path, &fluid_vti_with(f, options))
 }
 
-/// A floating-point point-data array of poly data: name, unit, one value per point.
-type FloatArray<'a> = (&'a str, &'a str, Vec<f64>);
-
 /// Poly data: `points` (x, y) in metres; `lines` as pairs of point indices (none: one vertex per
-/// point); point data arrays, floating-point (with units) and Int64, by name.
+/// point); point data arrays and (when any) cell data arrays, one tuple per vertex or line.
 fn poly_data(
     points: &[[f64; 2]],
     lines: bool,
-    floats: &[FloatArray<'_>],
-    ints: &[(&str, Vec<i64>)],
+    point_arrays: &[FrameArray<'_>],
+    cell_arrays: &[FrameArray<'_>],
     options: &VtkOptions,
 ) -> Vec<u8> {
     let n = points.len();
@@ -234,17 +342,11 @@ fn poly_data(
         "<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{verts}\" NumberOfLines=\"{line_count}\" \
          NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
     ));
-    match floats.first() {
-        Some((name, _, _)) => doc.push(&format!("<PointData Scalars=\"{name}\">\n")),
-        None => doc.push("<PointData>\n"),
+    data_section(&mut doc, "PointData", point_arrays);
+    if !cell_arrays.is_empty() {
+        data_section(&mut doc, "CellData", cell_arrays);
     }
-    for (name, unit, values) in floats {
-        doc.floats(Some(name), Some(unit), 1, values);
-    }
-    for (name, values) in ints {
-        doc.ints(name, values);
-    }
-    doc.push("</PointData>\n<Points>\n");
+    doc.push("<Points>\n");
     let coords: Vec<f64> = points.iter().flat_map(|p| [p[0], p[1], 0.0]).collect();
     doc.floats(None, Some("m"), 3, &coords);
     doc.push("</Points>\n");
@@ -271,23 +373,41 @@ pub fn grains_vtp(grains: &[Grain]) -> String {
 
 /// The `.vtp` file of the grains, as [`grains_vtp`] but written as `options` say.
 pub fn grains_vtp_with(grains: &[Grain], options: &VtkOptions) -> Vec<u8> {
+    grains_vtp_extra(grains, &[], options)
+}
+
+/// The `.vtp` file of the grains with more point arrays after `radius`, `region` and `index`
+/// (velocity, force, …, one tuple per grain). Panics when an array has another length.
+pub fn grains_vtp_extra(
+    grains: &[Grain],
+    extra: &[FrameArray<'_>],
+    options: &VtkOptions,
+) -> Vec<u8> {
     let points: Vec<[f64; 2]> = grains.iter().map(|g| [g.x, g.y]).collect();
-    let radius = grains.iter().map(|g| g.radius).collect();
-    let region = grains
+    let radius: Vec<f64> = grains.iter().map(|g| g.radius).collect();
+    let region: Vec<i64> = grains
         .iter()
         .map(|g| match g.region {
             Region::Lower => 0,
             Region::Upper => 1,
         })
         .collect();
-    let index = (0..grains.len() as i64).collect();
-    poly_data(
-        &points,
-        false,
-        &[("radius", "m", radius)],
-        &[("region", region), ("index", index)],
-        options,
-    )
+    let index: Vec<i64> = (0..grains.len() as i64).collect();
+    let mut arrays = vec![
+        FrameArray::scalars("radius", "m", &radius),
+        FrameArray::ints("region", &region),
+        FrameArray::ints("index", &index),
+    ];
+    arrays.extend_from_slice(extra);
+    for a in &arrays {
+        assert_eq!(
+            a.len(),
+            grains.len(),
+            "{} must hold a value per grain",
+            a.name
+        );
+    }
+    poly_data(&points, false, &arrays, &[], options)
 }
 
 /// The `.vtp` text of the bubbles (ASCII, f64, no time): vertices at the centres, `radius` (m)
@@ -299,15 +419,13 @@ pub fn bubbles_vtp(bubbles: &[Bubble]) -> String {
 /// The `.vtp` file of the bubbles, as [`bubbles_vtp`] but written as `options` say.
 pub fn bubbles_vtp_with(bubbles: &[Bubble], options: &VtkOptions) -> Vec<u8> {
     let points: Vec<[f64; 2]> = bubbles.iter().map(|b| [b.x, b.y]).collect();
-    let radius = bubbles.iter().map(|b| b.radius).collect();
-    let id = bubbles.iter().map(|b| b.id as i64).collect();
-    poly_data(
-        &points,
-        false,
-        &[("radius", "m", radius)],
-        &[("id", id)],
-        options,
-    )
+    let radius: Vec<f64> = bubbles.iter().map(|b| b.radius).collect();
+    let id: Vec<i64> = bubbles.iter().map(|b| b.id as i64).collect();
+    let arrays = [
+        FrameArray::scalars("radius", "m", &radius),
+        FrameArray::ints("id", &id),
+    ];
+    poly_data(&points, false, &arrays, &[], options)
 }
 
 /// The `.vtp` text of the intact bonds (ASCII, f64, no time): one line per bond between its
@@ -318,8 +436,22 @@ pub fn bonds_vtp(bonds: &[Bond]) -> String {
 
 /// The `.vtp` file of the bonds, as [`bonds_vtp`] but written as `options` say.
 pub fn bonds_vtp_with(bonds: &[Bond], options: &VtkOptions) -> Vec<u8> {
+    bonds_vtp_extra(bonds, &[], options)
+}
+
+/// The `.vtp` file of the bonds with cell arrays, one tuple per bond (forces, damage, …).
+/// Panics when an array has another length.
+pub fn bonds_vtp_extra(bonds: &[Bond], extra: &[FrameArray<'_>], options: &VtkOptions) -> Vec<u8> {
+    for a in extra {
+        assert_eq!(
+            a.len(),
+            bonds.len(),
+            "{} must hold a value per bond",
+            a.name
+        );
+    }
     let points: Vec<[f64; 2]> = bonds.iter().flat_map(|b| [b.a, b.b]).collect();
-    poly_data(&points, true, &[], &[], options)
+    poly_data(&points, true, &[], extra, options)
 }
 
 /// Writes the grains as an ASCII `.vtp` file, atomically.

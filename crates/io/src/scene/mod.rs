@@ -382,11 +382,7 @@ end_time = 0.1
         assert!(largest < 4_000, "{largest}");
         let by_hand = "[[grain]]\nx = 0.01234\ny = 0.00567\nradius = 0.00075\n\n".len();
         let base = parse(MINIMAL, "s").unwrap();
-        let grain = Grain {
-            x: 0.1 / 3.0,
-            y: 0.2 / 3.0,
-            radius: 1e-3 / 3.0,
-        };
+        let grain = Grain::new(0.1 / 3.0, 0.2 / 3.0, 1e-3 / 3.0);
         let bytes = |n| {
             let scene = Scene {
                 grain: vec![grain.clone(); n],
@@ -467,9 +463,9 @@ mod round_trip {
                    x_edges in edge(), y_edges in edge(), thickness in 1e-3f64..2.0,
                    ibm in ibm(), bubbles in proptest::collection::vec(bubble(), 0..4),
                    grains in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0, 1e-5f64..1e-2), 0..4),
-                   packing in proptest::option::of((any::<u64>(), 1u32..1000, 1e-5f64..1e-3, 0.0f64..0.5)),
+                   packing in proptest::option::of((0..=i64::MAX as u64, 1u32..1000, 1e-5f64..1e-3, 0.0f64..0.5)),
                    end_time in 1e-3f64..10.0, output_interval in 1u64..10_000,
-                   snapshot_times in proptest::collection::vec(0.0f64..10.0, 0..5),
+                   snapshot_fractions in proptest::collection::vec(0.0f64..=1.0, 0..5),
                    bonds in any::<bool>(), softening in proptest::option::of(1e3f64..1e8)) -> Scene {
             let spacing = lattice.as_ref().map_or(1e-4, |l| l.spacing);
             let has_grains = !grains.is_empty() || packing.is_some();
@@ -480,7 +476,8 @@ mod round_trip {
                                  thickness, x_edges, y_edges },
                 fluid: Fluid::default(),
                 environment: Environment::default(),
-                run: Run { end_time, output_interval, snapshot_times,
+                run: Run { end_time, output_interval,
+                           snapshot_times: snapshot_fractions.iter().map(|f| f * end_time).collect(),
                            dt: lattice.is_none().then_some(1e-4) },
                 lattice,
                 ibm,
@@ -488,7 +485,7 @@ mod round_trip {
                 dem: has_grains.then_some(Dem { density: 2650.0, normal_stiffness: 5e7,
                     tangential_stiffness: 2e5, friction: 0.5, restitution: 0.5, global_damping: 0.0,
                     safety_factor: 0.1, substepping: true }),
-                grain: grains.into_iter().map(|(x, y, radius)| Grain { x, y, radius }).collect(),
+                grain: grains.into_iter().map(|(x, y, radius)| Grain::new(x, y, radius)).collect(),
                 packing: packing.map(|(seed, count, radius_min, extra)| Packing { seed, count, radius_min,
                     radius_max: radius_min * (1.0 + extra), region: None, gap: 0.01 }),
                 bonds: bonds.then(|| Bonds { gap_tolerance: 0.02, tensile_strength: 5.0, shear_strength: 2.5,
@@ -497,6 +494,7 @@ mod round_trip {
                     softening_stiffness: softening, damping_ratio: 0.0 }),
                 capillary: Capillary::default(),
                 bubble: bubbles,
+                output: Default::default(),
             }
         }
     }

@@ -214,11 +214,7 @@ pub fn release_start(settings: &Release) -> Result<ReleaseStart, SimulationError
         substepping: true,
     });
     let mid = 0.5 * side as f64;
-    scene.grain = vec![ebullition_coupling::scene::Grain {
-        x: mid,
-        y: mid,
-        radius,
-    }];
+    scene.grain = vec![ebullition_coupling::scene::Grain::new(mid, mid, radius)];
     let mut sim = Simulation::builder(&scene)
         .internal_term(internal_term)
         .build()?;

@@ -5,7 +5,7 @@
 //! `mach-high`, `marker-spacing`, `grain-underresolved`, `light-body`, `dem-substeps`,
 //! `dem-unstable`, `overlap`, `outside-domain`, `pore-sealed`, `capillary-negligible`,
 //! `hydrostatic-compressibility`, `packing-infeasible`, `fluid-softer-than-bonds`,
-//! `step-slow`, `memory-exceeds` ([`resources`]), `build-failed`, `diverges-early`,
+//! `odd-rates-loose`, `step-slow`, `memory-exceeds` ([`resources`]), `build-failed`, `diverges-early`,
 //! `trial-short` ([`trial`]).
 //!
 //! [`check`] judges the scene alone. The commands add what depends on the machine and on a
@@ -232,6 +232,11 @@ impl Checker<'_> {
                     self.find(Severity::Error, "hydrostatic-compressibility", format!("gravity in the fluid gives a density contrast g H/c_s² = {ratio:.3} > 0.01 over the domain: the weakly compressible lattice cannot carry it; set lattice.gravity_in_fluid = false (bodies get (ρ − ρ_f) V g)"));
                 }
             }
+            let meet = s.has_grains() || s.bubble.len() > 1;
+            let tau_minus = (0.5 + l.trt_magic / (l.tau - 0.5)).min(l.tau_minus_max);
+            if l.collision != super::Operator::Bgk && meet && tau_minus > 1.0 {
+                self.find(Severity::Warning, "odd-rates-loose", format!("τ⁻ = {tau_minus:.3} (Λ = {} at τ = {}, capped at lattice.tau_minus_max = {}): bodies in contact diverged on MRT at τ ≈ 0.51 with τ⁻ up to 10 and ran with 1, the value every preset uses; set lattice.tau_minus_max = 1", l.trt_magic, l.tau, l.tau_minus_max));
+            }
             self.check_ibm();
             self.check_grain_coupling();
             self.check_bond_stress();
@@ -253,7 +258,7 @@ impl Checker<'_> {
             self.findings.push(f);
         }
         if d.memory_bytes == usize::MAX
-            && let Some(f) = resources::memory_finding(&d, None)
+            && let Some(f) = resources::memory_finding(&d, 0, None)
         {
             self.findings.push(f);
         }

@@ -7,6 +7,7 @@
 //! with an abort, not with a message.
 
 use super::{Finding, Severity};
+use crate::scene::Scene;
 use ebullition_coupling::derived::{Derived, Memory};
 use std::path::Path;
 
@@ -119,10 +120,41 @@ pub fn bytes_text(bytes: usize) -> String {
     format!("{v:.3} {unit}")
 }
 
-/// The memory verdict: `memory-exceeds` (an error) when the build's bound is above `limit`,
-/// naming the figure, the limit and where it comes from, and the key that drives the bound.
-pub fn memory_finding(d: &Derived, limit: Option<&MemoryLimit>) -> Option<Finding> {
-    let bound = d.memory_bytes;
+/// The memory `run`'s writers hold besides the simulation, counted from the scene: a fluid
+/// frame's arrays (each value as f64, its stored copy at the frame's precision and the
+/// compressed stream, at most as long), the snapshot's raster (4 bytes a pixel, at most one
+/// pixel a cell or a 2000 × 2000 image) and the bubble rows that the plots are drawn from
+/// (one per bubble and output row of the whole run). Saturating.
+pub fn output_bytes(scene: &Scene) -> usize {
+    use ebullition_coupling::scene::{FluidField, FramePrecision};
+    let cells = scene
+        .lattice_size()
+        .map_or(0, |(nx, ny)| nx.saturating_mul(ny));
+    let components: usize = scene
+        .output
+        .fields
+        .iter()
+        .map(|f| if *f == FluidField::Velocity { 3 } else { 1 })
+        .sum();
+    let stored = match scene.output.precision {
+        FramePrecision::F64 => 8,
+        FramePrecision::F32 => 4,
+    };
+    let frame = cells.saturating_mul(components.saturating_mul(8 + 2 * stored));
+    let raster = 4 * cells.min(2000 * 2000);
+    let rows = (scene.steps() / scene.run.output_interval.max(1)).saturating_add(1);
+    let bubble_rows = usize::try_from(rows)
+        .unwrap_or(usize::MAX)
+        .saturating_mul(scene.bubble.len())
+        .saturating_mul(std::mem::size_of::<crate::output::csv::BubbleRow>());
+    frame.saturating_add(raster).saturating_add(bubble_rows)
+}
+
+/// The memory verdict: `memory-exceeds` (an error) when the build's bound plus the writers'
+/// buffers (`outputs`, from [`output_bytes`]) is above `limit`, naming the figure, the limit
+/// and where it comes from, and the key that drives the bound.
+pub fn memory_finding(d: &Derived, outputs: usize, limit: Option<&MemoryLimit>) -> Option<Finding> {
+    let bound = d.memory_bytes.saturating_add(outputs);
     let overflow = bound == usize::MAX;
     let over = limit.is_some_and(|l| bound as u64 > l.bytes);
     if !(overflow || over) {
@@ -140,9 +172,10 @@ pub fn memory_finding(d: &Derived, limit: Option<&MemoryLimit>) -> Option<Findin
         severity: Severity::Error,
         code: "memory-exceeds",
         message: format!(
-            "the build needs up to {}{against}; most of it is {what}: raise `{key}` (run refuses \
-             this scene even with --force)",
-            bytes_text(bound)
+            "the build and the outputs need up to {} ({} of it the writers'){against}; most of \
+             it is {what}: raise `{key}` (run refuses this scene even with --force)",
+            bytes_text(bound),
+            bytes_text(outputs)
         ),
     })
 }
