@@ -99,30 +99,82 @@ fn png_summary(path: &Path) -> (u32, u32, usize) {
     (info.width, info.height, colours.len())
 }
 
-/// The element count of a VTK XML file (cells of an ImageData from its extent, points of a
-/// PolyData) and every ASCII data array as (name, components, values).
+/// The element count of a binary VTK XML file (cells of an ImageData from its extent, points
+/// of a PolyData) and every data array as (name, components, values), decoded from the
+/// appended zlib blocks (UInt64 headers: blocks, block size, last size, compressed sizes); the
+/// field data's `TimeValue` is checked to hold one value and left out.
 fn vtk_arrays(path: &Path) -> (usize, Vec<(String, usize, Vec<f64>)>) {
-    let text = std::fs::read_to_string(path).unwrap();
+    use std::io::Read;
+    let bytes = std::fs::read(path).unwrap();
+    let marker = b"<AppendedData encoding=\"raw\">";
+    let start = bytes
+        .windows(marker.len())
+        .position(|w| w == marker)
+        .expect("an appended section");
+    let head = std::str::from_utf8(&bytes[..start]).unwrap();
+    let underscore = start
+        + marker.len()
+        + bytes[start + marker.len()..]
+            .iter()
+            .position(|&b| b == b'_')
+            .unwrap();
+    let data = &bytes[underscore + 1..];
     let attr = |tag: &str, key: &str| -> Option<String> {
-        let rest = tag.split(&format!("{key}=\"")).nth(1)?;
+        let rest = tag.split(&format!(" {key}=\"")).nth(1)?;
         Some(rest.split('"').next()?.to_string())
     };
-    let count = if let Some(e) = attr(&text, "WholeExtent") {
+    let count = if let Some(e) = attr(head, "WholeExtent") {
         let e: Vec<usize> = e.split(' ').map(|v| v.parse().unwrap()).collect();
         (e[1] - e[0]) * (e[3] - e[2])
     } else {
-        attr(&text, "NumberOfPoints").unwrap().parse().unwrap()
+        attr(head, "NumberOfPoints").unwrap().parse().unwrap()
     };
+    let word = |at: usize| u64::from_le_bytes(data[at..at + 8].try_into().unwrap()) as usize;
     let mut arrays = Vec::new();
-    for chunk in text.split("<DataArray ").skip(1) {
-        let (head, body) = chunk.split_once('>').unwrap();
-        let body = body.split("</DataArray>").next().unwrap();
-        let name = attr(head, "Name").unwrap_or_default();
-        let components = attr(head, "NumberOfComponents").map_or(1, |c| c.parse().unwrap());
-        let values = body
-            .split_whitespace()
-            .map(|v| v.parse().unwrap())
-            .collect();
+    for chunk in head.split("<DataArray").skip(1) {
+        let tag = format!(" {}", chunk.split('>').next().unwrap());
+        let offset: usize = attr(&tag, "offset").unwrap().parse().unwrap();
+        let blocks = word(offset);
+        let mut at = offset + 24 + 8 * blocks;
+        let mut raw = Vec::new();
+        for b in 0..blocks {
+            let size = word(offset + 24 + 8 * b);
+            flate2::read::ZlibDecoder::new(&data[at..at + size])
+                .read_to_end(&mut raw)
+                .unwrap();
+            at += size;
+        }
+        let values: Vec<f64> = match attr(&tag, "type").unwrap().as_str() {
+            "Float64" => raw
+                .chunks(8)
+                .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+                .collect(),
+            "Float32" => raw
+                .chunks(4)
+                .map(|c| f64::from(f32::from_le_bytes(c.try_into().unwrap())))
+                .collect(),
+            "Int32" => raw
+                .chunks(4)
+                .map(|c| f64::from(i32::from_le_bytes(c.try_into().unwrap())))
+                .collect(),
+            "UInt32" => raw
+                .chunks(4)
+                .map(|c| f64::from(u32::from_le_bytes(c.try_into().unwrap())))
+                .collect(),
+            "Int64" => raw
+                .chunks(8)
+                .map(|c| i64::from_le_bytes(c.try_into().unwrap()) as f64)
+                .collect(),
+            "UInt8" => raw.iter().map(|&b| f64::from(b)).collect(),
+            other => panic!("an array of type {other}"),
+        };
+        let name = attr(&tag, "Name").unwrap_or_default();
+        if name == "TimeValue" {
+            // The frame's time, in its field data: one value, not one per element.
+            assert_eq!(values.len(), 1);
+            continue;
+        }
+        let components = attr(&tag, "NumberOfComponents").map_or(1, |c| c.parse().unwrap());
         arrays.push((name, components, values));
     }
     (count, arrays)

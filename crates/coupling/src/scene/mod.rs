@@ -37,6 +37,7 @@ mod validate;
 
 pub use output::*;
 pub use sections::*;
+pub(crate) use validate::shown;
 pub use validate::{
     MAX_CELLS, MAX_IBM_PASSES, MAX_MARKERS_PER_BODY, MAX_STEPS, MIN_MARKER_SPACING_H,
 };

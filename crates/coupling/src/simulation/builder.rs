@@ -228,10 +228,11 @@ impl SimulationBuilder {
                 key: key.into(),
                 message: format!(
                     "= {dt_s:.3e} s needs {substeps} sub-steps of the bodies per step (their \
-                     critical step is {critical:.3e} s, safety factor {safety}), more than \
+                     critical step is {critical:.3e} s, safety factor {}), more than \
                      {MAX_SUBSTEPS}: lower the step, soften the contacts (dem.normal_stiffness, \
                      capillary.contact_reduction) or check the masses (domain.thickness, the \
-                     densities)"
+                     densities)",
+                    crate::scene::shown(safety)
                 ),
             });
         }
