@@ -35,7 +35,7 @@ pub struct Memory {
     /// areas plus their ring of cut cells.
     pub psm_cover_bytes: usize,
     /// The phases' small state, not itemised: the divergence guard, the step's bookkeeping,
-    /// each bubble's own state ([`SMALL_STATE_BYTES`] plus [`PER_BUBBLE_BYTES`] each).
+    /// each bubble's own state (`SMALL_STATE_BYTES` plus `PER_BUBBLE_BYTES` each).
     pub small_state_bytes: usize,
 }
 
