@@ -232,6 +232,28 @@ impl ImmersedBoundary {
         }
     }
 
+    /// Adds `bodies` in order, as [`ImmersedBoundary::add_body`] would one by one, with every
+    /// marker vector allocated once at its final length (adding one by one grows them by
+    /// doubling, up to twice the memory). Fails as `add_body` does, naming the body; the
+    /// bodies before it stay added.
+    pub fn add_bodies(
+        &mut self,
+        bodies: &[BodyKinematics],
+        spacing: MarkerSpacing,
+    ) -> Result<(), IbmError> {
+        // A body whose count fails adds nothing here: `add_body` reports it below.
+        let markers = bodies
+            .iter()
+            .map(|b| spacing.count(b.radius).unwrap_or(0))
+            .fold(0usize, usize::saturating_add);
+        self.ws.markers.reserve_exact(bodies.len(), markers);
+        self.loads.reserve_exact(bodies.len());
+        for b in bodies {
+            self.add_body(b, spacing)?;
+        }
+        Ok(())
+    }
+
     /// Adds a body and returns its index. Fails (naming the body) if its radius is not
     /// positive, its centre is outside the grid along a bounded axis, it would have fewer than
     /// three markers, or its markers would be further apart than the kernel's support.

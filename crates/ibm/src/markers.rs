@@ -85,6 +85,23 @@ impl Markers {
         self.ranges.len()
     }
 
+    /// Reserves room for exactly `bodies` more bodies with `markers` more markers in all, so
+    /// that adding them allocates each vector once, at its final length.
+    pub(crate) fn reserve_exact(&mut self, bodies: usize, markers: usize) {
+        for v in [
+            &mut self.x,
+            &mut self.y,
+            &mut self.vx,
+            &mut self.vy,
+            &mut self.ds,
+            &mut self.normal_x,
+            &mut self.normal_y,
+        ] {
+            v.reserve_exact(markers);
+        }
+        self.ranges.reserve_exact(bodies);
+    }
+
     /// Adds a body with `count` markers (placed by the next [`Markers::place`]).
     pub(crate) fn push_body(&mut self, count: usize) {
         let start = self.x.len();

@@ -78,9 +78,7 @@ impl Immersed {
         implicit: &[bool],
     ) -> Result<Self, ebullition_ibm::IbmError> {
         let mut ibm = ImmersedBoundary::new(config, grid)?;
-        for b in bodies {
-            ibm.add_body(b, spacing)?;
-        }
+        ibm.add_bodies(bodies, spacing)?;
         let chosen: Vec<usize> = (0..bodies.len())
             .filter(|&b| implicit.get(b).copied().unwrap_or(false))
             .collect();
@@ -88,13 +86,12 @@ impl Immersed {
             None
         } else {
             let mut c = ImmersedBoundary::new(config, grid)?;
-            for &b in &chosen {
-                c.add_body(&bodies[b], spacing)?;
-            }
+            let kinematics: Vec<BodyKinematics> = chosen.iter().map(|&b| bodies[b]).collect();
+            c.add_bodies(&kinematics, spacing)?;
             let n = grid.cells();
             Some(Correction {
                 ibm: c,
-                kinematics: chosen.iter().map(|&b| bodies[b]).collect(),
+                kinematics,
                 bodies: chosen,
                 ux: vec![0.0; n],
                 uy: vec![0.0; n],
