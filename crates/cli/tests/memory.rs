@@ -18,12 +18,6 @@ const STEPS: usize = 20;
 /// The bound's slack that the issue allows: 20 % of the peak.
 const SLACK: f64 = 0.20;
 
-/// Presets where the bound is known to be looser, with the slack they get and why: not met.
-/// The silt beds' radii span a factor of two, and the DEM's bound of the candidate pairs
-/// counts, around every grain, as many smallest grains as the 2D packing density allows
-/// within reach of the largest.
-const LOOSER: &[(&str, f64)] = &[("silt-fast", 0.25), ("silt-bed", 0.25)];
-
 #[test]
 fn every_preset_stays_within_its_memory_bound() {
     // The global thread pool allocates its queues once, when it starts: not a scene's cost.
@@ -44,13 +38,9 @@ fn every_preset_stays_within_its_memory_bound() {
             "{:<10} bound {bound:>11} peak {peak:>11} bound/peak {ratio:.3}",
             preset.name
         );
-        let slack = LOOSER
-            .iter()
-            .find(|(name, _)| *name == preset.name)
-            .map_or(SLACK, |&(_, s)| s);
-        if !(1.0..=1.0 + slack).contains(&ratio) {
+        if !(1.0..=1.0 + SLACK).contains(&ratio) {
             failures.push(format!("{}: bound/peak = {ratio:.3}", preset.name));
         }
     }
-    assert!(failures.is_empty(), "outside [1, 1 + slack]: {failures:?}");
+    assert!(failures.is_empty(), "outside [1, 1.2]: {failures:?}");
 }

@@ -178,6 +178,22 @@ pub fn grain_radius_range(s: &Scene) -> (f64, f64) {
     if hi == 0.0 { (0.0, 0.0) } else { (lo, hi) }
 }
 
+/// Σ `per_disk`(R) over the radii R (m) of the scene's packed grains, as the build will draw
+/// them (`ebullition_dem::packing::drawn_radii`), so that the sizes that scale with each
+/// grain are counted at its own radius, not the largest; `count` × `per_disk`(R_max) where
+/// they cannot be drawn. 0 without a packing.
+pub(crate) fn packed_sum(s: &Scene, per_disk: impl Fn(f64) -> f64) -> f64 {
+    let Some(p) = s.packing.as_ref().filter(|p| p.count > 0) else {
+        return 0.0;
+    };
+    let drawn = crate::phases::grains::packing_spec(s, 1.0)
+        .filter(|_| p.count as usize <= ebullition_dem::packing::MAX_DISKS)
+        .and_then(|spec| {
+            ebullition_dem::packing::drawn_radii(&spec).map(|r| r.map(&per_disk).sum())
+        });
+    drawn.unwrap_or_else(|| p.count as f64 * per_disk(p.radius_max))
+}
+
 /// A velocity scale for Mach and Reynolds (m/s): the largest over the bubbles of the buoyant
 /// scale √(2 R g |1 − ρ_b/ρ_f|), or of the drive where one sets the speed.
 pub fn velocity_scale(s: &Scene) -> f64 {
@@ -341,9 +357,8 @@ fn marker_count(s: &Scene, units: &SceneUnits) -> usize {
                 .iter()
                 .map(|g| per_body(kappa * g.radius))
                 .fold(0, usize::saturating_add),
-            s.packing.as_ref().map_or(0, |p| {
-                (p.count as usize).saturating_mul(per_body(kappa * p.radius_max))
-            }),
+            // f64 to usize saturates: an absurd count reads as usize::MAX.
+            packed_sum(s, |r| per_body(kappa * r) as f64) as usize,
         )
     };
     let bubbles = s

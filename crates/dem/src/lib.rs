@@ -19,8 +19,9 @@
 //! - [`bond`]: the strain-softening bond, [`bond::strain_softening`].
 //! - [`neighbour`]: the cell list behind the Verlet list.
 //! - [`system`]: configuration, checks, critical step, velocity-Verlet integrator and
-//!   sub-cycling ([`Dem`]); bounds of the memory ([`memory_bound_bytes`]) and of the Verlet
-//!   pairs ([`candidate_pairs_bound`]).
+//!   sub-cycling ([`Dem`]); bounds of the memory ([`memory_bound_bytes`]), of the Verlet
+//!   pairs ([`candidate_pairs_bound`]) and of the bonds a gap tolerance creates
+//!   ([`bonded_pairs_bound`]).
 //! - [`packing`]: seeded packing generation, deposition under gravity, the paper's sand and
 //!   silt skeletons and the benchmark bed.
 //!
@@ -92,6 +93,6 @@ pub use force::{BodyView, ConstantForce, ForceSource, GravityBuoyancy, Loads, Vo
 pub use particles::Particles;
 pub use system::{
     BondCreation, CriticalStep, Dem, DemConfig, DemState, Domain, PairEntry, TimeStep, WallEntry,
-    candidate_pairs_bound, critical_step, memory_bound_bytes,
+    bonded_pairs_bound, candidate_pairs_bound, critical_step, memory_bound_bytes,
 };
 pub use wall::Wall;

@@ -67,9 +67,14 @@ impl Memory {
     }
 }
 
-/// f64 values per marker in the forcing's workspace (ρ, u, the strengths, the residuals and
-/// the search directions: `ebullition_ibm`'s `Workspace`).
-const WORKSPACE_F64_PER_MARKER: usize = 13;
+/// f64 values per marker in the forcing's workspace: ρ, u, the strengths, the residuals and
+/// the search directions (13, `ebullition_ibm`'s `Workspace`), and the clustered passes' copy
+/// in task order of ρ, the first slip, u and the strengths (7).
+const WORKSPACE_F64_PER_MARKER: usize = 13 + 7;
+
+/// u32 values per marker: the stencil's first cell, first row and general-table index, the
+/// marker's band entry and its place in the clustered passes' task order.
+const U32_PER_MARKER: usize = 5;
 /// Bytes per body on the immersed boundary, besides its markers: 64 f64 of kinematics, loads,
 /// response and history (the paper's `sand`, 20 markers on each of 717 bodies, needs about
 /// 400 B per body beyond its markers).
@@ -83,8 +88,8 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
     let f64s = size_of::<f64>();
     let grains = grain_count(s);
     // The DEM's own bound (its particles, Verlet list, bonds, walls, cell list), from the
-    // counts the 2D packing-density bound allows: candidate pairs within 2 R_max + skin, bonds
-    // within 2 R_max + gap. The grain phase adds per grain: acceleration history, response
+    // counts the 2D packing-density bound allows for the candidate pairs within 2 R_max + skin,
+    // and the angular spacing of bonded neighbours for the bonds. The grain phase adds per grain: acceleration history, response
     // mass, start velocity, base added mass, breakage step, initial half, and the bond list it
     // hands over.
     let phase = size_of::<ebullition_ibm::AccelerationHistory>()
@@ -106,7 +111,7 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
         ))
         .skin_fraction;
         let bonds = s.bonds.as_ref().map_or(0, |b| {
-            ebullition_dem::candidate_pairs_bound(grains, r_min, r_max, b.gap_tolerance)
+            ebullition_dem::bonded_pairs_bound(grains, r_min, r_max, b.gap_tolerance)
         });
         let pairs =
             ebullition_dem::candidate_pairs_bound(grains, r_min, r_max, skin).saturating_add(bonds);
@@ -169,9 +174,10 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
             KernelChoice::Roma3 => 3,
             KernelChoice::Hat2 => 2,
         };
-        // Markers (7 f64), stencil (base and row u32, support weights in x and y), the
-        // forcing's workspace and the marker's band entry (u32).
-        let per_marker = (MARKER_F64 + WORKSPACE_F64_PER_MARKER + 2 * support) * f64s + 3 * u32s;
+        // Markers (7 f64), the stencil's support weights in x and y, the forcing's workspace
+        // and the u32 indices.
+        let per_marker =
+            (MARKER_F64 + WORKSPACE_F64_PER_MARKER + 2 * support) * f64s + U32_PER_MARKER * u32s;
         // Per body on the immersed boundary: its kinematics, loads, response and history in
         // the boundary and in the coupling.
         let bodies = s
@@ -193,8 +199,8 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
 /// π (r + √2)² cells (every such cell's centre lies within r + √2/2 of the disk's centre, and
 /// each cell centre owns a unit square), and at most π r² + 8 r + 4 (the cells wholly inside
 /// cover at most its area; its circle crosses each of the ≤ 2r + 1 grid lines of either
-/// direction at most twice, so it passes through at most 4 (2r + 1) cells), at the top of the
-/// packing's radius range. Per (cell,
+/// direction at most twice, so it passes through at most 4 (2r + 1) cells), at each packed
+/// grain's own radius. Per (cell,
 /// disk) pair: the coupling's entry, its parallel block's copy, the lattice's cover (cell, body, weight, velocity, exchange) and
 /// the covered cell's index, code and pair start; per disk and row it reaches, its row entry.
 /// The block's copy is counted at 1.25 × (the cover shrinks a block's vector beyond that).
@@ -213,11 +219,8 @@ fn psm_cover_bytes(s: &Scene) -> usize {
         pairs += p;
         rows += r;
     }
-    if let Some(p) = &s.packing {
-        let (pp, r) = disk(p.radius_max);
-        pairs += p.count as f64 * pp;
-        rows += p.count as f64 * r;
-    }
+    pairs += super::packed_sum(s, |r| disk(r).0);
+    rows += super::packed_sum(s, |r| disk(r).1);
     let entry = size_of::<ebullition_lbm::SolidEntry>();
     let u32s = size_of::<u32>();
     let per_pair =

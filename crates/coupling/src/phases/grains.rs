@@ -88,44 +88,52 @@ pub fn grain_particles(scene: &Scene) -> Result<Particles, SimulationError> {
         particles.angular_velocity[k] = g.spin;
         particles.fixed[k] = g.fixed;
     }
-    if let Some(p) = scene.packing.as_ref().filter(|p| p.count > 0) {
-        let [x0, y0, x1, y1] =
-            p.region
-                .unwrap_or([0.0, 0.0, scene.domain.width, scene.domain.height]);
-        let mut obstacles: Vec<Obstacle> = scene
-            .bubble
-            .iter()
-            .map(|bb| Obstacle {
-                centre: DVec2::new(bb.x, bb.y),
-                radius_m: bb.radius * (1.0 + p.gap),
-            })
-            .collect();
-        obstacles.extend(scene.grain.iter().map(|g| Obstacle {
-            centre: DVec2::new(g.x, g.y),
-            radius_m: g.radius * (1.0 + p.gap),
-        }));
-        let spec = PackingSpec {
-            target: PackingTarget::Count {
-                count: p.count as usize,
-            },
-            gap_fraction: p.gap,
-            obstacles,
-            thickness_m: b,
-            ..PackingSpec::new(
-                DVec2::new(x0, y0),
-                DVec2::new(x1, y1),
-                p.radius_min,
-                p.radius_max,
-                dem.density,
-                p.seed,
-            )
-        };
+    if let Some(spec) = packing_spec(scene, dem.density) {
         let packed = generate(&spec)?;
         for k in 0..packed.len() {
             particles.push_disk(packed.position[k], packed.radius[k], dem.density);
         }
     }
     Ok(particles)
+}
+
+/// The packing spec of a scene's `[packing]` (none without one, or with a count of 0): the
+/// region (the whole domain by default), the count, the gap, and every bubble and explicit
+/// grain as an obstacle with the packing's gap; `density` is the grains' (kg/m³).
+pub fn packing_spec(scene: &Scene, density: f64) -> Option<PackingSpec> {
+    let p = scene.packing.as_ref().filter(|p| p.count > 0)?;
+    let b = scene.domain.thickness;
+    let [x0, y0, x1, y1] = p
+        .region
+        .unwrap_or([0.0, 0.0, scene.domain.width, scene.domain.height]);
+    let mut obstacles: Vec<Obstacle> = scene
+        .bubble
+        .iter()
+        .map(|bb| Obstacle {
+            centre: DVec2::new(bb.x, bb.y),
+            radius_m: bb.radius * (1.0 + p.gap),
+        })
+        .collect();
+    obstacles.extend(scene.grain.iter().map(|g| Obstacle {
+        centre: DVec2::new(g.x, g.y),
+        radius_m: g.radius * (1.0 + p.gap),
+    }));
+    Some(PackingSpec {
+        target: PackingTarget::Count {
+            count: p.count as usize,
+        },
+        gap_fraction: p.gap,
+        obstacles,
+        thickness_m: b,
+        ..PackingSpec::new(
+            DVec2::new(x0, y0),
+            DVec2::new(x1, y1),
+            p.radius_min,
+            p.radius_max,
+            density,
+            p.seed,
+        )
+    })
 }
 
 /// The bonded pairs: surfaces closer than `gap_tolerance` × the smaller radius, in canonical

@@ -21,6 +21,28 @@ fn refuse(reason: String) -> DemError {
     DemError::Packing { reason }
 }
 
+/// The radii [`generate`] draws for a [`PackingTarget::Count`] spec, in the order drawn (its
+/// particles come out reordered by cell: the same radii, in another order), without placing
+/// them (a caller can size its buffers to the actual radii, not
+/// the largest). `None` for an area-fraction target, whose count depends on the draws, and for
+/// an invalid radius range; at most [`MAX_DISKS`] radii.
+pub fn drawn_radii(spec: &PackingSpec) -> Option<impl Iterator<Item = f64>> {
+    let PackingTarget::Count { count } = spec.target else {
+        return None;
+    };
+    let (r0, r1) = (spec.radius_min_m, spec.radius_max_m);
+    if !(r0 > 0.0 && r1 >= r0 && r1.is_finite()) {
+        return None;
+    }
+    let mut rng = Pcg64::seed_from_u64(spec.seed);
+    Some((0..count.min(MAX_DISKS)).map(move |_| draw_radius(&mut rng, r0, r1)))
+}
+
+/// One radius, uniform in [r0, r1]: the one draw that [`generate`] and [`drawn_radii`] share.
+fn draw_radius(rng: &mut Pcg64, r0: f64, r1: f64) -> f64 {
+    rng.random_range(r0..=r1)
+}
+
 /// Generates a non-overlapping packing (see the module docs). Disks are returned at rest,
 /// ordered by cell (rows of cells from the bottom), which keeps neighbours close in memory.
 ///
@@ -98,7 +120,7 @@ pub fn generate(spec: &PackingSpec) -> Result<Particles, DemError> {
                 )));
             }
             radii.reserve_exact(count);
-            radii.extend((0..count).map(|_| rng.random_range(r0..=r1)));
+            radii.extend((0..count).map(|_| draw_radius(&mut rng, r0, r1)));
         }
         PackingTarget::AreaFraction { fraction } => {
             if !(fraction > 0.0 && fraction < 1.0) {
@@ -120,7 +142,7 @@ pub fn generate(spec: &PackingSpec) -> Result<Particles, DemError> {
                         MAX_DISKS as f64,
                     ));
                 }
-                let r = rng.random_range(r0..=r1);
+                let r = draw_radius(&mut rng, r0, r1);
                 area += std::f64::consts::PI * r * r;
                 radii.push(r);
             }
@@ -276,7 +298,21 @@ fn relax(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::packing::silt_skeleton;
+    use crate::packing::{sand_skeleton, silt_skeleton};
+
+    #[test]
+    fn the_drawn_radii_are_the_generated_ones() {
+        for spec in [sand_skeleton(3), silt_skeleton(11)] {
+            let p = generate(&spec).unwrap();
+            let mut drawn: Vec<f64> = drawn_radii(&spec).unwrap().collect();
+            let mut made = p.radius.clone();
+            drawn.sort_by(f64::total_cmp);
+            made.sort_by(f64::total_cmp);
+            assert_eq!(drawn, made);
+        }
+        let fraction = PackingSpec::new(DVec2::ZERO, DVec2::ONE, 0.01, 0.02, 1000.0, 1);
+        assert!(drawn_radii(&fraction).is_none());
+    }
 
     /// The smallest surface gap of each disk to the region's four edges, and between any two
     /// disks (m).

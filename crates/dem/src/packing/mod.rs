@@ -31,7 +31,7 @@ mod generator;
 
 pub use bed::{bench_bed, sequential_bed};
 pub use deposition::{Deposition, MAX_DEPOSITION_STEPS, deposit};
-pub use generator::{MAX_DISKS, generate};
+pub use generator::{MAX_DISKS, drawn_radii, generate};
 
 use glam::DVec2;
 
