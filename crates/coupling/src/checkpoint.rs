@@ -7,7 +7,7 @@
 //! # use ebullition_coupling::checkpoint::Checkpoint;
 //! # let mut scene = Scene {
 //! #     name: "box".into(), description: String::new(),
-//! #     domain: Domain { width: 0.004, height: 0.004, thickness: 1.0, x_edges: EdgePair::Wall, y_edges: EdgePair::Wall },
+//! #     domain: Domain::new(0.004, 0.004),
 //! #     fluid: Fluid::default(), environment: Environment::default(),
 //! #     lattice: Some(LatticeSection {
 //! #         spacing: 2e-4, dt: 4e-5 * 0.01, tau: 0.53, collision: Operator::Trt,

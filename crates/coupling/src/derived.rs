@@ -13,7 +13,7 @@
 //! let scene = Scene {
 //!     name: "box".into(),
 //!     description: String::new(),
-//!     domain: Domain { width: 0.004, height: 0.002, thickness: 1.0, x_edges: EdgePair::Periodic, y_edges: EdgePair::Wall },
+//!     domain: Domain::new(0.004, 0.002).with_edges(EdgePair::Periodic, EdgePair::Wall),
 //!     fluid: Fluid::default(),
 //!     environment: Environment::default(),
 //!     lattice: Some(LatticeSection {
@@ -195,7 +195,8 @@ pub(crate) fn packed_sum(s: &Scene, per_disk: impl Fn(f64) -> f64) -> f64 {
 }
 
 /// A velocity scale for Mach and Reynolds (m/s): the largest over the bubbles of the buoyant
-/// scale √(2 R g |1 − ρ_b/ρ_f|), or of the drive where one sets the speed.
+/// scale √(2 R g |1 − ρ_b/ρ_f|), or of the drive where one sets the speed, and the inflow's
+/// speed where an edge pair is `"flow"`.
 pub fn velocity_scale(s: &Scene) -> f64 {
     let g = s.environment.gravity;
     s.bubble
@@ -212,7 +213,7 @@ pub fn velocity_scale(s: &Scene) -> f64 {
                     .max(buoyant),
             }
         })
-        .fold(0.0, f64::max)
+        .fold(s.domain.inflow.map_or(0.0, |i| i.speed.abs()), f64::max)
 }
 
 /// The derived quantities of `scene` (see [`Derived`]).
@@ -411,8 +412,10 @@ fn dem_step(s: &Scene) -> Option<DemStep> {
     }
     let dt = s.dt();
     let b = s.domain.thickness;
-    // The lightest grain bounds the mass from below: the smallest radius at the smallest density.
-    let rho_min = crate::phases::grains::lightest_grain_density(s).unwrap_or(dem.density);
+    // The lightest grain that moves bounds the mass from below: the smallest radius at the
+    // smallest density. Fixed grains alone have no modes of their own (infinite mass), only
+    // those of a bubble against them.
+    let rho_min = crate::phases::grains::lightest_grain_density(s).unwrap_or(f64::INFINITY);
     let m_min = rho_min * PI * r_min * r_min * b;
     let i_min = 0.5 * m_min * r_min * r_min;
     // Two of the smallest grains bound m* of a pair (m/2); a lone grain meets only walls (m).
@@ -447,7 +450,7 @@ fn dem_step(s: &Scene) -> Option<DemStep> {
             s.ibm.virtual_mass
         };
         let m_b = bub.density * v + c_v * s.fluid.density * v;
-        let m = m_b * m_min / (m_b + m_min);
+        let m = 1.0 / (1.0 / m_b + 1.0 / m_min);
         w2.push((
             s.capillary.contact_reduction * dem.normal_stiffness / m,
             "bubble-grain",
@@ -457,6 +460,10 @@ fn dem_step(s: &Scene) -> Option<DemStep> {
         .into_iter()
         .fold((0.0, "normal"), |a, b| if b.0 > a.0 { b } else { a });
     let critical = 2.0 / omega2.sqrt();
+    if !critical.is_finite() {
+        // Nothing moves: no step to resolve.
+        return None;
+    }
     let step = dem.safety_factor * critical;
     let needed = (dt / step).ceil().max(1.0) as u64;
     Some(DemStep {

@@ -124,13 +124,8 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
             (true, true) => 1,
             (true, false) => 2,
         };
-        let walls = per_pair(
-            s.domain.x_edges == crate::scene::EdgePair::Wall,
-            s.domain.width,
-        ) + per_pair(
-            s.domain.y_edges == crate::scene::EdgePair::Wall,
-            s.domain.height,
-        );
+        let walls = per_pair(!s.domain.x_edges.is_periodic(), s.domain.width)
+            + per_pair(!s.domain.y_edges.is_periodic(), s.domain.height);
         m.grains_bytes = ebullition_dem::memory_bound_bytes(grains, pairs, bonds, walls)
             .unwrap_or(usize::MAX)
             .saturating_add(grains.saturating_mul(phase))
@@ -147,8 +142,8 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
     m.solid_mask_bytes = n * size_of::<bool>();
     // Codes (u32 per cell), row starts (ny + 1), one (cell, code) fix-up per cell next to a
     // wall, the edge velocities ([f64; 2] per cell along each of the four edges).
-    let walls_x = s.domain.x_edges == crate::scene::EdgePair::Wall;
-    let walls_y = s.domain.y_edges == crate::scene::EdgePair::Wall;
+    let walls_x = !s.domain.x_edges.is_periodic();
+    let walls_y = !s.domain.y_edges.is_periodic();
     let boundary_cells = match (walls_x, walls_y) {
         (true, true) => 2 * (nx + ny) - 4,
         (true, false) => 2 * ny,

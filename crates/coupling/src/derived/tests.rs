@@ -14,6 +14,8 @@ fn tube_like(lattice: bool) -> Scene {
             thickness: 1.0,
             x_edges: EdgePair::Wall,
             y_edges: EdgePair::Wall,
+            inflow: None,
+            outflow: None,
         },
         fluid: Fluid::default(),
         environment: Environment::default(),

@@ -246,7 +246,7 @@ impl BubblePhase {
         let bubbles = Bubbles::new(volume, &hydrostatic, &specs, &mut warnings)?;
         let law = contact_law(scene);
         let span = |pair: EdgePair, len: f64| match pair {
-            EdgePair::Wall => (0.0, len),
+            EdgePair::Wall | EdgePair::Flow => (0.0, len),
             EdgePair::Periodic => (f64::NEG_INFINITY, f64::INFINITY),
         };
         // With a fluid the walls act at the kernel's reach (see `WallContact`).

@@ -8,13 +8,15 @@
 use crate::InternalFluidTerm;
 use crate::adapter::FluidBuffers;
 use crate::divergence::{CauseHints, Place, SimulationError, fluid_cause};
-use crate::scene::{EdgePair, IbmMethod, KernelChoice, Operator, Scene};
+use crate::scene::{
+    EdgePair, IbmMethod, InflowProfile as SceneInflow, KernelChoice, Operator, Scene,
+};
 use crate::units::{CS_LATTICE, SceneUnits};
 use ebullition_ibm::{
     BodyKinematics, DeltaKernel, Forcing, ForcingReport, IbmConfig, ImmersedBoundary,
     InternalMoments, MarkerSpacing, internal_moments, internal_moments_all, rows_near_bodies,
 };
-use ebullition_lbm::{Collision, EdgeKind, Edges, Lattice, LatticeConfig};
+use ebullition_lbm::{Collision, EdgeKind, Edges, InflowProfile, Lattice, LatticeConfig};
 use glam::DVec2;
 use rayon::prelude::*;
 
@@ -189,17 +191,7 @@ pub fn lattice_config(scene: &Scene, units: &SceneUnits) -> Option<LatticeConfig
             tau_minus_max: l.tau_minus_max,
         },
     };
-    let pair = |p: EdgePair| match p {
-        EdgePair::Wall => EdgeKind::Wall,
-        EdgePair::Periodic => EdgeKind::Periodic,
-    };
-    let (x, y) = (pair(scene.domain.x_edges), pair(scene.domain.y_edges));
-    let edges = Edges {
-        left: x,
-        right: x,
-        bottom: y,
-        top: y,
-    };
+    let edges = lattice_edges(scene, units);
     let force = if l.gravity_in_fluid {
         [0.0, -units.acceleration_lattice(scene.environment.gravity)]
     } else {
@@ -591,4 +583,36 @@ fn internal_circles<'a>(
         ..*k
     }));
     scratch
+}
+
+/// The lattice's four edges from the scene's pairs: walls, periodic pairs, and a `"flow"`
+/// pair's velocity inflow (first edge) and pressure outflow (second).
+fn lattice_edges(scene: &Scene, units: &SceneUnits) -> Edges {
+    let d = &scene.domain;
+    let inflow = |normal: [f64; 2]| {
+        let speed = d.inflow.map_or(0.0, |i| units.speed_lattice(i.speed));
+        let profile = match d.inflow.map(|i| i.profile).unwrap_or_default() {
+            SceneInflow::Parabolic => InflowProfile::Parabolic { u_max: speed },
+            SceneInflow::Uniform => InflowProfile::Uniform {
+                velocity: [normal[0] * speed, normal[1] * speed],
+            },
+        };
+        EdgeKind::Velocity { profile }
+    };
+    let outflow = EdgeKind::Pressure {
+        rho: scene.outflow_density(),
+    };
+    let pair = |p: EdgePair, normal: [f64; 2]| match p {
+        EdgePair::Wall => (EdgeKind::Wall, EdgeKind::Wall),
+        EdgePair::Periodic => (EdgeKind::Periodic, EdgeKind::Periodic),
+        EdgePair::Flow => (inflow(normal), outflow),
+    };
+    let (left, right) = pair(d.x_edges, [1.0, 0.0]);
+    let (bottom, top) = pair(d.y_edges, [0.0, 1.0]);
+    Edges {
+        left,
+        right,
+        bottom,
+        top,
+    }
 }

@@ -153,13 +153,13 @@ pub fn bond_pairs(particles: &Particles, gap_tolerance: f64) -> Vec<(usize, usiz
     pairs
 }
 
-/// The contact walls of the domain's wall edges (bottom, right, top, left of the box, those of
-/// periodic pairs left out).
+/// The contact walls of the domain's wall and flow edges (bottom, right, top, left of the
+/// box, those of periodic pairs left out).
 pub fn domain_walls(scene: &Scene) -> Vec<Wall> {
     let d = &scene.domain;
     let all = Wall::axis_aligned_box(DVec2::ZERO, DVec2::new(d.width, d.height));
-    let y_walls = d.y_edges == EdgePair::Wall;
-    let x_walls = d.x_edges == EdgePair::Wall;
+    let y_walls = !d.y_edges.is_periodic();
+    let x_walls = !d.x_edges.is_periodic();
     [
         (all[0], y_walls),
         (all[1], x_walls),
@@ -215,17 +215,18 @@ pub fn implicit_grains(scene: &Scene) -> bool {
             .is_some_and(|rho| rho / scene.fluid.density < LIGHT_BODY_RATIO)
 }
 
-/// The smallest density of the scene's grains (kg/m³): `dem.density`, or a grain's own where it
-/// is lower; `None` without grains or `[dem]`.
+/// The smallest density of the scene's grains that move (kg/m³): `dem.density`, or a grain's
+/// own where it is lower; fixed grains are left out, as they never answer a load. `None`
+/// without grains that move or without `[dem]`.
 pub fn lightest_grain_density(scene: &Scene) -> Option<f64> {
     let dem = scene.dem.as_ref()?;
-    if !scene.has_grains() {
-        return None;
-    }
     let packed = scene.packing.as_ref().is_some_and(|p| p.count > 0);
-    let own = scene.grain.iter().map(|g| g.density.unwrap_or(dem.density));
-    let all = own.chain(packed.then_some(dem.density));
-    Some(all.fold(f64::INFINITY, f64::min))
+    let own = scene
+        .grain
+        .iter()
+        .filter(|g| !g.fixed)
+        .map(|g| g.density.unwrap_or(dem.density));
+    own.chain(packed.then_some(dem.density)).reduce(f64::min)
 }
 
 /// What the grain phase needs before the sub-step is known: particles (with the virtual mass's

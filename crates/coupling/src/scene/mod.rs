@@ -54,6 +54,53 @@ pub enum EdgePair {
     Wall,
     /// Periodic: what leaves one edge enters the other.
     Periodic,
+    /// Open to the fluid: an inflow at the first edge (left of `x_edges`, bottom of
+    /// `y_edges`) with the velocity of `[domain.inflow]`, and an outflow at the second at the
+    /// pressure of `[domain.outflow]`. The bodies see contact walls at both, as at `"wall"`:
+    /// the fluid passes, the grains and bubbles stay in the box.
+    Flow,
+}
+
+impl EdgePair {
+    /// True for [`EdgePair::Periodic`]; the other kinds bound the bodies with contact walls.
+    pub fn is_periodic(self) -> bool {
+        self == EdgePair::Periodic
+    }
+}
+
+/// The velocity profile of an inflow edge (`[domain.inflow] profile`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum InflowProfile {
+    /// A parabola across the edge, zero at its two ends and `speed` in the middle (the mean
+    /// is ⅔ of it): the developed flow of a channel between walls. Default.
+    #[default]
+    Parabolic,
+    /// The same speed all along the edge.
+    Uniform,
+}
+
+/// The inflow edge of a `"flow"` pair (`[domain.inflow]`): the fluid enters normal to the
+/// edge.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Inflow {
+    /// The profile along the edge. Default `"parabolic"`.
+    #[serde(default)]
+    pub profile: InflowProfile,
+    /// The speed into the box, m/s: everywhere on a uniform edge, the centre line's on a
+    /// parabolic one.
+    pub speed: f64,
+}
+
+/// The outflow edge of a `"flow"` pair (`[domain.outflow]`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Outflow {
+    /// The pressure held along the edge, Pa, relative to the fluid's reference (the lattice
+    /// density ρ = 1 + p/(ρ₀ c_s²)); uniform along the edge. Default 0.
+    #[serde(default)]
+    pub pressure: f64,
 }
 
 /// The domain: a rectangle with its lower-left corner at the origin, y up.
@@ -74,6 +121,12 @@ pub struct Domain {
     /// The bottom and top edges. Default `"wall"`.
     #[serde(default)]
     pub y_edges: EdgePair,
+    /// The inflow of the `"flow"` pair; required with one, refused without.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inflow: Option<Inflow>,
+    /// The outflow of the `"flow"` pair (default: pressure 0); refused without one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outflow: Option<Outflow>,
 }
 
 /// Run length and outputs.
@@ -154,6 +207,8 @@ impl Domain {
             thickness: one(),
             x_edges: EdgePair::Wall,
             y_edges: EdgePair::Wall,
+            inflow: None,
+            outflow: None,
         }
     }
 

@@ -1,6 +1,7 @@
 //! [`Scene::validate`]: every value against its domain, naming the dotted key.
 
 use super::*;
+use crate::units::CS_LATTICE;
 
 /// The most lattice cells a scene may ask for: cell indices are 32-bit.
 pub const MAX_CELLS: u64 = u32::MAX as u64;
@@ -108,6 +109,7 @@ impl Scene {
                     .into(),
             ));
         }
+        self.validate_flow()?;
         if let Some(dt) = self.run.dt {
             positive("run.dt", dt)?;
         }
@@ -299,6 +301,96 @@ impl Scene {
             }
         }
         Ok(())
+    }
+}
+
+impl Scene {
+    /// The `"flow"` edges: one pair at most, on a lattice, with its `[domain.inflow]` (and
+    /// `[domain.outflow]` only with one), finite values, and an inflow the lattice can carry.
+    fn validate_flow(&self) -> Result<(), (String, String)> {
+        let d = &self.domain;
+        let flow = [("domain.x_edges", d.x_edges), ("domain.y_edges", d.y_edges)]
+            .into_iter()
+            .filter(|(_, e)| *e == EdgePair::Flow)
+            .map(|(key, _)| key)
+            .collect::<Vec<_>>();
+        let err = |key: &str, message: String| Err((key.to_string(), message));
+        match flow.as_slice() {
+            [] => {
+                if d.inflow.is_some() {
+                    return err(
+                        "domain.inflow",
+                        "needs a \"flow\" edge pair (domain.x_edges or domain.y_edges)".into(),
+                    );
+                }
+                if d.outflow.is_some() {
+                    return err(
+                        "domain.outflow",
+                        "needs a \"flow\" edge pair (domain.x_edges or domain.y_edges)".into(),
+                    );
+                }
+                return Ok(());
+            }
+            [key] if self.lattice.is_none() => {
+                return err(
+                    key,
+                    "\"flow\" edges need a fluid: add a [lattice] (or use \"wall\")".into(),
+                );
+            }
+            [_] => {}
+            _ => {
+                return err(
+                    "domain.y_edges",
+                    "only one pair of edges can be \"flow\" (domain.x_edges already is)".into(),
+                );
+            }
+        }
+        let Some(inflow) = d.inflow else {
+            return err(
+                "domain.inflow",
+                "is required with a \"flow\" edge pair: give its speed (m/s) and profile".into(),
+            );
+        };
+        finite("domain.inflow.speed", inflow.speed)?;
+        if let Some(o) = d.outflow {
+            finite("domain.outflow.pressure", o.pressure)?;
+        }
+        // The lattice carries speeds well below c_s = 1/√3 (h/Δt); a larger inflow is not a
+        // weakly compressible flow at all (check warns well before, at the Mach limit).
+        let units = crate::derived::scene_units(self);
+        let u = units.speed_lattice(inflow.speed).abs();
+        if u >= CS_LATTICE {
+            return err(
+                "domain.inflow.speed",
+                format!(
+                    "is {} h/Δt on the lattice, at or above its speed of sound 0.577: lower it, or \
+                     refine lattice.dt",
+                    shown(u)
+                ),
+            );
+        }
+        let rho = self.outflow_density();
+        if !(rho > 0.5 && rho < 1.5) {
+            return err(
+                "domain.outflow.pressure",
+                format!(
+                    "makes the lattice density {} at the outflow, outside (0.5, 1.5): the \
+                     pressure is relative to the reference, not absolute",
+                    shown(rho)
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// The lattice density the outflow holds, 1 + p/(ρ₀ c_s²) (1 without a lattice or an
+    /// outflow).
+    pub fn outflow_density(&self) -> f64 {
+        let (Some(o), Some(l)) = (self.domain.outflow, self.lattice.as_ref()) else {
+            return 1.0;
+        };
+        let c_s = l.spacing / l.dt * CS_LATTICE;
+        1.0 + o.pressure / (self.fluid.density * c_s * c_s)
     }
 }
 

@@ -334,8 +334,8 @@ impl SimulationBuilder {
             height: scene.domain.height,
             width: scene.domain.width,
             walls: [
-                scene.domain.x_edges == EdgePair::Wall,
-                scene.domain.y_edges == EdgePair::Wall,
+                !scene.domain.x_edges.is_periodic(),
+                !scene.domain.y_edges.is_periodic(),
             ],
             periodic,
             load_filter: LoadFilter::TwoStepMean,

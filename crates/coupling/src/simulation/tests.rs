@@ -37,6 +37,8 @@ fn scene(sand: bool) -> Scene {
             thickness: 1.0,
             x_edges: EdgePair::Wall,
             y_edges: EdgePair::Wall,
+            inflow: None,
+            outflow: None,
         },
         fluid: Fluid::default(),
         environment: Environment::default(),

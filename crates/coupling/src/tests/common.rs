@@ -14,6 +14,8 @@ pub fn empty(name: &str, width: f64, height: f64) -> Scene {
             thickness: 1.0,
             x_edges: EdgePair::Wall,
             y_edges: EdgePair::Wall,
+            inflow: None,
+            outflow: None,
         },
         fluid: Fluid::default(),
         environment: Environment::default(),

@@ -4,6 +4,8 @@
 //! caller can refuse a system before building it.
 
 use super::verlet::{GRAIN, PairSlot, RebuildChunk, WallSlot};
+#[cfg(doc)]
+use super::{BondCreation, Dem, DemConfig};
 use crate::bond::{Bond, Breakage};
 use crate::contact::linear_spring_dashpot::PairLoad;
 use crate::neighbour::CellList;

@@ -252,6 +252,41 @@ end_time = 0.1
     }
 
     #[test]
+    fn a_flow_pair_parses_round_trips_and_names_its_errors() {
+        let flow = MINIMAL.replace(
+            "height = 0.02\n",
+            "height = 0.02\nx_edges = \"flow\"\n\n[domain.inflow]\nspeed = 0.01\n\n[domain.outflow]\npressure = 1.0\n",
+        );
+        let s = parse(&flow, "scene.toml").unwrap();
+        assert_eq!(s.domain.x_edges, EdgePair::Flow);
+        assert_eq!(s.domain.inflow.unwrap().profile, InflowProfile::Parabolic);
+        assert_eq!(parse(&to_toml(&s), "again").unwrap(), s);
+        // Without its inflow; an inflow without a flow pair; two flow pairs; no lattice.
+        let e = error_of(&flow.replace("[domain.inflow]\nspeed = 0.01\n", ""));
+        assert_eq!(e.key, "domain.inflow", "{e}");
+        let e = error_of(&flow.replace("x_edges = \"flow\"", "x_edges = \"wall\""));
+        assert_eq!((e.key.as_str(), e.line), ("domain.inflow", Some(8)), "{e}");
+        let e = error_of(&flow.replace(
+            "x_edges = \"flow\"",
+            "x_edges = \"flow\"\ny_edges = \"flow\"",
+        ));
+        assert_eq!((e.key.as_str(), e.line), ("domain.y_edges", Some(7)), "{e}");
+        // 10 m/s is 100 h/Δt on this lattice, far above its speed of sound.
+        let e = error_of(&flow.replace("speed = 0.01", "speed = 10.0"));
+        assert_eq!(
+            (e.key.as_str(), e.line),
+            ("domain.inflow.speed", Some(9)),
+            "{e}"
+        );
+        assert!(e.to_string().contains("speed of sound"), "{e}");
+        // ρ₀ c_s² = 1000 kg/m³ × (0.1 m/s)²/3 = 3.33 Pa: 10 Pa is a lattice density of 4.
+        let e = error_of(&flow.replace("pressure = 1.0", "pressure = 10.0"));
+        assert_eq!(e.key, "domain.outflow.pressure", "{e}");
+        let e = error_of(&flow.replace("speed = 0.01", "speed = 0.01\nprofile = \"plug\""));
+        assert!(e.to_string().contains("uniform"), "{e}");
+    }
+
+    #[test]
     fn a_width_that_is_not_whole_cells_is_refused() {
         let e = error_of(&MINIMAL.replace("width = 0.01", "width = 0.01005"));
         assert_eq!(e.key, "domain.width");
@@ -473,7 +508,7 @@ mod round_trip {
                 name: "random".into(),
                 description: "a random scene".into(),
                 domain: Domain { width: f64::from(cells_x) * spacing, height: f64::from(cells_y) * spacing,
-                                 thickness, x_edges, y_edges },
+                                 thickness, x_edges, y_edges, inflow: None, outflow: None },
                 fluid: Fluid::default(),
                 environment: Environment::default(),
                 run: Run { end_time, output_interval,

@@ -5,7 +5,7 @@
 //! `mach-high`, `marker-spacing`, `grain-underresolved`, `light-body`, `dem-substeps`,
 //! `dem-unstable`, `overlap`, `outside-domain`, `pore-sealed`, `capillary-negligible`,
 //! `hydrostatic-compressibility`, `packing-infeasible`, `fluid-softer-than-bonds`,
-//! `odd-rates-loose`, `step-slow`, `memory-exceeds` ([`resources`]), `build-failed`, `diverges-early`,
+//! `odd-rates-loose`, `outflow-not-hydrostatic`, `step-slow`, `memory-exceeds` ([`resources`]), `build-failed`, `diverges-early`,
 //! `trial-short` ([`trial`]).
 //!
 //! [`check`] judges the scene alone. The commands add what depends on the machine and on a
@@ -15,7 +15,7 @@
 pub mod resources;
 pub mod trial;
 
-use super::{EdgePair, GrainCoupling, Scene};
+use super::{GrainCoupling, Scene};
 use ebullition_coupling::derived::{Derived, derived};
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -232,7 +232,12 @@ impl Checker<'_> {
                     self.find(Severity::Error, "hydrostatic-compressibility", format!("gravity in the fluid gives a density contrast g H/c_s² = {ratio:.3} > 0.01 over the domain: the weakly compressible lattice cannot carry it; set lattice.gravity_in_fluid = false (bodies get (ρ − ρ_f) V g)"));
                 }
             }
-            let meet = s.has_grains() || s.bubble.len() > 1;
+            // Bodies that can move into contact: a packing, a grain that is not fixed, or a
+            // bubble beside another body (fixed grains alone never meet anything).
+            let moving_grains =
+                s.packing.as_ref().is_some_and(|p| p.count > 0) || s.grain.iter().any(|g| !g.fixed);
+            let meet =
+                moving_grains || s.bubble.len() > 1 || (s.bubble.len() == 1 && s.has_grains());
             let tau_minus = (0.5 + l.trt_magic / (l.tau - 0.5)).min(l.tau_minus_max);
             if l.collision != super::Operator::Bgk && meet && tau_minus > 1.0 {
                 self.find(Severity::Warning, "odd-rates-loose", format!("τ⁻ = {tau_minus:.3} (Λ = {} at τ = {}, capped at lattice.tau_minus_max = {}): bodies in contact diverged on MRT at τ ≈ 0.51 with τ⁻ up to 10 and ran with 1, the value every preset uses; set lattice.tau_minus_max = 1", l.trt_magic, l.tau, l.tau_minus_max));
@@ -242,6 +247,7 @@ impl Checker<'_> {
             self.check_bond_stress();
         }
         self.check_bodies();
+        self.check_flow();
         self.check_dem();
         self.put("memory_bytes", d.memory_bytes);
         self.put("cell_updates", d.cell_updates);
@@ -410,13 +416,25 @@ impl Checker<'_> {
         grains.chain(bubbles).collect()
     }
 
+    /// A `"flow"` pair along x holds one pressure along the whole outflow edge: with gravity
+    /// on the lattice fluid the hydrostatic column is not uniform, and the edge drives a flow of
+    /// its own.
+    fn check_flow(&mut self) {
+        let s = self.scene;
+        let gravity_on_fluid =
+            s.lattice.as_ref().is_some_and(|l| l.gravity_in_fluid) && s.environment.gravity > 0.0;
+        if s.domain.x_edges == super::EdgePair::Flow && gravity_on_fluid {
+            self.find(Severity::Warning, "outflow-not-hydrostatic", "the right edge's outflow holds one pressure over its height, but lattice.gravity_in_fluid = true makes the column hydrostatic: set lattice.gravity_in_fluid = false (the default), or make the flow vertical (domain.y_edges = \"flow\")".to_string());
+        }
+    }
+
     fn check_bodies(&mut self) {
         let s = self.scene;
         let (w, h) = (s.domain.width, s.domain.height);
         let bodies = self.bodies();
         for b in &bodies {
-            let walls_x = s.domain.x_edges == EdgePair::Wall;
-            let walls_y = s.domain.y_edges == EdgePair::Wall;
+            let walls_x = !s.domain.x_edges.is_periodic();
+            let walls_y = !s.domain.y_edges.is_periodic();
             let out_x = if walls_x {
                 b.x - b.radius < 0.0 || b.x + b.radius > w
             } else {
@@ -683,6 +701,30 @@ mod tests {
         scene.ibm.hydraulic_radius_factor = 0.85;
         let r = check(&scene, BUILT_IN_THROUGHPUT, "built-in");
         assert!(r.has("grain-underresolved"), "{:#?}", r.findings);
+    }
+
+    #[test]
+    fn a_flow_pair_and_fixed_grains_get_their_own_findings() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../docs/scenes/benchmarks/cylinder-channel.toml");
+        let mut scene = crate::scene::read(&path).unwrap();
+        let r = check(&scene, BUILT_IN_THROUGHPUT, "built-in");
+        // A single fixed cylinder meets nothing and sub-cycles nothing; the inflow sets Mach.
+        assert!(r.findings.is_empty(), "{:#?}", r.findings);
+        assert_eq!(r.derived["dem_substeps"], serde_json::Value::Null);
+        let mach = r.derived["mach"].as_f64().unwrap();
+        assert!(
+            (mach - 0.3 * 8.3333e-4 / 5e-3 * 3f64.sqrt()).abs() < 1e-9,
+            "{mach}"
+        );
+        // Gravity on the lattice fluid against the outflow's uniform pressure.
+        scene.environment.gravity = 9.81;
+        scene.lattice.as_mut().unwrap().gravity_in_fluid = true;
+        assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("outflow-not-hydrostatic"));
+        // A grain that moves can meet the walls and the cylinder.
+        scene.environment.gravity = 0.0;
+        scene.grain[0].fixed = false;
+        assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("odd-rates-loose"));
     }
 
     #[test]
