@@ -317,6 +317,12 @@ fn scene_and_state(root: &Path, steps: u64) -> (std::path::PathBuf, Scene, Simul
         FluidField::Vorticity,
         FluidField::SolidFraction,
     ];
+    // Bonds weak enough that settling breaks some within the steps, so that the bond frame
+    // holds broken and intact ones: at 1e-3 of their strength 9 of the 10 break by step 30,
+    // and the grains still touch (the frame's contact counts are then not all zero).
+    let bonds = scene.bonds.as_mut().expect("small sand has bonds");
+    bonds.tensile_strength *= 1e-3;
+    bonds.shear_strength *= 1e-3;
     std::fs::write(&path, ebullition_io::scene::to_toml(&scene)).unwrap();
     let scene = ebullition_io::scene::read(&path).unwrap();
     let mut sim = Simulation::from_scene(&scene).unwrap();
@@ -459,16 +465,22 @@ fn binary_frames_decode_to_the_simulations_fields_in_f64_and_f32() {
         same(named(&arrays, "radius"), &radius, precision);
 
         let (head, arrays) = decode(&file("bonds", "vtp"));
-        let intact: Vec<_> = sim
-            .bond_records()
-            .into_iter()
-            .filter(|b| !b.broken)
-            .collect();
+        // Every bond, the broken ones flagged.
+        let intact = sim.bond_records();
         assert!(
             head.contains(&format!("NumberOfLines=\"{}\"", intact.len())),
             "{head}"
         );
         assert!(!intact.is_empty());
+        let broken = named(&arrays, "broken");
+        assert_eq!(broken.attr("type"), Some("Int64"));
+        assert_eq!(broken.values, bcol_broken(&intact));
+        let broken_count = intact.iter().filter(|b| b.broken).count();
+        eprintln!("{} bonds, {broken_count} broken", intact.len());
+        assert!(
+            (1..intact.len()).contains(&broken_count),
+            "some bonds broken, some intact"
+        );
         let bcol = |f: fn(&ebullition_coupling::readout::BondRecord) -> f64| -> Vec<f64> {
             intact.iter().map(f).collect()
         };
@@ -484,6 +496,7 @@ fn binary_frames_decode_to_the_simulations_fields_in_f64_and_f32() {
         );
         same(named(&arrays, "damage"), &bcol(|b| b.damage), precision);
         assert!(intact.iter().all(|b| (0.0..=1.0).contains(&b.damage)));
+        assert!(intact.iter().all(|b| !b.broken || b.damage == 1.0));
 
         let (_, arrays) = decode(&file("bubbles", "vtp"));
         let radius: Vec<f64> = sim.bubble_records().iter().map(|b| b.radius).collect();
@@ -497,4 +510,12 @@ fn binary_frames_decode_to_the_simulations_fields_in_f64_and_f32() {
     };
     assert!(size("F32") < size("F64"), "{} {}", size("F32"), size("F64"));
     let _ = std::fs::remove_dir_all(&root);
+}
+
+/// The `broken` flags of `bonds` as the frame's values (0 or 1).
+fn bcol_broken(bonds: &[ebullition_coupling::readout::BondRecord]) -> Vec<f64> {
+    bonds
+        .iter()
+        .map(|b| f64::from(u8::from(b.broken)))
+        .collect()
 }

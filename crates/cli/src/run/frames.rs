@@ -199,28 +199,35 @@ impl FrameWriter {
         write_file(path, &bytes)
     }
 
-    /// Writes the intact bonds of `sim` at `path`, with the cell arrays `normal_force` (N,
-    /// compression positive), `tangential_force` (N) and `damage` (0 to 1).
+    /// Writes every bond of `sim`, intact or broken, at `path` as a line between the centres
+    /// of its `grains`, with the cell arrays `normal_force` (N, compression positive),
+    /// `tangential_force` (N), `damage` (0 to 1, 1 once broken) and `broken` (0 or 1; a broken
+    /// bond keeps its last forces).
     pub(super) fn bonds(
         &self,
         path: &Path,
         sim: &Simulation,
-        bonds: &[Bond],
+        grains: &[Grain],
     ) -> Result<(), OutputError> {
-        let records: Vec<_> = sim
-            .bond_records()
-            .into_iter()
-            .filter(|b| !b.broken)
+        let records = sim.bond_records();
+        let lines: Vec<Bond> = records
+            .iter()
+            .map(|b| Bond {
+                a: [grains[b.i].x, grains[b.i].y],
+                b: [grains[b.j].x, grains[b.j].y],
+            })
             .collect();
         let normal: Vec<f64> = records.iter().map(|b| b.normal_force).collect();
         let tangential: Vec<f64> = records.iter().map(|b| b.tangential_force).collect();
         let damage: Vec<f64> = records.iter().map(|b| b.damage).collect();
+        let broken: Vec<i64> = records.iter().map(|b| i64::from(b.broken)).collect();
         let extra = [
             FrameArray::scalars("normal_force", "N", &normal),
             FrameArray::scalars("tangential_force", "N", &tangential),
             FrameArray::scalars("damage", "1", &damage),
+            FrameArray::ints("broken", &broken),
         ];
-        let bytes = vtk::bonds_vtp_extra(bonds, &extra, &self.options(sim.time_s()));
+        let bytes = vtk::bonds_vtp_extra(&lines, &extra, &self.options(sim.time_s()));
         write_file(path, &bytes)
     }
 

@@ -321,7 +321,7 @@ impl Outputs {
                     self.frames.fluid(&path, sim, f)?
                 }
                 "grains" => self.frames.grains(&path, sim, &grains)?,
-                "bonds" => self.frames.bonds(&path, sim, &bonds)?,
+                "bonds" => self.frames.bonds(&path, sim, &grains)?,
                 _ => self.frames.bubbles(&path, t, &bubbles)?,
             }
             series.add(t, &file)?;
