@@ -49,7 +49,10 @@ pub struct CheckOptions {
 /// The report of `scene` on this machine: [`check::check`], the memory bound against this
 /// machine's limits ([`check::resources::memory_limit`]), and, where nothing so far is an
 /// error, the trial of `trial_steps` steps ([`check::trial`]), whose figures go into the
-/// derived quantities as `trial_steps` and `trial_wall_s`.
+/// derived quantities as `trial_steps`, `trial_wall_s` and `trial_step_s`. Where the trial
+/// timed enough steps, its time per step sets `estimated_step_s` and `estimated_wall_s` (the
+/// figure from the benchmark throughput stays as `estimated_wall_throughput_s`), and
+/// `step-slow` follows it.
 pub fn machine_report(scene: &Scene, max_memory: Option<u64>, trial_steps: u64) -> check::Report {
     let (throughput, source) = throughput();
     let mut report = check::check(scene, throughput, &source);
@@ -66,14 +69,41 @@ pub fn machine_report(scene: &Scene, max_memory: Option<u64>, trial_steps: u64) 
     if let Some(f) = check::resources::memory_finding(&derived(scene), outputs, limit.as_ref()) {
         report.add(f);
     }
-    if trial_steps > 0 && !report.has_errors() {
-        let t = check::trial::trial(scene, trial_steps, check::trial::TRIAL_BUDGET);
+    // The trial runs whatever the findings, but not on a scene whose memory would not fit.
+    if trial_steps > 0 && !report.has("memory-exceeds") {
+        // On one thread, so that its time per step is one thread's (the CPU time a run takes,
+        // and its wall time at --threads 1); the results do not depend on the threads.
+        let t = match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
+            Ok(pool) => {
+                pool.install(|| check::trial::trial(scene, trial_steps, check::trial::TRIAL_BUDGET))
+            }
+            Err(_) => check::trial::trial(scene, trial_steps, check::trial::TRIAL_BUDGET),
+        };
         report.derived.insert("trial_steps".into(), t.steps.into());
         report
             .derived
             .insert("trial_wall_s".into(), t.wall_s.into());
         if let Some(f) = t.finding {
             report.add(f);
+        }
+        if let Some(step_s) = t.step_s {
+            let steps = derived(scene).steps;
+            let d = &mut report.derived;
+            d.insert("trial_step_s".into(), step_s.into());
+            if let Some(previous) = d.get("estimated_wall_s").cloned() {
+                d.insert("estimated_wall_throughput_s".into(), previous);
+            }
+            d.insert("estimated_step_s".into(), step_s.into());
+            d.insert("estimated_wall_s".into(), (step_s * steps as f64).into());
+            report.estimate_source = format!(
+                "this scene's trial: {} steps timed on one thread of this machine; more \
+                 threads shorten a run by their speed-up",
+                t.steps.saturating_sub(check::trial::WARM_UP_STEPS)
+            );
+            report.findings.retain(|f| f.code != "step-slow");
+            if let Some(f) = check::resources::step_time_finding(step_s) {
+                report.add(f);
+            }
         }
     }
     report

@@ -157,7 +157,7 @@ fn run_benches(mode: super::Mode) -> anyhow::Result<Vec<Value>> {
 }
 
 /// CPU time of the calling thread in seconds (`/proc/thread-self/schedstat`, Linux), or `None`.
-fn thread_cpu_seconds() -> Option<f64> {
+pub(super) fn thread_cpu_seconds() -> Option<f64> {
     let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
     let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
     Some(ns * 1e-9)

@@ -7,6 +7,7 @@
 
 mod coupled;
 mod dem;
+mod estimate;
 mod ibm;
 mod lbm;
 
@@ -30,6 +31,7 @@ pub fn registry() -> Vec<Bench> {
         ibm::benches(),
         dem::benches(),
         coupled::benches(),
+        estimate::benches(),
     ]
     .concat()
 }
