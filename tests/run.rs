@@ -100,82 +100,34 @@ fn png_summary(path: &Path) -> (u32, u32, usize) {
 }
 
 /// The element count of a binary VTK XML file (cells of an ImageData from its extent, points
-/// of a PolyData) and every data array as (name, components, values), decoded from the
-/// appended zlib blocks (UInt64 headers: blocks, block size, last size, compressed sizes); the
-/// field data's `TimeValue` is checked to hold one value and left out.
+/// of a PolyData) and every data array as (name, components, values), decoded by
+/// `ebullition_io::output::vtk::decode`; the field data's `TimeValue` is checked to hold one
+/// value and left out.
 fn vtk_arrays(path: &Path) -> (usize, Vec<(String, usize, Vec<f64>)>) {
-    use std::io::Read;
     let bytes = std::fs::read(path).unwrap();
-    let marker = b"<AppendedData encoding=\"raw\">";
-    let start = bytes
-        .windows(marker.len())
-        .position(|w| w == marker)
-        .expect("an appended section");
-    let head = std::str::from_utf8(&bytes[..start]).unwrap();
-    let underscore = start
-        + marker.len()
-        + bytes[start + marker.len()..]
-            .iter()
-            .position(|&b| b == b'_')
-            .unwrap();
-    let data = &bytes[underscore + 1..];
-    let attr = |tag: &str, key: &str| -> Option<String> {
-        let rest = tag.split(&format!(" {key}=\"")).nth(1)?;
+    let d = ebullition_io::output::vtk::decode(&bytes).unwrap_or_else(|e| panic!("{e}"));
+    let attr = |key: &str| -> Option<String> {
+        let rest = d.head.split(&format!(" {key}=\"")).nth(1)?;
         Some(rest.split('"').next()?.to_string())
     };
-    let count = if let Some(e) = attr(head, "WholeExtent") {
+    let count = if let Some(e) = attr("WholeExtent") {
         let e: Vec<usize> = e.split(' ').map(|v| v.parse().unwrap()).collect();
         (e[1] - e[0]) * (e[3] - e[2])
     } else {
-        attr(head, "NumberOfPoints").unwrap().parse().unwrap()
+        attr("NumberOfPoints").unwrap().parse().unwrap()
     };
-    let word = |at: usize| u64::from_le_bytes(data[at..at + 8].try_into().unwrap()) as usize;
     let mut arrays = Vec::new();
-    for chunk in head.split("<DataArray").skip(1) {
-        let tag = format!(" {}", chunk.split('>').next().unwrap());
-        let offset: usize = attr(&tag, "offset").unwrap().parse().unwrap();
-        let blocks = word(offset);
-        let mut at = offset + 24 + 8 * blocks;
-        let mut raw = Vec::new();
-        for b in 0..blocks {
-            let size = word(offset + 24 + 8 * b);
-            flate2::read::ZlibDecoder::new(&data[at..at + size])
-                .read_to_end(&mut raw)
-                .unwrap();
-            at += size;
-        }
-        let values: Vec<f64> = match attr(&tag, "type").unwrap().as_str() {
-            "Float64" => raw
-                .chunks(8)
-                .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
-                .collect(),
-            "Float32" => raw
-                .chunks(4)
-                .map(|c| f64::from(f32::from_le_bytes(c.try_into().unwrap())))
-                .collect(),
-            "Int32" => raw
-                .chunks(4)
-                .map(|c| f64::from(i32::from_le_bytes(c.try_into().unwrap())))
-                .collect(),
-            "UInt32" => raw
-                .chunks(4)
-                .map(|c| f64::from(u32::from_le_bytes(c.try_into().unwrap())))
-                .collect(),
-            "Int64" => raw
-                .chunks(8)
-                .map(|c| i64::from_le_bytes(c.try_into().unwrap()) as f64)
-                .collect(),
-            "UInt8" => raw.iter().map(|&b| f64::from(b)).collect(),
-            other => panic!("an array of type {other}"),
-        };
-        let name = attr(&tag, "Name").unwrap_or_default();
-        if name == "TimeValue" {
+    for a in &d.arrays {
+        let values = a.values.to_f64();
+        if a.name() == "TimeValue" {
             // The frame's time, in its field data: one value, not one per element.
             assert_eq!(values.len(), 1);
             continue;
         }
-        let components = attr(&tag, "NumberOfComponents").map_or(1, |c| c.parse().unwrap());
-        arrays.push((name, components, values));
+        let components = a
+            .attr("NumberOfComponents")
+            .map_or(1, |c| c.parse().unwrap());
+        arrays.push((a.name().to_string(), components, values));
     }
     (count, arrays)
 }

@@ -1,7 +1,7 @@
-//! The binary VTK frames decoded here, independently of the writer: the XML head is parsed, each
-//! array's compression header (blocks, block size, last block size, compressed sizes) is read
-//! at its offset in the appended data, each block is inflated, and the values are compared with
-//! what was written, bit for bit in f64 and to f32 rounding in f32.
+//! The binary VTK frames decoded by `vtk::decode`, which shares no code with the writer: the XML
+//! head is parsed, each array's compression header (blocks, block size, last block size,
+//! compressed sizes) is read at its offset in the appended data, each block is inflated, and the
+//! values are compared with what was written, bit for bit in f64 and to f32 rounding in f32.
 //!
 //! File sizes of a developed 500² frame (text, binary f64, binary f32):
 //! `cargo test --release -p ebullition-io --test vtk -- --ignored --nocapture sand_fast`
@@ -9,32 +9,25 @@
 //! set, `sample_files_for_vtk_reader` writes sample frames there for
 //! `python crates/io/tests/vtk_reader_check.py DIR` (VTK's own readers; `pip install vtk`).
 
-use ebullition_io::output::vtk::{self, BLOCK_SIZE, Encoding, FluidFrame, Precision, VtkOptions};
+use ebullition_io::output::vtk::{
+    self, BLOCK_SIZE, DecodedArray as Array, DecodedValues as Values, Encoding, FluidFrame,
+    Precision, VtkOptions,
+};
 use ebullition_io::output::{Bond, Bubble, Grain, Region};
-use std::io::Read;
 
-/// The decoded values of one array.
-#[derive(Debug, PartialEq)]
-enum Values {
-    F64(Vec<f64>),
-    F32(Vec<f32>),
-    I64(Vec<i64>),
+/// The little-endian u64 at `at` of `data`.
+fn u64_at(data: &[u8], at: usize) -> usize {
+    u64::from_le_bytes(data[at..at + 8].try_into().unwrap()) as usize
 }
 
-/// One decoded `DataArray`: its attributes and values.
-#[derive(Debug)]
-struct Array {
-    attrs: Vec<(String, String)>,
-    values: Values,
+/// The typed values of a decoded array, or a panic naming it.
+trait Typed {
+    fn f64s(&self) -> &[f64];
+    fn f32s(&self) -> &[f32];
+    fn i64s(&self) -> &[i64];
 }
 
-impl Array {
-    fn attr(&self, key: &str) -> Option<&str> {
-        self.attrs.iter().find(|a| a.0 == key).map(|a| a.1.as_str())
-    }
-    fn name(&self) -> &str {
-        self.attr("Name").unwrap_or("")
-    }
+impl Typed for Array {
     fn f64s(&self) -> &[f64] {
         match &self.values {
             Values::F64(v) => v,
@@ -55,118 +48,12 @@ impl Array {
     }
 }
 
-/// The `key="value"` attributes of a tag's text.
-fn attributes(tag: &str) -> Vec<(String, String)> {
-    let mut out = Vec::new();
-    let mut rest = tag;
-    while let Some(eq) = rest.find("=\"") {
-        let key = rest[..eq].rsplit(' ').next().unwrap().to_string();
-        let after = &rest[eq + 2..];
-        let end = after.find('"').expect("unterminated attribute");
-        out.push((key, after[..end].to_string()));
-        rest = &after[end + 1..];
-    }
-    out
-}
-
-fn u64_at(data: &[u8], at: usize) -> usize {
-    u64::from_le_bytes(data[at..at + 8].try_into().unwrap()) as usize
-}
-
-/// The XML head (everything before the appended data) and every array of a binary file.
+/// The XML head and every array of a binary file, by the library's reader (which checks the
+/// compression headers, the block sizes and the value counts), and the file's closing tags.
 fn decode(bytes: &[u8]) -> (String, Vec<Array>) {
-    let marker = b"<AppendedData encoding=\"raw\">";
-    let start = bytes
-        .windows(marker.len())
-        .position(|w| w == marker)
-        .expect("an appended raw section");
-    let head = std::str::from_utf8(&bytes[..start]).unwrap().to_string();
-    let underscore = start
-        + marker.len()
-        + bytes[start + marker.len()..]
-            .iter()
-            .position(|&b| b == b'_')
-            .unwrap();
-    let data = &bytes[underscore + 1..];
-    let root = attributes(
-        head.split("<VTKFile ")
-            .nth(1)
-            .unwrap()
-            .split('>')
-            .next()
-            .unwrap(),
-    );
-    let root_attr = |k: &str| root.iter().find(|a| a.0 == k).map(|a| a.1.as_str());
-    assert_eq!(root_attr("header_type"), Some("UInt64"));
-    assert_eq!(root_attr("compressor"), Some("vtkZLibDataCompressor"));
-    assert_eq!(root_attr("byte_order"), Some("LittleEndian"));
     assert!(bytes.ends_with(b"</AppendedData>\n</VTKFile>\n"));
-    let mut arrays = Vec::new();
-    for chunk in head.split("<DataArray ").skip(1) {
-        let tag = chunk.split('>').next().unwrap();
-        assert!(
-            tag.ends_with('/'),
-            "appended arrays are empty elements: {tag}"
-        );
-        let attrs = attributes(tag);
-        let get = |k: &str| attrs.iter().find(|a| a.0 == k).map(|a| a.1.clone());
-        assert_eq!(get("format").as_deref(), Some("appended"));
-        let offset: usize = get("offset").unwrap().parse().unwrap();
-        let (blocks, block_size, last) = (
-            u64_at(data, offset),
-            u64_at(data, offset + 8),
-            u64_at(data, offset + 16),
-        );
-        assert_eq!(block_size, BLOCK_SIZE);
-        let mut at = offset + 24 + 8 * blocks;
-        let mut raw = Vec::new();
-        for b in 0..blocks {
-            let size = u64_at(data, offset + 24 + 8 * b);
-            let mut block = Vec::new();
-            flate2::read::ZlibDecoder::new(&data[at..at + size])
-                .read_to_end(&mut block)
-                .unwrap();
-            let expected = if b + 1 == blocks && last != 0 {
-                last
-            } else {
-                block_size
-            };
-            assert_eq!(block.len(), expected, "block {b} of {tag}");
-            raw.extend_from_slice(&block);
-            at += size;
-        }
-        let values = match get("type").unwrap().as_str() {
-            "Float64" => Values::F64(
-                raw.chunks(8)
-                    .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
-                    .collect(),
-            ),
-            "Float32" => Values::F32(
-                raw.chunks(4)
-                    .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
-                    .collect(),
-            ),
-            "Int64" => Values::I64(
-                raw.chunks(8)
-                    .map(|c| i64::from_le_bytes(c.try_into().unwrap()))
-                    .collect(),
-            ),
-            other => panic!("unexpected type {other}"),
-        };
-        let array = Array { attrs, values };
-        let components: usize = array
-            .attr("NumberOfComponents")
-            .map_or(1, |c| c.parse().unwrap());
-        let tuples: usize = array.attr("NumberOfTuples").unwrap().parse().unwrap();
-        let len = match &array.values {
-            Values::F64(v) => v.len(),
-            Values::F32(v) => v.len(),
-            Values::I64(v) => v.len(),
-        };
-        assert_eq!(len, components * tuples, "{}", array.name());
-        arrays.push(array);
-    }
-    (head, arrays)
+    let d = vtk::decode(bytes).unwrap_or_else(|e| panic!("{e}"));
+    (d.head, d.arrays)
 }
 
 fn named<'a>(arrays: &'a [Array], name: &str) -> &'a Array {

@@ -36,6 +36,8 @@
 //!
 //! Every file is written with [`write_atomically`](super::write_atomically), and
 //! [`PvdSeries::add`] rewrites the whole `.pvd` each time, so a killed run leaves valid files.
+//! [`decode`] reads a binary frame back (its head and every array), for Rust code that
+//! analyses a run's frames.
 //!
 //! ```
 //! use ebullition_io::output::vtk::{self, FluidFrame, Precision, VtkOptions};
@@ -43,14 +45,18 @@
 //! let frame = FluidFrame { nx: 3, ny: 2, h: 1e-3, ux: &ux, uy: &uy, density: &rho, pressure: None };
 //! let bytes = vtk::fluid_vti_with(&frame, &VtkOptions::binary(Precision::F32).at(0.25));
 //! assert!(bytes.starts_with(b"<?xml"));
+//! let back = vtk::decode(&bytes).unwrap();
+//! assert_eq!(back.array("density").unwrap().values.to_f64(), rho);
 //! ```
 
 mod encode;
+mod read;
 #[cfg(test)]
 mod tests;
 
 pub use encode::BLOCK_SIZE;
 use encode::Doc;
+pub use read::{DecodeError, Decoded, DecodedArray, DecodedValues, decode};
 
 use super::csv::push_f64;
 use super::{Bond, Bubble, Grain, OutputError, Region, write_file};

@@ -317,3 +317,55 @@ fn pvd_keeps_only_frames_whose_file_exists() {
     assert_eq!(names, ["grains_a.vtp", "grains_c.vtp"]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn decode_refuses_what_it_cannot_read_and_says_why() {
+    let (ux, uy, rho) = (vec![0.5; 6], vec![0.25; 6], vec![1.0; 6]);
+    let frame = FluidFrame {
+        nx: 3,
+        ny: 2,
+        h: 1.0,
+        ux: &ux,
+        uy: &uy,
+        density: &rho,
+        pressure: None,
+    };
+    let text = fluid_vti_with(&frame, &VtkOptions::default());
+    let e = decode(&text).unwrap_err().to_string();
+    assert!(e.contains("AppendedData"), "{e}");
+    let binary = fluid_vti_with(&frame, &VtkOptions::binary(Precision::F64));
+    assert_eq!(
+        decode(&binary)
+            .unwrap()
+            .array("density")
+            .unwrap()
+            .values
+            .to_f64(),
+        rho
+    );
+    // Cut inside the appended data: an error, not a panic.
+    for cut in [binary.len() / 2, binary.len() - 40, binary.len() - 30] {
+        assert!(decode(&binary[..cut]).is_err(), "cut at {cut}");
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 256, ..Default::default() })]
+    /// Whatever bytes a frame holds, `decode` answers Ok or Err, never panics.
+    #[test]
+    fn decode_never_panics_on_a_damaged_frame(
+        flips in proptest::collection::vec((0usize..1 << 16, proptest::prelude::any::<u8>()), 1..8),
+        cut in 0usize..1 << 16,
+    ) {
+        let (ux, uy, rho) = (vec![0.5; 12], vec![0.25; 12], vec![1.0; 12]);
+        let frame = FluidFrame { nx: 4, ny: 3, h: 1.0, ux: &ux, uy: &uy, density: &rho, pressure: None };
+        let mut bytes = fluid_vti_with(&frame, &VtkOptions::binary(Precision::F32));
+        for (at, value) in flips {
+            let n = bytes.len();
+            bytes[at % n] = value;
+        }
+        let n = bytes.len();
+        bytes.truncate(n - cut % n);
+        let _ = decode(&bytes);
+    }
+}
