@@ -254,7 +254,8 @@ fn run_scene(
         Start::Fresh => (0, 0.0),
         Start::Resume(ck) => (ck.step, ck.time_s),
     };
-    let scene_text = scene::to_toml(scene);
+    // The bytes of the folder's scene.toml (files.rs writes the same text).
+    let scene_text = scene::to_toml_with_units(scene);
     let manifest = Manifest::new(
         dir,
         &scene.name,

@@ -190,7 +190,7 @@ pub(super) fn prepare_folder(
         )
     })?;
     let scene_file = dir.join("scene.toml");
-    output::write_atomically(&scene_file, scene::to_toml(scene).as_bytes())
+    output::write_atomically(&scene_file, scene::to_toml_with_units(scene).as_bytes())
         .map_err(|e| (format!("cannot write {}: {e}", scene_file.display()), 1))?;
     Ok(dir)
 }

@@ -26,11 +26,13 @@
 pub mod check;
 mod locate;
 pub mod presets;
+pub mod units;
 
 pub use ebullition_coupling::scene::*;
 use locate::{error_key, key_line, line_key, line_of};
 use std::io::Read;
 use std::path::Path;
+pub use units::to_toml_with_units;
 
 /// The largest scene file (or text) read, in bytes: 1 MiB.
 ///
