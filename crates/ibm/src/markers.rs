@@ -88,7 +88,15 @@ impl Markers {
     /// Reserves room for exactly `bodies` more bodies with `markers` more markers in all, so
     /// that adding them allocates each vector once, at its final length.
     pub(crate) fn reserve_exact(&mut self, bodies: usize, markers: usize) {
-        for v in [
+        for v in self.columns() {
+            v.reserve_exact(markers);
+        }
+        self.ranges.reserve_exact(bodies);
+    }
+
+    /// The seven per-marker vectors.
+    fn columns(&mut self) -> [&mut Vec<f64>; 7] {
+        [
             &mut self.x,
             &mut self.y,
             &mut self.vx,
@@ -96,27 +104,16 @@ impl Markers {
             &mut self.ds,
             &mut self.normal_x,
             &mut self.normal_y,
-        ] {
-            v.reserve_exact(markers);
-        }
-        self.ranges.reserve_exact(bodies);
+        ]
     }
 
     /// Adds a body with `count` markers (placed by the next [`Markers::place`]).
     pub(crate) fn push_body(&mut self, count: usize) {
         let start = self.x.len();
         let end = start + count;
-        for v in [
-            &mut self.x,
-            &mut self.y,
-            &mut self.vx,
-            &mut self.vy,
-            &mut self.ds,
-        ] {
+        for v in self.columns() {
             v.resize(end, 0.0);
         }
-        self.normal_x.resize(end, 0.0);
-        self.normal_y.resize(end, 0.0);
         for m in 0..count {
             let (sin, cos) = (TAU * m as f64 / count as f64).sin_cos();
             self.normal_x[start + m] = cos;
@@ -127,17 +124,9 @@ impl Markers {
 
     /// Removes every body.
     pub(crate) fn clear(&mut self) {
-        for v in [
-            &mut self.x,
-            &mut self.y,
-            &mut self.vx,
-            &mut self.vy,
-            &mut self.ds,
-        ] {
+        for v in self.columns() {
             v.clear();
         }
-        self.normal_x.clear();
-        self.normal_y.clear();
         self.ranges.clear();
     }
 
