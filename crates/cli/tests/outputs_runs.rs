@@ -177,9 +177,16 @@ fn run_json_says_what_ran_where_and_how_it_ended() {
     assert_eq!(command(&opts(&scene, &out, 20)), 0);
     let j = run_json(&out);
     assert_eq!(j["version"], env!("CARGO_PKG_VERSION"));
+    // The build script's commit (git rev-parse HEAD), the same for this test crate.
     assert_eq!(
         j["commit"],
         option_env!("EBULLITION_COMMIT").unwrap_or("unknown")
+    );
+    let commit = j["commit"].as_str().unwrap();
+    assert!(
+        commit == "unknown"
+            || (commit.len() == 40 && commit.bytes().all(|b| b.is_ascii_hexdigit())),
+        "{commit}"
     );
     assert!(!j["command_line"].as_array().unwrap().is_empty());
     assert_eq!(j["threads"], 1);
