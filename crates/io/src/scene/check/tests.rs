@@ -1,0 +1,193 @@
+//! The findings of `check` on the presets and on scenes changed one value at a time.
+
+use super::*;
+use crate::scene::{self, presets};
+
+fn report(name: &str) -> Report {
+    let p = presets::find(name).unwrap();
+    check(
+        &scene::parse(p.toml, p.name).unwrap(),
+        BUILT_IN_THROUGHPUT,
+        "built-in",
+    )
+}
+
+#[test]
+fn paper_presets_raise_the_findings_physics_md_lists() {
+    let tube = report("tube");
+    for code in ["tau-near-half", "light-body", "marker-spacing"] {
+        assert!(tube.has(code), "tube lacks {code}: {:#?}", tube.findings);
+    }
+    let sand = report("sand");
+    for code in ["tau-near-half", "marker-spacing", "light-body"] {
+        assert!(sand.has(code), "sand lacks {code}: {:#?}", sand.findings);
+    }
+    let silt = report("silt");
+    assert!(
+        silt.findings
+            .iter()
+            .any(|f| f.code == "viscosity-mismatch" && f.severity == Severity::Error)
+    );
+    assert!(silt.has("grain-underresolved"));
+    assert!(silt.has("dem-substeps") || silt.has("dem-unstable"));
+    assert!(silt.has_errors());
+}
+
+#[test]
+fn bonds_stronger_than_the_lattice_fluid_are_found() {
+    // silt-fast: 0.01 N over 2 R_min = 30 µm is 333 Pa, against ρ c_s² = 1000 (h/Δt)²/3 =
+    // 120 Pa (docs/scenarios.md: its bonded packing lifts as a piston at 5 N, 0.05 N and
+    // 0.1 N); sand's 5 N over 3 mm against the fluid's 7.5e8 Pa (sand-fast: 0.09 of it);
+    // silt-bed's 1 N, 33 kPa, against 1.2 MPa.
+    let fast = report("silt-fast");
+    assert!(fast.has("fluid-softer-than-bonds"), "{:#?}", fast.findings);
+    let ratio = fast.derived["bond_stress_over_fluid_pressure"]
+        .as_f64()
+        .unwrap();
+    assert!((ratio / (1000.0 / 360.0) - 1.0).abs() < 1e-3, "{ratio}");
+    for name in ["silt-bed", "sand", "sand-fast"] {
+        let r = report(name);
+        assert!(
+            !r.has("fluid-softer-than-bonds"),
+            "{name}: {:#?}",
+            r.findings
+        );
+    }
+}
+
+#[test]
+fn tube_derived_numbers_match_physics_md() {
+    let r = report("tube");
+    let d = &r.derived;
+    // docs/model.md §5: ν = 1.0e-6, 2.38 M steps × 45 k cells = 1.1e11 cell updates, 1.57 h markers.
+    assert!((d["nu_implied_m2_s"].as_f64().unwrap() / 1e-6 - 1.0).abs() < 1e-3);
+    assert!((d["cell_updates"].as_f64().unwrap() / 1.07e11 - 1.0).abs() < 0.01);
+    // 20 markers on R = 5 h: 2π·5/20 = π/2 lattice spacings apart.
+    let spacing = d["marker_spacing_h"].as_f64().unwrap();
+    assert!((spacing - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    assert!(!r.has_errors(), "{:#?}", r.findings);
+}
+
+#[test]
+fn silt_needs_about_a_hundred_substeps() {
+    // docs/model.md §5: ≈ 120 sub-steps with C = 0.1 and m* = m/2 of the smallest grains.
+    let n = report("silt").derived["dem_substeps"].as_u64().unwrap();
+    assert!((115..=125).contains(&n), "{n}");
+}
+
+#[test]
+fn fast_presets_have_no_errors() {
+    for name in ["tube-fast", "sand-fast", "silt-fast"] {
+        let r = report(name);
+        assert!(!r.has_errors(), "{name}: {:#?}", r.findings);
+        assert!(!r.has("viscosity-mismatch"), "{name}: {:#?}", r.findings);
+    }
+}
+
+/// `check` bounds the sub-steps the simulation takes (bubble contacts and bond dashpots
+/// included) from above: it assumes grains of the packing's smallest radius, where the
+/// drawn packing's smallest grain is a little larger (the step ∝ √m ∝ R; measured:
+/// sand-fast 12 and 12, silt-fast 305 and 260, silt 122 and 104).
+#[test]
+fn dem_substeps_bound_those_of_the_simulation() {
+    for name in ["sand-fast", "silt-fast", "silt"] {
+        let n = report(name).derived["dem_substeps"].as_u64().unwrap();
+        let scene = crate::scene::load(name).unwrap();
+        let sim = ebullition_coupling::Simulation::from_scene(&scene).unwrap();
+        let m = sim.substeps() as u64;
+        assert!(
+            n >= m && n as f64 <= 1.25 * m as f64,
+            "{name}: check {n}, simulation {m}"
+        );
+    }
+}
+
+/// `pore-sealed` needs two grains that face each other: a lone grain seals no pore, two
+/// touching ones do.
+#[test]
+fn pore_sealed_needs_two_grains_that_face_each_other() {
+    let mut scene = crate::scene::load("sand-fast").unwrap();
+    scene.packing = None;
+    scene.ibm.hydraulic_radius_factor = 1.0;
+    let g = crate::scene::Grain::new(0.05, 0.05, 1.5e-3);
+    scene.grain = vec![g.clone()];
+    assert!(!check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("pore-sealed"));
+    scene
+        .grain
+        .push(crate::scene::Grain::new(0.05 + 3.0e-3, 0.05, 1.5e-3));
+    assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("pore-sealed"));
+    scene.grain[1].x = 0.06;
+    assert!(
+        !check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("pore-sealed"),
+        "far apart"
+    );
+}
+
+/// Markers far denser than the perimeter's cells are found (a spacing typed in metres
+/// is refused outright; 0.2 h passes validation and is found here).
+#[test]
+fn markers_denser_than_the_kernel_uses_are_found() {
+    let mut scene = crate::scene::load("tube-fast").unwrap();
+    assert!(!check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("marker-spacing"));
+    scene.ibm.marker_spacing = 0.2;
+    assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("marker-spacing"));
+}
+
+/// On partially saturated cells the coupling and the resolution per grain are reported, a
+/// grain under 4 cells per diameter is found, and the throat is judged against 2 cells.
+#[test]
+fn psm_grains_report_their_coupling_and_resolution() {
+    let p = presets::find("sand-fast").unwrap();
+    let mut scene = scene::parse(p.toml, p.name).unwrap();
+    scene.coupling.grains = GrainCoupling::Psm;
+    scene.ibm.hydraulic_radius_factor = 0.85;
+    let r = check(&scene, BUILT_IN_THROUGHPUT, "built-in");
+    assert_eq!(r.derived["grain_coupling"], "psm");
+    // The smallest grain, 1.5 mm at κ = 0.85 on 0.2 mm cells: 12.75 cells.
+    let cells = r.derived["grain_cells_per_diameter"].as_f64().unwrap();
+    assert!((cells - 12.75).abs() < 1e-9, "{cells}");
+    assert!(!r.has("grain-underresolved") && !r.has("pore-sealed"));
+    // 2.25 cells of throat on the immersed boundary's rule (Roma 3: 5 cells) is sealed.
+    scene.coupling.grains = GrainCoupling::Ibm;
+    assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("pore-sealed"));
+    // κ = 0.95 leaves 0.75 cells: sealed on psm too.
+    scene.coupling.grains = GrainCoupling::Psm;
+    scene.ibm.hydraulic_radius_factor = 0.95;
+    assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("pore-sealed"));
+    // Cells of 0.8 mm: 3.2 cells per diameter.
+    let l = scene.lattice.as_mut().unwrap();
+    l.spacing *= 4.0;
+    l.dt *= 16.0;
+    scene.ibm.hydraulic_radius_factor = 0.85;
+    let r = check(&scene, BUILT_IN_THROUGHPUT, "built-in");
+    assert!(r.has("grain-underresolved"), "{:#?}", r.findings);
+}
+
+#[test]
+fn a_flow_pair_and_fixed_grains_get_their_own_findings() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../docs/scenes/benchmarks/cylinder-channel.toml");
+    let mut scene = crate::scene::read(&path).unwrap();
+    let r = check(&scene, BUILT_IN_THROUGHPUT, "built-in");
+    // A single fixed cylinder meets nothing and sub-cycles nothing; the inflow sets Mach.
+    assert!(r.findings.is_empty(), "{:#?}", r.findings);
+    assert_eq!(r.derived["dem_substeps"], serde_json::Value::Null);
+    let mach = r.derived["mach"].as_f64().unwrap();
+    assert!(
+        (mach - 0.3 * 8.3333e-4 / 5e-3 * 3f64.sqrt()).abs() < 1e-9,
+        "{mach}"
+    );
+    // Gravity on the lattice fluid against the outflow's uniform pressure.
+    scene.environment.gravity = 9.81;
+    scene.lattice.as_mut().unwrap().gravity_in_fluid = true;
+    assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("outflow-not-hydrostatic"));
+    // A grain that moves can meet the walls and the cylinder.
+    scene.environment.gravity = 0.0;
+    scene.grain[0].fixed = false;
+    assert!(check(&scene, BUILT_IN_THROUGHPUT, "built-in").has("odd-rates-loose"));
+}
+
+#[test]
+fn capillary_is_negligible_in_sand() {
+    assert!(report("sand").has("capillary-negligible"));
+}
