@@ -47,8 +47,9 @@ pub struct CheckOptions {
 }
 
 /// The report of `scene` on this machine: [`check::check`], the memory bound against this
-/// machine's limits ([`check::resources::memory_limit`]), and, where nothing so far is an
-/// error, the trial of `trial_steps` steps ([`check::trial`]), whose figures go into the
+/// machine's limits ([`check::resources::memory_limit`]), and, unless that memory does not
+/// fit (`memory-exceeds`), the trial of `trial_steps` steps on one thread ([`check::trial`]),
+/// whose figures go into the
 /// derived quantities as `trial_steps`, `trial_wall_s` and `trial_step_s`. Where the trial
 /// timed enough steps, its time per step sets `estimated_step_s` and `estimated_wall_s` (the
 /// figure from the benchmark throughput stays as `estimated_wall_throughput_s`), and
