@@ -98,7 +98,7 @@ pub fn machine_report(scene: &Scene, max_memory: Option<u64>, trial_steps: u64) 
             d.insert("estimated_wall_s".into(), (step_s * steps as f64).into());
             report.estimate_source = format!(
                 "this scene's trial: {} steps timed on one thread of this machine; more \
-                 threads shorten a run by their speed-up",
+                 threads change a run's time by their speed-up",
                 t.steps.saturating_sub(check::trial::WARM_UP_STEPS)
             );
             report.findings.retain(|f| f.code != "step-slow");
