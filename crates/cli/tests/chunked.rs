@@ -6,20 +6,10 @@
 
 mod common;
 
-use common::{names, small_sand, temp_dir};
+use common::{names, run_options, small_sand, temp_dir};
 use ebullition::run::{CHECKPOINT_FILE, RunOptions, command};
 use ebullition_io::output::csv::{BubbleRow, GrainRow, read_rows};
 use std::path::Path;
-
-fn fresh(scene: &Path, out: &Path, steps: u64) -> RunOptions {
-    RunOptions {
-        scene: Some(scene.display().to_string()),
-        out: Some(out.to_path_buf()),
-        steps: Some(steps),
-        threads: Some(1),
-        ..RunOptions::default()
-    }
-}
 
 fn resume(dir: &Path, steps: Option<u64>, until: Option<f64>) -> RunOptions {
     RunOptions {
@@ -53,8 +43,8 @@ fn a_run_in_two_chunks_writes_the_files_of_one_run() {
     let root = temp_dir("chunked");
     let scene = small_sand(&root, "small", &[0, 40, 150, 290]);
     let (whole, chunked) = (root.join("whole"), root.join("chunked"));
-    assert_eq!(command(&fresh(&scene, &whole, 300)), 0);
-    assert_eq!(command(&fresh(&scene, &chunked, 110)), 0);
+    assert_eq!(command(&run_options(&scene, &whole, 300)), 0);
+    assert_eq!(command(&run_options(&scene, &chunked, 110)), 0);
     let rows: Vec<BubbleRow> = read_rows(&chunked.join("bubbles.csv")).unwrap();
     assert_eq!(
         rows.last().unwrap().step,
@@ -98,9 +88,9 @@ fn a_run_in_chunks_with_its_own_frame_and_grain_intervals_writes_the_files_of_on
     text.push_str("\n[output]\nframe_every_steps = 100\ngrains_every_steps = 40\n");
     std::fs::write(&scene, text).unwrap();
     let (whole, chunked) = (root.join("whole"), root.join("chunked"));
-    assert_eq!(command(&fresh(&scene, &whole, 230)), 0);
+    assert_eq!(command(&run_options(&scene, &whole, 230)), 0);
     // Ends at 100 (a frame step) and at 150 (neither a frame nor a grain step).
-    assert_eq!(command(&fresh(&scene, &chunked, 100)), 0);
+    assert_eq!(command(&run_options(&scene, &chunked, 100)), 0);
     assert_eq!(command(&resume(&chunked, Some(50), None)), 0);
     assert!(chunked.join("fluid_00000150.vti").is_file());
     assert_eq!(command(&resume(&chunked, Some(80), None)), 0);

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{binary_in, names, small_sand, temp_dir};
+use common::{binary_in, names, run_options, run_until_rows, small_sand, temp_dir};
 use ebullition::run::{CHECKPOINT_FILE, OutputFlags, RunOptions, command, command_with};
 use ebullition_coupling::Simulation;
 use ebullition_coupling::checkpoint::Checkpoint;
@@ -15,18 +15,7 @@ use ebullition_coupling::scene::FramePrecision;
 use ebullition_io::output::csv::{BubbleRow, GRAINS_HEADER, GrainRow, read_rows};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
-
-fn opts(scene: &Path, out: &Path, steps: u64) -> RunOptions {
-    RunOptions {
-        scene: Some(scene.display().to_string()),
-        out: Some(out.to_path_buf()),
-        steps: Some(steps),
-        threads: Some(1),
-        ..RunOptions::default()
-    }
-}
+use std::process::Command;
 
 /// The frame files a `.pvd` lists.
 fn pvd_files(pvd: &Path) -> Vec<String> {
@@ -80,7 +69,7 @@ fn every_invocation_ends_with_a_frame_tube_fast_3000_steps_included() {
     let until = RunOptions {
         until: Some(17.0 * dt),
         steps: None,
-        ..opts(&scene, &root.join("until"), 0)
+        ..run_options(&scene, &root.join("until"), 0)
     };
     assert_eq!(command(&until), 0);
     for series in ["fluid", "grains", "bonds", "bubbles"] {
@@ -98,20 +87,7 @@ fn a_signal_leaves_the_final_frame_and_run_json_and_the_resume_drops_that_frame(
     let root = temp_dir("outputs-signal");
     let scene = scene_with(&root, &[0], "");
     let out = root.join("out");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ebullition"))
-        .args(["run", &scene.display().to_string(), "--out"])
-        .arg(&out)
-        .args(["--steps", "100000", "--threads", "1"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let t0 = Instant::now();
-    while read_rows::<BubbleRow>(&out.join("bubbles.csv")).map_or(true, |r| r.len() < 2) {
-        assert!(t0.elapsed() < Duration::from_secs(120), "no rows appeared");
-        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    let child = run_until_rows(&scene, &out, 2);
     let running = run_json(&out);
     assert_eq!(running["status"], "running");
     assert!(running["end_unix_s"].is_null());
@@ -174,7 +150,7 @@ fn run_json_says_what_ran_where_and_how_it_ended() {
     let root = temp_dir("outputs-json");
     let scene = scene_with(&root, &[0], "");
     let out = root.join("out");
-    assert_eq!(command(&opts(&scene, &out, 20)), 0);
+    assert_eq!(command(&run_options(&scene, &out, 20)), 0);
     let j = run_json(&out);
     assert_eq!(j["version"], env!("CARGO_PKG_VERSION"));
     // The build script's commit (git rev-parse HEAD), the same for this test crate.
@@ -226,7 +202,7 @@ fn run_json_says_what_ran_where_and_how_it_ended() {
     std::fs::create_dir_all(root.join("failed").join("snapshot_00000000.png")).unwrap();
     let failed = RunOptions {
         overwrite: true,
-        ..opts(&scene, &root.join("failed"), 5)
+        ..run_options(&scene, &root.join("failed"), 5)
     };
     assert_eq!(command(&failed), 1);
     let j = run_json(&root.join("failed"));
@@ -240,7 +216,10 @@ fn run_json_says_what_ran_where_and_how_it_ended() {
     s.lattice.as_mut().unwrap().mach_limit = 1e-6;
     let guarded = root.join("guarded.toml");
     std::fs::write(&guarded, ebullition_io::scene::to_toml(&s)).unwrap();
-    assert_eq!(command(&opts(&guarded, &root.join("diverged"), 200)), 1);
+    assert_eq!(
+        command(&run_options(&guarded, &root.join("diverged"), 200)),
+        1
+    );
     let j = run_json(&root.join("diverged"));
     let status = j["status"].as_str().unwrap();
     assert!(
@@ -256,7 +235,7 @@ fn grains_csv_holds_every_grain_at_its_own_interval_and_the_end() {
     let root = temp_dir("outputs-grains");
     let scene = scene_with(&root, &[], "\n[output]\ngrains_every_steps = 10\n");
     let out = root.join("out");
-    assert_eq!(command(&opts(&scene, &out, 25)), 0);
+    assert_eq!(command(&run_options(&scene, &out, 25)), 0);
     let text = std::fs::read_to_string(out.join("grains.csv")).unwrap();
     assert_eq!(text.lines().next().unwrap(), GRAINS_HEADER);
     assert_eq!(
@@ -323,7 +302,7 @@ fn the_output_section_is_read_checked_and_overridden_from_the_command_line() {
         "\n[output]\nframe_every_steps = 10\nprecision = \"f32\"\n",
     );
     let out = root.join("every");
-    assert_eq!(command(&opts(&scene, &out, 25)), 0);
+    assert_eq!(command(&run_options(&scene, &out, 25)), 0);
     assert_eq!(frame_steps(&out, "fluid"), [0, 10, 20, 25]);
     let bytes = std::fs::read(out.join("fluid_00000010.vti")).unwrap();
     let text = String::from_utf8_lossy(&bytes);
@@ -338,7 +317,7 @@ fn the_output_section_is_read_checked_and_overridden_from_the_command_line() {
         &format!("\n[output]\nframe_every_s = {}\nfields = []\n", 4.4 * dt),
     );
     let out = root.join("timed");
-    assert_eq!(command(&opts(&timed, &out, 20)), 0);
+    assert_eq!(command(&run_options(&timed, &out, 20)), 0);
     // The steps nearest 4.4 k: 0, 4, 8.8, 13.2, 17.6, and the end.
     assert_eq!(frame_steps(&out, "grains"), [0, 4, 9, 13, 18, 20]);
     assert!(!out.join("fluid.pvd").exists());
@@ -349,7 +328,7 @@ fn the_output_section_is_read_checked_and_overridden_from_the_command_line() {
         frame_every: Some(7),
         precision: Some(FramePrecision::F64),
     };
-    assert_eq!(command_with(&opts(&scene, &out, 15), &flags), 0);
+    assert_eq!(command_with(&run_options(&scene, &out, 15), &flags), 0);
     assert_eq!(frame_steps(&out, "fluid"), [0, 7, 14, 15]);
     let written = ebullition_io::scene::read(&out.join("scene.toml")).unwrap();
     assert_eq!(written.output.frame_every_steps, Some(7));
@@ -358,6 +337,9 @@ fn the_output_section_is_read_checked_and_overridden_from_the_command_line() {
         frame_every: Some(0),
         ..OutputFlags::default()
     };
-    assert_eq!(command_with(&opts(&scene, &root.join("zero"), 1), &zero), 2);
+    assert_eq!(
+        command_with(&run_options(&scene, &root.join("zero"), 1), &zero),
+        2
+    );
     let _ = std::fs::remove_dir_all(&root);
 }

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{binary_in, names, small_sand, temp_dir};
+use common::{binary_in, names, run_options, small_sand, temp_dir};
 use ebullition::run::{CHECKPOINT_FILE, RunOptions, command};
 use ebullition_io::output::csv::{BubbleRow, read_rows};
 use std::path::Path;
@@ -50,22 +50,12 @@ fn scene_names_become_one_safe_folder_of_the_working_directory() {
     let _ = std::fs::remove_dir_all(&root);
 }
 
-fn opts(scene: &Path, out: &Path, steps: u64) -> RunOptions {
-    RunOptions {
-        scene: Some(scene.display().to_string()),
-        out: Some(out.to_path_buf()),
-        steps: Some(steps),
-        threads: Some(1),
-        ..RunOptions::default()
-    }
-}
-
 #[test]
 fn a_non_empty_out_is_refused_unless_overwrite_which_clears_the_earlier_run() {
     let root = temp_dir("overwrite");
     let scene = small_sand(&root, "small", &[0, 40, 80]);
     let out = root.join("out");
-    assert_eq!(command(&opts(&scene, &out, 80)), 0);
+    assert_eq!(command(&run_options(&scene, &out, 80)), 0);
     std::fs::write(out.join("notes.txt"), b"mine").unwrap();
     std::fs::create_dir(out.join("analysis")).unwrap();
     let before = names(&out);
@@ -91,7 +81,7 @@ fn a_non_empty_out_is_refused_unless_overwrite_which_clears_the_earlier_run() {
     // --overwrite: a run of 10 steps leaves only its own frames and rows, and the other files.
     let again = RunOptions {
         overwrite: true,
-        ..opts(&scene, &out, 10)
+        ..run_options(&scene, &out, 10)
     };
     assert_eq!(command(&again), 0);
     let after = names(&out);
@@ -121,7 +111,7 @@ fn a_non_empty_out_is_refused_unless_overwrite_which_clears_the_earlier_run() {
     assert_eq!(std::fs::read(out.join("notes.txt")).unwrap(), b"mine");
     assert_eq!(steps_of(&out.join("bubbles.csv")), [0, 10]);
     let fresh = root.join("fresh");
-    assert_eq!(command(&opts(&scene, &fresh, 10)), 0);
+    assert_eq!(command(&run_options(&scene, &fresh, 10)), 0);
     let mut expected = names(&fresh);
     expected.extend(["analysis".to_string(), "notes.txt".to_string()]);
     expected.sort();
@@ -149,8 +139,11 @@ fn a_non_empty_out_is_refused_unless_overwrite_which_clears_the_earlier_run() {
     // An empty folder is fine without --overwrite; a file is not a folder.
     let empty = root.join("empty");
     std::fs::create_dir(&empty).unwrap();
-    assert_eq!(command(&opts(&scene, &empty, 1)), 0);
-    assert_eq!(command(&opts(&scene, &root.join("small.toml"), 1)), 2);
+    assert_eq!(command(&run_options(&scene, &empty, 1)), 0);
+    assert_eq!(
+        command(&run_options(&scene, &root.join("small.toml"), 1)),
+        2
+    );
     let _ = std::fs::remove_dir_all(&root);
 }
 

@@ -4,6 +4,9 @@
 //! cleanly, Ctrl-C leaves a checkpoint and exit code 130, and damaged or foreign checkpoints and
 //! bad argument combinations exit with 2.
 
+mod common;
+
+use common::run_until_rows;
 use ebullition::run::{CHECKPOINT_FILE, RunOptions, command};
 use ebullition_coupling::checkpoint::{Checkpoint, FORMAT_VERSION};
 use ebullition_io::output::csv::{BrokenBondRow, BubbleRow, read_rows};
@@ -203,21 +206,8 @@ fn ctrl_c_writes_a_checkpoint_exits_130_and_the_run_resumes() {
     let root = temp_dir("ctrl-c");
     let scene = small_sand(&root);
     let stopped = root.join("stopped");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ebullition"))
-        .args(["run", &scene.display().to_string(), "--out"])
-        .arg(&stopped)
-        .args(["--steps", "100000", "--threads", "1"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let t0 = Instant::now();
     // Interrupt once a few rows are written (no checkpoint exists before: none is asked for).
-    while read_rows::<BubbleRow>(&stopped.join("bubbles.csv")).map_or(true, |r| r.len() < 3) {
-        assert!(t0.elapsed() < Duration::from_secs(120), "no rows appeared");
-        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    let child = run_until_rows(&scene, &stopped, 3);
     assert!(!stopped.join(CHECKPOINT_FILE).exists());
     let sent = Command::new("kill")
         .args(["-INT", &child.id().to_string()])

@@ -5,10 +5,9 @@
 
 mod common;
 
-use common::{small_sand, temp_dir};
+use common::{run_until_rows, small_sand, temp_dir};
 use ebullition::run::CHECKPOINT_FILE;
 use ebullition_coupling::checkpoint::Checkpoint;
-use ebullition_io::output::csv::{BubbleRow, read_rows};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -16,20 +15,7 @@ fn interrupt_with(signal: &str, code: i32) {
     let root = temp_dir(&format!("signal-{signal}"));
     let scene = small_sand(&root, "small", &[0]);
     let out = root.join("out");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ebullition"))
-        .args(["run", &scene.display().to_string(), "--out"])
-        .arg(&out)
-        .args(["--steps", "100000", "--threads", "1"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let t0 = Instant::now();
-    while read_rows::<BubbleRow>(&out.join("bubbles.csv")).map_or(true, |r| r.len() < 2) {
-        assert!(t0.elapsed() < Duration::from_secs(120), "no rows appeared");
-        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    let child = run_until_rows(&scene, &out, 2);
     let sent = Command::new("kill")
         .args([&format!("-{signal}"), &child.id().to_string()])
         .status()

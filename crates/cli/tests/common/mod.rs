@@ -1,12 +1,46 @@
-//! Helpers shared by the integration tests of `args.rs`, `paths.rs`, `signals.rs` and
-//! `chunked.rs`: fresh folders, a small fast scene, and the binary.
+//! Helpers shared by the command line's integration tests: fresh folders, a small fast scene,
+//! the options of a short run, and the binary (run to completion, or started and left running).
 
 #![allow(dead_code)]
 
 pub mod counting;
 
+use ebullition::run::RunOptions;
+use ebullition_io::output::csv::{BubbleRow, read_rows};
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// The options of a run of `scene` into `out` for `steps` steps on one thread.
+pub fn run_options(scene: &Path, out: &Path, steps: u64) -> RunOptions {
+    RunOptions {
+        scene: Some(scene.display().to_string()),
+        out: Some(out.to_path_buf()),
+        steps: Some(steps),
+        threads: Some(1),
+        ..RunOptions::default()
+    }
+}
+
+/// Starts the binary on `run SCENE --out OUT --steps 100000 --threads 1` and returns it once
+/// `bubbles.csv` holds `rows` rows (within 120 s; the run must still be going).
+pub fn run_until_rows(scene: &Path, out: &Path, rows: usize) -> Child {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ebullition"))
+        .args(["run", &scene.display().to_string(), "--out"])
+        .arg(out)
+        .args(["--steps", "100000", "--threads", "1"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while read_rows::<BubbleRow>(&out.join("bubbles.csv")).map_or(true, |r| r.len() < rows) {
+        assert!(t0.elapsed() < Duration::from_secs(120), "no rows appeared");
+        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child
+}
 
 /// A fresh folder for one test.
 pub fn temp_dir(name: &str) -> PathBuf {
