@@ -67,7 +67,8 @@ pub fn machine_report(scene: &Scene, max_memory: Option<u64>, trial_steps: u64) 
     report
         .derived
         .insert("output_memory_bytes".into(), outputs.into());
-    if let Some(f) = check::resources::memory_finding(&derived(scene), outputs, limit.as_ref()) {
+    let derived = derived(scene);
+    if let Some(f) = check::resources::memory_finding(&derived, outputs, limit.as_ref()) {
         report.add(f);
     }
     // The trial runs whatever the findings, but not on a scene whose memory would not fit.
@@ -88,7 +89,7 @@ pub fn machine_report(scene: &Scene, max_memory: Option<u64>, trial_steps: u64) 
             report.add(f);
         }
         if let Some(step_s) = t.step_s {
-            let steps = derived(scene).steps;
+            let steps = derived.steps;
             let d = &mut report.derived;
             d.insert("trial_step_s".into(), step_s.into());
             if let Some(previous) = d.get("estimated_wall_s").cloned() {

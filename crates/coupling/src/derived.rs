@@ -181,17 +181,26 @@ pub fn grain_radius_range(s: &Scene) -> (f64, f64) {
 /// Σ `per_disk`(R) over the radii R (m) of the scene's packed grains, as the build will draw
 /// them (`ebullition_dem::packing::drawn_radii`), so that the sizes that scale with each
 /// grain are counted at its own radius, not the largest; `count` × `per_disk`(R_max) where
-/// they cannot be drawn. 0 without a packing.
-pub(crate) fn packed_sum(s: &Scene, per_disk: impl Fn(f64) -> f64) -> f64 {
+/// they cannot be drawn. 0 without a packing. `per_disk` gives `N` quantities, summed in one
+/// pass over the radii.
+pub(crate) fn packed_sum<const N: usize>(
+    s: &Scene,
+    per_disk: impl Fn(f64) -> [f64; N],
+) -> [f64; N] {
     let Some(p) = s.packing.as_ref().filter(|p| p.count > 0) else {
-        return 0.0;
+        return [0.0; N];
+    };
+    let add = |mut acc: [f64; N], v: [f64; N]| {
+        acc.iter_mut().zip(v).for_each(|(a, v)| *a += v);
+        acc
     };
     let drawn = crate::phases::grains::packing_spec(s, 1.0)
         .filter(|_| p.count as usize <= ebullition_dem::packing::MAX_DISKS)
         .and_then(|spec| {
-            ebullition_dem::packing::drawn_radii(&spec).map(|r| r.map(&per_disk).sum())
+            ebullition_dem::packing::drawn_radii(&spec)
+                .map(|r| r.map(&per_disk).fold([0.0; N], add))
         });
-    drawn.unwrap_or_else(|| p.count as f64 * per_disk(p.radius_max))
+    drawn.unwrap_or_else(|| per_disk(p.radius_max).map(|v| p.count as f64 * v))
 }
 
 /// A velocity scale for Mach and Reynolds (m/s): the largest over the bubbles of the buoyant
@@ -359,7 +368,7 @@ fn marker_count(s: &Scene, units: &SceneUnits) -> usize {
                 .map(|g| per_body(kappa * g.radius))
                 .fold(0, usize::saturating_add),
             // f64 to usize saturates: an absurd count reads as usize::MAX.
-            packed_sum(s, |r| per_body(kappa * r) as f64) as usize,
+            packed_sum(s, |r| [per_body(kappa * r) as f64])[0] as usize,
         )
     };
     let bubbles = s

@@ -214,8 +214,12 @@ fn psm_cover_bytes(s: &Scene) -> usize {
         pairs += p;
         rows += r;
     }
-    pairs += super::packed_sum(s, |r| disk(r).0);
-    rows += super::packed_sum(s, |r| disk(r).1);
+    let [packed_pairs, packed_rows] = super::packed_sum(s, |r| {
+        let (p, r) = disk(r);
+        [p, r]
+    });
+    pairs += packed_pairs;
+    rows += packed_rows;
     let entry = size_of::<ebullition_lbm::SolidEntry>();
     let u32s = size_of::<u32>();
     let per_pair =
