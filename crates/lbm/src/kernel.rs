@@ -11,6 +11,7 @@
 
 use crate::boundary::rules::{Links, SOLID, wrap};
 use crate::collision::CollisionOperator;
+use crate::dispatch::{self, Level};
 use crate::solids::SolidCover;
 use crate::stencil::{CX, CY};
 use rayon::prelude::*;
@@ -105,6 +106,9 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
 ) -> Vec<usize> {
     let (nx, ny) = (input.links.nx, input.links.ny);
     let n = nx * ny;
+    // The instruction-set level of the whole sweep, picked here on the calling thread (the
+    // tasks below run on others).
+    let level = Level::current();
     let serial = n < SERIAL_CELLS;
     let rows_per_block = if serial {
         ny
@@ -129,7 +133,7 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
                 let j = b * rows_per_block + r;
                 let row = block.each_mut().map(|p| &mut p[r * nx..(r + 1) * nx]);
                 let e = row_exchange(&input, b * rows_per_block, j, exch);
-                row_kernel::<O, FORCED, FIELD>(op, &input, j, row, e);
+                dispatch::row_kernel::<O, FORCED, FIELD>(level, op, &input, j, row, e);
             }
         };
         if serial {
@@ -156,7 +160,7 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
         for r in 0..rows {
             let row = block.each_mut().map(|p| &mut p[r * nx..(r + 1) * nx]);
             let e = row_exchange(&input, j0, j0 + r, &mut *exch);
-            row_kernel::<O, FORCED, FIELD>(op, &input, j0 + r, row, e);
+            dispatch::row_kernel::<O, FORCED, FIELD>(level, op, &input, j0 + r, row, e);
             if r >= 2 {
                 // Rows r − 2, r − 1 and r of the block are written: the moments of row r − 1.
                 let window = Window {
@@ -165,7 +169,8 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
                     nx,
                 };
                 let cells = (r - 1) * nx..r * nx;
-                moments_row(
+                dispatch::moments_row(
+                    level,
                     &window,
                     links,
                     g,
@@ -249,13 +254,17 @@ fn span<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     }
 }
 
-/// Collides and streams row `j` into its nine destination rows `d` (each of length nx).
+/// Collides and streams row `j` into its nine destination rows `d` (each of length nx); the
+/// partially covered cells go through [`dispatch::add_row`] at `level`.
 ///
-/// Not inlined, nor is [`moments_row`]: inlined both into the block loop of
-/// [`step_with`], the step with a force field and the moments took ≈ 10 % longer (one thread,
-/// thread CPU time, 500 × 500, MRT: 2.4–2.6 ms against 2.7–2.9), the same arithmetic either way.
-#[inline(never)]
-fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+/// The body of the two wrappers of [`dispatch::row_kernel`] (one per instruction-set level),
+/// inlined into each, with every helper it calls. The wrappers are not inlined, nor are those
+/// of [`moments_row_body`]: inlined both into the block loop of [`step_with`], the step with a
+/// force field and the moments took ≈ 10 % longer (one thread, thread CPU time, 500 × 500,
+/// MRT: 2.4–2.6 ms against 2.7–2.9), the same arithmetic either way.
+#[inline(always)]
+pub(crate) fn row_kernel_body<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+    level: Level,
     op: O,
     input: &StepInput<'_>,
     j: usize,
@@ -339,7 +348,7 @@ fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     }
     // Partially covered cells: their solid terms on top of the fluid collision.
     if let Some(cover) = input.solids {
-        cover.add_row(links, j, force_at, &mut d, exchanged);
+        dispatch::add_row(level, cover, links, j, force_at, &mut d, exchanged);
     }
 }
 
@@ -393,7 +402,9 @@ impl Planes for Window<'_> {
 /// Fills one row of ρ, u_x, u_y (each of length nx) from the pulled populations, with the
 /// half-force shift u = (Σ f c + F/2)/ρ; solid cells get (ρ₀, 0, 0). Same structure as the step:
 /// a vectorised periodic pass over the interior, then the end cells and the link-rule cells.
+/// At `level` (picked once per sweep, by the thread that starts it).
 pub(crate) fn macroscopic_row(
+    level: Level,
     input: &StepInput<'_>,
     j: usize,
     r: &mut [f64],
@@ -406,7 +417,7 @@ pub(crate) fn macroscopic_row(
         nx: links.nx,
         n: links.nx * links.ny,
     };
-    moments_row(&planes, links, input.g, input.field, j, r, a, b);
+    dispatch::moments_row(level, &planes, links, input.g, input.field, j, r, a, b);
 }
 
 /// ρ, Σ f c_x and Σ f c_y of one cell's nine populations, summed in the order every moment
@@ -426,8 +437,10 @@ fn sums(f: &[f64; 9]) -> (f64, f64, f64) {
 /// the vectorised interior loop for the periodic cells, then cell by cell for the end cells
 /// and the link-rule cells that overwrite them (the same operations on the same sums as a
 /// separate pass over the row would do, so the same bits, without a second sweep).
-#[inline(never)]
-pub(crate) fn moments_row<P: Planes>(
+///
+/// The body of the two wrappers of [`dispatch::moments_row`], inlined into each.
+#[inline(always)]
+pub(crate) fn moments_row_body<P: Planes>(
     planes: &P,
     links: &Links,
     [gx, gy]: [f64; 2],

@@ -41,6 +41,13 @@
 //! [`Lattice::step`] collides with F = uniform + field and the same u (computed inside the
 //! kernel), and streams. [`Lattice::advance`] steps with the divergence guard.
 //!
+//! ## CPU features
+//!
+//! The fluid kernel's hot loops are compiled twice, for the x86-64-v3 level (AVX2, FMA) and for
+//! the build's baseline, and the level is picked at run time: a crate that depends on this one
+//! gets the wide code without `-C target-cpu=native`. [`cpu_level`] reports the level in use;
+//! `EBULLITION_CPU=baseline` forces the baseline. Both give the same results to the bit.
+//!
 //! ## Modules
 //!
 //! - [`lattice`]: [`Lattice`], [`LatticeConfig`], initial states, the step, totals, the guard;
@@ -57,6 +64,7 @@
 
 pub mod boundary;
 pub mod collision;
+mod dispatch;
 pub mod error;
 pub mod forcing;
 mod kernel;
@@ -68,6 +76,7 @@ pub mod units;
 
 pub use boundary::{Edge, EdgeKind, Edges, InflowProfile};
 pub use collision::{Collision, CollisionOperator, Relaxation};
+pub use dispatch::cpu_level;
 pub use error::{LbmError, Quantity};
 pub use lattice::{Guard, Lattice, LatticeConfig, NonEquilibrium};
 pub use solids::{SolidEntry, SolidExchange, SolidWeighting};

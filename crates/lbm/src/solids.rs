@@ -38,6 +38,7 @@
 
 use crate::boundary::rules::{Links, SOLID};
 use crate::collision::{close_mass, density_velocity};
+use crate::dispatch::{self, Level};
 use crate::error::LbmError;
 use crate::stencil::W;
 use serde::{Deserialize, Serialize};
@@ -265,9 +266,14 @@ impl SolidCover {
     /// already applied); each covered cell's ρ and u are read back from them
     /// ([`add_solid_terms`]). `exchanged` holds the pairs of the row. Lattice-solid cells are
     /// left alone.
-    #[inline(never)]
-    pub fn add_row(
+    ///
+    /// The body of the two wrappers of [`dispatch::add_row`] (one per instruction-set level),
+    /// inlined into each; its runs of single-body cells go through [`dispatch::add_run`] at
+    /// `level`.
+    #[inline(always)]
+    pub fn add_row_body(
         &self,
+        level: Level,
         links: &Links,
         j: usize,
         force_at: impl Fn(usize) -> (f64, f64),
@@ -292,7 +298,8 @@ impl SolidCover {
                 for t in 0..run {
                     (fx[t], fy[t]) = force_at(i + t);
                 }
-                add_run(
+                dispatch::add_run(
+                    level,
                     d,
                     i,
                     &fx[..run],
@@ -344,15 +351,17 @@ impl SolidCover {
     }
 }
 
-/// The longest run of cells [`SolidCover::add_row`] takes at once.
+/// The longest run of cells [`SolidCover::add_row_body`] takes at once.
 const RUN: usize = 64;
 /// The shortest run worth the vectorised loop.
 const MIN_RUN: usize = 4;
 
 /// [`add_solid_terms`] over the neighbouring cells `i0..i0 + fx.len()` of the rows `d`, one body
 /// each: the same arithmetic cell by cell, written as a loop over cells.
-#[inline(never)]
-fn add_run(
+///
+/// The body of the two wrappers of [`dispatch::add_run`], inlined into each.
+#[inline(always)]
+pub(crate) fn add_run_body(
     d: &mut [&mut [f64]; 9],
     i0: usize,
     fx: &[f64],

@@ -216,8 +216,14 @@ pub(crate) fn close_mass(f: &mut [f64; 9], rho: f64) {
     f[0] = rho - (((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8])));
 }
 
-/// a·b + c, fused where the target has FMA (one rounding, and faster); plain otherwise, so a
+/// a·b + c, fused where the build targets FMA (one rounding, and faster); plain otherwise, so a
 /// portable build does not call the slow software `fma`.
+///
+/// The choice is made at compile time (`cfg!`), for the whole build: the x86-64-v3 code of the
+/// run-time dispatch ([`crate::cpu_level`]) makes the same one as the baseline code of the same
+/// build, so the two levels give the same bits. A portable build therefore does not fuse even on
+/// a CPU with FMA, and its results differ in the last bits from those of a
+/// `-C target-cpu=native` build on such a CPU.
 #[inline(always)]
 pub(crate) fn fma(a: f64, b: f64, c: f64) -> f64 {
     if cfg!(target_feature = "fma") {

@@ -3,6 +3,7 @@
 
 use super::Lattice;
 use crate::boundary::rules::SOLID;
+use crate::dispatch::Level;
 use crate::kernel::{self, StepInput};
 use rayon::prelude::*;
 
@@ -33,12 +34,13 @@ impl Lattice {
         );
         let nx = self.nx();
         let input = self.step_input();
+        let level = Level::current();
         let rows = rho
             .par_chunks_mut(nx)
             .zip(ux.par_chunks_mut(nx))
             .zip(uy.par_chunks_mut(nx))
             .enumerate();
-        rows.for_each(|(j, ((r, a), b))| kernel::macroscopic_row(&input, j, r, a, b));
+        rows.for_each(|(j, ((r, a), b))| kernel::macroscopic_row(level, &input, j, r, a, b));
     }
 
     /// ρ, u_x, u_y exactly as [`Lattice::macroscopic`] computes them (bit for bit), but only on
@@ -143,10 +145,11 @@ pub(super) fn moments_of_rows(
     ux: &mut [f64],
     uy: &mut [f64],
 ) {
+    let level = Level::current();
     rho.par_chunks_mut(nx)
         .zip(ux.par_chunks_mut(nx))
         .zip(uy.par_chunks_mut(nx))
         .enumerate()
         .filter(|(j, _)| wanted[*j])
-        .for_each(|(j, ((r, a), b))| kernel::macroscopic_row(input, j, r, a, b));
+        .for_each(|(j, ((r, a), b))| kernel::macroscopic_row(level, input, j, r, a, b));
 }

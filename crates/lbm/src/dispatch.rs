@@ -1,0 +1,352 @@
+//! Run-time CPU-feature dispatch of the fluid kernel: the one module of the crate with `unsafe`.
+//!
+//! The repository builds with `-C target-cpu=native` (its `.cargo/config.toml`), but a crate
+//! that depends on `ebullition-lbm` does not inherit that flag and gets the x86-64 baseline
+//! (SSE2): its fluid kernel ran at about half the speed. So the hot per-row functions of the
+//! kernel (the fused collide-and-stream row, the moments row, the partially saturated rows of
+//! [`crate::solids`]) are compiled twice, from one `#[inline(always)]` body each:
+//!
+//! - **x86-64-v3**: a wrapper with `#[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,
+//!   movbe")]` (AVX implied), taken when the CPU reports every one of these features;
+//! - **baseline**: a plain wrapper, compiled for whatever the build targets (the only level on
+//!   other architectures, and the one a `target-cpu=native` build already compiles for the host).
+//!
+//! The level is detected once per process ([`std::is_x86_feature_detected`], cached in a
+//! [`LazyLock`]) and picked once per sweep by the caller's thread; each row (or run of covered
+//! cells) then goes through a `match` on it, inside the parallel tasks (rayon's closures do not
+//! inherit target features, so the dispatch cannot happen outside them).
+//!
+//! Both levels run the same source with the same operations in the same order; Rust contracts
+//! no `a * b + c` into an FMA unless the code asks for it (`mul_add`, which the collision's
+//! `fma` helper uses only when the *build* targets FMA, the same choice on both levels), so the
+//! two levels give the same populations to the bit (a test checks it).
+//!
+//! ## Safety
+//!
+//! Calling a `#[target_feature]` function is `unsafe`: it is undefined behaviour on a CPU
+//! without those features. The invariant of this module is that **a [`Level`] holding
+//! `Isa::V3` exists only after [`detect`] has seen every feature of the v3 wrappers at run
+//! time** (AVX2, BMI1, BMI2, F16C, FMA, LZCNT, MOVBE; AVX and SSE4.2 and below are implied by
+//! AVX2): [`Level`]'s field is private to this module, [`detect`] is the only place that
+//! builds `Isa::V3`, and the overrides (the environment variable, [`with_baseline`]) can only
+//! lower the level. Every `unsafe` block below calls a v3 wrapper in the `Isa::V3` arm of a
+//! `match` on a [`Level`], and carries a `// SAFETY:` note saying so.
+//!
+//! ## Choosing the level
+//!
+//! [`cpu_level`] reports the level the kernel runs at. `EBULLITION_CPU=baseline` in the
+//! environment (read once, at the first step) forces the baseline, to measure what the dispatch
+//! buys or to rule it out; any other value is ignored.
+
+#![allow(unsafe_code)]
+
+use crate::boundary::rules::Links;
+use crate::collision::CollisionOperator;
+use crate::kernel::{self, Planes, StepInput};
+use crate::solids::{self, SolidCover};
+use std::cell::Cell;
+use std::sync::LazyLock;
+
+/// An instruction-set level the kernel has code for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Isa {
+    /// What the build targets (SSE2 for a plain x86-64 build).
+    Baseline,
+    /// x86-64-v3: AVX2, FMA, BMI1/2, F16C, LZCNT, MOVBE.
+    #[cfg(target_arch = "x86_64")]
+    V3,
+}
+
+impl Isa {
+    fn name(self) -> &'static str {
+        match self {
+            Isa::Baseline => "baseline",
+            #[cfg(target_arch = "x86_64")]
+            Isa::V3 => "x86-64-v3",
+        }
+    }
+}
+
+/// The level a sweep runs at. Only this module builds one (see the module's safety note): a
+/// `Level` holding [`Isa::V3`] proves that the CPU has the features of the v3 wrappers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Level(Isa);
+
+/// Whether the CPU has every feature of the v3 level.
+#[cfg(target_arch = "x86_64")]
+fn has_v3() -> bool {
+    // Keep in step with the `target_feature` attributes of the v3 wrappers below.
+    std::is_x86_feature_detected!("avx2")
+        && std::is_x86_feature_detected!("bmi1")
+        && std::is_x86_feature_detected!("bmi2")
+        && std::is_x86_feature_detected!("f16c")
+        && std::is_x86_feature_detected!("fma")
+        && std::is_x86_feature_detected!("lzcnt")
+        && std::is_x86_feature_detected!("movbe")
+}
+
+/// The detected level, lowered to the baseline by `EBULLITION_CPU=baseline`.
+fn detect() -> Isa {
+    if std::env::var_os("EBULLITION_CPU").is_some_and(|v| v == "baseline") {
+        return Isa::Baseline;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if has_v3() {
+        return Isa::V3;
+    }
+    Isa::Baseline
+}
+
+/// The level of this process, detected once.
+static DETECTED: LazyLock<Isa> = LazyLock::new(detect);
+
+thread_local! {
+    /// A lower level forced on this thread by [`with_baseline`].
+    static FORCED_BASELINE: Cell<bool> = const { Cell::new(false) };
+}
+
+impl Level {
+    /// The level for a sweep started on this thread: the detected one, unless [`with_baseline`]
+    /// forces the baseline here.
+    pub(crate) fn current() -> Level {
+        if FORCED_BASELINE.with(Cell::get) {
+            Level(Isa::Baseline)
+        } else {
+            Level(*DETECTED)
+        }
+    }
+
+    /// The level's name: `"x86-64-v3"` or `"baseline"`.
+    pub(crate) fn name(self) -> &'static str {
+        self.0.name()
+    }
+}
+
+/// Runs `f` with the kernel's sweeps started on this thread at the baseline level (the
+/// tasks they spread to other threads included, since the level is picked by the thread
+/// that starts the sweep). For tests that compare the two levels.
+#[cfg_attr(not(test), allow(dead_code))]
+pub(crate) fn with_baseline<T>(f: impl FnOnce() -> T) -> T {
+    struct Restore(bool);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            FORCED_BASELINE.with(|c| c.set(self.0));
+        }
+    }
+    let _restore = Restore(FORCED_BASELINE.with(|c| c.replace(true)));
+    f()
+}
+
+/// The instruction-set level the fluid kernel of this process runs at: `"x86-64-v3"` (AVX2,
+/// FMA, BMI1/2, F16C, LZCNT, MOVBE, detected at run time on x86-64) or `"baseline"` (what the
+/// build targets: SSE2 for a plain x86-64 build, the host's own features for a
+/// `-C target-cpu=native` build, the only level on other architectures).
+///
+/// The level is detected once per process; `EBULLITION_CPU=baseline` in the environment forces
+/// the baseline. Both levels give the same results to the bit.
+pub fn cpu_level() -> &'static str {
+    Level(*DETECTED).name()
+}
+
+// --- The fused collide-and-stream row ([`kernel::row_kernel_body`]). ---
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
+#[inline(never)]
+fn row_kernel_v3<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+    level: Level,
+    op: O,
+    input: &StepInput<'_>,
+    j: usize,
+    d: [&mut [f64]; 9],
+    exchanged: &mut [[f64; 2]],
+) {
+    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, exchanged);
+}
+
+#[inline(never)]
+fn row_kernel_baseline<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+    level: Level,
+    op: O,
+    input: &StepInput<'_>,
+    j: usize,
+    d: [&mut [f64]; 9],
+    exchanged: &mut [[f64; 2]],
+) {
+    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, exchanged);
+}
+
+/// [`kernel::row_kernel_body`] at `level`.
+#[inline(always)]
+pub(crate) fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+    level: Level,
+    op: O,
+    input: &StepInput<'_>,
+    j: usize,
+    d: [&mut [f64]; 9],
+    exchanged: &mut [[f64; 2]],
+) {
+    match level.0 {
+        Isa::Baseline => row_kernel_baseline::<O, FORCED, FIELD>(level, op, input, j, d, exchanged),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
+        // feature the wrapper enables on this CPU.
+        Isa::V3 => unsafe { row_kernel_v3::<O, FORCED, FIELD>(level, op, input, j, d, exchanged) },
+    }
+}
+
+// --- The moments row ([`kernel::moments_row_body`]). ---
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
+#[inline(never)]
+fn moments_row_v3<P: Planes>(
+    planes: &P,
+    links: &Links,
+    g: [f64; 2],
+    field: Option<(&[f64], &[f64])>,
+    j: usize,
+    r: &mut [f64],
+    a: &mut [f64],
+    b: &mut [f64],
+) {
+    kernel::moments_row_body(planes, links, g, field, j, r, a, b);
+}
+
+#[inline(never)]
+fn moments_row_baseline<P: Planes>(
+    planes: &P,
+    links: &Links,
+    g: [f64; 2],
+    field: Option<(&[f64], &[f64])>,
+    j: usize,
+    r: &mut [f64],
+    a: &mut [f64],
+    b: &mut [f64],
+) {
+    kernel::moments_row_body(planes, links, g, field, j, r, a, b);
+}
+
+/// [`kernel::moments_row_body`] at `level`.
+#[inline(always)]
+pub(crate) fn moments_row<P: Planes>(
+    level: Level,
+    planes: &P,
+    links: &Links,
+    g: [f64; 2],
+    field: Option<(&[f64], &[f64])>,
+    j: usize,
+    r: &mut [f64],
+    a: &mut [f64],
+    b: &mut [f64],
+) {
+    match level.0 {
+        Isa::Baseline => moments_row_baseline(planes, links, g, field, j, r, a, b),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
+        // feature the wrapper enables on this CPU.
+        Isa::V3 => unsafe { moments_row_v3(planes, links, g, field, j, r, a, b) },
+    }
+}
+
+// --- The partially saturated cells of a row ([`solids`]). ---
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
+#[inline(never)]
+fn add_row_v3(
+    level: Level,
+    cover: &SolidCover,
+    links: &Links,
+    j: usize,
+    force_at: impl Fn(usize) -> (f64, f64),
+    d: &mut [&mut [f64]; 9],
+    exchanged: &mut [[f64; 2]],
+) {
+    cover.add_row_body(level, links, j, force_at, d, exchanged);
+}
+
+#[inline(never)]
+fn add_row_baseline(
+    level: Level,
+    cover: &SolidCover,
+    links: &Links,
+    j: usize,
+    force_at: impl Fn(usize) -> (f64, f64),
+    d: &mut [&mut [f64]; 9],
+    exchanged: &mut [[f64; 2]],
+) {
+    cover.add_row_body(level, links, j, force_at, d, exchanged);
+}
+
+/// [`SolidCover::add_row_body`] at `level`.
+#[inline(always)]
+pub(crate) fn add_row(
+    level: Level,
+    cover: &SolidCover,
+    links: &Links,
+    j: usize,
+    force_at: impl Fn(usize) -> (f64, f64),
+    d: &mut [&mut [f64]; 9],
+    exchanged: &mut [[f64; 2]],
+) {
+    match level.0 {
+        Isa::Baseline => add_row_baseline(level, cover, links, j, force_at, d, exchanged),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
+        // feature the wrapper enables on this CPU.
+        Isa::V3 => unsafe { add_row_v3(level, cover, links, j, force_at, d, exchanged) },
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
+#[inline(never)]
+fn add_run_v3(
+    d: &mut [&mut [f64]; 9],
+    i0: usize,
+    fx: &[f64],
+    fy: &[f64],
+    weight: &[f64],
+    velocity: &[[f64; 2]],
+    exchanged: &mut [[f64; 2]],
+) {
+    solids::add_run_body(d, i0, fx, fy, weight, velocity, exchanged);
+}
+
+#[inline(never)]
+fn add_run_baseline(
+    d: &mut [&mut [f64]; 9],
+    i0: usize,
+    fx: &[f64],
+    fy: &[f64],
+    weight: &[f64],
+    velocity: &[[f64; 2]],
+    exchanged: &mut [[f64; 2]],
+) {
+    solids::add_run_body(d, i0, fx, fy, weight, velocity, exchanged);
+}
+
+/// [`solids::add_run_body`] at `level`.
+#[inline(always)]
+pub(crate) fn add_run(
+    level: Level,
+    d: &mut [&mut [f64]; 9],
+    i0: usize,
+    fx: &[f64],
+    fy: &[f64],
+    weight: &[f64],
+    velocity: &[[f64; 2]],
+    exchanged: &mut [[f64; 2]],
+) {
+    match level.0 {
+        Isa::Baseline => add_run_baseline(d, i0, fx, fy, weight, velocity, exchanged),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
+        // feature the wrapper enables on this CPU.
+        Isa::V3 => unsafe { add_run_v3(d, i0, fx, fy, weight, velocity, exchanged) },
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,163 @@
+use super::*;
+use crate::{
+    Collision, EdgeKind, Edges, InflowProfile, Lattice, LatticeConfig, NonEquilibrium, SolidEntry,
+    SolidWeighting,
+};
+
+#[test]
+fn the_level_is_reported_and_the_override_lowers_it() {
+    let name = cpu_level();
+    assert!(name == "x86-64-v3" || name == "baseline", "level {name:?}");
+    #[cfg(target_arch = "x86_64")]
+    if std::env::var_os("EBULLITION_CPU").is_none() {
+        assert_eq!(
+            name == "x86-64-v3",
+            has_v3(),
+            "level {name:?} against detection"
+        );
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    assert_eq!(name, "baseline");
+    assert_eq!(Level::current().name(), name);
+    with_baseline(|| {
+        assert_eq!(Level::current(), Level(Isa::Baseline));
+        // Nested: still the baseline, and restored only by the outer one.
+        with_baseline(|| assert_eq!(Level::current(), Level(Isa::Baseline)));
+        assert_eq!(Level::current(), Level(Isa::Baseline));
+    });
+    assert_eq!(Level::current().name(), name);
+    eprintln!("cpu level: {name}");
+}
+
+/// Walls, a moving lid, an inflow and an outflow edge, a solid obstacle, a uniform force, a
+/// force field and partially covered cells (runs of single-body cells and shared cells): every
+/// path of the kernel.
+fn busy_lattice(nx: usize, ny: usize, collision: Collision) -> Lattice {
+    let edges = Edges {
+        left: EdgeKind::Velocity {
+            profile: InflowProfile::Parabolic { u_max: 0.02 },
+        },
+        right: EdgeKind::Pressure { rho: 1.0 },
+        bottom: EdgeKind::Wall,
+        top: EdgeKind::MovingWall {
+            velocity: [0.01, 0.0],
+        },
+    };
+    let config = LatticeConfig::new(nx, ny, 0.53)
+        .with_collision(collision)
+        .with_edges(edges)
+        .with_force([2e-6, -1e-6]);
+    let mut l = Lattice::new(config).unwrap();
+    let n = nx * ny;
+    let (mut rho, mut ux, mut uy) = (vec![1.0; n], vec![0.0; n], vec![0.0; n]);
+    for j in 0..ny {
+        for i in 0..nx {
+            let c = i + nx * j;
+            let (x, y) = (i as f64 / nx as f64, j as f64 / ny as f64);
+            let t = std::f64::consts::TAU;
+            rho[c] = 1.0 + 1e-3 * (t * (x + 2.0 * y)).sin();
+            ux[c] = 0.02 * (t * y).sin();
+            uy[c] = 0.01 * (t * x).cos();
+        }
+    }
+    l.initialise(&rho, &ux, &uy, NonEquilibrium::FromVelocityGradient)
+        .unwrap();
+    let mut mask = vec![false; n];
+    for j in ny / 3..ny / 2 {
+        for i in nx / 5..nx / 4 {
+            mask[i + nx * j] = true;
+        }
+    }
+    l.set_solid_mask(&mask).unwrap();
+    let (fx, fy) = l.force_field_mut();
+    for c in 0..n {
+        fx[c] = 1e-5 * ((c % 7) as f64 - 3.0);
+        fy[c] = 1e-5 * ((c % 5) as f64 - 2.0);
+    }
+    let mut entries = Vec::new();
+    for j in ny / 2..ny - 2 {
+        for i in nx / 2..nx - 3 {
+            let cell = i + nx * j;
+            let a = ((i * 7 + j * 3) % 10) as f64 / 10.0;
+            entries.push(SolidEntry {
+                cell,
+                body: 0,
+                fraction: if i % 11 < 6 { 1.0 } else { a },
+                velocity: [0.01, -0.004],
+            });
+            if (i + j) % 5 == 0 {
+                entries.push(SolidEntry {
+                    cell,
+                    body: 1,
+                    fraction: 0.0,
+                    velocity: [-0.006, 0.012],
+                });
+            }
+        }
+    }
+    l.set_solid_cover(SolidWeighting::NobleTorczynski, &mut entries)
+        .unwrap();
+    l
+}
+
+/// What a run leaves: the stored populations, the fused and the separate moments, the
+/// momentum each body received.
+fn run(nx: usize, ny: usize, collision: Collision, steps: usize) -> Vec<Vec<u64>> {
+    let mut l = busy_lattice(nx, ny, collision);
+    let n = nx * ny;
+    let (mut r, mut a, mut b) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for s in 0..steps {
+        if s % 2 == 0 {
+            l.step();
+        } else {
+            l.step_with_moments(&mut r, &mut a, &mut b);
+        }
+    }
+    let (mr, ma, mb) = l.fields();
+    let exchange: Vec<f64> = l.solid_exchange().flat_map(|e| e.momentum).collect();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    vec![
+        bits(l.stored_populations()),
+        bits(&r),
+        bits(&a),
+        bits(&b),
+        bits(&mr),
+        bits(&ma),
+        bits(&mb),
+        bits(&exchange),
+    ]
+}
+
+#[test]
+fn both_levels_give_the_same_bits() {
+    eprintln!("comparing {} with baseline", cpu_level());
+    // 40 × 30 runs serially; 160 × 120 in blocks of rows on the pool's threads (the level
+    // picked on this thread must reach them).
+    for (nx, ny) in [(40, 30), (160, 120)] {
+        for collision in [Collision::Bgk, Collision::trt(), Collision::mrt()] {
+            let detected = run(nx, ny, collision, 9);
+            let baseline = with_baseline(|| run(nx, ny, collision, 9));
+            let names = [
+                "populations",
+                "fused ρ",
+                "fused u_x",
+                "fused u_y",
+                "ρ",
+                "u_x",
+                "u_y",
+            ];
+            for (k, (d, b)) in detected.iter().zip(&baseline).enumerate() {
+                let what = names.get(k).copied().unwrap_or("exchanged momentum");
+                assert!(!d.is_empty(), "{what}: nothing to compare");
+                let differ = d.iter().zip(b).filter(|(x, y)| x != y).count();
+                assert_eq!(
+                    differ,
+                    0,
+                    "{} {nx} × {ny}: {differ} values of {what} differ between {} and baseline",
+                    collision.name(),
+                    cpu_level()
+                );
+            }
+        }
+    }
+}
