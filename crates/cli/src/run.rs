@@ -54,7 +54,7 @@ mod manifest;
 mod outputs;
 
 pub use files::is_run_file;
-use files::{Reuse, checkpoint_folder, prepare_folder, read_checkpoint};
+use files::{Reuse, checkpoint_folder, prepare_folder};
 use frames::Schedule;
 use manifest::Manifest;
 use outputs::{Due, Outputs};
@@ -159,7 +159,7 @@ pub fn command_with(opts: &RunOptions, flags: &OutputFlags) -> i32 {
                 return 2;
             }
         },
-        (None, Some(path)) => match read_checkpoint(path) {
+        (None, Some(path)) => match ebullition_io::state::read_checkpoint(path) {
             Ok((s, ck)) => (s, Start::Resume(Box::new(ck)), path.display().to_string()),
             Err(e) => {
                 eprintln!("error: {e}");

@@ -7,6 +7,8 @@
 //! - [`output`]: the files a run writes (CSV series, PNG snapshots and plots, VTK for
 //!   ParaView), as pure writers over plain data, each written atomically
 //!   ([`output::write_atomically`]).
+//! - [`state`]: the CSV rows of a simulation's current step and the checkpoint reader, which
+//!   every front end shares.
 //!
 //! ```
 //! use ebullition_io::scene::{self, presets};
@@ -17,3 +19,4 @@
 
 pub mod output;
 pub mod scene;
+pub mod state;

@@ -4,7 +4,6 @@
 
 use super::CHECKPOINT_FILE;
 use crate::args;
-use ebullition_coupling::checkpoint::Checkpoint;
 use ebullition_io::output;
 use ebullition_io::scene::{self, Scene};
 use std::path::{Path, PathBuf};
@@ -122,18 +121,6 @@ pub(super) enum Reuse {
     Overwrite,
     /// Continue the run in it (`--resume`).
     Resume,
-}
-
-/// Reads a checkpoint and the scene inside it.
-pub(super) fn read_checkpoint(path: &Path) -> Result<(Scene, Checkpoint), String> {
-    // The header and the scene first, bounded; the rest only up to what the scene can need.
-    let opened = Checkpoint::open(path).map_err(|e| e.to_string())?;
-    let scene = scene::parse(opened.scene(), &format!("{} (its scene)", path.display()))
-        .map_err(|e| e.to_string())?;
-    let ck = opened
-        .finish(Checkpoint::state_limit(&scene))
-        .map_err(|e| e.to_string())?;
-    Ok((scene, ck))
 }
 
 /// The folder a checkpoint file lies in.

@@ -11,13 +11,12 @@
 
 use super::files::{remove_frames_after, remove_unscheduled_frames_at};
 use super::frames::{FrameWriter, Schedule};
-use ebullition_coupling::{BreakMode, Simulation};
-use ebullition_io::output::csv::{
-    self as csv_out, BondMode, BrokenBondRow, BubbleRow, CsvWriter, GrainRow,
-};
+use ebullition_coupling::Simulation;
+use ebullition_io::output::csv::{self as csv_out, BrokenBondRow, BubbleRow, CsvWriter, GrainRow};
 use ebullition_io::output::vtk::PvdSeries;
 use ebullition_io::output::{self, frame_file_name, snapshot};
 use ebullition_io::scene::Scene;
+use ebullition_io::state;
 use std::path::{Path, PathBuf};
 
 /// What is due after a step.
@@ -182,26 +181,11 @@ impl Outputs {
     /// the snapshot and the ParaView frames (with a snapshot, or alone).
     pub(super) fn record(&mut self, sim: &Simulation, due: Due) -> Result<(), String> {
         let e = |e: output::OutputError| e.to_string();
-        let (t, step) = (sim.time_s(), sim.step_count());
+        let step = sim.step_count();
         if due.rows
             && let Some(w) = &mut self.bubbles
         {
-            let rows: Vec<BubbleRow> = sim
-                .bubble_records()
-                .iter()
-                .map(|b| BubbleRow {
-                    t,
-                    step,
-                    id: b.id as u64,
-                    x: b.x,
-                    y: b.y,
-                    vx: b.vx,
-                    vy: b.vy,
-                    radius: b.radius,
-                    fx_hydro: b.fx_hydro,
-                    fy_hydro: b.fy_hydro,
-                })
-                .collect();
+            let rows = state::bubble_rows(sim);
             w.write_rows(&rows).map_err(e)?;
             self.rows.extend(rows);
             self.rows_at = Some(step);
@@ -209,27 +193,7 @@ impl Outputs {
         if due.grains
             && let Some(w) = &mut self.grains
         {
-            let rows: Vec<GrainRow> = sim
-                .grain_records()
-                .iter()
-                .zip(sim.grain_dynamics())
-                .enumerate()
-                .map(|(id, (g, d))| GrainRow {
-                    t,
-                    step,
-                    id: id as u64,
-                    x: g.x,
-                    y: g.y,
-                    vx: d.vx,
-                    vy: d.vy,
-                    omega: d.omega,
-                    radius: g.radius,
-                    fx: d.fx,
-                    fy: d.fy,
-                    torque: d.torque,
-                    contacts: u64::from(d.contacts),
-                })
-                .collect();
+            let rows = state::grain_rows(sim);
             w.write_rows(&rows).map_err(e)?;
             self.grains_at = Some(step);
         }
@@ -240,24 +204,9 @@ impl Outputs {
             .as_mut()
             .filter(|_| broken > self.breakages_written)
         {
-            let all = sim.breakages();
-            let new: Vec<BrokenBondRow> = all[self.breakages_written..]
-                .iter()
-                .map(|b| BrokenBondRow {
-                    t: b.time_s,
-                    step: b.step,
-                    i: b.i as u64,
-                    j: b.j as u64,
-                    x: b.x,
-                    y: b.y,
-                    mode: match b.mode {
-                        BreakMode::Tension => BondMode::Tension,
-                        BreakMode::Shear => BondMode::Shear,
-                    },
-                })
-                .collect();
+            let new = state::broken_bond_rows(sim, self.breakages_written);
             w.write_rows(&new).map_err(e)?;
-            self.breakages_written = all.len();
+            self.breakages_written += new.len();
         }
         if due.snapshot || due.frame {
             self.frames(sim, due.snapshot).map_err(e)?;
