@@ -107,3 +107,28 @@ def test_the_package_documents_itself():
     for obj in (eb.Scene, eb.Simulation, eb.Simulation.step, eb.Scene.check, eb.SceneError):
         assert obj.__doc__ and len(obj.__doc__) > 40, obj
     assert "dotted" in eb.Scene.__doc__
+
+
+def test_the_gil_is_released_while_stepping():
+    sim = eb.Simulation(tube_scene(), threads=1)
+    sim.step(5)
+    done = threading.Event()
+    ticks = []
+
+    def count():
+        while not done.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    time.sleep(0.01)
+    before = len(ticks)
+    started = time.monotonic()
+    sim.step(2000)
+    stepped = time.monotonic() - started
+    during = [x for x in ticks[before:] if started <= x <= started + stepped]
+    done.set()
+    t.join()
+    # Python ran beside the stepping: a tick at least every few milliseconds of it.
+    assert stepped > 0.05 and len(during) > 0.2 * stepped / 0.001
