@@ -1,6 +1,7 @@
 //! Benchmarks of the `ebullition-lbm` crate: `lbm/trt-f64`, million lattice updates per second
 //! of the fused TRT kernel (f64, fully periodic, no force field, no solid cells), the same
-//! problem as the plain C yardstick kernel.
+//! problem as the plain C yardstick kernel. Each result names the instruction-set level the
+//! kernel ran at (`cpu_level`: `x86-64-v3` or `baseline`, see [`ebullition_lbm::cpu_level`]).
 
 use super::{Bench, Mode, median_seconds, with_threads};
 use ebullition_lbm::setup::benchmark_lattice;
@@ -41,6 +42,7 @@ fn trt_f64(mode: Mode) -> anyhow::Result<Vec<Value>> {
                 "nx": nx,
                 "ny": ny,
                 "threads": t,
+                "cpu_level": ebullition_lbm::cpu_level(),
                 "mlups": (mlups * 10.0).round() / 10.0,
             }));
         }
