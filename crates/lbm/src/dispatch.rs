@@ -160,8 +160,9 @@ fn row_kernel_v3<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     j: usize,
     d: [&mut [f64]; 9],
     exchanged: &mut [[f64; 2]],
+    scratch: &mut [f64],
 ) {
-    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, exchanged);
+    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, exchanged, scratch);
 }
 
 #[inline(never)]
@@ -172,8 +173,9 @@ fn row_kernel_baseline<O: CollisionOperator, const FORCED: bool, const FIELD: bo
     j: usize,
     d: [&mut [f64]; 9],
     exchanged: &mut [[f64; 2]],
+    scratch: &mut [f64],
 ) {
-    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, exchanged);
+    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, exchanged, scratch);
 }
 
 /// [`kernel::row_kernel_body`] at `level`.
@@ -185,13 +187,18 @@ pub(crate) fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: 
     j: usize,
     d: [&mut [f64]; 9],
     exchanged: &mut [[f64; 2]],
+    scratch: &mut [f64],
 ) {
     match level.0 {
-        Isa::Baseline => row_kernel_baseline::<O, FORCED, FIELD>(level, op, input, j, d, exchanged),
+        Isa::Baseline => {
+            row_kernel_baseline::<O, FORCED, FIELD>(level, op, input, j, d, exchanged, scratch)
+        }
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
         // feature the wrapper enables on this CPU.
-        Isa::V3 => unsafe { row_kernel_v3::<O, FORCED, FIELD>(level, op, input, j, d, exchanged) },
+        Isa::V3 => unsafe {
+            row_kernel_v3::<O, FORCED, FIELD>(level, op, input, j, d, exchanged, scratch)
+        },
     }
 }
 

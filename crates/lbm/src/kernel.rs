@@ -129,11 +129,20 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     let Some(out) = moments else {
         let body = |(b, (mut block, exch)): (usize, Block<'_>)| {
             let rows = block[0].len() / nx;
+            let mut scratch = field_scratch::<FIELD>();
             for r in 0..rows {
                 let j = b * rows_per_block + r;
                 let row = block.each_mut().map(|p| &mut p[r * nx..(r + 1) * nx]);
                 let e = row_exchange(&input, b * rows_per_block, j, exch);
-                dispatch::row_kernel::<O, FORCED, FIELD>(level, op, &input, j, row, e);
+                dispatch::row_kernel::<O, FORCED, FIELD>(
+                    level,
+                    op,
+                    &input,
+                    j,
+                    row,
+                    e,
+                    &mut scratch,
+                );
             }
         };
         if serial {
@@ -157,10 +166,19 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     let body = |(b, ((mut block, exch), (mr, ma, mb))): (usize, Item<'_>)| {
         let rows = block[0].len() / nx;
         let j0 = b * rows_per_block;
+        let mut scratch = field_scratch::<FIELD>();
         for r in 0..rows {
             let row = block.each_mut().map(|p| &mut p[r * nx..(r + 1) * nx]);
             let e = row_exchange(&input, j0, j0 + r, &mut *exch);
-            dispatch::row_kernel::<O, FORCED, FIELD>(level, op, &input, j0 + r, row, e);
+            dispatch::row_kernel::<O, FORCED, FIELD>(
+                level,
+                op,
+                &input,
+                j0 + r,
+                row,
+                e,
+                &mut scratch,
+            );
             if r >= 2 {
                 // Rows r − 2, r − 1 and r of the block are written: the moments of row r − 1.
                 let window = Window {
@@ -221,8 +239,19 @@ fn row_exchange<'e>(
 /// The nine destination planes of one block of rows, and the exchange slots of its pairs.
 type Block<'a> = ([&'a mut [f64]; 9], &'a mut [[f64; 2]]);
 
-/// Cells per chunk of the force-field path (two stack buffers of this many values).
+/// Cells per chunk of the force-field path (two buffers of this many values).
 const CHUNK: usize = 512;
+
+/// The force-field path's two chunk buffers (`2 × CHUNK` values, empty without a field), made
+/// once per block of rows: zeroed per row, as stack arrays, they cost two 4 kB `memset`s a row,
+/// a third of the instructions of a step on 150 × 300 cells (callgrind).
+fn field_scratch<const FIELD: bool>() -> Vec<f64> {
+    if FIELD {
+        vec![0.0; 2 * CHUNK]
+    } else {
+        Vec::new()
+    }
+}
 
 /// Collides a span of cells: sources `s`, destinations `d` (all of one length), force
 /// `(bx, by)` per cell when `FIELD`, else the uniform `(gx, gy)`.
@@ -270,6 +299,7 @@ pub(crate) fn row_kernel_body<O: CollisionOperator, const FORCED: bool, const FI
     j: usize,
     mut d: [&mut [f64]; 9],
     exchanged: &mut [[f64; 2]],
+    scratch: &mut [f64],
 ) {
     let links = input.links;
     let (nx, ny) = (links.nx, links.ny);
@@ -294,14 +324,13 @@ pub(crate) fn row_kernel_body<O: CollisionOperator, const FORCED: bool, const FI
         let mut dd = d.each_mut().map(|p| &mut p[1..1 + m]);
         match input.field {
             Some((fx, fy)) if FIELD => {
-                // The field rows are copied through a stack buffer in chunks: the compiler then
+                // The field rows are copied through the chunk buffers: the compiler then
                 // needs no run-time alias checks for two more streams and still vectorises.
                 let (fxr, fyr) = (
                     &fx[j * nx + 1..j * nx + 1 + m],
                     &fy[j * nx + 1..j * nx + 1 + m],
                 );
-                let mut bx = [0.0; CHUNK];
-                let mut by = [0.0; CHUNK];
+                let (bx, by) = scratch.split_at_mut(CHUNK);
                 let mut x0 = 0;
                 while x0 < m {
                     let len = CHUNK.min(m - x0);
