@@ -201,18 +201,22 @@ impl PySimulation {
             let now = self.sim.step_count();
             let done = now >= end;
             if done || shown.elapsed() >= PROGRESS_EVERY || now == start {
-                let (taken, total) = ((now - start) as f64, (end - start).max(1) as f64);
+                let (taken, total) = ((now - start) as f64, (end - start) as f64);
+                let percent = if total > 0.0 {
+                    100.0 * taken / total
+                } else {
+                    100.0
+                };
                 let elapsed = t0.elapsed().as_secs_f64();
                 let eta = if taken > 0.0 {
-                    elapsed * (total - taken) / taken
+                    format!("{:.0} s", elapsed * (total - taken) / taken)
                 } else {
-                    f64::NAN
+                    "—".to_string()
                 };
                 progress_line(
                     py,
                     &format!(
-                        "\rstep {now}/{end} ({:.1} %), t = {:.4} s, elapsed {elapsed:.0} s, ETA {eta:.0} s ",
-                        100.0 * taken / total,
+                        "\rstep {now}/{end} ({percent:.1} %), t = {:.4} s, elapsed {elapsed:.0} s, ETA {eta} ",
                         self.sim.time_s()
                     ),
                 )?;
