@@ -52,6 +52,12 @@ pub struct Derived {
     pub dt_s: f64,
     /// The velocity scale of Mach and Reynolds ([`velocity_scale`], m/s).
     pub velocity_scale_m_s: f64,
+    /// The fastest grain's estimated settling (or initial) speed ([`settling_speed`], m/s);
+    /// `None` without a fluid or without grains that can move.
+    pub settling_speed_m_s: Option<f64>,
+    /// The fastest any body is expected to move (m/s): the larger of `velocity_scale_m_s` and
+    /// `settling_speed_m_s`. Mach and the grid Reynolds number are taken at this speed.
+    pub body_speed_m_s: f64,
 
     /// Lattice cells in x.
     pub nx: Option<usize>,
@@ -69,9 +75,9 @@ pub struct Derived {
     pub viscosity_mismatch: Option<f64>,
     /// The τ that would give the fluid's viscosity at this h and Δt.
     pub tau_for_fluid: Option<f64>,
-    /// Mach number of the velocity scale.
+    /// Mach number at `body_speed_m_s`.
     pub mach: Option<f64>,
-    /// Grid Reynolds number u h/ν of the velocity scale.
+    /// Grid Reynolds number u h/ν at `body_speed_m_s`.
     pub grid_reynolds: Option<f64>,
     /// g H/c_s², the density contrast over the domain (only with gravity in the fluid).
     pub hydrostatic_density_contrast: Option<f64>,
@@ -203,6 +209,41 @@ pub(crate) fn packed_sum<const N: usize>(
     drawn.unwrap_or_else(|| per_disk(p.radius_max).map(|v| p.count as f64 * v))
 }
 
+/// The drag coefficient of the grains' settling estimate ([`settling_speed`]). A circular
+/// cylinder's C_D is about 1 or more at every Reynolds number below the drag crisis (≈ 1.0–1.5
+/// for 10² < Re < 2·10⁵, larger below; Tritton 1959, Wieselsberger 1921): with C_D = 1 the
+/// estimate bounds the terminal speed from above; a bed's hindered settling is slower still.
+pub const SETTLING_DRAG_COEFFICIENT: f64 = 1.0;
+
+/// The fastest speed a grain that can move will reach (m/s), or `None` without a fluid or
+/// without such grains: over the packing (at its largest radius) and the explicit grains that
+/// are not fixed, the larger of the grain's initial speed and its terminal settling speed, from
+/// (ρ_s − ρ_f) g π R² = ½ ρ_f U² C_D 2R per unit thickness:
+/// U = √(π R g |ρ_s/ρ_f − 1| / C_D) with C_D = [`SETTLING_DRAG_COEFFICIENT`].
+///
+/// Quartz in water at R = 1.25 mm settles at ≤ 0.25 m/s by this estimate; `sand-psm`'s bed was
+/// seen falling at up to 0.3 m/s, pushed by the grains above it.
+pub fn settling_speed(s: &Scene) -> Option<f64> {
+    let dem = s.dem.as_ref()?;
+    s.lattice.as_ref()?;
+    let (g, rho_f) = (s.environment.gravity.abs(), s.fluid.density);
+    let terminal = |radius: f64, density: f64| {
+        (std::f64::consts::PI * radius * g * (density / rho_f - 1.0).abs()
+            / SETTLING_DRAG_COEFFICIENT)
+            .sqrt()
+    };
+    let packed = s
+        .packing
+        .as_ref()
+        .filter(|p| p.count > 0)
+        .map(|p| terminal(p.radius_max, dem.density));
+    let explicit = s.grain.iter().filter(|gr| !gr.fixed).map(|gr| {
+        let speed = (gr.velocity[0] * gr.velocity[0] + gr.velocity[1] * gr.velocity[1]).sqrt();
+        terminal(gr.radius, gr.density.unwrap_or(dem.density)).max(speed)
+    });
+    packed.into_iter().chain(explicit).reduce(f64::max)
+}
+
 /// A velocity scale for Mach and Reynolds (m/s): the largest over the bubbles of the buoyant
 /// scale √(2 R g |1 − ρ_b/ρ_f|), or of the drive where one sets the speed, and the inflow's
 /// speed where an edge pair is `"flow"`.
@@ -235,6 +276,8 @@ pub fn derived(scene: &Scene) -> Derived {
         steps,
         dt_s: s.dt(),
         velocity_scale_m_s: u_scale,
+        settling_speed_m_s: settling_speed(s),
+        body_speed_m_s: settling_speed(s).map_or(u_scale, |v| v.max(u_scale)),
         nx: None,
         ny: None,
         tau: None,
@@ -275,7 +318,9 @@ pub fn derived(scene: &Scene) -> Derived {
     if let (Some(l), Some((nx, ny))) = (&s.lattice, s.lattice_size()) {
         let nu_lattice = units::nu_lattice_of_tau(l.tau);
         let nu_si = units.viscosity_si(nu_lattice);
-        let u_lattice = units.speed_lattice(u_scale);
+        // Mach and the grid Reynolds number at the fastest any body will move: the bubbles and
+        // the inflow (`velocity_scale`), or the grains settling.
+        let u_lattice = units.speed_lattice(d.body_speed_m_s);
         d.nx = Some(nx);
         d.ny = Some(ny);
         d.tau = Some(l.tau);

@@ -98,6 +98,7 @@ pub const DERIVED_KEYS: &[&str] = &[
     "nu_fluid_m2_s",
     "mach",
     "grid_reynolds",
+    "settling_speed_m_s",
     "marker_spacing_h",
     "min_body_radius_h",
     "dem_critical_step_s",
@@ -180,6 +181,15 @@ impl Checker<'_> {
         self.put("dt_s", d.dt_s);
         let u_scale = d.velocity_scale_m_s;
         self.put("velocity_scale_m_s", u_scale);
+        self.put_some("settling_speed_m_s", d.settling_speed_m_s);
+        self.put("body_speed_m_s", d.body_speed_m_s);
+        // What sets the speed Mach is taken at, for its messages.
+        let speed_source = match d.settling_speed_m_s {
+            Some(v) if v > u_scale => format!(
+                "the grains' settling speed {v:.3e} m/s (√(π R g |ρ_s/ρ_f − 1|/C_D), C_D = 1, the largest grain)"
+            ),
+            _ => format!("the velocity scale {u_scale:.3e} m/s"),
+        };
         if let Some(l) = &s.lattice {
             self.put_some("nx", d.nx);
             self.put_some("ny", d.ny);
@@ -222,9 +232,9 @@ impl Checker<'_> {
                 );
             }
             if mach > 0.3 {
-                self.find(Severity::Error, "mach-high", format!("Mach ≈ {mach:.3} at the velocity scale {u_scale:.3e} m/s: compressibility errors dominate; lower Δt (raise h or lower τ)"));
+                self.find(Severity::Error, "mach-high", format!("Mach ≈ {mach:.3} at {speed_source}: compressibility errors dominate; lower Δt below {:.3e} s for Mach 0.1 (raise h or lower τ)", l.dt * 0.1 / mach));
             } else if mach > 0.1 {
-                self.find(Severity::Warning, "mach-high", format!("Mach ≈ {mach:.3} at the velocity scale {u_scale:.3e} m/s: compressibility error of order Ma² = {:.1} %", 100.0 * mach * mach));
+                self.find(Severity::Warning, "mach-high", format!("Mach ≈ {mach:.3} at {speed_source}: compressibility error of order Ma² = {:.1} %; Δt below {:.3e} s gives Mach 0.1", 100.0 * mach * mach, l.dt * 0.1 / mach));
             }
             if let Some(ratio) = d.hydrostatic_density_contrast {
                 self.put("hydrostatic_density_contrast", ratio);

@@ -191,3 +191,78 @@ fn a_flow_pair_and_fixed_grains_get_their_own_findings() {
 fn capillary_is_negligible_in_sand() {
     assert!(report("sand").has("capillary-negligible"));
 }
+
+/// A bed of quartz settling in water, no bubble: `check` takes Mach at the grains' settling
+/// speed, √(π R g (ρ_s/ρ_f − 1)/C_D) with C_D = 1, where it used to see no motion at all.
+fn settling_bed(dt: f64) -> Scene {
+    let (h, nu) = (2e-4, 1e-6);
+    let tau = 0.5 + 3.0 * nu * dt / (h * h);
+    let mut s = Scene::new(
+        "bed",
+        scene::Domain::new(0.02, 0.02),
+        scene::Run::new(1000.0 * dt),
+    )
+    .with_lattice(scene::LatticeSection::new(h, dt, tau))
+    .with_dem(scene::Dem::new(5e7, 2e5));
+    s.packing = Some(scene::Packing {
+        seed: 1,
+        count: 40,
+        radius_min: 5e-4,
+        radius_max: 1e-3,
+        region: Some([0.0, 0.0, 0.02, 0.01]),
+        gap: 0.01,
+    });
+    s
+}
+
+#[test]
+fn settling_grains_set_the_mach_number() {
+    let dt = 2.6667e-5;
+    let r = check(&settling_bed(dt), BUILT_IN_THROUGHPUT, "built-in");
+    let u = (PI * 1e-3 * 9.81 * (2650.0 / 1000.0 - 1.0)).sqrt(); // 0.2256 m/s
+    let settle = r.derived["settling_speed_m_s"].as_f64().unwrap();
+    assert!((settle - u).abs() < 1e-12 * u, "{settle} against {u}");
+    assert_eq!(r.derived["velocity_scale_m_s"].as_f64(), Some(0.0));
+    let mach = r.derived["mach"].as_f64().unwrap();
+    let expected = u * dt / 2e-4 * 3f64.sqrt();
+    assert!(
+        (mach - expected).abs() < 1e-12 * expected,
+        "{mach} against {expected}"
+    );
+    assert!(!r.has("mach-high"), "Mach {mach}: {:#?}", r.findings);
+
+    // Five times the step: Mach 0.26, a warning that names the settling and the step to take.
+    let slow = check(&settling_bed(5.0 * dt), BUILT_IN_THROUGHPUT, "built-in");
+    let f = slow
+        .findings
+        .iter()
+        .find(|f| f.code == "mach-high")
+        .expect("mach-high");
+    assert!(f.message.contains("settling speed"), "{}", f.message);
+    let suggested: f64 = f
+        .message
+        .split("Δt below ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let at = check(&settling_bed(suggested), BUILT_IN_THROUGHPUT, "built-in");
+    let m = at.derived["mach"].as_f64().unwrap();
+    assert!(
+        (m - 0.1).abs() < 1e-3,
+        "Δt = {suggested:e} s gives Mach {m}"
+    );
+
+    // Fixed grains do not settle.
+    let mut fixed = settling_bed(5.0 * dt);
+    fixed.packing = None;
+    fixed.grain.push(scene::Grain {
+        fixed: true,
+        ..scene::Grain::new(0.01, 0.01, 1e-3)
+    });
+    let r = check(&fixed, BUILT_IN_THROUGHPUT, "built-in");
+    assert!(r.derived["settling_speed_m_s"].is_null() && r.derived["mach"].as_f64() == Some(0.0));
+}
