@@ -45,7 +45,9 @@ const CHUNK_WALL_S: f64 = 0.2;
 ///
 /// `step(n)` and `run(until=…)` release the GIL while they step. Ctrl-C (SIGINT) stops them
 /// after the step in progress and raises `KeyboardInterrupt`: the state is that of the last
-/// finished step, and stepping on continues the run exactly. A diverging run raises
+/// finished step, and stepping on continues the run exactly (SIGINT is watched from the first
+/// stepping call on; a handler installed after that with `signal.signal` replaces the watch,
+/// and Ctrl-C then takes effect when the call returns). A diverging run raises
 /// `DivergedError` with the step, time, place and cause.
 ///
 /// The current state reads as numpy arrays in SI units: `density` (ny, nx) kg/m³, `velocity`
