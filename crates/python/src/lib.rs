@@ -8,7 +8,8 @@
 //! as the command line: scenes are read and validated by `ebullition_io::scene` (the same
 //! file:line:key messages, raised as `ebullition.SceneError`), `Scene.check()` is `ebullition
 //! check`'s report, the rows of `bubbles()` and `grains()` are those `ebullition run` writes
-//! (`ebullition_io::state`), and checkpoints are the command line's.
+//! (`ebullition_io::state`), checkpoints are the command line's, and `read_frame` reads the
+//! binary ParaView frames `run` writes with `ebullition_io::output::vtk::decode`.
 //!
 //! ```python
 //! import ebullition as eb
@@ -28,6 +29,7 @@
 
 mod data;
 mod errors;
+mod frames;
 mod scene;
 mod simulation;
 mod tables;
@@ -41,6 +43,7 @@ fn core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::PyScene>()?;
     m.add_class::<simulation::PySimulation>()?;
     m.add_function(wrap_pyfunction!(scene::presets_list, m)?)?;
+    m.add_function(wrap_pyfunction!(frames::read_frame, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

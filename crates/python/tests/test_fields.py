@@ -1,6 +1,7 @@
 """The fields: shapes, SI units, and the values of the ParaView frame of the same step."""
 
 import numpy as np
+import pytest
 
 import ebullition as eb
 
@@ -58,3 +59,37 @@ def test_solid_fraction_of_grains_on_partially_saturated_cells():
     kappa = sim.scene["ibm.hydraulic_radius_factor"]
     area = np.sum(np.pi * (kappa * g["radius"]) ** 2)
     assert abs(eps.sum() * sim.spacing**2 - area) < 1e-9 * area + 1e-12
+
+
+def test_read_frame_gives_the_frames_as_the_simulation_has_them(cli, tmp_path):
+    scene = tube_scene(interval=1000)
+    path = tmp_path / "tube.toml"
+    path.write_text(scene.to_toml())
+    run_cli(cli, "run", path, "--steps", 50, "--out", tmp_path / "out", "--threads", 2)
+    frame = eb.read_frame(tmp_path / "out" / "fluid_00000050.vti")
+    sim = eb.Simulation(scene, threads=2)
+    sim.step(50)
+    assert frame["kind"] == "ImageData" and frame["time"] == sim.time
+    a = frame["arrays"]
+    assert np.array_equal(a["density"], sim.density) and np.array_equal(a["pressure"], sim.pressure)
+    assert a["velocity"].shape == (300, 150, 3) and np.array_equal(a["velocity"][..., :2], sim.velocity)
+    assert frame["units"]["density"] == "kg/m^3" and frame["units"]["velocity"] == "m/s"
+    # The same values as the independent reader of conftest, array by array.
+    for name, (values, _) in read_frame(tmp_path / "out" / "fluid_00000050.vti").items():
+        if name != "TimeValue":
+            assert np.array_equal(a[name].reshape(values.shape), values), name
+
+    bubbles = eb.read_frame(tmp_path / "out" / "bubbles_00000050.vtp")
+    assert bubbles["kind"] == "PolyData"
+    b = sim.bubbles()
+    assert np.array_equal(bubbles["arrays"]["radius"], b["radius"])
+    assert np.array_equal(bubbles["arrays"]["points"][:, :2], np.stack([b["x"], b["y"]], axis=1))
+
+
+def test_read_frame_refuses_what_it_cannot_read(tmp_path):
+    with pytest.raises(OSError):
+        eb.read_frame(tmp_path / "missing.vti")
+    text = tmp_path / "text.vti"
+    text.write_text('<VTKFile type="ImageData"><ImageData></ImageData></VTKFile>')
+    with pytest.raises(ValueError):
+        eb.read_frame(text)

@@ -13,6 +13,7 @@ behaves the same in both, row for row.
   ``solid_fraction``; the bodies ``bubbles()``, ``grains()``, ``bonds()``,
   ``broken_bonds()``.
 - :func:`presets`: the built-in scenes.
+- :func:`read_frame`: a ParaView frame that ``ebullition run`` wrote, as numpy arrays.
 - :mod:`ebullition.errors`: ``SceneError``, ``DivergedError``, ``CheckpointError``,
   ``SimulationError``.
 
@@ -30,7 +31,7 @@ lattice.tau
 """
 
 from ebullition import errors
-from ebullition._core import Scene, Simulation, __version__
+from ebullition._core import Scene, Simulation, __version__, read_frame
 from ebullition._core import presets_list as _presets_list
 from ebullition.errors import (
     CheckpointError,
@@ -55,6 +56,7 @@ __all__ = [
     "Scene",
     "Simulation",
     "presets",
+    "read_frame",
     "errors",
     "EbullitionError",
     "SceneError",
