@@ -66,6 +66,27 @@ pub enum Place {
     },
 }
 
+impl Place {
+    /// The lattice cell `(i, j)` of a fluid cell; `None` for a body or the skeleton.
+    pub fn cell(&self) -> Option<(usize, usize)> {
+        match *self {
+            Place::Cell { i, j, .. } => Some((i, j)),
+            _ => None,
+        }
+    }
+
+    /// The centre `(x, y)` (m) of the cell or body; `None` for the skeleton as a whole.
+    pub fn position(&self) -> Option<(f64, f64)> {
+        match *self {
+            Place::Cell { x, y, .. }
+            | Place::Grain { x, y, .. }
+            | Place::Bubble { x, y, .. }
+            | Place::Disk { x, y, .. } => Some((x, y)),
+            Place::Skeleton => None,
+        }
+    }
+}
+
 impl std::fmt::Display for Place {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {

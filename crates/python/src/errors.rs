@@ -1,8 +1,8 @@
 //! The Rust errors as the exceptions of `ebullition.errors` (defined in Python, so that they
 //! carry their fields as attributes and document themselves with `help()`).
 
+use ebullition_coupling::SimulationError;
 use ebullition_coupling::checkpoint::CheckpointError;
-use ebullition_coupling::{Place, SimulationError};
 use ebullition_io::scene::SceneError;
 use ebullition_io::state::ResumeError;
 use pyo3::prelude::*;
@@ -77,29 +77,20 @@ pub(crate) fn simulation_error(py: Python<'_>, scene_file: &str, e: &SimulationE
             place,
             quantity,
             cause,
-        } => {
-            let (cell, position) = match place {
-                Place::Cell { i, j, x, y } => (Some((*i, *j)), Some((*x, *y))),
-                Place::Grain { x, y, .. }
-                | Place::Bubble { x, y, .. }
-                | Place::Disk { x, y, .. } => (None, Some((*x, *y))),
-                _ => (None, None),
-            };
-            raise(
-                py,
-                "DivergedError",
-                (
-                    e.to_string(),
-                    *step,
-                    *time_s,
-                    place.to_string(),
-                    cell,
-                    position,
-                    quantity.clone(),
-                    cause.clone(),
-                ),
-            )
-        }
+        } => raise(
+            py,
+            "DivergedError",
+            (
+                e.to_string(),
+                *step,
+                *time_s,
+                place.to_string(),
+                place.cell(),
+                place.position(),
+                quantity.clone(),
+                cause.clone(),
+            ),
+        ),
         other => raise(py, "SimulationError", (other.to_string(),)),
     }
 }

@@ -94,6 +94,24 @@ impl PySimulation {
         }
     }
 
+    /// The cell centres (k + ½) h (m) along the axis whose cell count `axis` picks from
+    /// `(nx, ny)`; None without a fluid.
+    fn centres<'py>(
+        &self,
+        py: Python<'py>,
+        axis: fn((usize, usize)) -> usize,
+    ) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let h = self.sim.units().h_si;
+        self.sim
+            .composition()
+            .lattice
+            .map(|cells| {
+                let n = axis(cells);
+                data::grid(py, (0..n).map(|k| (k as f64 + 0.5) * h).collect(), &[n])
+            })
+            .transpose()
+    }
+
     /// The step `until` (s) ends at, or the scene's last.
     fn end_step(&self, until: Option<f64>, steps: Option<u64>) -> PyResult<u64> {
         let now = self.sim.step_count();
@@ -316,23 +334,13 @@ impl PySimulation {
     /// The cell centres' x, (i + ½) h (m), shape (nx,); None without a fluid.
     #[getter]
     fn x<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
-        let h = self.sim.units().h_si;
-        self.sim
-            .composition()
-            .lattice
-            .map(|(nx, _)| data::grid(py, (0..nx).map(|i| (i as f64 + 0.5) * h).collect(), &[nx]))
-            .transpose()
+        self.centres(py, |(nx, _)| nx)
     }
 
     /// The cell centres' y, (j + ½) h (m), shape (ny,); None without a fluid.
     #[getter]
     fn y<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
-        let h = self.sim.units().h_si;
-        self.sim
-            .composition()
-            .lattice
-            .map(|(_, ny)| data::grid(py, (0..ny).map(|j| (j as f64 + 0.5) * h).collect(), &[ny]))
-            .transpose()
+        self.centres(py, |(_, ny)| ny)
     }
 
     /// The fluid's density, (ny, nx), kg/m³; None without a fluid.
