@@ -42,7 +42,7 @@
 
 use crate::boundary::rules::Links;
 use crate::collision::CollisionOperator;
-use crate::kernel::{self, Planes, StepInput};
+use crate::kernel::{self, Planes, SolidOut, StepInput};
 use crate::solids::{self, SolidCover};
 use std::cell::Cell;
 use std::sync::LazyLock;
@@ -159,10 +159,10 @@ fn row_kernel_v3<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     input: &StepInput<'_>,
     j: usize,
     d: [&mut [f64]; 9],
-    exchanged: &mut [[f64; 2]],
+    solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
-    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, exchanged, scratch);
+    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, solid, scratch);
 }
 
 #[inline(never)]
@@ -172,10 +172,10 @@ fn row_kernel_baseline<O: CollisionOperator, const FORCED: bool, const FIELD: bo
     input: &StepInput<'_>,
     j: usize,
     d: [&mut [f64]; 9],
-    exchanged: &mut [[f64; 2]],
+    solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
-    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, exchanged, scratch);
+    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, solid, scratch);
 }
 
 /// [`kernel::row_kernel_body`] at `level`.
@@ -186,18 +186,18 @@ pub(crate) fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: 
     input: &StepInput<'_>,
     j: usize,
     d: [&mut [f64]; 9],
-    exchanged: &mut [[f64; 2]],
+    solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
     match level.0 {
         Isa::Baseline => {
-            row_kernel_baseline::<O, FORCED, FIELD>(level, op, input, j, d, exchanged, scratch)
+            row_kernel_baseline::<O, FORCED, FIELD>(level, op, input, j, d, solid, scratch)
         }
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
         // feature the wrapper enables on this CPU.
         Isa::V3 => unsafe {
-            row_kernel_v3::<O, FORCED, FIELD>(level, op, input, j, d, exchanged, scratch)
+            row_kernel_v3::<O, FORCED, FIELD>(level, op, input, j, d, solid, scratch)
         },
     }
 }
@@ -262,7 +262,6 @@ pub(crate) fn moments_row<P: Planes>(
 #[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
 #[inline(never)]
 fn add_row_v3(
-    level: Level,
     cover: &SolidCover,
     links: &Links,
     j: usize,
@@ -270,12 +269,11 @@ fn add_row_v3(
     d: &mut [&mut [f64]; 9],
     exchanged: &mut [[f64; 2]],
 ) {
-    cover.add_row_body(level, links, j, force_at, d, exchanged);
+    cover.add_row_body(links, j, force_at, d, exchanged);
 }
 
 #[inline(never)]
 fn add_row_baseline(
-    level: Level,
     cover: &SolidCover,
     links: &Links,
     j: usize,
@@ -283,7 +281,7 @@ fn add_row_baseline(
     d: &mut [&mut [f64]; 9],
     exchanged: &mut [[f64; 2]],
 ) {
-    cover.add_row_body(level, links, j, force_at, d, exchanged);
+    cover.add_row_body(links, j, force_at, d, exchanged);
 }
 
 /// [`SolidCover::add_row_body`] at `level`.
@@ -298,60 +296,69 @@ pub(crate) fn add_row(
     exchanged: &mut [[f64; 2]],
 ) {
     match level.0 {
-        Isa::Baseline => add_row_baseline(level, cover, links, j, force_at, d, exchanged),
+        Isa::Baseline => add_row_baseline(cover, links, j, force_at, d, exchanged),
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
         // feature the wrapper enables on this CPU.
-        Isa::V3 => unsafe { add_row_v3(level, cover, links, j, force_at, d, exchanged) },
+        Isa::V3 => unsafe { add_row_v3(cover, links, j, force_at, d, exchanged) },
     }
 }
+
+/// The row's dense cover: weight, u_s,x, u_s,y (nx values each).
+type DenseRow<'a> = [&'a [f64]; 3];
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
 #[inline(never)]
-fn add_run_v3(
+#[allow(clippy::too_many_arguments)]
+fn dense_row_v3(
     d: &mut [&mut [f64]; 9],
-    i0: usize,
-    fx: &[f64],
-    fy: &[f64],
-    weight: &[f64],
-    velocity: &[[f64; 2]],
-    exchanged: &mut [[f64; 2]],
+    lo: usize,
+    hi: usize,
+    g: [f64; 2],
+    field: Option<(&[f64], &[f64])>,
+    [w, vx, vy]: DenseRow<'_>,
+    mx: &mut [f64],
+    my: &mut [f64],
 ) {
-    solids::add_run_body(d, i0, fx, fy, weight, velocity, exchanged);
+    solids::dense::dense_row_body(d, lo, hi, g, field, w, vx, vy, mx, my);
 }
 
 #[inline(never)]
-fn add_run_baseline(
+#[allow(clippy::too_many_arguments)]
+fn dense_row_baseline(
     d: &mut [&mut [f64]; 9],
-    i0: usize,
-    fx: &[f64],
-    fy: &[f64],
-    weight: &[f64],
-    velocity: &[[f64; 2]],
-    exchanged: &mut [[f64; 2]],
+    lo: usize,
+    hi: usize,
+    g: [f64; 2],
+    field: Option<(&[f64], &[f64])>,
+    [w, vx, vy]: DenseRow<'_>,
+    mx: &mut [f64],
+    my: &mut [f64],
 ) {
-    solids::add_run_body(d, i0, fx, fy, weight, velocity, exchanged);
+    solids::dense::dense_row_body(d, lo, hi, g, field, w, vx, vy, mx, my);
 }
 
-/// [`solids::add_run_body`] at `level`.
+/// [`solids::dense::dense_row_body`] at `level`.
 #[inline(always)]
-pub(crate) fn add_run(
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn dense_row(
     level: Level,
     d: &mut [&mut [f64]; 9],
-    i0: usize,
-    fx: &[f64],
-    fy: &[f64],
-    weight: &[f64],
-    velocity: &[[f64; 2]],
-    exchanged: &mut [[f64; 2]],
+    lo: usize,
+    hi: usize,
+    g: [f64; 2],
+    field: Option<(&[f64], &[f64])>,
+    cover: DenseRow<'_>,
+    mx: &mut [f64],
+    my: &mut [f64],
 ) {
     match level.0 {
-        Isa::Baseline => add_run_baseline(d, i0, fx, fy, weight, velocity, exchanged),
+        Isa::Baseline => dense_row_baseline(d, lo, hi, g, field, cover, mx, my),
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
         // feature the wrapper enables on this CPU.
-        Isa::V3 => unsafe { add_run_v3(d, i0, fx, fy, weight, velocity, exchanged) },
+        Isa::V3 => unsafe { dense_row_v3(d, lo, hi, g, field, cover, mx, my) },
     }
 }
 

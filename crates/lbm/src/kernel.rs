@@ -38,6 +38,14 @@ pub(crate) struct StepInput<'a> {
     pub solids: Option<&'a SolidCover>,
 }
 
+/// What the solid terms of one row write (empty slices without a cover): the momentum of the
+/// row's sparse pairs, and that of its dense cells (nx values each).
+pub(crate) struct SolidOut<'a> {
+    pub pairs: &'a mut [[f64; 2]],
+    pub mx: &'a mut [f64],
+    pub my: &'a mut [f64],
+}
+
 /// Where the fused step writes the moments of the new populations (see [`step`]): ρ, u_x, u_y,
 /// one value per cell, and the force density of their half-force shift (uniform; the force
 /// field is taken as zero).
@@ -58,13 +66,14 @@ pub(crate) struct MomentsOut<'a> {
 ///
 /// With `input.solids`, the covered cells get their solid terms on top of the fluid collision
 /// (read back from their post-collision populations), and the momentum each (cell, body) pair
-/// exchanged goes into `exchanged` (one value per pair).
+/// exchanged goes into `exchanged`: one value per sparse pair, and one per cell of the dense
+/// cover (`[mx, my]`, each `nx * ny` values, or empty without a cover).
 pub(crate) fn step<O: CollisionOperator>(
     op: O,
     input: StepInput<'_>,
     dst: &mut [f64],
     moments: Option<MomentsOut<'_>>,
-    exchanged: &mut [[f64; 2]],
+    exchanged: Exchanged<'_>,
 ) -> Vec<usize> {
     let forced = input.g != [0.0, 0.0];
     match (input.field.is_some(), forced) {
@@ -73,6 +82,10 @@ pub(crate) fn step<O: CollisionOperator>(
         (false, false) => step_with::<O, false, false>(op, input, dst, moments, exchanged),
     }
 }
+
+/// Where a step writes the momentum the bodies received: per sparse pair, and per dense cell
+/// (x and y, `nx * ny` values each, or empty without a cover).
+pub(crate) type Exchanged<'a> = (&'a mut [[f64; 2]], [&'a mut [f64]; 2]);
 
 /// `exchanged` cut into the pairs of each block of `rows_per_block` rows (all empty without a
 /// cover).
@@ -102,7 +115,7 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     input: StepInput<'_>,
     dst: &mut [f64],
     moments: Option<MomentsOut<'_>>,
-    exchanged: &mut [[f64; 2]],
+    (exchanged, dense): Exchanged<'_>,
 ) -> Vec<usize> {
     let (nx, ny) = (input.links.nx, input.links.ny);
     let n = nx * ny;
@@ -119,28 +132,37 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     let mut chunks = planes_mut(dst, n).map(|p| p.chunks_mut(block_len));
     let nblocks = ny.div_ceil(rows_per_block);
     let exchange = exchange_blocks(input.solids, exchanged, ny, rows_per_block, nblocks);
+    // The dense cells' momentum, in the blocks' rows (empty chunks without a cover).
+    let dense_len = if dense[0].is_empty() { 0 } else { block_len };
+    let mut dense_chunks = dense.map(|v| {
+        let mut c = v.chunks_mut(dense_len.max(1));
+        (0..nblocks).map(move |_| c.next().unwrap_or_default())
+    });
     let blocks: Vec<Block<'_>> = exchange
         .into_iter()
         .map(|e| {
             let planes = std::array::from_fn(|q| chunks[q].next().expect("one chunk per block"));
-            (planes, e)
+            let m = dense_chunks
+                .each_mut()
+                .map(|c| c.next().expect("one chunk per block"));
+            (planes, e, m)
         })
         .collect();
     let Some(out) = moments else {
-        let body = |(b, (mut block, exch)): (usize, Block<'_>)| {
+        let body = |(b, (mut block, exch, mut m)): (usize, Block<'_>)| {
             let rows = block[0].len() / nx;
             let mut scratch = field_scratch::<FIELD>();
             for r in 0..rows {
                 let j = b * rows_per_block + r;
                 let row = block.each_mut().map(|p| &mut p[r * nx..(r + 1) * nx]);
-                let e = row_exchange(&input, b * rows_per_block, j, exch);
+                let solid = row_solid_out(&input, b * rows_per_block, j, exch, &mut m, r, nx);
                 dispatch::row_kernel::<O, FORCED, FIELD>(
                     level,
                     op,
                     &input,
                     j,
                     row,
-                    e,
+                    solid,
                     &mut scratch,
                 );
             }
@@ -163,20 +185,20 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
         })
         .collect();
     type Item<'b> = (Block<'b>, (&'b mut [f64], &'b mut [f64], &'b mut [f64]));
-    let body = |(b, ((mut block, exch), (mr, ma, mb))): (usize, Item<'_>)| {
+    let body = |(b, ((mut block, exch, mut m), (mr, ma, mb))): (usize, Item<'_>)| {
         let rows = block[0].len() / nx;
         let j0 = b * rows_per_block;
         let mut scratch = field_scratch::<FIELD>();
         for r in 0..rows {
             let row = block.each_mut().map(|p| &mut p[r * nx..(r + 1) * nx]);
-            let e = row_exchange(&input, j0, j0 + r, &mut *exch);
+            let solid = row_solid_out(&input, j0, j0 + r, &mut *exch, &mut m, r, nx);
             dispatch::row_kernel::<O, FORCED, FIELD>(
                 level,
                 op,
                 &input,
                 j0 + r,
                 row,
-                e,
+                solid,
                 &mut scratch,
             );
             if r >= 2 {
@@ -219,25 +241,39 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     left
 }
 
-/// The pairs of row `j` within the exchange slice of the block that starts at row `j0`.
+/// The solid outputs of row `j` (row `r` of the block that starts at row `j0`): its pairs
+/// within the exchange slice `exch` of the block, its cells within the block's dense slices
+/// `m`.
 #[inline(always)]
-fn row_exchange<'e>(
+fn row_solid_out<'e>(
     input: &StepInput<'_>,
     j0: usize,
     j: usize,
     exch: &'e mut [[f64; 2]],
-) -> &'e mut [[f64; 2]] {
-    match input.solids {
+    m: &'e mut [&mut [f64]; 2],
+    r: usize,
+    nx: usize,
+) -> SolidOut<'e> {
+    let pairs = match input.solids {
         Some(c) => {
             let base = c.first_pair_of_row(j0);
             &mut exch[c.first_pair_of_row(j) - base..c.first_pair_of_row(j + 1) - base]
         }
         None => &mut exch[..0],
-    }
+    };
+    let [mx, my] = m.each_mut().map(|v| {
+        if v.is_empty() {
+            &mut v[..]
+        } else {
+            &mut v[r * nx..(r + 1) * nx]
+        }
+    });
+    SolidOut { pairs, mx, my }
 }
 
-/// The nine destination planes of one block of rows, and the exchange slots of its pairs.
-type Block<'a> = ([&'a mut [f64]; 9], &'a mut [[f64; 2]]);
+/// The nine destination planes of one block of rows, the exchange slots of its pairs and its
+/// dense cells' momentum (x, y).
+type Block<'a> = ([&'a mut [f64]; 9], &'a mut [[f64; 2]], [&'a mut [f64]; 2]);
 
 /// Cells per chunk of the force-field path (two buffers of this many values).
 const CHUNK: usize = 512;
@@ -298,7 +334,7 @@ pub(crate) fn row_kernel_body<O: CollisionOperator, const FORCED: bool, const FI
     input: &StepInput<'_>,
     j: usize,
     mut d: [&mut [f64]; 9],
-    exchanged: &mut [[f64; 2]],
+    solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
     let links = input.links;
@@ -375,9 +411,14 @@ pub(crate) fn row_kernel_body<O: CollisionOperator, const FORCED: bool, const FI
             d[q][i] = f[q];
         }
     }
-    // Partially covered cells: their solid terms on top of the fluid collision.
+    // Partially covered cells: their solid terms on top of the fluid collision, the dense
+    // cells in one vectorised sweep of the row's covered span, then the sparse ones.
     if let Some(cover) = input.solids {
-        dispatch::add_row(level, cover, links, j, force_at, &mut d, exchanged);
+        if !solid.mx.is_empty() {
+            let field = if FIELD { input.field } else { None };
+            cover.add_dense_row(level, j, input.g, field, &mut d, solid.mx, solid.my);
+        }
+        dispatch::add_row(level, cover, links, j, force_at, &mut d, solid.pairs);
     }
 }
 

@@ -18,6 +18,7 @@ mod moments;
 mod solids;
 mod step;
 pub use guard::Guard;
+pub use solids::{SoleSpan, SolidCells};
 
 fn one() -> f64 {
     1.0

@@ -57,7 +57,8 @@
 //! - [`forcing`]: Guo forcing, split by parity;
 //! - [`boundary`]: edge kinds and link rules (bounce-back, moving wall, velocity, pressure);
 //! - [`solids`]: partially saturated cells, moving solids that cover cells in part
-//!   ([`Lattice::set_solid_cover`]);
+//!   ([`Lattice::set_solid_cover`]; [`Lattice::build_solid_cover`] and
+//!   [`Lattice::solid_cells`] for a caller that covers every step);
 //! - [`setup`]: set-ups that return a lattice to run (the benchmark problem);
 //! - [`units`]: SI ↔ lattice conversion with derived checks;
 //! - [`error`]: the error type, [`LbmError`].
@@ -78,6 +79,6 @@ pub use boundary::{Edge, EdgeKind, Edges, InflowProfile};
 pub use collision::{Collision, CollisionOperator, Relaxation};
 pub use dispatch::cpu_level;
 pub use error::{LbmError, Quantity};
-pub use lattice::{Guard, Lattice, LatticeConfig, NonEquilibrium};
-pub use solids::{SolidEntry, SolidExchange, SolidWeighting};
+pub use lattice::{Guard, Lattice, LatticeConfig, NonEquilibrium, SoleSpan, SolidCells};
+pub use solids::{Overlap, SolidEntry, SolidExchange, SolidRows, SolidWeighting};
 pub use stencil::{D2Q9, Stencil};

@@ -35,6 +35,14 @@
 //! [`SolidWeighting`] picks B_n(ε_n, τ⁺): the fraction itself (the default), or the
 //! Noble–Torczynski weight, which tends to 0 for ε < 1 as τ⁺ → ½ (so that only fully covered
 //! cells act at the τ of the paper's scenes). Both use τ⁺, the relaxation time of the viscosity.
+//!
+//! ## The layout
+//!
+//! The cells one body covers alone are kept as per-cell arrays and swept a row at a time,
+//! vectorised; the cells bodies share, and covered cells under a link rule, as a
+//! list of (cell, body) pairs. A caller that covers every step builds the cover in place, in
+//! parallel blocks of rows ([`crate::Lattice::build_solid_cover`]), and reads what each body
+//! received cell by cell ([`crate::Lattice::solid_cells`]).
 
 use crate::boundary::rules::{Links, SOLID};
 use crate::collision::{close_mass, density_velocity};
@@ -42,6 +50,11 @@ use crate::dispatch::{self, Level};
 use crate::error::LbmError;
 use crate::stencil::W;
 use serde::{Deserialize, Serialize};
+
+pub(crate) mod dense;
+
+use dense::DenseCover;
+pub use dense::{Overlap, SolidRows};
 
 /// How a cell's solid fraction ε becomes the weight B of its solid term.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -104,14 +117,42 @@ pub struct SolidExchange {
     pub momentum: [f64; 2],
 }
 
+/// Refuses a fraction outside [0, 1] or not finite, and a velocity not finite.
+#[inline(always)]
+fn check_entry(fraction: f64, velocity: [f64; 2]) -> Result<(), LbmError> {
+    if !(fraction.is_finite() && (0.0..=1.0).contains(&fraction)) {
+        return Err(LbmError::InvalidParameter {
+            name: "solid fraction",
+            value: fraction,
+            hint: "a solid fraction must lie in [0, 1]",
+        });
+    }
+    if !(velocity[0].is_finite() && velocity[1].is_finite()) {
+        let v = if velocity[0].is_finite() {
+            velocity[1]
+        } else {
+            velocity[0]
+        };
+        return Err(LbmError::InvalidParameter {
+            name: "solid velocity",
+            value: v,
+            hint: "a solid body's velocity must be finite",
+        });
+    }
+    Ok(())
+}
+
 /// Sum of the fractions of one cell above which [`SolidCover::set`] refuses the cover: 1 plus a
 /// few roundings of the caller's own normalisation.
 const FRACTION_SUM_LIMIT: f64 = 1.0 + 1e-12;
 
-/// The covered cells of a lattice, in cell order, with their (weight, velocity, body) pairs.
+/// The covered cells of a lattice: the cells one body covers alone as per-cell arrays
+/// (`dense`), the others in cell order with their (weight, velocity, body) pairs.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct SolidCover {
-    /// Covered cells, ascending.
+    /// The cells one body covers alone, away from the link rules.
+    pub dense: DenseCover,
+    /// Sparse covered cells, ascending.
     pub cells: Vec<u32>,
     /// The link code of each covered cell (0: plain streaming).
     pub codes: Vec<u32>,
@@ -130,19 +171,6 @@ pub(crate) struct SolidCover {
 }
 
 impl SolidCover {
-    /// No covered cell.
-    pub const EMPTY: SolidCover = SolidCover {
-        cells: Vec::new(),
-        codes: Vec::new(),
-        pair_start: Vec::new(),
-        row_start: Vec::new(),
-        pair_cell: Vec::new(),
-        body: Vec::new(),
-        weight: Vec::new(),
-        velocity: Vec::new(),
-        exchanged: Vec::new(),
-    };
-
     /// Replaces the cover by `entries` (sorted here by cell and body), with weights from
     /// `weighting` at `tau_plus`. Refuses a cell out of range, a fraction outside [0, 1] or not
     /// finite, a velocity not finite, a (cell, body) pair twice, and fractions of one cell that
@@ -184,33 +212,11 @@ impl SolidCover {
                     hint: "a solid entry's cell index must be below nx * ny",
                 });
             }
-            if !(e.fraction.is_finite() && (0.0..=1.0).contains(&e.fraction)) {
-                return Err(LbmError::InvalidParameter {
-                    name: "solid fraction",
-                    value: e.fraction,
-                    hint: "a solid fraction must lie in [0, 1]",
-                });
-            }
-            if !(e.velocity[0].is_finite() && e.velocity[1].is_finite()) {
-                let v = if e.velocity[0].is_finite() {
-                    e.velocity[1]
-                } else {
-                    e.velocity[0]
-                };
-                return Err(LbmError::InvalidParameter {
-                    name: "solid velocity",
-                    value: v,
-                    hint: "a solid body's velocity must be finite",
-                });
-            }
+            check_entry(e.fraction, e.velocity)?;
             match last {
                 Some((cell, body)) if cell == e.cell => {
                     if body == e.body {
-                        return Err(LbmError::InvalidParameter {
-                            name: "solid body",
-                            value: f64::from(e.body),
-                            hint: "a body covers a cell once: merge its entries for that cell",
-                        });
+                        return Err(dense::duplicate(e.body));
                     }
                 }
                 _ => {
@@ -261,19 +267,17 @@ impl SolidCover {
         self.pair_start[self.row_start[j] as usize] as usize
     }
 
-    /// Adds the solid terms to the covered cells of row `j`: `d` holds the row's post-collision
-    /// populations (the fluid operator's, with the force `force_at(i)` and the link rules
-    /// already applied); each covered cell's ρ and u are read back from them
+    /// Adds the solid terms to the sparse covered cells of row `j`: `d` holds the row's
+    /// post-collision populations (the fluid operator's, with the force `force_at(i)` and the
+    /// link rules already applied); each covered cell's ρ and u are read back from them
     /// ([`add_solid_terms`]). `exchanged` holds the pairs of the row. Lattice-solid cells are
     /// left alone.
     ///
     /// The body of the two wrappers of [`dispatch::add_row`] (one per instruction-set level),
-    /// inlined into each; its runs of single-body cells go through [`dispatch::add_run`] at
-    /// `level`.
+    /// inlined into each.
     #[inline(always)]
     pub fn add_row_body(
         &self,
-        level: Level,
         links: &Links,
         j: usize,
         force_at: impl Fn(usize) -> (f64, f64),
@@ -283,38 +287,13 @@ impl SolidCover {
         let nx = links.nx;
         let first = self.first_pair_of_row(j);
         let (lo, hi) = (self.row_start[j] as usize, self.row_start[j + 1] as usize);
-        let mut k = lo;
-        while k < hi {
+        for k in lo..hi {
             let cell = self.cells[k] as usize;
             let i = cell - j * nx;
             let (p0, p1) = (self.pair_start[k] as usize, self.pair_start[k + 1] as usize);
-            // A run of neighbouring plain cells with one body each (a grain's interior and
-            // most of its edge) goes through the loop over cells that the compiler vectorises;
-            // it computes what the cell-by-cell path does, bit for bit.
-            let run = self.single_run(k, hi, RUN);
-            if run >= MIN_RUN {
-                let mut fx = [0.0; RUN];
-                let mut fy = [0.0; RUN];
-                for t in 0..run {
-                    (fx[t], fy[t]) = force_at(i + t);
-                }
-                dispatch::add_run(
-                    level,
-                    d,
-                    i,
-                    &fx[..run],
-                    &fy[..run],
-                    &self.weight[p0..p0 + run],
-                    &self.velocity[p0..p0 + run],
-                    &mut exchanged[p0 - first..p0 - first + run],
-                );
-                k += run;
-                continue;
-            }
             let out = &mut exchanged[p0 - first..p1 - first];
             if self.codes[k] & SOLID != 0 {
                 out.fill([0.0; 2]);
-                k += 1;
                 continue;
             }
             let mut f: [f64; 9] = std::array::from_fn(|q| d[q][i]);
@@ -330,69 +309,41 @@ impl SolidCover {
             for q in 0..9 {
                 d[q][i] = f[q];
             }
-            k += 1;
         }
     }
 
-    /// How many covered cells from `k` on (before `hi`, at most `cap`) are neighbours in the
-    /// row, plain (link code 0) and covered by one body each.
-    fn single_run(&self, k: usize, hi: usize, cap: usize) -> usize {
-        let c0 = self.cells[k];
-        let mut t = 0;
-        while t < cap
-            && k + t < hi
-            && self.cells[k + t] == c0 + t as u32
-            && self.codes[k + t] == 0
-            && self.pair_start[k + t + 1] - self.pair_start[k + t] == 1
-        {
-            t += 1;
+    /// The dense cells of row `j` (see [`dense::dense_row_body`]), at `level`: `mx`, `my` are
+    /// the row's slots of the received momentum.
+    #[inline(always)]
+    pub fn add_dense_row(
+        &self,
+        level: Level,
+        j: usize,
+        g: [f64; 2],
+        field: Option<(&[f64], &[f64])>,
+        d: &mut [&mut [f64]; 9],
+        mx: &mut [f64],
+        my: &mut [f64],
+    ) {
+        let [lo, hi] = self.dense.extent[j].map(|v| v as usize);
+        if lo >= hi {
+            return;
         }
-        t
-    }
-}
-
-/// The longest run of cells [`SolidCover::add_row_body`] takes at once.
-const RUN: usize = 64;
-/// The shortest run worth the vectorised loop.
-const MIN_RUN: usize = 4;
-
-/// [`add_solid_terms`] over the neighbouring cells `i0..i0 + fx.len()` of the rows `d`, one body
-/// each: the same arithmetic cell by cell, written as a loop over cells.
-///
-/// The body of the two wrappers of [`dispatch::add_run`], inlined into each.
-#[inline(always)]
-pub(crate) fn add_run_body(
-    d: &mut [&mut [f64]; 9],
-    i0: usize,
-    fx: &[f64],
-    fy: &[f64],
-    weight: &[f64],
-    velocity: &[[f64; 2]],
-    exchanged: &mut [[f64; 2]],
-) {
-    let len = fx.len();
-    let (fy, weight, velocity, exchanged) = (
-        &fy[..len],
-        &weight[..len],
-        &velocity[..len],
-        &mut exchanged[..len],
-    );
-    let dd = d.each_mut().map(|p| &mut p[i0..i0 + len]);
-    for t in 0..len {
-        let mut f: [f64; 9] = std::array::from_fn(|q| dd[q][t]);
-        let mut out = [[0.0; 2]];
-        add_solid_terms(
-            &mut f,
-            fx[t],
-            fy[t],
-            &weight[t..t + 1],
-            &velocity[t..t + 1],
-            &mut out,
+        let nx = d[0].len();
+        let row = j * nx..(j + 1) * nx;
+        let dn = &self.dense;
+        let field = field.map(|(fx, fy)| (&fx[row.clone()], &fy[row.clone()]));
+        dispatch::dense_row(
+            level,
+            d,
+            lo,
+            hi,
+            g,
+            field,
+            [&dn.weight[row.clone()], &dn.vx[row.clone()], &dn.vy[row]],
+            mx,
+            my,
         );
-        exchanged[t] = out[0];
-        for q in 0..9 {
-            dd[q][t] = f[q];
-        }
     }
 }
 
@@ -432,8 +383,11 @@ pub(crate) fn add_solid_terms(
         let my = shift[1] - shift[3] + shift[4] + shift[5] - shift[6] - shift[7];
         *out = [-mx, -my];
     }
-    // The rest population takes the (zero) mass of the shifts, so the cell keeps ρ exactly.
-    close_mass(f, rho);
+    // The rest population takes the (zero) mass of the shifts, so the cell keeps ρ exactly; a
+    // cell whose weights are all 0 keeps its populations to the bit.
+    if weight.iter().any(|&b| b != 0.0) {
+        close_mass(f, rho);
+    }
 }
 
 #[cfg(test)]

@@ -17,10 +17,16 @@ impl Lattice {
     fn collide_and_stream(&mut self, moments: Option<kernel::MomentsOut<'_>>) -> Vec<usize> {
         // The exchange buffer is moved out of the cover for the step (the kernel reads the
         // cover and writes the buffer).
-        let mut exchanged = self
+        let (mut exchanged, mut mx, mut my) = self
             .solids
             .as_mut()
-            .map(|c| std::mem::take(&mut c.exchanged))
+            .map(|c| {
+                (
+                    std::mem::take(&mut c.exchanged),
+                    std::mem::take(&mut c.dense.mx),
+                    std::mem::take(&mut c.dense.my),
+                )
+            })
             .unwrap_or_default();
         let input = StepInput {
             src: &self.f,
@@ -29,9 +35,9 @@ impl Lattice {
             field: self
                 .force_field_active
                 .then_some((&self.force_x[..], &self.force_y[..])),
-            solids: self.solids.as_ref().filter(|c| !c.cells.is_empty()),
+            solids: self.solids.as_ref().filter(|c| !c.is_empty()),
         };
-        let e = &mut exchanged[..];
+        let e = (&mut exchanged[..], [&mut mx[..], &mut my[..]]);
         let left = match self.op {
             Operator::Bgk(op) => kernel::step(op, input, &mut self.f_next, moments, e),
             Operator::Trt(op) => kernel::step(op, input, &mut self.f_next, moments, e),
@@ -39,6 +45,7 @@ impl Lattice {
         };
         if let Some(c) = &mut self.solids {
             c.exchanged = exchanged;
+            (c.dense.mx, c.dense.my) = (mx, my);
         }
         std::mem::swap(&mut self.f, &mut self.f_next);
         self.step += 1;

@@ -351,3 +351,168 @@ fn the_solid_term_sees_the_pre_collision_velocity() {
         }
     }
 }
+
+/// The stored (post-collision) populations and the exchanges after one step with `entries`
+/// as cover.
+fn step_with_cover(
+    mut l: Lattice,
+    weighting: SolidWeighting,
+    entries: &mut [SolidEntry],
+) -> (Vec<f64>, Vec<SolidExchange>) {
+    l.set_solid_cover(weighting, entries).unwrap();
+    l.step();
+    (
+        l.stored_populations().to_vec(),
+        l.solid_exchange().collect(),
+    )
+}
+
+#[test]
+fn every_covered_cell_gets_the_cell_by_cell_solid_term_to_the_bit() {
+    // Dense cells (one body, no link rule), cells two bodies share and covered cells next to a
+    // wall: each must be what `add_solid_terms` gives the cell's post-collision populations,
+    // which the step without a cover leaves in the same place.
+    for op in OPERATORS {
+        for weighting in WEIGHTINGS {
+            let (nx, ny) = (24, 20);
+            let build = || {
+                let config = LatticeConfig::new(nx, ny, 0.51)
+                    .with_collision(op())
+                    .with_edges(Edges::channel_x())
+                    .with_force([2e-6, -1e-6]);
+                let mut l = Lattice::new(config).unwrap();
+                l.initialise_uniform(1.001, [0.01, -0.004]);
+                let (fx, fy) = l.force_field_mut();
+                for c in 0..nx * ny {
+                    fx[c] = 1e-5 * ((c % 7) as f64 - 3.0);
+                    fy[c] = 1e-5 * ((c % 5) as f64 - 2.0);
+                }
+                l
+            };
+            let mut entries = patchy_cover(nx, ny);
+            // Reach the bottom wall's row too.
+            for i in 4..9 {
+                entries.push(SolidEntry {
+                    cell: i,
+                    body: 2,
+                    fraction: 0.5,
+                    velocity: [0.002, 0.0],
+                });
+            }
+            let (got, exchanged) = step_with_cover(build(), weighting, &mut entries);
+            let mut plain = build();
+            plain.step();
+            let g = plain.uniform_force();
+            let (ffx, ffy) = plain.force_field();
+            let tau_plus = plain.relaxation().tau_plus;
+            entries.sort_by_key(|e| (e.cell, e.body));
+            let mut k = 0;
+            let mut expected_exchange = Vec::new();
+            let n = nx * ny;
+            let post = plain.stored_populations();
+            for c in 0..n {
+                let mut f: [f64; 9] = std::array::from_fn(|q| post[q * n + c]);
+                let pairs: Vec<_> = entries[k..].iter().take_while(|e| e.cell == c).collect();
+                k += pairs.len();
+                if !pairs.is_empty() {
+                    let w: Vec<f64> = pairs
+                        .iter()
+                        .map(|e| weighting.weight(e.fraction, tau_plus))
+                        .collect();
+                    let v: Vec<[f64; 2]> = pairs.iter().map(|e| e.velocity).collect();
+                    let mut out = vec![[0.0; 2]; pairs.len()];
+                    add_solid_terms(&mut f, g[0] + ffx[c], g[1] + ffy[c], &w, &v, &mut out);
+                    for (p, (e, m)) in pairs.iter().zip(out).enumerate() {
+                        expected_exchange.push((c, e.body, w[p], m));
+                    }
+                }
+                let stepped: [f64; 9] = std::array::from_fn(|q| got[q * n + c]);
+                assert!(
+                    stepped == f,
+                    "{} {}: cell {c} ({} pairs) differs from the cell-by-cell term: {stepped:?} against {f:?}",
+                    op().name(),
+                    weighting.name(),
+                    pairs.len()
+                );
+            }
+            let listed: Vec<_> = exchanged
+                .iter()
+                .map(|e| (e.cell, e.body, e.weight, e.momentum))
+                .collect();
+            assert_eq!(
+                listed,
+                expected_exchange,
+                "{} {}",
+                op().name(),
+                weighting.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn a_rebuilt_cover_forgets_the_cells_it_left_and_scaling_merges_overlaps() {
+    // Two disks' worth of cells, moved between builds: the second build must give what a
+    // fresh lattice with only the second cover gives. With `Overlap::Scale` the shared cells
+    // are scaled down as a caller would have scaled them.
+    let (nx, ny) = (40, 30);
+    let blob = |cx: usize, cy: usize, body: u32, fraction: f64| {
+        let mut e = Vec::new();
+        for j in cy - 5..cy + 5 {
+            for i in cx - 5..cx + 5 {
+                e.push(SolidEntry {
+                    cell: i + nx * j,
+                    body,
+                    fraction,
+                    velocity: [0.003 * f64::from(body), -0.002],
+                });
+            }
+        }
+        e
+    };
+    let first: Vec<_> = [blob(8, 8, 0, 0.7), blob(12, 10, 1, 0.6)].concat();
+    let second: Vec<_> = [blob(25, 18, 0, 0.7), blob(29, 20, 1, 0.6)].concat();
+    let build = |entries: &[SolidEntry], l: &mut Lattice| {
+        l.build_solid_cover(SolidWeighting::Fraction, Overlap::Scale, &|rows| {
+            let range = rows.rows();
+            for e in entries.iter().filter(|e| range.contains(&(e.cell / nx))) {
+                rows.add(e.cell % nx, e.cell / nx, e.body, e.fraction, e.velocity);
+            }
+        })
+        .unwrap();
+    };
+    let fresh = || moving_lattice(nx, ny, 0.6, Collision::trt());
+    let mut moved = fresh();
+    build(&first, &mut moved);
+    build(&second, &mut moved);
+    moved.step();
+    let mut scaled = second.clone();
+    for e in &mut scaled {
+        let sum: f64 = second
+            .iter()
+            .filter(|o| o.cell == e.cell)
+            .map(|o| o.fraction)
+            .sum();
+        if sum > 1.0 {
+            e.fraction /= sum;
+        }
+    }
+    let (expected, expected_exchange) =
+        step_with_cover(fresh(), SolidWeighting::Fraction, &mut scaled);
+    assert!(
+        moved.stored_populations() == expected.as_slice(),
+        "the moved cover differs from a fresh one"
+    );
+    let listed: Vec<_> = moved.solid_exchange().collect();
+    assert_eq!(listed, expected_exchange);
+    // And a refused overlap leaves no cover.
+    let mut l = fresh();
+    let err = l.build_solid_cover(SolidWeighting::Fraction, Overlap::Refuse, &|rows| {
+        let range = rows.rows();
+        for e in second.iter().filter(|e| range.contains(&(e.cell / nx))) {
+            rows.add(e.cell % nx, e.cell / nx, e.body, e.fraction, e.velocity);
+        }
+    });
+    assert!(err.is_err());
+    assert_eq!(l.solid_exchange().len(), 0);
+}
