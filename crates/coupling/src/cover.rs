@@ -9,8 +9,10 @@
 //! to 1. The velocity a covered cell sees is the rigid motion u_s = U + ω × (x − X) of the disk
 //! that covers it, at the cell centre.
 
-use ebullition_lbm::SolidEntry;
+use ebullition_lbm::{Lattice, LbmError, Overlap, SolidEntry, SolidRows, SolidWeighting};
 use rayon::prelude::*;
+
+mod cell_area;
 
 /// A disk on the lattice (lattice units: cells, cells per step, radians per step).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,7 +57,7 @@ pub fn disk_rectangle_area(r: f64, [x0, x1]: [f64; 2], [y0, y1]: [f64; 2]) -> f6
     let mut cuts = [a, b, a, a, a, a];
     let mut m = 2;
     for y in [y0, y1] {
-        if y.abs() < r {
+        if y.abs() <= r {
             let x = (r * r - y * y).sqrt();
             for c in [-x, x] {
                 if c > a && c < b {
@@ -132,6 +134,40 @@ pub fn disk_cover(
     DiskCover::default().build(disks, nx, ny, periodic, entries);
 }
 
+/// The solid fraction of every cell of an `nx` × `ny` lattice under `disks` (cell index
+/// `i + nx j`): the fractions of [`disk_cover`] added up per cell, at most 1. One value per
+/// cell and no list of pairs, for a read-out.
+pub fn disk_fractions(
+    disks: &[LatticeDisk],
+    nx: usize,
+    ny: usize,
+    periodic: [bool; 2],
+) -> Vec<f64> {
+    let mut fraction = vec![0.0; nx * ny];
+    let nyi = ny as i64;
+    for d in disks {
+        if !(d.radius > 0.0 && d.radius.is_finite() && d.centre.iter().all(|c| c.is_finite())) {
+            continue;
+        }
+        let (j0, j1) = (
+            (d.centre[1] - d.radius).floor() as i64,
+            (d.centre[1] + d.radius).ceil() as i64,
+        );
+        for j in j0..j1 {
+            let Some(jj) = wrap_index(j, nyi, periodic[1]) else {
+                continue;
+            };
+            let row = &mut fraction[jj * nx..(jj + 1) * nx];
+            let mut sink = |ii: usize, f: f64, _: [f64; 2]| row[ii] += f;
+            disk_row(d, j, nx, periodic[0], &mut sink);
+        }
+    }
+    for f in &mut fraction {
+        *f = f.min(1.0);
+    }
+    fraction
+}
+
 /// The working memory of [`disk_cover`], kept from one cover to the next.
 ///
 /// The disks are bucketed by the rows they reach; blocks of rows are covered in parallel, each
@@ -161,8 +197,67 @@ impl DiskCover {
         entries: &mut Vec<SolidEntry>,
     ) {
         entries.clear();
+        self.bucket(disks, ny, periodic);
+        let nblocks = ny.div_ceil(ROWS_PER_TASK);
+        self.blocks.resize_with(nblocks, Default::default);
+        let (row_start, by_row) = (&self.row_start, &self.by_row);
+        self.blocks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(b, (out, row))| {
+                out.clear();
+                for jj in b * ROWS_PER_TASK..((b + 1) * ROWS_PER_TASK).min(ny) {
+                    row.clear();
+                    row.extend_from_slice(
+                        &by_row[row_start[jj] as usize..row_start[jj + 1] as usize],
+                    );
+                    cover_row(disks, row, jj, nx, periodic[0], out);
+                }
+                // A block's vector grows by doubling; keep it within a quarter of its length
+                // so that the cover's memory stays what `derived` bounds.
+                if out.capacity() > out.len() + out.len() / 4 + BLOCK_SLACK {
+                    out.shrink_to(out.len() + out.len() / 8);
+                }
+            });
+        // Exactly the entries' count: the cover's memory is then what `derived` bounds.
+        entries.reserve_exact(self.blocks.iter().map(|(b, _)| b.len()).sum());
+        for (b, _) in &self.blocks {
+            entries.extend_from_slice(b);
+        }
+    }
+
+    /// Covers `lattice` with `disks` in place ([`Lattice::build_solid_cover`]), body tag = the
+    /// disk's index: the cells of [`disk_cover`], shared cells scaled to add up to 1, weights
+    /// by `weighting`. Each block of rows the lattice builds in parallel covers its own rows.
+    pub fn cover_lattice(
+        &mut self,
+        disks: &[LatticeDisk],
+        lattice: &mut Lattice,
+        periodic: [bool; 2],
+        weighting: SolidWeighting,
+    ) -> Result<(), LbmError> {
+        let nx = lattice.nx();
+        self.bucket(disks, lattice.ny(), periodic);
+        let (row_start, by_row) = (&self.row_start, &self.by_row);
+        lattice.build_solid_cover(weighting, Overlap::Scale, &|rows: &mut SolidRows<'_>| {
+            for jj in rows.rows() {
+                for &(k, j) in &by_row[row_start[jj] as usize..row_start[jj + 1] as usize] {
+                    let mut sink = LatticeRow {
+                        rows: &mut *rows,
+                        j: jj,
+                        body: k,
+                    };
+                    disk_row(&disks[k as usize], j, nx, periodic[0], &mut sink);
+                }
+            }
+        })
+    }
+
+    /// Buckets the disks by the rows they reach: per row the disks that reach it, with the
+    /// unwrapped row index they reach it as, as a CSR list (`row_start`, `by_row`).
+    fn bucket(&mut self, disks: &[LatticeDisk], ny: usize, periodic: [bool; 2]) {
         let nyi = ny as i64;
-        // Per disk its (unwrapped) row range; per row the disks that reach it, as a CSR list.
+        // Per disk its (unwrapped) row range.
         let rows_of = |d: &LatticeDisk| -> Option<(i64, i64)> {
             let ok =
                 d.radius > 0.0 && d.radius.is_finite() && d.centre.iter().all(|c| c.is_finite());
@@ -200,32 +295,25 @@ impl DiskCover {
             by_row[fill[jj] as usize] = (k as u32, j);
             fill[jj] += 1;
         });
-        let nblocks = ny.div_ceil(ROWS_PER_TASK);
-        self.blocks.resize_with(nblocks, Default::default);
-        let (row_start, by_row) = (&self.row_start, &self.by_row);
-        self.blocks
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(b, (out, row))| {
-                out.clear();
-                for jj in b * ROWS_PER_TASK..((b + 1) * ROWS_PER_TASK).min(ny) {
-                    row.clear();
-                    row.extend_from_slice(
-                        &by_row[row_start[jj] as usize..row_start[jj + 1] as usize],
-                    );
-                    cover_row(disks, row, jj, nx, periodic[0], out);
-                }
-                // A block's vector grows by doubling; keep it within a quarter of its length
-                // so that the cover's memory stays what `derived` bounds.
-                if out.capacity() > out.len() + out.len() / 4 + BLOCK_SLACK {
-                    out.shrink_to(out.len() + out.len() / 8);
-                }
-            });
-        // Exactly the entries' count: the cover's memory is then what `derived` bounds.
-        entries.reserve_exact(self.blocks.iter().map(|(b, _)| b.len()).sum());
-        for (b, _) in &self.blocks {
-            entries.extend_from_slice(b);
-        }
+    }
+}
+
+/// [`disk_row`] into row `j` of a block of a lattice's cover, as body `body`.
+struct LatticeRow<'r, 'a> {
+    rows: &'r mut SolidRows<'a>,
+    j: usize,
+    body: u32,
+}
+
+impl RowSink for LatticeRow<'_, '_> {
+    #[inline]
+    fn cell(&mut self, ii: usize, fraction: f64, velocity: [f64; 2]) {
+        self.rows.add(ii, self.j, self.body, fraction, velocity);
+    }
+
+    #[inline]
+    fn full(&mut self, ii: usize, len: usize, vx: f64, vy: impl Fn(usize) -> f64) {
+        self.rows.add_whole(ii, len, self.j, self.body, vx, vy);
     }
 }
 
@@ -246,7 +334,6 @@ fn cover_row(
     periodic_x: bool,
     out: &mut Vec<SolidEntry>,
 ) {
-    let nxi = nx as i64;
     let first = out.len();
     // The row's disks from left to right: their entries then come out in cell order unless
     // disks overlap or wrap, and the row needs no sort.
@@ -257,43 +344,15 @@ fn cover_row(
             .then(a.0.cmp(&b.0))
     });
     for &(k, j) in &*row {
-        let d = &disks[k as usize];
-        let [cx, cy] = d.centre;
-        let r = d.radius;
-        // The chord's half-width over the row: at least `s_in` (cells inside it are covered
-        // whole), at most `s_out` (cells beyond it are not covered at all).
-        let (y0, y1) = (j as f64 - cy, j as f64 + 1.0 - cy);
-        let half = |y: f64| ((r - y) * (r + y)).max(0.0).sqrt();
-        let s_in = half(y0.abs().max(y1.abs()).min(r));
-        let s_out = if y0 <= 0.0 && y1 >= 0.0 {
-            r
-        } else {
-            half(y0.abs().min(y1.abs()).min(r))
-        };
-        let (i0, i1) = ((cx - s_out).floor() as i64, (cx + s_out).ceil() as i64);
-        let (full0, full1) = ((cx - s_in).ceil() as i64, (cx + s_in).floor() as i64);
-        for i in i0..i1 {
-            let Some(ii) = wrap_index(i, nxi, periodic_x) else {
-                continue;
-            };
-            let fraction = if i >= full0 && i < full1 {
-                1.0
-            } else {
-                disk_cell_area(d.centre, r, i, j)
-            };
-            if fraction <= 0.0 {
-                continue;
-            }
-            // The rigid motion at the cell centre, in the disk's own (unwrapped) frame.
-            let (rx, ry) = (i as f64 + 0.5 - cx, j as f64 + 0.5 - cy);
-            let velocity = [d.velocity[0] - d.spin * ry, d.velocity[1] + d.spin * rx];
+        let mut sink = |ii, fraction, velocity| {
             out.push(SolidEntry {
                 cell: ii + nx * jj,
                 body: k,
                 fraction,
                 velocity,
             });
-        }
+        };
+        disk_row(&disks[k as usize], j, nx, periodic_x, &mut sink);
     }
     let written = &mut out[first..];
     if !written.is_sorted_by_key(|e| (e.cell, e.body)) {
@@ -319,6 +378,100 @@ fn cover_row(
     }
 }
 
+/// Where [`disk_row`] puts a row's cells.
+trait RowSink {
+    /// Column `ii` (wrapped) is covered by `fraction`, moving at `velocity` there.
+    fn cell(&mut self, ii: usize, fraction: f64, velocity: [f64; 2]);
+
+    /// Columns `ii..ii + len` (wrapped, not across the lattice's edge) are covered whole; the
+    /// velocity of the t-th is (`vx`, `vy(t)`).
+    #[inline]
+    fn full(&mut self, ii: usize, len: usize, vx: f64, vy: impl Fn(usize) -> f64) {
+        for t in 0..len {
+            self.cell(ii + t, 1.0, [vx, vy(t)]);
+        }
+    }
+}
+
+impl<F: FnMut(usize, f64, [f64; 2])> RowSink for F {
+    #[inline]
+    fn cell(&mut self, ii: usize, fraction: f64, velocity: [f64; 2]) {
+        self(ii, fraction, velocity);
+    }
+}
+
+/// The cells of (unwrapped) row `j` that disk `d` covers, left to right, into `sink`: with i
+/// the unwrapped column, the wrapped one (periodic in x when `periodic_x`; columns outside the
+/// lattice are dropped otherwise), the exact fraction and the rigid motion at the cell centre.
+/// The cells inside the chord go as one run ([`RowSink::full`]).
+#[inline]
+fn disk_row(d: &LatticeDisk, j: i64, nx: usize, periodic_x: bool, sink: &mut impl RowSink) {
+    let [cx, cy] = d.centre;
+    let r = d.radius;
+    // The chord's half-width over the row: at least `s_in` (cells inside it are covered
+    // whole), at most `s_out` (cells beyond it are not covered at all).
+    let (y0, y1) = (j as f64 - cy, j as f64 + 1.0 - cy);
+    let half = |y: f64| ((r - y) * (r + y)).max(0.0).sqrt();
+    let s_in = half(y0.abs().max(y1.abs()).min(r));
+    let s_out = if y0 <= 0.0 && y1 >= 0.0 {
+        r
+    } else {
+        half(y0.abs().min(y1.abs()).min(r))
+    };
+    let (i0, i1) = ((cx - s_out).floor() as i64, (cx + s_out).ceil() as i64);
+    let full0 = ((cx - s_in).ceil() as i64).clamp(i0, i1);
+    let full1 = ((cx + s_in).floor() as i64).clamp(full0, i1);
+    // The rigid motion at the cell centre, in the disk's own (unwrapped) frame.
+    let ry = j as f64 + 0.5 - cy;
+    let vx = d.velocity[0] - d.spin * ry;
+    let vy = |i: i64| d.velocity[1] + d.spin * (i as f64 + 0.5 - cx);
+    let cut = |a: i64, b: i64, sink: &mut _| {
+        for_runs(a, b, nx, periodic_x, |i, ii, len| {
+            for t in 0..len {
+                let i = i + t as i64;
+                let fraction = cell_area::cell_area(d.centre, r, i, j);
+                if fraction > 0.0 {
+                    RowSink::cell(sink, ii + t, fraction, [vx, vy(i)]);
+                }
+            }
+        });
+    };
+    cut(i0, full0, sink);
+    for_runs(full0, full1, nx, periodic_x, |i, ii, len| {
+        sink.full(ii, len, vx, |t| vy(i + t as i64));
+    });
+    cut(full1, i1, sink);
+}
+
+/// The indices `a..b` on an axis of `n` cells as runs that do not cross the axis's ends:
+/// `f(first unwrapped index, its wrapped index, length)`, left to right. Periodic: every
+/// index, wrapped (a range longer than the axis reaches some cells once per image); otherwise
+/// only the part inside `0..n`.
+#[inline]
+pub(crate) fn for_runs(
+    a: i64,
+    b: i64,
+    n: usize,
+    periodic: bool,
+    mut f: impl FnMut(i64, usize, usize),
+) {
+    let ni = n as i64;
+    if !periodic {
+        let (a, b) = (a.max(0), b.min(ni));
+        if a < b {
+            f(a, a as usize, (b - a) as usize);
+        }
+        return;
+    }
+    let mut i = a;
+    while i < b {
+        let ii = i.rem_euclid(ni);
+        let len = (b - i).min(ni - ii);
+        f(i, ii as usize, len as usize);
+        i += len;
+    }
+}
+
 /// `i` on an axis of `n` cells: wrapped when periodic, `None` outside otherwise.
 fn wrap_index(i: i64, n: i64, periodic: bool) -> Option<usize> {
     if periodic {
@@ -329,126 +482,4 @@ fn wrap_index(i: i64, n: i64, periodic: bool) -> Option<usize> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use std::f64::consts::PI;
-
-    #[test]
-    fn a_disks_fractions_add_up_to_its_area() {
-        for (c, r) in [
-            ([10.3, 7.9], 3.7),
-            ([5.0, 5.0], 2.0),
-            ([8.5, 8.5], 0.3),
-            ([9.123, 4.71], 0.5),
-            ([20.0, 20.0], 12.25),
-        ] {
-            let mut total = 0.0;
-            for j in -20..60 {
-                for i in -20..60 {
-                    let a = disk_cell_area(c, r, i, j);
-                    assert!((0.0..=1.0).contains(&a));
-                    total += a;
-                }
-            }
-            assert!(
-                (total - PI * r * r).abs() < 1e-12 * (PI * r * r).max(1.0),
-                "r = {r}: {total} against {}",
-                PI * r * r
-            );
-        }
-    }
-
-    proptest::proptest! {
-        /// Any disk's fractions lie in [0, 1] and add up to its area.
-        #[test]
-        fn fractions_add_up_for_any_disk(cx in 0.0f64..1.0, cy in 0.0f64..1.0, r in 0.05f64..15.0) {
-            let c = [20.0 + cx, 20.0 + cy];
-            let mut total = 0.0;
-            for j in 0..42 {
-                for i in 0..42 {
-                    let a = disk_cell_area(c, r, i, j);
-                    proptest::prop_assert!((0.0..=1.0).contains(&a));
-                    total += a;
-                }
-            }
-            let exact = PI * r * r;
-            proptest::prop_assert!((total - exact).abs() < 1e-12 * exact.max(1.0), "{total} against {exact}");
-        }
-    }
-
-    #[test]
-    fn simple_pieces_have_their_known_areas() {
-        // A quarter disk in the positive quadrant.
-        let r = 1.3;
-        let q = disk_rectangle_area(r, [0.0, 5.0], [0.0, 5.0]);
-        assert!((q - PI * r * r / 4.0).abs() < 1e-14);
-        // A half disk.
-        let h = disk_rectangle_area(r, [-5.0, 5.0], [0.0, 5.0]);
-        assert!((h - PI * r * r / 2.0).abs() < 1e-14);
-        // A circular segment beyond x = d: r² acos(d/r) − d √(r² − d²).
-        let d = 0.4;
-        let seg = disk_rectangle_area(r, [d, 5.0], [-5.0, 5.0]);
-        let exact = r * r * (d / r).acos() - d * (r * r - d * d).sqrt();
-        assert!((seg - exact).abs() < 1e-14);
-        // A square well inside the disk, and one well outside it.
-        assert_eq!(disk_cell_area([0.0, 0.0], 5.0, 1, 1), 1.0);
-        assert_eq!(disk_cell_area([0.0, 0.0], 1.0, 3, 3), 0.0);
-    }
-
-    #[test]
-    fn the_area_converges_to_sub_sampling() {
-        // Against a 400 × 400 sub-sampling of a cut cell: error of order 1/400.
-        let (c, r) = ([0.3, 0.8], 0.9);
-        let exact = disk_cell_area(c, r, 0, 0);
-        let m = 400;
-        let mut hits = 0;
-        for a in 0..m {
-            for b in 0..m {
-                let x = (a as f64 + 0.5) / m as f64 - c[0];
-                let y = (b as f64 + 0.5) / m as f64 - c[1];
-                hits += usize::from(x * x + y * y <= r * r);
-            }
-        }
-        let sampled = hits as f64 / (m * m) as f64;
-        assert!(exact > 0.1 && exact < 0.99);
-        assert!((exact - sampled).abs() < 2.0 / m as f64);
-    }
-
-    #[test]
-    fn overlapping_disks_share_cells_up_to_one_and_wrap_periodic_edges() {
-        let disks = [
-            LatticeDisk {
-                centre: [1.0, 5.0],
-                radius: 3.0,
-                velocity: [0.01, 0.0],
-                spin: 0.001,
-            },
-            LatticeDisk {
-                centre: [5.5, 5.0],
-                radius: 3.0,
-                velocity: [0.0, -0.01],
-                spin: 0.0,
-            },
-        ];
-        let mut entries = Vec::new();
-        disk_cover(&disks, 12, 10, [true, false], &mut entries);
-        let mut per_cell = std::collections::BTreeMap::new();
-        for e in &entries {
-            *per_cell.entry(e.cell).or_insert(0.0) += e.fraction;
-            assert!(e.cell < 120);
-        }
-        assert!(per_cell.values().all(|&s| s <= 1.0 + 1e-15));
-        // Disk 0 reaches over the left edge: cells at i = 10, 11 carry it.
-        assert!(entries.iter().any(|e| e.body == 0 && e.cell % 12 >= 10));
-        // The rigid motion at a cell centre: (i + ½, j + ½) = (1.5, 6.5) of disk 0.
-        let e = entries
-            .iter()
-            .find(|e| e.body == 0 && e.cell == 1 + 12 * 6)
-            .unwrap();
-        assert!((e.velocity[0] - (0.01 - 0.001 * 1.5)).abs() < 1e-15);
-        assert!((e.velocity[1] - 0.001 * 0.5).abs() < 1e-15);
-        // Without periodic x, nothing lands outside.
-        disk_cover(&disks, 12, 10, [false, false], &mut entries);
-        assert!(entries.iter().all(|e| e.cell % 12 <= 8));
-    }
-}
+mod tests;

@@ -199,13 +199,7 @@ impl Simulation {
         if let Some(r) = self.rigid.as_ref().filter(|r| r.on_cells) {
             disks.extend(r.disks.iter().map(|d| SolidBodies::rigid_disk(d, u)));
         }
-        let mut entries = Vec::new();
-        crate::cover::disk_cover(&disks, nx, ny, self.periodic, &mut entries);
-        let mut fraction = vec![0.0; nx * ny];
-        for e in entries {
-            fraction[e.cell] += e.fraction;
-        }
-        Some(fraction.into_iter().map(|v: f64| v.min(1.0)).collect())
+        Some(crate::cover::disk_fractions(&disks, nx, ny, self.periodic))
     }
 
     /// The intact bonds as grain index pairs (lower first), in canonical order.

@@ -3,7 +3,6 @@
 use super::grain_count;
 use crate::phases::grains::implicit_grains;
 use crate::scene::{GrainCoupling, KernelChoice, Scene};
-use std::f64::consts::PI;
 use std::mem::size_of;
 
 /// The buffers the build allocates (bytes), from the lattice, the fluid phase's buffers, the
@@ -30,9 +29,8 @@ pub struct Memory {
     pub ibm_markers_bytes: usize,
     /// The DEM's particle arrays and the grain phase's per-grain state.
     pub grains_bytes: usize,
-    /// The grains' partially saturated cells: per covered (cell, grain) pair the coupling's
-    /// entry and the lattice's cover (cell, body, weight, velocity, exchange), for the disks'
-    /// areas plus their ring of cut cells.
+    /// The grains' partially saturated cells: the lattice's dense cover (per cell), the
+    /// sparse pairs of shared cells, and the rows each disk reaches.
     pub psm_cover_bytes: usize,
     /// The phases' small state, not itemised: the divergence guard, the step's bookkeeping,
     /// each bubble's own state (`SMALL_STATE_BYTES` plus `PER_BUBBLE_BYTES` each).
@@ -190,41 +188,47 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
     m
 }
 
-/// The partially saturated cells' memory, bounded: a disk of radius r cells meets at most
-/// π (r + √2)² cells (every such cell's centre lies within r + √2/2 of the disk's centre, and
-/// each cell centre owns a unit square), and at most π r² + 8 r + 4 (the cells wholly inside
-/// cover at most its area; its circle crosses each of the ≤ 2r + 1 grid lines of either
-/// direction at most twice, so it passes through at most 4 (2r + 1) cells), at each packed
-/// grain's own radius. Per (cell,
-/// disk) pair: the coupling's entry, its parallel block's copy, the lattice's cover (cell, body, weight, velocity, exchange) and
-/// the covered cell's index, code and pair start; per disk and row it reaches, its row entry.
-/// The block's copy is counted at 1.25 × (the cover shrinks a block's vector beyond that).
+/// The partially saturated cells' memory, bounded. Per cell of the lattice, the dense cover
+/// (body, weight, velocity, received momentum: a u32 and five f64) and per row its span.
+/// Per pair of the sparse list (cells two disks share, covered cells under a link rule), its
+/// block's entry, the joined copy and the lattice's pair (cell, code, pair start, body,
+/// weight, velocity, exchange). A shared cell lies in the ring of cut cells of at least one
+/// of its disks unless two disks overlap by more than a cell, so the shared cells' pairs are
+/// at most twice the ring's cells: a disk of radius r cells crosses each of the ≤ 2r + 1 grid
+/// lines of either direction at most twice, so it cuts at most 4 (2r + 1) cells. The cells
+/// under a link rule add at most one pair each (the fix-up cells of two walls: 2 nx). Per disk
+/// and row it reaches, its row entry.
 fn psm_cover_bytes(s: &Scene) -> usize {
     let h = s.lattice.as_ref().map_or(1.0, |l| l.spacing);
+    let (nx, ny) = s.lattice_size().unwrap_or((0, 0));
     let kappa = s.ibm.hydraulic_radius_factor;
     let disk = |r_m: f64| {
         let r = kappa * r_m / h;
-        let pairs = (PI * (r + std::f64::consts::SQRT_2).powi(2)).min(PI * r * r + 8.0 * r + 4.0);
+        let ring = 4.0 * (2.0 * r + 1.0);
         let rows = 2.0 * r + 2.0;
-        (pairs, rows)
+        (ring, rows)
     };
-    let (mut pairs, mut rows) = (0.0, 0.0);
+    let (mut ring, mut rows) = (0.0, 0.0);
     for g in &s.grain {
         let (p, r) = disk(g.radius);
-        pairs += p;
+        ring += p;
         rows += r;
     }
-    let [packed_pairs, packed_rows] = super::packed_sum(s, |r| {
+    let [packed_ring, packed_rows] = super::packed_sum(s, |r| {
         let (p, r) = disk(r);
         [p, r]
     });
-    pairs += packed_pairs;
+    ring += packed_ring;
     rows += packed_rows;
+    let sparse_pairs = 2.0 * ring + 2.0 * nx as f64;
     let entry = size_of::<ebullition_lbm::SolidEntry>();
     let u32s = size_of::<u32>();
-    let per_pair =
-        entry + entry * 5 / 4 + 2 * u32s + size_of::<f64>() + 2 * size_of::<[f64; 2]>() + 3 * u32s;
-    let per_row = 2 * size_of::<(u32, i64)>();
+    let f64s = size_of::<f64>();
+    let per_cell = u32s + 5 * f64s;
+    let per_row = 2 * u32s;
+    let per_pair = 2 * entry + 5 * u32s + f64s + 2 * size_of::<[f64; 2]>();
+    let per_disk_row = 2 * size_of::<(u32, i64)>();
+    let dense = (nx * ny * per_cell + ny * per_row) as f64;
     // f64 to usize saturates: an absurd count reads as usize::MAX.
-    (pairs * per_pair as f64 + rows * per_row as f64) as usize
+    (dense + sparse_pairs * per_pair as f64 + rows * per_disk_row as f64) as usize
 }

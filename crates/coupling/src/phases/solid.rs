@@ -20,12 +20,13 @@
 //! ρ is taken as ρ_f there, an error of (ρ/ρ_f − 1) of the slip alone.
 
 use crate::InternalFluidTerm;
-use crate::cover::{DiskCover, LatticeDisk};
+use crate::cover::{DiskCover, LatticeDisk, for_runs};
 use crate::divergence::SimulationError;
 use crate::phases::fluid::LatticeLoad;
 use crate::units::SceneUnits;
-use ebullition_lbm::{Lattice, SolidEntry, SolidWeighting};
+use ebullition_lbm::{Lattice, SolidWeighting};
 use glam::DVec2;
+use rayon::prelude::*;
 
 /// The bodies on partially saturated cells: the cover of this step and the loads it gave. The
 /// bodies are the grains (when the scene puts them there), then the rigid disks (when the
@@ -48,8 +49,6 @@ pub struct SolidBodies {
     pub loads: Vec<LatticeLoad>,
     /// The disks of this step (scratch).
     disks: Vec<LatticeDisk>,
-    /// The cover of this step (scratch).
-    entries: Vec<SolidEntry>,
     /// The cover's working memory.
     builder: DiskCover,
     /// Σ B u per grain of this step (scratch).
@@ -73,7 +72,6 @@ impl SolidBodies {
             internal_previous: None,
             loads: vec![LatticeLoad::default(); n],
             disks: Vec::with_capacity(n),
-            entries: Vec::new(),
             builder: DiskCover::default(),
             internal_now: vec![(DVec2::ZERO, 0.0); n],
         }
@@ -90,26 +88,76 @@ impl SolidBodies {
         self.disks.clear();
         disks(&mut self.disks);
         debug_assert_eq!(self.disks.len(), self.grains + self.rigid);
-        self.builder.build(
-            &self.disks,
-            lattice.nx(),
-            lattice.ny(),
-            periodic,
-            &mut self.entries,
-        );
-        lattice.set_solid_cover(self.weighting, &mut self.entries)?;
+        self.builder
+            .cover_lattice(&self.disks, lattice, periodic, self.weighting)?;
         Ok(())
     }
 
     /// Sums what the last collision exchanged into each grain's loads (see the module docs),
     /// with the disks of [`SolidBodies::cover`].
+    ///
+    /// Each grain sums the cells it covers alone over its bounding box, row by row (in
+    /// parallel over the grains, each grain's sum in one fixed order), then the pairs of the
+    /// shared cells and those under link rules, in cell order: the same bits whatever the
+    /// thread count.
     pub fn take_exchange(&mut self, lattice: &Lattice, periodic: [bool; 2]) {
         let (nx, ny) = (lattice.nx(), lattice.ny());
+        let Some(cells) = lattice.solid_cells() else {
+            self.loads.fill(LatticeLoad::default());
+            return;
+        };
+        let disks = &self.disks;
+        self.loads
+            .par_iter_mut()
+            .zip(self.internal_now.par_iter_mut())
+            .enumerate()
+            .for_each(|(k, (load, internal))| {
+                *load = LatticeLoad::default();
+                *internal = (DVec2::ZERO, 0.0);
+                let d = &disks[k];
+                if !(d.radius > 0.0 && d.radius.is_finite()) {
+                    return;
+                }
+                let ([cx, cy], r) = (d.centre, d.radius);
+                let j0 = (cy - r).floor() as i64;
+                let j1 = ((cy + r).ceil() as i64).min(j0 + ny as i64);
+                for j in j0..j1 {
+                    let Some(jj) = wrap(j, ny, periodic[1]) else {
+                        continue;
+                    };
+                    // The row's columns the disk can reach: its chord over the row's height.
+                    let (y0, y1) = (j as f64 - cy, j as f64 + 1.0 - cy);
+                    let reach = if y0 <= 0.0 && y1 >= 0.0 {
+                        r
+                    } else {
+                        let y = y0.abs().min(y1.abs()).min(r);
+                        ((r - y) * (r + y)).max(0.0).sqrt()
+                    };
+                    let i0 = (cx - reach).floor() as i64;
+                    let i1 = ((cx + reach).ceil() as i64).min(i0 + nx as i64);
+                    let ry = j as f64 + 0.5 - cy;
+                    // The row's sums, with r = (rx, ry) and ry fixed along the row: Σ B,
+                    // Σ B rx, Σ B rx², Σ m and Σ rx m_y; the loads follow from them.
+                    let mut row = RowSums::default();
+                    for_runs(i0, i1, nx, periodic[0], |i_start, col, len| {
+                        let span = cells.row_span(jj, col, len);
+                        let n = span.body.len();
+                        let (w, mx, my) = (&span.weight[..n], &span.mx[..n], &span.my[..n]);
+                        let rx0 = i_start as f64 + 0.5 - cx;
+                        let tag = k as u32;
+                        // In registers, not through the captured `row`.
+                        let mut run = RowSums::default();
+                        for t in 0..n {
+                            if span.body[t] == tag {
+                                run.add(rx0 + t as f64, w[t], mx[t], my[t]);
+                            }
+                        }
+                        row.merge(&run);
+                    });
+                    row.apply(load, internal, d, ry);
+                }
+            });
         let extent = [nx as f64, ny as f64];
-        for l in &mut self.loads {
-            *l = LatticeLoad::default();
-        }
-        self.internal_now.fill((DVec2::ZERO, 0.0));
         let (half_x, half_y) = (0.5 * extent[0], 0.5 * extent[1]);
         // The minimum image of an offset along a periodic axis (grains are far smaller than
         // the lattice, so one wrap suffices).
@@ -124,7 +172,7 @@ impl SolidBodies {
                 x
             }
         };
-        for e in lattice.solid_exchange() {
+        for e in cells.shared() {
             let k = e.body as usize;
             let d = &self.disks[k];
             let (i, j) = (e.cell % nx, e.cell / nx);
@@ -134,14 +182,14 @@ impl SolidBodies {
                 image(j as f64 + 0.5 - d.centre[1], periodic[1], half_y, extent[1]),
             );
             let m = DVec2::from_array(e.momentum);
-            let load = &mut self.loads[k];
-            load.force += m;
-            load.torque += r.perp_dot(m);
-            let u_s = DVec2::from_array(d.velocity) + d.spin * r.perp();
-            let covered = e.weight * u_s + m;
-            let (lin, ang) = &mut self.internal_now[k];
-            *lin += covered;
-            *ang += r.perp_dot(covered);
+            add_pair(
+                &mut self.loads[k],
+                &mut self.internal_now[k],
+                d,
+                r,
+                e.weight,
+                m,
+            );
         }
         let previous = self.internal_previous.get_or_insert_with(|| {
             // The first step: no difference yet.
@@ -204,5 +252,89 @@ impl SolidBodies {
             velocity: units.velocity_lattice(d.velocity).to_array(),
             spin: units.rate_lattice(d.angular_velocity),
         }
+    }
+}
+
+/// The sums of one row of a grain's cells that [`RowSums::apply`] turns into its loads.
+#[derive(Clone, Copy, Default)]
+struct RowSums {
+    /// Σ B, Σ B rx, Σ B rx².
+    w: f64,
+    wx: f64,
+    wxx: f64,
+    /// Σ m_x, Σ m_y, Σ rx m_y.
+    mx: f64,
+    my: f64,
+    xmy: f64,
+}
+
+impl RowSums {
+    /// A cell at offset `rx` (the row's ry apart) of weight `w` that gave the grain (mx, my).
+    #[inline]
+    fn add(&mut self, rx: f64, w: f64, mx: f64, my: f64) {
+        let wx = w * rx;
+        self.w += w;
+        self.wx += wx;
+        self.wxx += wx * rx;
+        self.mx += mx;
+        self.my += my;
+        self.xmy += rx * my;
+    }
+
+    /// Adds the sums of another piece of the row.
+    #[inline]
+    fn merge(&mut self, o: &RowSums) {
+        self.w += o.w;
+        self.wx += o.wx;
+        self.wxx += o.wxx;
+        self.mx += o.mx;
+        self.my += o.my;
+        self.xmy += o.xmy;
+    }
+
+    /// Adds the row to the grain's load and covered momentum, as [`add_pair`] would cell by
+    /// cell: with u_s = U + ω (−ry, rx), Σ (B u_s + m) = U Σ B + ω (−ry Σ B, Σ B rx) + Σ m,
+    /// and the torques r × m = rx m_y − ry m_x summed the same way.
+    fn apply(&self, load: &mut LatticeLoad, internal: &mut (DVec2, f64), d: &LatticeDisk, ry: f64) {
+        let [ux, uy] = d.velocity;
+        let spin = d.spin;
+        let m = DVec2::new(self.mx, self.my);
+        load.force += m;
+        load.torque += self.xmy - ry * self.mx;
+        // Σ (B u_s + m), and Σ r × (B u_s + m) = Σ rx c_y − ry Σ c_x.
+        let cx = ux * self.w - spin * ry * self.w + self.mx;
+        let cy = uy * self.w + spin * self.wx + self.my;
+        internal.0 += DVec2::new(cx, cy);
+        internal.1 += uy * self.wx + spin * self.wxx + self.xmy - ry * cx;
+    }
+}
+
+/// Adds one (cell, grain) pair to the grain's load and to its covered fluid's momentum:
+/// `r` the cell centre's offset from the grain's centre, `weight` the pair's B, `m` the
+/// momentum the grain received from the cell (lattice units).
+#[inline]
+fn add_pair(
+    load: &mut LatticeLoad,
+    internal: &mut (DVec2, f64),
+    d: &LatticeDisk,
+    r: DVec2,
+    weight: f64,
+    m: DVec2,
+) {
+    load.force += m;
+    load.torque += r.perp_dot(m);
+    let u_s = DVec2::from_array(d.velocity) + d.spin * r.perp();
+    let covered = weight * u_s + m;
+    internal.0 += covered;
+    internal.1 += r.perp_dot(covered);
+}
+
+/// Index `i` on an axis of `n` cells: wrapped when periodic, `None` outside otherwise.
+fn wrap(i: i64, n: usize, periodic: bool) -> Option<usize> {
+    let n = n as i64;
+    if periodic {
+        Some(i.rem_euclid(n) as usize)
+    } else {
+        (0..n).contains(&i).then_some(i as usize)
     }
 }
