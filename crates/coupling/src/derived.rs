@@ -116,6 +116,9 @@ pub struct Derived {
 
     /// The DEM's step (only with grains and a `[dem]` section).
     pub dem: Option<DemStep>,
+    /// The stiffest contact or bond mode with the fluid's added mass, in fluid steps (only
+    /// with moving grains and a `[dem]` section).
+    pub contact_period: Option<ContactPeriod>,
     /// Particle steps the DEM takes over the run.
     pub dem_particle_steps: f64,
 
@@ -304,6 +307,7 @@ pub fn derived(scene: &Scene) -> Derived {
         bond_stress_over_fluid_pressure: None,
         packing_area_fraction: packing_area_fraction(s),
         dem: dem_step(s),
+        contact_period: contact::contact_period(s),
         dem_particle_steps: 0.0,
         capillary_force_n: None,
         bubble_buoyancy_n: None,
@@ -559,8 +563,10 @@ fn capillary(s: &Scene, d: &mut Derived) {
     d.capillary_to_buoyancy = Some(f_cap / buoyancy);
 }
 
+mod contact;
 mod memory;
 
+pub use contact::ContactPeriod;
 pub use memory::Memory;
 use memory::memory;
 

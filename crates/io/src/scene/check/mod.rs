@@ -5,6 +5,7 @@
 //! `mach-high`, `marker-spacing`, `grain-underresolved`, `light-body`, `dem-substeps`,
 //! `dem-unstable`, `overlap`, `outside-domain`, `pore-sealed`, `capillary-negligible`,
 //! `hydrostatic-compressibility`, `packing-infeasible`, `fluid-softer-than-bonds`,
+//! `contact-period-unresolved`,
 //! `odd-rates-loose`, `outflow-not-hydrostatic`, `step-slow`, `memory-exceeds` ([`resources`]), `build-failed`, `diverges-early`,
 //! `trial-short` ([`trial`]).
 //!
@@ -103,6 +104,7 @@ pub const DERIVED_KEYS: &[&str] = &[
     "min_body_radius_h",
     "dem_critical_step_s",
     "dem_substeps",
+    "fluid_steps_per_contact_period",
     "memory_bytes",
     "cell_updates",
     "estimated_wall_s",
@@ -115,6 +117,15 @@ pub const DERIVED_KEYS: &[&str] = &[
 /// (`silt-fast`) and ±40 % at 14 (0.05 N, τ = 1), the last three with their paths refilled or
 /// the packing lifted.
 pub const BOND_STRESS_LIMIT: f64 = 0.25;
+
+/// Fluid steps per period of the stiffest contact or bond mode (with the added mass) below
+/// which `check` warns `contact-period-unresolved`. Measured on `sand-fast` (immersed
+/// boundary) and `sand-psm` (partially saturated cells) with Δt divided by 1 … 64 at fixed h
+/// and viscosity (docs/check.md): the bonds broken by 5 ms, before the bubble reaches the bed,
+/// were all 716 of them up to 15 steps a period, 374 and 150 at 61, 144 and 76 at 121, and 123
+/// and 76 at 242 (psm: 126 at 484): the steep fall ends at 121, the first that agrees with 242
+/// within its counting noise.
+pub const CONTACT_PERIOD_STEPS: f64 = 120.0;
 
 /// Marker spacing (in lattice spacings) below which `marker-spacing` warns that markers are
 /// denser than the kernel can use: four per cell of perimeter.
@@ -255,6 +266,7 @@ impl Checker<'_> {
             self.check_ibm();
             self.check_grain_coupling();
             self.check_bond_stress();
+            self.check_contact_period();
         }
         self.check_bodies();
         self.check_flow();
@@ -406,6 +418,26 @@ impl Checker<'_> {
         self.put("bond_stress_over_fluid_pressure", ratio);
         if ratio > BOND_STRESS_LIMIT {
             self.find(Severity::Warning, "fluid-softer-than-bonds", format!("a bond carries up to {stress:.3e} Pa (strength over its width 2 R_min b), {ratio:.3} × the lattice fluid's pressure scale ρ c_s² = {pressure:.3e} Pa (c_s = h/(√3 Δt) = {c_s:.3} m/s): a pressure difference of that size changes this fluid's density by {:.0} %, so where water would hold a pushed packing in place and let its bonds fail, this fluid gives way and a driven bubble lifts the bonded packing as a piston; lower lattice.dt below {:.3e} s (τ closer to ½ at this h)", 100.0 * ratio, dt * (ratio / BOND_STRESS_LIMIT).sqrt().recip()));
+        }
+    }
+
+    fn check_contact_period(&mut self) {
+        let Some(c) = self.d.contact_period.clone() else {
+            return;
+        };
+        self.put("fluid_steps_per_contact_period", c.fluid_steps);
+        self.put("contact_period_s", c.period_s);
+        self.put("contact_period_mode", c.mode);
+        if c.fluid_steps < CONTACT_PERIOD_STEPS {
+            let dt = c.period_s / CONTACT_PERIOD_STEPS;
+            let factor = self.d.dt_s / dt;
+            let tau = self.d.tau.map_or(String::new(), |t| {
+                format!(
+                    "; at this h and viscosity τ − ½ becomes {:.2e}",
+                    (t - 0.5) / factor
+                )
+            });
+            self.find(Severity::Warning, "contact-period-unresolved", format!("the stiffest grain mode ({}, the fluid's added mass ρ_f π R² b on each body) has a period of {:.3e} s, {:.1} fluid steps, below {CONTACT_PERIOD_STEPS}: the coupling holds the fluid's load on the grains over each fluid step, and at this resolution that staircase pumps the contacts and bonds (sand-fast's bed broke 2.0–2.6× as many bonds before the bubble arrived at 61 steps a period as at 121 or more, and all of them at 15 or fewer, docs/check.md); lower lattice.dt to {dt:.3e} s or less ({factor:.1}× smaller{tau})", c.mode, c.period_s, c.fluid_steps));
         }
     }
 

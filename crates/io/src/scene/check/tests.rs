@@ -266,3 +266,49 @@ fn settling_grains_set_the_mach_number() {
     let r = check(&fixed, BUILT_IN_THROUGHPUT, "built-in");
     assert!(r.derived["settling_speed_m_s"].is_null() && r.derived["mach"].as_f64() == Some(0.0));
 }
+
+#[test]
+fn contact_periods_count_the_added_mass_and_name_a_step_that_resolves_them() {
+    // sand-fast: two of the smallest quartz grains (R = 1.5 mm, b = 1 m) on a 5e7 N/m
+    // contact, each with its added mass ρ_f π R² b: m* = (2650 + 1000) π R² b / 2.
+    let r = report("sand-fast");
+    let m_star = 0.5 * (2650.0 + 1000.0) * PI * 1.5e-3 * 1.5e-3;
+    let period = std::f64::consts::TAU * (m_star / 5.0e7).sqrt();
+    let steps = r.derived["fluid_steps_per_contact_period"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (steps - period / 2.6667e-5).abs() < 1e-9 * steps,
+        "{steps} against {}",
+        period / 2.6667e-5
+    );
+    let f = r
+        .findings
+        .iter()
+        .find(|f| f.code == "contact-period-unresolved")
+        .expect("contact-period-unresolved");
+    assert_eq!(f.severity, Severity::Warning);
+    // The step it names resolves the period, and the paper's own sand (Δt/200) is resolved.
+    let dt: f64 = f
+        .message
+        .split("lower lattice.dt to ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .expect("a step in the message");
+    assert!(period / dt >= CONTACT_PERIOD_STEPS * (1.0 - 1e-3), "{dt}");
+    let p = presets::find("sand-fast").unwrap();
+    let mut s = scene::parse(p.toml, p.name).unwrap();
+    let l = s.lattice.as_mut().unwrap();
+    l.tau = 0.5 + (l.tau - 0.5) * dt / l.dt;
+    l.dt = dt;
+    let resolved = check(&s, BUILT_IN_THROUGHPUT, "built-in");
+    assert!(
+        !resolved.has("contact-period-unresolved"),
+        "{:#?}",
+        resolved.findings
+    );
+    assert!(!report("sand").has("contact-period-unresolved"));
+    // Without moving grains there is no period: null, as every derived key is when absent.
+    assert!(report("tube").derived["fluid_steps_per_contact_period"].is_null());
+}
