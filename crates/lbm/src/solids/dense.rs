@@ -254,83 +254,90 @@ impl SolidCover {
             .zip(d.weight.par_chunks_mut(len))
             .zip(d.vx.par_chunks_mut(len))
             .zip(d.vy.par_chunks_mut(len))
+            .zip(d.mx.par_chunks_mut(len).zip(d.my.par_chunks_mut(len)))
             .zip(d.extent.par_chunks_mut(ROWS_PER_BLOCK))
             .zip(d.blocks.par_iter_mut())
             .enumerate()
-            .map(|(b, (((((body, fraction), vx), vy), extent), sparse))| {
-                // The cells these rows held in the last cover.
-                for (r, e) in extent.iter_mut().enumerate() {
-                    if e[0] < e[1] {
-                        let span = r * nx + e[0] as usize..r * nx + e[1] as usize;
-                        body[span.clone()].fill(NO_BODY);
-                        fraction[span].fill(0.0);
-                    }
-                    // Empty (lo > hi) until a cell is added.
-                    *e = [nx as u32, 0];
-                }
-                sparse.clear();
-                let mut rows = SolidRows {
-                    nx,
-                    j0: b * ROWS_PER_BLOCK,
-                    body,
-                    fraction,
-                    vx,
-                    vy,
-                    extent,
-                    sparse,
-                    error: None,
-                };
-                fill(&mut rows);
-                let j0 = rows.j0;
-                if let Some(e) = rows.error {
-                    return Err(e);
-                }
-                let SolidRows {
-                    body,
-                    fraction,
-                    vx,
-                    vy,
-                    extent,
-                    sparse,
-                    ..
-                } = rows;
-                for (r, e) in extent.iter_mut().enumerate() {
-                    if e[0] >= e[1] {
-                        *e = [0, 0];
-                        continue;
-                    }
-                    // Covered cells under a link rule go to the sparse list.
-                    let j = j0 + r;
-                    let fixups =
-                        &links.fixups[links.row_start[j] as usize..links.row_start[j + 1] as usize];
-                    for &(cell, _) in fixups {
-                        let c = cell as usize - j0 * nx;
-                        if body[c] < SPARSE {
-                            sparse.push(SolidEntry {
-                                cell: cell as usize,
-                                body: body[c],
-                                fraction: fraction[c],
-                                velocity: [vx[c], vy[c]],
-                            });
-                            body[c] = SPARSE;
-                            fraction[c] = 0.0;
+            .map(
+                |(b, ((((((body, fraction), vx), vy), (mx, my)), extent), sparse))| {
+                    // The cells these rows held in the last cover.
+                    for (r, e) in extent.iter_mut().enumerate() {
+                        if e[0] < e[1] {
+                            let span = r * nx + e[0] as usize..r * nx + e[1] as usize;
+                            body[span.clone()].fill(NO_BODY);
+                            fraction[span].fill(0.0);
                         }
+                        // Empty (lo > hi) until a cell is added.
+                        *e = [nx as u32, 0];
                     }
-                    if weighting != SolidWeighting::Fraction {
+                    sparse.clear();
+                    let mut rows = SolidRows {
+                        nx,
+                        j0: b * ROWS_PER_BLOCK,
+                        body,
+                        fraction,
+                        vx,
+                        vy,
+                        extent,
+                        sparse,
+                        error: None,
+                    };
+                    fill(&mut rows);
+                    let j0 = rows.j0;
+                    if let Some(e) = rows.error {
+                        return Err(e);
+                    }
+                    let SolidRows {
+                        body,
+                        fraction,
+                        vx,
+                        vy,
+                        extent,
+                        sparse,
+                        ..
+                    } = rows;
+                    for (r, e) in extent.iter_mut().enumerate() {
+                        if e[0] >= e[1] {
+                            *e = [0, 0];
+                            continue;
+                        }
+                        // Covered cells under a link rule go to the sparse list.
+                        let j = j0 + r;
+                        let fixups = &links.fixups
+                            [links.row_start[j] as usize..links.row_start[j + 1] as usize];
+                        for &(cell, _) in fixups {
+                            let c = cell as usize - j0 * nx;
+                            if body[c] < SPARSE {
+                                sparse.push(SolidEntry {
+                                    cell: cell as usize,
+                                    body: body[c],
+                                    fraction: fraction[c],
+                                    velocity: [vx[c], vy[c]],
+                                });
+                                body[c] = SPARSE;
+                                fraction[c] = 0.0;
+                            }
+                        }
+                        // Nothing received yet under this cover.
                         let span = r * nx + e[0] as usize..r * nx + e[1] as usize;
-                        for (w, &k) in fraction[span.clone()].iter_mut().zip(&body[span]) {
-                            if k < SPARSE {
-                                *w = weighting.weight(*w, tau_plus);
+                        mx[span.clone()].fill(0.0);
+                        my[span].fill(0.0);
+                        if weighting != SolidWeighting::Fraction {
+                            let span = r * nx + e[0] as usize..r * nx + e[1] as usize;
+                            for (w, &k) in fraction[span.clone()].iter_mut().zip(&body[span]) {
+                                if k < SPARSE {
+                                    *w = weighting.weight(*w, tau_plus);
+                                }
                             }
                         }
                     }
-                }
-                sparse.sort_unstable_by_key(|e| (e.cell, e.body));
-                if overlap == Overlap::Scale {
-                    scale_shared(sparse);
-                }
-                Ok(())
-            })
+                    sparse.sort_unstable_by_key(|e| (e.cell, e.body));
+                    if overlap == Overlap::Scale {
+                        scale_shared(sparse);
+                    }
+                    Ok(())
+                },
+            )
             .collect();
         let joined = &mut d.joined;
         joined.clear();

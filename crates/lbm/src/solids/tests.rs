@@ -505,6 +505,13 @@ fn a_rebuilt_cover_forgets_the_cells_it_left_and_scaling_merges_overlaps() {
     );
     let listed: Vec<_> = moved.solid_exchange().collect();
     assert_eq!(listed, expected_exchange);
+    // A cover rebuilt after a step has received nothing yet.
+    let mut stepped = fresh();
+    build(&first, &mut stepped);
+    stepped.step();
+    assert!(stepped.solid_exchange().any(|e| e.momentum != [0.0; 2]));
+    build(&first, &mut stepped);
+    assert!(stepped.solid_exchange().all(|e| e.momentum == [0.0; 2]));
     // And a refused overlap leaves no cover.
     let mut l = fresh();
     let err = l.build_solid_cover(SolidWeighting::Fraction, Overlap::Refuse, &|rows| {
