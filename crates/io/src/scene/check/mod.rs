@@ -236,7 +236,7 @@ impl Checker<'_> {
                     Severity::Warning,
                     "tau-near-half",
                     format!(
-                        "τ − ½ = {:.1e}: the lattice viscosity is {nu_lattice:.2e}; the run takes many small steps; BGK is not stable there, TRT held the fluid-only cases but not the paper's tube (diverged at 0.03 s), MRT held it (collision: {:?})",
+                        "τ − ½ = {:.1e}: the lattice viscosity is {nu_lattice:.2e}; the run takes many small steps; BGK and TRT did not hold the paper's tube (they diverged at 0.031 and 0.030 s; TRT held the fluid-only cases), MRT held it (collision: {:?})",
                         l.tau - 0.5,
                         l.collision
                     ),
