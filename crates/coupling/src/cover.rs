@@ -2,10 +2,12 @@
 //! [`ebullition_lbm::solids`].
 //!
 //! A disk of radius r (lattice units) covers cell (i, j), the square [i, i + 1] × [j, j + 1], by
-//! the exact area of their intersection ([`disk_cell_area`]: the disk's chord length
-//! integrated in closed form over the cell's width, so the fractions of a disk add up to πr² to
-//! round-off). Only the cells of a disk's bounding box are visited, so a moving disk changes
-//! only the cells near it. Where disks overlap a cell their fractions are scaled down to add up
+//! the exact area of their intersection, so the fractions of a disk add up to πr² to round-off.
+//! The cover takes it as the cell clipped against the disk, a polygon plus circular segments
+//! summed from a power series (`cell_area`, no trigonometry); [`disk_cell_area`] is the same
+//! area as the disk's chord length integrated in closed form over the cell's width, the
+//! reference it is tested against and its fallback for tiny disks. Only the rows and chords a
+//! disk reaches are visited, so a moving disk changes only the cells near it. Where disks overlap a cell their fractions are scaled down to add up
 //! to 1. The velocity a covered cell sees is the rigid motion u_s = U + ω × (x − X) of the disk
 //! that covers it, at the cell centre.
 
@@ -168,13 +170,14 @@ pub fn disk_fractions(
     fraction
 }
 
-/// The working memory of [`disk_cover`], kept from one cover to the next.
+/// The working memory of [`disk_cover`] and [`DiskCover::cover_lattice`], kept from one cover
+/// to the next.
 ///
 /// The disks are bucketed by the rows they reach; blocks of rows are covered in parallel, each
-/// row's entries written disk by disk from left to right (and sorted only where disks overlap
-/// or wrap), and the blocks joined in row order, so the cover does not depend on the thread
-/// count. The work is that of the disks' bounding boxes, with the cells inside a disk's chord
-/// taken whole without a test.
+/// row's cells written disk by disk from left to right, so the cover does not depend on the
+/// thread count: into a list of entries (sorted only where disks overlap or wrap, the blocks
+/// joined in row order), or straight into a lattice's cover. The work is that of the rows and
+/// chords the disks reach, with the cells inside a disk's chord taken whole without a test.
 #[derive(Clone, Debug, Default)]
 pub struct DiskCover {
     row_start: Vec<u32>,

@@ -2,11 +2,12 @@
 //! [`crate::SimulationBuilder::rigid_coupling`]; docs/model.md §2b).
 //!
 //! Each fluid step, after the sub-cycle, the disks of radius κR cover the lattice by their exact
-//! areas ([`crate::cover::disk_cover`]) with the velocity U + ω × r of the grain at each cell
-//! centre, and the collide-and-stream drives the covered fluid towards it
-//! ([`ebullition_lbm::solids`]). What each (cell, grain) pair exchanged in that collision is
-//! summed per grain, serially in cell order (the same bits whatever the thread count), into
-//! the force F_n = Σ m and the torque T_n = Σ r × m about the grain's centre (minimum image
+//! areas, in place ([`crate::cover::DiskCover::cover_lattice`]), with the velocity U + ω × r of
+//! the grain at each cell centre, and the collide-and-stream drives the covered fluid towards
+//! it ([`ebullition_lbm::solids`]). What each (cell, grain) pair exchanged in that collision is
+//! summed per grain over the rows of its chord, each grain in one fixed order, then the shared
+//! cells' pairs in cell order (the same bits whatever the thread count), into the force
+//! F_n = Σ m and the torque T_n = Σ r × m about the grain's centre (in the grain's own frame
 //! across periodic edges). The grain holds F_n, T_n and the internal-fluid term over the next
 //! fluid step's sub-cycle: the impulse the fluid lost in step n is what the grain gains in step
 //! n + 1, exactly (no load filter).
@@ -96,7 +97,7 @@ impl SolidBodies {
     /// Sums what the last collision exchanged into each grain's loads (see the module docs),
     /// with the disks of [`SolidBodies::cover`].
     ///
-    /// Each grain sums the cells it covers alone over its bounding box, row by row (in
+    /// Each grain sums the cells it covers alone over its chord, row by row (in
     /// parallel over the grains, each grain's sum in one fixed order), then the pairs of the
     /// shared cells and those under link rules, in cell order: the same bits whatever the
     /// thread count.
