@@ -29,6 +29,37 @@ pub struct LatticeDisk {
     pub spin: f64,
 }
 
+impl LatticeDisk {
+    /// The (unwrapped) rows `j0..j1` the disk reaches, `None` for a disk with a radius that is
+    /// not positive and finite or a centre that is not finite.
+    pub(crate) fn rows(&self) -> Option<(i64, i64)> {
+        let ok = self.radius > 0.0
+            && self.radius.is_finite()
+            && self.centre.iter().all(|c| c.is_finite());
+        ok.then(|| {
+            (
+                (self.centre[1] - self.radius).floor() as i64,
+                (self.centre[1] + self.radius).ceil() as i64,
+            )
+        })
+    }
+
+    /// The chord's half-widths over (unwrapped) row `j`: cells within `s_in` of the centre's
+    /// abscissa are covered whole, cells beyond `s_out` not at all.
+    pub(crate) fn chord(&self, j: i64) -> (f64, f64) {
+        let (cy, r) = (self.centre[1], self.radius);
+        let (y0, y1) = (j as f64 - cy, j as f64 + 1.0 - cy);
+        let half = |y: f64| ((r - y) * (r + y)).max(0.0).sqrt();
+        let s_in = half(y0.abs().max(y1.abs()).min(r));
+        let s_out = if y0 <= 0.0 && y1 >= 0.0 {
+            r
+        } else {
+            half(y0.abs().min(y1.abs()).min(r))
+        };
+        (s_in, s_out)
+    }
+}
+
 /// ∫ₚ^q √(r² − s²) ds from the half-widths w_p = √(r² − p²), w_q = √(r² − q²):
 /// H(q) − H(p) with H(t) = ½ (t w + r² atan2(t, w)), the difference of the two angles taken as
 /// one atan2 of its sine and cosine (one per interval, not two). The half-widths are
@@ -148,13 +179,9 @@ pub fn disk_fractions(
     let mut fraction = vec![0.0; nx * ny];
     let nyi = ny as i64;
     for d in disks {
-        if !(d.radius > 0.0 && d.radius.is_finite() && d.centre.iter().all(|c| c.is_finite())) {
+        let Some((j0, j1)) = d.rows() else {
             continue;
-        }
-        let (j0, j1) = (
-            (d.centre[1] - d.radius).floor() as i64,
-            (d.centre[1] + d.radius).ceil() as i64,
-        );
+        };
         for j in j0..j1 {
             let Some(jj) = wrap_index(j, nyi, periodic[1]) else {
                 continue;
@@ -260,20 +287,9 @@ impl DiskCover {
     /// unwrapped row index they reach it as, as a CSR list (`row_start`, `by_row`).
     fn bucket(&mut self, disks: &[LatticeDisk], ny: usize, periodic: [bool; 2]) {
         let nyi = ny as i64;
-        // Per disk its (unwrapped) row range.
-        let rows_of = |d: &LatticeDisk| -> Option<(i64, i64)> {
-            let ok =
-                d.radius > 0.0 && d.radius.is_finite() && d.centre.iter().all(|c| c.is_finite());
-            ok.then(|| {
-                (
-                    (d.centre[1] - d.radius).floor() as i64,
-                    (d.centre[1] + d.radius).ceil() as i64,
-                )
-            })
-        };
         let visit = |f: &mut dyn FnMut(usize, usize, i64)| {
             for (k, d) in disks.iter().enumerate() {
-                if let Some((j0, j1)) = rows_of(d) {
+                if let Some((j0, j1)) = d.rows() {
                     // A disk taller than the lattice reaches a periodic row once per image.
                     for j in j0..j1 {
                         if let Some(jj) = wrap_index(j, nyi, periodic[1]) {
@@ -411,16 +427,7 @@ impl<F: FnMut(usize, f64, [f64; 2])> RowSink for F {
 fn disk_row(d: &LatticeDisk, j: i64, nx: usize, periodic_x: bool, sink: &mut impl RowSink) {
     let [cx, cy] = d.centre;
     let r = d.radius;
-    // The chord's half-width over the row: at least `s_in` (cells inside it are covered
-    // whole), at most `s_out` (cells beyond it are not covered at all).
-    let (y0, y1) = (j as f64 - cy, j as f64 + 1.0 - cy);
-    let half = |y: f64| ((r - y) * (r + y)).max(0.0).sqrt();
-    let s_in = half(y0.abs().max(y1.abs()).min(r));
-    let s_out = if y0 <= 0.0 && y1 >= 0.0 {
-        r
-    } else {
-        half(y0.abs().min(y1.abs()).min(r))
-    };
+    let (s_in, s_out) = d.chord(j);
     let (i0, i1) = ((cx - s_out).floor() as i64, (cx + s_out).ceil() as i64);
     let full0 = ((cx - s_in).ceil() as i64).clamp(i0, i1);
     let full1 = ((cx + s_in).floor() as i64).clamp(full0, i1);
@@ -476,7 +483,7 @@ pub(crate) fn for_runs(
 }
 
 /// `i` on an axis of `n` cells: wrapped when periodic, `None` outside otherwise.
-fn wrap_index(i: i64, n: i64, periodic: bool) -> Option<usize> {
+pub(crate) fn wrap_index(i: i64, n: i64, periodic: bool) -> Option<usize> {
     if periodic {
         Some(i.rem_euclid(n) as usize)
     } else {

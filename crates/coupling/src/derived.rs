@@ -275,12 +275,13 @@ pub fn derived(scene: &Scene) -> Derived {
     let units = scene_units(s);
     let steps = s.steps();
     let u_scale = velocity_scale(s);
+    let settling = settling_speed(s);
     let mut d = Derived {
         steps,
         dt_s: s.dt(),
         velocity_scale_m_s: u_scale,
-        settling_speed_m_s: settling_speed(s),
-        body_speed_m_s: settling_speed(s).map_or(u_scale, |v| v.max(u_scale)),
+        settling_speed_m_s: settling,
+        body_speed_m_s: settling.map_or(u_scale, |v| v.max(u_scale)),
         nx: None,
         ny: None,
         tau: None,
@@ -514,9 +515,7 @@ fn dem_step(s: &Scene) -> Option<DemStep> {
             "bubble-grain",
         ));
     }
-    let (omega2, mode) = w2
-        .into_iter()
-        .fold((0.0, "normal"), |a, b| if b.0 > a.0 { b } else { a });
+    let (omega2, mode) = stiffest(w2);
     let critical = 2.0 / omega2.sqrt();
     if !critical.is_finite() {
         // Nothing moves: no step to resolve.
@@ -533,6 +532,14 @@ fn dem_step(s: &Scene) -> Option<DemStep> {
         grains,
         smallest_radius_m: r_min,
     })
+}
+
+/// The mode of largest ω² among `(ω², name)` pairs, the first of equals (`(0, "normal")` for
+/// none).
+fn stiffest(modes: Vec<(f64, &'static str)>) -> (f64, &'static str) {
+    modes
+        .into_iter()
+        .fold((0.0, "normal"), |a, b| if b.0 > a.0 { b } else { a })
 }
 
 /// The largest capillary force against the smallest bubble buoyancy (only with grains and

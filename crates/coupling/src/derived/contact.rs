@@ -1,7 +1,7 @@
 //! The shortest period of a contact or bond with the fluid's added mass, in fluid steps
 //! (`check`'s `contact-period-unresolved`).
 
-use super::{grain_count, grain_radius_range};
+use super::{grain_count, grain_radius_range, stiffest};
 use crate::scene::Scene;
 use std::f64::consts::{PI, TAU};
 
@@ -51,9 +51,7 @@ pub(super) fn contact_period(s: &Scene) -> Option<ContactPeriod> {
             "bubble-grain",
         ));
     }
-    let (omega2, mode) = w2
-        .into_iter()
-        .fold((0.0, "normal"), |a, b| if b.0 > a.0 { b } else { a });
+    let (omega2, mode) = stiffest(w2);
     let period_s = TAU / omega2.sqrt();
     period_s.is_finite().then(|| ContactPeriod {
         period_s,

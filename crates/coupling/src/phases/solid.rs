@@ -21,7 +21,7 @@
 //! ρ is taken as ρ_f there, an error of (ρ/ρ_f − 1) of the slip alone.
 
 use crate::InternalFluidTerm;
-use crate::cover::{DiskCover, LatticeDisk, for_runs};
+use crate::cover::{DiskCover, LatticeDisk, for_runs, wrap_index};
 use crate::divergence::SimulationError;
 use crate::phases::fluid::LatticeLoad;
 use crate::units::SceneUnits;
@@ -116,24 +116,16 @@ impl SolidBodies {
                 *load = LatticeLoad::default();
                 *internal = (DVec2::ZERO, 0.0);
                 let d = &disks[k];
-                if !(d.radius > 0.0 && d.radius.is_finite()) {
+                let Some((j0, j1)) = d.rows() else {
                     return;
-                }
-                let ([cx, cy], r) = (d.centre, d.radius);
-                let j0 = (cy - r).floor() as i64;
-                let j1 = ((cy + r).ceil() as i64).min(j0 + ny as i64);
-                for j in j0..j1 {
-                    let Some(jj) = wrap(j, ny, periodic[1]) else {
+                };
+                let [cx, cy] = d.centre;
+                for j in j0..j1.min(j0 + ny as i64) {
+                    let Some(jj) = wrap_index(j, ny as i64, periodic[1]) else {
                         continue;
                     };
-                    // The row's columns the disk can reach: its chord over the row's height.
-                    let (y0, y1) = (j as f64 - cy, j as f64 + 1.0 - cy);
-                    let reach = if y0 <= 0.0 && y1 >= 0.0 {
-                        r
-                    } else {
-                        let y = y0.abs().min(y1.abs()).min(r);
-                        ((r - y) * (r + y)).max(0.0).sqrt()
-                    };
+                    // The row's columns the disk can reach, as the cover took them.
+                    let (_, reach) = d.chord(j);
                     let i0 = (cx - reach).floor() as i64;
                     let i1 = ((cx + reach).ceil() as i64).min(i0 + nx as i64);
                     let ry = j as f64 + 0.5 - cy;
@@ -328,14 +320,4 @@ fn add_pair(
     let covered = weight * u_s + m;
     internal.0 += covered;
     internal.1 += r.perp_dot(covered);
-}
-
-/// Index `i` on an axis of `n` cells: wrapped when periodic, `None` outside otherwise.
-fn wrap(i: i64, n: usize, periodic: bool) -> Option<usize> {
-    let n = n as i64;
-    if periodic {
-        Some(i.rem_euclid(n) as usize)
-    } else {
-        (0..n).contains(&i).then_some(i as usize)
-    }
 }

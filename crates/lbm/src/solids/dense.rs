@@ -126,13 +126,10 @@ impl SolidRows<'_> {
             b if b == body => {
                 self.error.get_or_insert(duplicate(body));
             }
-            b => {
+            _ => {
                 // A second body: both pairs go to the sparse list.
-                let (f0, v0) = (self.fraction[c], [self.vx[c], self.vy[c]]);
-                self.push(c, b, f0, v0);
+                self.move_to_sparse(c);
                 self.push(c, body, fraction, velocity);
-                self.body[c] = SPARSE;
-                self.fraction[c] = 0.0;
             }
         }
     }
@@ -183,6 +180,65 @@ impl SolidRows<'_> {
         let e = &mut self.extent[r];
         e[0] = e[0].min(i as u32);
         e[1] = e[1].max((i + len) as u32);
+    }
+
+    /// Moves the dense pair of block cell `c` to the sparse list.
+    fn move_to_sparse(&mut self, c: usize) {
+        let (b, f, v) = (self.body[c], self.fraction[c], [self.vx[c], self.vy[c]]);
+        self.push(c, b, f, v);
+        self.body[c] = SPARSE;
+        self.fraction[c] = 0.0;
+    }
+
+    /// After the caller's pairs: the first error, if any; else the covered cells under a link
+    /// rule moved to the sparse list, the received momentum (`mx`, `my`, the block's slices)
+    /// zeroed over each row's span, the dense fractions turned into weights, and the sparse
+    /// pairs sorted and, by `overlap`, scaled.
+    fn finish(
+        mut self,
+        links: &Links,
+        weighting: SolidWeighting,
+        tau_plus: f64,
+        overlap: Overlap,
+        mx: &mut [f64],
+        my: &mut [f64],
+    ) -> Result<(), LbmError> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        let (nx, j0) = (self.nx, self.j0);
+        for r in 0..self.extent.len() {
+            let [lo, hi] = self.extent[r];
+            if lo >= hi {
+                self.extent[r] = [0, 0];
+                continue;
+            }
+            let j = j0 + r;
+            for &(cell, _) in
+                &links.fixups[links.row_start[j] as usize..links.row_start[j + 1] as usize]
+            {
+                let c = cell as usize - j0 * nx;
+                if self.body[c] < SPARSE {
+                    self.move_to_sparse(c);
+                }
+            }
+            // Nothing received yet under this cover.
+            let span = r * nx + lo as usize..r * nx + hi as usize;
+            mx[span.clone()].fill(0.0);
+            my[span.clone()].fill(0.0);
+            if weighting != SolidWeighting::Fraction {
+                for (w, &k) in self.fraction[span.clone()].iter_mut().zip(&self.body[span]) {
+                    if k < SPARSE {
+                        *w = weighting.weight(*w, tau_plus);
+                    }
+                }
+            }
+        }
+        self.sparse.sort_unstable_by_key(|e| (e.cell, e.body));
+        if overlap == Overlap::Scale {
+            scale_shared(self.sparse);
+        }
+        Ok(())
     }
 
     fn push(&mut self, c: usize, body: u32, fraction: f64, velocity: [f64; 2]) {
@@ -260,16 +316,9 @@ impl SolidCover {
             .enumerate()
             .map(
                 |(b, ((((((body, fraction), vx), vy), (mx, my)), extent), sparse))| {
-                    // The cells these rows held in the last cover.
-                    for (r, e) in extent.iter_mut().enumerate() {
-                        if e[0] < e[1] {
-                            let span = r * nx + e[0] as usize..r * nx + e[1] as usize;
-                            body[span.clone()].fill(NO_BODY);
-                            fraction[span].fill(0.0);
-                        }
-                        // Empty (lo > hi) until a cell is added.
-                        *e = [nx as u32, 0];
-                    }
+                    // The cells these rows held in the last cover; each row's span is empty
+                    // (lo > hi) until a cell is added.
+                    clear_spans(body, fraction, extent, nx, [nx as u32, 0]);
                     sparse.clear();
                     let mut rows = SolidRows {
                         nx,
@@ -283,59 +332,7 @@ impl SolidCover {
                         error: None,
                     };
                     fill(&mut rows);
-                    let j0 = rows.j0;
-                    if let Some(e) = rows.error {
-                        return Err(e);
-                    }
-                    let SolidRows {
-                        body,
-                        fraction,
-                        vx,
-                        vy,
-                        extent,
-                        sparse,
-                        ..
-                    } = rows;
-                    for (r, e) in extent.iter_mut().enumerate() {
-                        if e[0] >= e[1] {
-                            *e = [0, 0];
-                            continue;
-                        }
-                        // Covered cells under a link rule go to the sparse list.
-                        let j = j0 + r;
-                        let fixups = &links.fixups
-                            [links.row_start[j] as usize..links.row_start[j + 1] as usize];
-                        for &(cell, _) in fixups {
-                            let c = cell as usize - j0 * nx;
-                            if body[c] < SPARSE {
-                                sparse.push(SolidEntry {
-                                    cell: cell as usize,
-                                    body: body[c],
-                                    fraction: fraction[c],
-                                    velocity: [vx[c], vy[c]],
-                                });
-                                body[c] = SPARSE;
-                                fraction[c] = 0.0;
-                            }
-                        }
-                        // Nothing received yet under this cover.
-                        let span = r * nx + e[0] as usize..r * nx + e[1] as usize;
-                        mx[span.clone()].fill(0.0);
-                        my[span].fill(0.0);
-                        if weighting != SolidWeighting::Fraction {
-                            let span = r * nx + e[0] as usize..r * nx + e[1] as usize;
-                            for (w, &k) in fraction[span.clone()].iter_mut().zip(&body[span]) {
-                                if k < SPARSE {
-                                    *w = weighting.weight(*w, tau_plus);
-                                }
-                            }
-                        }
-                    }
-                    sparse.sort_unstable_by_key(|e| (e.cell, e.body));
-                    if overlap == Overlap::Scale {
-                        scale_shared(sparse);
-                    }
-                    Ok(())
+                    rows.finish(links, weighting, tau_plus, overlap, mx, my)
                 },
             )
             .collect();
@@ -366,19 +363,31 @@ impl SolidCover {
     fn clear_dense(&mut self) {
         let d = &mut self.dense;
         let nx = d.body.len() / d.extent.len().max(1);
-        for (j, e) in d.extent.iter_mut().enumerate() {
-            if e[0] < e[1] {
-                let span = j * nx + e[0] as usize..j * nx + e[1] as usize;
-                d.body[span.clone()].fill(NO_BODY);
-                d.weight[span].fill(0.0);
-            }
-            *e = [0, 0];
-        }
+        clear_spans(&mut d.body, &mut d.weight, &mut d.extent, nx, [0, 0]);
     }
 
     /// Whether any cell is covered.
     pub fn is_empty(&self) -> bool {
         self.cells.is_empty() && self.dense.extent.iter().all(|e| e[0] >= e[1])
+    }
+}
+
+/// Clears the cells of each row's span (`extent`, rows of `nx` cells of `body` and `weight`) and
+/// sets every span to `reset`.
+fn clear_spans(
+    body: &mut [u32],
+    weight: &mut [f64],
+    extent: &mut [[u32; 2]],
+    nx: usize,
+    reset: [u32; 2],
+) {
+    for (r, e) in extent.iter_mut().enumerate() {
+        if e[0] < e[1] {
+            let span = r * nx + e[0] as usize..r * nx + e[1] as usize;
+            body[span.clone()].fill(NO_BODY);
+            weight[span].fill(0.0);
+        }
+        *e = reset;
     }
 }
 
