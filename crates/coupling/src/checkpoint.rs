@@ -123,7 +123,7 @@ pub const MAGIC: [u8; 8] = *b"EBULCKPT";
 
 /// The layout version this build writes and reads; a file of another version is refused
 /// ([`CheckpointError::Version`]).
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 
 /// Bytes before the payload.
 pub const HEADER_LEN: usize = 32;

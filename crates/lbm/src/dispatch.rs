@@ -42,6 +42,7 @@
 
 use crate::boundary::rules::Links;
 use crate::collision::CollisionOperator;
+use crate::inplace;
 use crate::kernel::{self, Planes, SolidOut, StepInput};
 use crate::solids::{self, SolidCover};
 use std::cell::Cell;
@@ -199,6 +200,61 @@ pub(crate) fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: 
         Isa::V3 => unsafe {
             row_kernel_v3::<O, FORCED, FIELD>(level, op, input, j, d, solid, scratch)
         },
+    }
+}
+
+// --- The in-place row ([`inplace::row_body`]). ---
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
+#[inline(never)]
+fn inplace_row_v3<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
+    op: O,
+    input: &inplace::RowInput<'_>,
+    rows: &mut inplace::Rows<'_>,
+    j: usize,
+    scratch: &mut [f64],
+) {
+    inplace::row_body::<O, FORCED, FIELD, ODD>(op, input, rows, j, scratch);
+}
+
+#[inline(never)]
+fn inplace_row_baseline<
+    O: CollisionOperator,
+    const FORCED: bool,
+    const FIELD: bool,
+    const ODD: bool,
+>(
+    op: O,
+    input: &inplace::RowInput<'_>,
+    rows: &mut inplace::Rows<'_>,
+    j: usize,
+    scratch: &mut [f64],
+) {
+    inplace::row_body::<O, FORCED, FIELD, ODD>(op, input, rows, j, scratch);
+}
+
+/// [`inplace::row_body`] at `level`.
+#[inline(always)]
+pub(crate) fn inplace_row<
+    O: CollisionOperator,
+    const FORCED: bool,
+    const FIELD: bool,
+    const ODD: bool,
+>(
+    level: Level,
+    op: O,
+    input: &inplace::RowInput<'_>,
+    rows: &mut inplace::Rows<'_>,
+    j: usize,
+    scratch: &mut [f64],
+) {
+    match level.0 {
+        Isa::Baseline => inplace_row_baseline::<O, FORCED, FIELD, ODD>(op, input, rows, j, scratch),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
+        // feature the wrapper enables on this CPU.
+        Isa::V3 => unsafe { inplace_row_v3::<O, FORCED, FIELD, ODD>(op, input, rows, j, scratch) },
     }
 }
 

@@ -72,6 +72,16 @@ pub enum LbmError {
         /// What range it must lie in.
         hint: &'static str,
     },
+    /// The lattice's configuration does not support this operation.
+    #[error("{what} is not supported {with}: {hint}")]
+    Unsupported {
+        /// The operation.
+        what: &'static str,
+        /// The configuration that does not support it.
+        with: &'static str,
+        /// What to do instead.
+        hint: &'static str,
+    },
     /// One periodic edge is paired with a non-periodic one.
     #[error(
         "the {axis} edges must both be periodic or both non-periodic: set both to Periodic, \

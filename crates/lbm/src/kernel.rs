@@ -12,6 +12,7 @@
 use crate::boundary::rules::{Links, SOLID, wrap};
 use crate::collision::CollisionOperator;
 use crate::dispatch::{self, Level};
+use crate::inplace::{self, Phase};
 use crate::solids::SolidCover;
 use crate::stencil::{CX, CY};
 use rayon::prelude::*;
@@ -36,6 +37,9 @@ pub(crate) struct StepInput<'a> {
     pub field: Option<(&'a [f64], &'a [f64])>,
     /// Partially covered cells, when any ([`crate::solids`]).
     pub solids: Option<&'a SolidCover>,
+    /// `src` is the in-place array in this phase ([`crate::inplace`]), not a post-collision
+    /// buffer. The readers ([`macroscopic_row`]) take it; the two-lattice step does not.
+    pub in_place: Option<Phase>,
 }
 
 /// What the solid terms of one row write (empty slices without a cover): the momentum of the
@@ -482,6 +486,10 @@ pub(crate) fn macroscopic_row(
     b: &mut [f64],
 ) {
     let links = input.links;
+    if let Some(phase) = input.in_place {
+        inplace::moments_row(input.src, links, phase, input.g, input.field, j, r, a, b);
+        return;
+    }
     let planes = Global {
         src: input.src,
         nx: links.nx,
@@ -493,7 +501,7 @@ pub(crate) fn macroscopic_row(
 /// ρ, Σ f c_x and Σ f c_y of one cell's nine populations, summed in the order every moment
 /// read-out of this module uses (so they agree to the bit).
 #[inline(always)]
-fn sums(f: &[f64; 9]) -> (f64, f64, f64) {
+pub(crate) fn sums(f: &[f64; 9]) -> (f64, f64, f64) {
     (
         f[0] + ((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8])),
         (f[1] - f[3]) + ((f[5] - f[7]) - (f[6] - f[8])),

@@ -4,13 +4,14 @@ use crate::boundary::rules::Links;
 use crate::boundary::{Edge, EdgeKind, Edges};
 use crate::collision::{Bgk, Collision, Mrt, Relaxation, Trt};
 use crate::error::{LbmError, finite};
+use crate::inplace::{self, Phase};
 use crate::solids::SolidCover;
 use crate::stencil::equilibrium_d2q9;
 use serde::{Deserialize, Serialize};
 
 #[path = "state.rs"]
 mod state;
-pub use state::LatticeState;
+pub use state::{LatticeState, PopulationLayout};
 
 mod guard;
 mod init;
@@ -48,6 +49,24 @@ pub struct LatticeConfig {
     /// the density reported in solid cells. Default 1.
     #[serde(default = "one")]
     pub rho0: f64,
+    /// How each step streams the populations. Default: [`Streaming::TwoLattice`].
+    #[serde(default)]
+    pub streaming: Streaming,
+}
+
+/// How a step streams the populations: between two arrays, or in place in one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Streaming {
+    /// Two arrays: each step pulls from one and writes the other. The yardstick kernel.
+    #[default]
+    TwoLattice,
+    /// One array, streamed in place by the AA pattern (Bailey et al. 2009): each cell update
+    /// reads and writes nine values, against nine reads, nine writes and nine write-allocate
+    /// reads, and the populations take half the memory. The same populations to the bit as
+    /// [`Streaming::TwoLattice`]. Not yet with partially covered cells
+    /// ([`Lattice::set_solid_cover`] refuses them).
+    InPlace,
 }
 
 impl LatticeConfig {
@@ -61,7 +80,14 @@ impl LatticeConfig {
             edges: Edges::periodic(),
             force: [0.0, 0.0],
             rho0: 1.0,
+            streaming: Streaming::TwoLattice,
         }
+    }
+
+    /// The same with this way of streaming.
+    pub fn with_streaming(mut self, streaming: Streaming) -> Self {
+        self.streaming = streaming;
+        self
     }
 
     /// The same with this collision operator.
@@ -112,9 +138,10 @@ pub struct Lattice {
     config: LatticeConfig,
     relaxation: Relaxation,
     op: Operator,
-    /// Post-collision populations of the last step, `f[q * n + cell]`.
+    /// Post-collision populations of the last step, `f[q * n + cell]`; in place, the one
+    /// array in the phase of the step count ([`crate::inplace`]).
     f: Vec<f64>,
-    /// The other buffer.
+    /// The other buffer (empty in place).
     f_next: Vec<f64>,
     force_x: Vec<f64>,
     force_y: Vec<f64>,
@@ -166,7 +193,10 @@ impl Lattice {
             relaxation,
             op,
             f: vec![0.0; 9 * n],
-            f_next: vec![0.0; 9 * n],
+            f_next: match config.streaming {
+                Streaming::TwoLattice => vec![0.0; 9 * n],
+                Streaming::InPlace => Vec::new(),
+            },
             force_x: vec![0.0; n],
             force_y: vec![0.0; n],
             force_field_active: false,
@@ -261,8 +291,9 @@ impl Lattice {
             });
         }
         let rest = equilibrium_d2q9(self.config.rho0, 0.0, 0.0);
+        let old_links = self.in_place().then(|| self.links.clone());
         for (cell, (&now, was)) in mask.iter().zip(self.solid.iter_mut()).enumerate() {
-            if now && !*was {
+            if now && !*was && old_links.is_none() {
                 for q in 0..9 {
                     self.f[q * n + cell] = rest[q];
                 }
@@ -276,7 +307,21 @@ impl Lattice {
             &self.solid,
             self.config.rho0,
         );
+        if let Some(old) = old_links {
+            let phase = self.phase();
+            inplace::apply_mask_change(&mut self.f, &old, &self.links, phase, &rest);
+        }
         Ok(())
+    }
+
+    /// Whether the lattice streams in place ([`Streaming::InPlace`]).
+    pub(crate) fn in_place(&self) -> bool {
+        self.config.streaming == Streaming::InPlace
+    }
+
+    /// The phase of the in-place array ([`crate::inplace`]); meaningless for two lattices.
+    pub(crate) fn phase(&self) -> Phase {
+        Phase::after(self.step)
     }
 
     /// Uniform body-force density (lattice units).
@@ -315,6 +360,11 @@ impl Lattice {
     /// Whether the per-cell force field is active.
     pub fn force_field_active(&self) -> bool {
         self.force_field_active
+    }
+
+    /// Bytes the population arrays take: two arrays of 9 values a cell, or one in place.
+    pub fn population_bytes(&self) -> usize {
+        (self.f.len() + self.f_next.len()) * std::mem::size_of::<f64>()
     }
 
     /// Number of steps taken since construction.

@@ -68,6 +68,7 @@ pub mod collision;
 mod dispatch;
 pub mod error;
 pub mod forcing;
+mod inplace;
 mod kernel;
 pub mod lattice;
 pub mod setup;
@@ -79,6 +80,9 @@ pub use boundary::{Edge, EdgeKind, Edges, InflowProfile};
 pub use collision::{Collision, CollisionOperator, Relaxation};
 pub use dispatch::cpu_level;
 pub use error::{LbmError, Quantity};
-pub use lattice::{Guard, Lattice, LatticeConfig, NonEquilibrium, SoleSpan, SolidCells};
+pub use lattice::{
+    Guard, Lattice, LatticeConfig, NonEquilibrium, PopulationLayout, SoleSpan, SolidCells,
+    Streaming,
+};
 pub use solids::{Overlap, SolidEntry, SolidExchange, SolidRows, SolidWeighting};
 pub use stencil::{D2Q9, Stencil};

@@ -10,13 +10,31 @@
 
 use super::Lattice;
 use crate::error::LbmError;
+use crate::inplace::{self, Phase};
 use serde::{Deserialize, Serialize};
+
+/// What a [`LatticeState`]'s populations are: which kernel wrote them, and for the in-place
+/// kernel the phase of its pattern ([`crate::lattice::Streaming`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PopulationLayout {
+    /// The two-lattice kernel's post-collision buffer.
+    PostCollision,
+    /// The in-place array after an even number of steps: each cell's pre-collision
+    /// populations in its own slots.
+    InPlaceLocal,
+    /// The in-place array after an odd number of steps: the post-collision populations
+    /// stored reversed.
+    InPlaceSwapped,
+}
 
 /// What a [`Lattice`] must get back to step on bit for bit (see the module docs).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LatticeState {
     /// The stored populations `f[q * n + cell]` ([`Lattice::stored_populations`]).
     pub populations: Vec<f64>,
+    /// What they are ([`Lattice::population_layout`]).
+    pub layout: PopulationLayout,
     /// Steps taken ([`Lattice::step_count`]).
     pub step: u64,
     /// Whether the per-cell force field is active ([`Lattice::force_field_active`]).
@@ -31,13 +49,25 @@ impl Lattice {
     /// The stored populations `f[q * n + cell]` (n = nx · ny): the post-collision values of
     /// the last step, from which the next fused step pulls (solid cells: their kept values).
     /// [`Lattice::populations`] gives the pulled, pre-collision view of one cell instead.
+    /// With in-place streaming: the one array, in the layout [`Lattice::population_layout`]
+    /// names.
     pub fn stored_populations(&self) -> &[f64] {
         &self.f
     }
 
+    /// What [`Lattice::stored_populations`] holds now.
+    pub fn population_layout(&self) -> PopulationLayout {
+        match (self.in_place(), self.phase()) {
+            (false, _) => PopulationLayout::PostCollision,
+            (true, Phase::Local) => PopulationLayout::InPlaceLocal,
+            (true, Phase::Swapped) => PopulationLayout::InPlaceSwapped,
+        }
+    }
+
     /// Restores the stored populations (as [`Lattice::stored_populations`] returned them) and
-    /// the step counter, e.g. from a checkpoint. Fails, changing nothing, unless there are
-    /// 9 · nx · ny values, all finite.
+    /// the step counter, e.g. from a checkpoint. With in-place streaming they are taken in the
+    /// layout of `step` (see [`Lattice::population_layout`]). Fails, changing nothing, unless
+    /// there are 9 · nx · ny values, all finite.
     pub fn restore_populations(&mut self, populations: &[f64], step: u64) -> Result<(), LbmError> {
         if populations.len() != self.f.len() {
             return Err(LbmError::FieldLength {
@@ -65,6 +95,7 @@ impl Lattice {
     pub fn state(&self) -> LatticeState {
         LatticeState {
             populations: self.f.clone(),
+            layout: self.population_layout(),
             step: self.step,
             force_field_active: self.force_field_active,
             force_x: self.force_x.clone(),
@@ -72,10 +103,34 @@ impl Lattice {
         }
     }
 
-    /// Puts back a state from [`Lattice::state`] of a lattice built like this one. Fails,
-    /// changing nothing, unless every array has its length (9 · nx · ny populations, nx · ny
-    /// force values) and the populations are finite.
-    pub fn restore_state(&mut self, state: LatticeState) -> Result<(), LbmError> {
+    /// Puts back a state from [`Lattice::state`] of a lattice built like this one, or of one
+    /// that differs only in streaming two-lattice where this one streams in place (the state
+    /// is then converted, and steps on to the same bits). Fails, changing nothing, unless every
+    /// array has its length (9 · nx · ny populations, nx · ny force values), the populations
+    /// are finite and their layout fits this lattice and the state's step count.
+    pub fn restore_state(&mut self, mut state: LatticeState) -> Result<(), LbmError> {
+        let expected = match (self.in_place(), Phase::after(state.step)) {
+            (false, _) => PopulationLayout::PostCollision,
+            (true, Phase::Local) => PopulationLayout::InPlaceLocal,
+            (true, Phase::Swapped) => PopulationLayout::InPlaceSwapped,
+        };
+        if state.layout != expected {
+            if state.layout != PopulationLayout::PostCollision {
+                return Err(LbmError::Unsupported {
+                    what: "restoring these populations",
+                    with: "on this lattice",
+                    hint: "the state's population layout does not fit this lattice's streaming \
+                           and the state's step count: resume with the streaming that wrote it",
+                });
+            }
+            if state.populations.len() == self.f.len() {
+                state.populations = inplace::from_post_collision(
+                    &state.populations,
+                    &self.links,
+                    Phase::after(state.step),
+                );
+            }
+        }
         for (name, got) in [
             ("force field x", state.force_x.len()),
             ("force field y", state.force_y.len()),

@@ -117,34 +117,45 @@ impl Links {
         f[0] = get(0, cell);
         for q in 1..9 {
             let rule = (code >> (3 * q)) & 7;
-            let o = OPPOSITE[q];
             f[q] = match rule {
                 STREAM => get(q, self.wrapped_source(i, j, q)),
-                BOUNCE => get(o, cell),
-                _ => {
-                    let e = (rule - EDGE0) as usize;
-                    let reflected = get(o, cell);
-                    match self.edges.get(Edge::ALL[e]) {
-                        EdgeKind::Pressure { rho } => {
-                            let (ux, uy) = own_velocity(|q| get(q, cell));
-                            let cu = f64::from(CX[q]) * ux + f64::from(CY[q]) * uy;
-                            -reflected
-                                + 2.0
-                                    * W[q]
-                                    * rho
-                                    * (1.0 + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy))
-                        }
-                        _ => {
-                            let s = if e < 2 { j } else { i };
-                            let u = self.edge_u[e][s];
-                            let cu = f64::from(CX[q]) * u[0] + f64::from(CY[q]) * u[1];
-                            reflected + 6.0 * W[q] * self.rho0 * cu
-                        }
-                    }
-                }
+                _ => self.rule_value(rule, q, i, j, |p| get(p, cell)),
             };
         }
         f
+    }
+
+    /// The pulled value of incoming direction q at fluid cell (i, j) under the non-streaming
+    /// rule `rule` ([`BOUNCE`] or an edge's), from the cell's own post-collision populations,
+    /// `own(p)` for direction p. Every such rule reads the cell alone, so the in-place kernel
+    /// ([`crate::inplace`]) applies it right after the cell's collision.
+    #[inline(always)]
+    pub fn rule_value(
+        &self,
+        rule: u32,
+        q: usize,
+        i: usize,
+        j: usize,
+        own: impl Fn(usize) -> f64,
+    ) -> f64 {
+        let reflected = own(OPPOSITE[q]);
+        if rule == BOUNCE {
+            return reflected;
+        }
+        let e = (rule - EDGE0) as usize;
+        match self.edges.get(Edge::ALL[e]) {
+            EdgeKind::Pressure { rho } => {
+                let (ux, uy) = own_velocity(own);
+                let cu = f64::from(CX[q]) * ux + f64::from(CY[q]) * uy;
+                -reflected + 2.0 * W[q] * rho * (1.0 + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy))
+            }
+            _ => {
+                let s = if e < 2 { j } else { i };
+                let u = self.edge_u[e][s];
+                let cu = f64::from(CX[q]) * u[0] + f64::from(CY[q]) * u[1];
+                reflected + 6.0 * W[q] * self.rho0 * cu
+            }
+        }
     }
 
     /// Inverse of [`Links::pulled`] for initialisation: stores `f` (the wanted pre-collision

@@ -4,6 +4,7 @@
 use super::{Lattice, NonEquilibrium};
 use crate::boundary::rules::SOLID;
 use crate::error::{LbmError, finite};
+use crate::inplace;
 use crate::stencil::{CX, CY, W, equilibrium_d2q9};
 
 impl Lattice {
@@ -101,9 +102,13 @@ impl Lattice {
                 self.links.unpull(&mut f, i, j, code, &p, [a, b]);
             }
         }
-        self.f = f;
-        self.f_next.copy_from_slice(&self.f);
         self.step = 0;
+        if self.in_place() {
+            self.f = inplace::from_post_collision(&f, &self.links, self.phase());
+        } else {
+            self.f = f;
+            self.f_next.copy_from_slice(&self.f);
+        }
     }
 
     /// ∂_α u_β at cell (i, j) as `g[α][β]` (central differences, one-sided at closed edges).

@@ -4,6 +4,7 @@
 use super::Lattice;
 use crate::boundary::rules::SOLID;
 use crate::dispatch::Level;
+use crate::inplace;
 use crate::kernel::{self, StepInput};
 use rayon::prelude::*;
 
@@ -11,6 +12,9 @@ impl Lattice {
     /// The pre-collision populations of cell (i, j) (after streaming; what the next collision
     /// sees). For a solid cell: its kept populations.
     pub fn populations(&self, i: usize, j: usize) -> [f64; 9] {
+        if self.in_place() {
+            return inplace::pulled(&self.f, &self.links, self.phase(), i, j);
+        }
         let cell = self.cell(i, j);
         let code = self.links.codes[cell];
         if code & SOLID != 0 {
@@ -123,7 +127,7 @@ impl Lattice {
     }
 
     /// What the kernels read: populations, link rules, forces.
-    fn step_input(&self) -> StepInput<'_> {
+    pub(super) fn step_input(&self) -> StepInput<'_> {
         StepInput {
             src: &self.f,
             links: &self.links,
@@ -132,6 +136,7 @@ impl Lattice {
                 .force_field_active
                 .then_some((&self.force_x[..], &self.force_y[..])),
             solids: None,
+            in_place: self.in_place().then(|| self.phase()),
         }
     }
 }

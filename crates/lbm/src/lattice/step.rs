@@ -3,6 +3,7 @@
 
 use super::moments::moments_of_rows;
 use super::{Lattice, Operator};
+use crate::inplace::{self, Phase};
 use crate::kernel::{self, StepInput};
 
 impl Lattice {
@@ -15,6 +16,10 @@ impl Lattice {
     /// moments of the new populations (see [`Lattice::step_with_moments`]). Returns the rows
     /// the kernel left for the caller (the seams of its row blocks; none without `moments`).
     fn collide_and_stream(&mut self, moments: Option<kernel::MomentsOut<'_>>) -> Vec<usize> {
+        if self.in_place() {
+            self.step_in_place();
+            return Vec::new();
+        }
         // The exchange buffer is moved out of the cover for the step (the kernel reads the
         // cover and writes the buffer).
         let (mut exchanged, mut mx, mut my) = self
@@ -36,6 +41,7 @@ impl Lattice {
                 .force_field_active
                 .then_some((&self.force_x[..], &self.force_y[..])),
             solids: self.solids.as_ref().filter(|c| !c.is_empty()),
+            in_place: None,
         };
         let e = (&mut exchanged[..], [&mut mx[..], &mut my[..]]);
         let left = match self.op {
@@ -50,6 +56,25 @@ impl Lattice {
         std::mem::swap(&mut self.f, &mut self.f_next);
         self.step += 1;
         left
+    }
+
+    /// One in-place step ([`crate::inplace`]): the even or odd step of the AA pattern, by the
+    /// phase the array is in.
+    fn step_in_place(&mut self) {
+        let input = inplace::RowInput {
+            links: &self.links,
+            g: self.config.force,
+            field: self
+                .force_field_active
+                .then_some((&self.force_x[..], &self.force_y[..])),
+        };
+        let odd = self.phase() == Phase::Swapped;
+        match self.op {
+            Operator::Bgk(op) => inplace::step(op, input, &mut self.f, odd),
+            Operator::Trt(op) => inplace::step(op, input, &mut self.f, odd),
+            Operator::Mrt(op) => inplace::step(op, input, &mut self.f, odd),
+        }
+        self.step += 1;
     }
 
     /// [`Lattice::step`], then ρ, u_x, u_y of the new populations in `rho`, `ux`, `uy` (every
@@ -75,6 +100,17 @@ impl Lattice {
         let [gx, gy] = self.config.force;
         // G + 0, as `macroscopic` forms G + f with f = 0.
         let g = [gx + 0.0, gy + 0.0];
+        if self.in_place() {
+            // The in-place step has no fused moments yet: a separate pass over every row.
+            self.step_in_place();
+            let input = StepInput {
+                field: None,
+                g,
+                ..self.step_input()
+            };
+            moments_of_rows(&input, self.nx(), &vec![true; self.ny()], rho, ux, uy);
+            return;
+        }
         let left = self.collide_and_stream(Some(kernel::MomentsOut {
             rho: &mut *rho,
             ux: &mut *ux,
@@ -93,6 +129,7 @@ impl Lattice {
             g,
             field: None,
             solids: None,
+            in_place: None,
         };
         moments_of_rows(&input, nx, &wanted, rho, ux, uy);
     }

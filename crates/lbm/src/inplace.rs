@@ -1,0 +1,228 @@
+//! In-place streaming: the AA pattern (Bailey et al. 2009) on one population array.
+//!
+//! The two-lattice kernel ([`crate::kernel`]) reads nine values of every cell from one array
+//! and writes nine into the other: with write-allocate that is 27 values of memory traffic per
+//! cell update, and the step runs at the memory limit on lattices that do not fit in cache. The
+//! AA pattern keeps one array and alternates two steps, each of which reads and writes the same
+//! nine places per cell, 18 values in all:
+//!
+//! - **even** ([`Phase::Local`] before, [`Phase::Swapped`] after): each cell reads its nine
+//!   pre-collision populations from its own slots, f_q = A[q][x], collides, and writes the
+//!   post-collision f*_q into its own slot of the opposite direction, A[q̄][x];
+//! - **odd** ([`Phase::Swapped`] before, [`Phase::Local`] after): each cell pulls
+//!   f_q = A[q̄][x − c_q] (what the neighbour wrote there in the even step), collides, and
+//!   pushes f*_q into A[q][x + c_q], where that neighbour's next even step reads it.
+//!
+//! In the odd step the places cell x reads, (q̄, x − c_q), are exactly the places it writes,
+//! (q, x + c_q) with q → q̄: no two cells touch the same value, so the result does not depend
+//! on the order of the cells or the number of threads.
+//!
+//! The AA pattern is chosen over the esoteric twist (Geier & Schönherr 2017) because its even
+//! step is purely local and its odd step moves each value along its own link, which keeps the
+//! fused row structure of the two-lattice kernel (a branch-free vectorised sweep per row, then
+//! the cells next to walls, solids and open edges). The esoteric twist saves nothing in
+//! traffic over it and needs a rotated index for every direction.
+//!
+//! ## Walls, solids and open edges
+//!
+//! Every link rule of [`crate::boundary`] (bounce-back, moving wall, velocity, pressure) makes
+//! the incoming population from the cell's own post-collision populations
+//! ([`Links::rule_value`]). So each cell next to a wall applies its rules right after its own
+//! collision and stores the result where its next step reads it: in the even step in its own
+//! slot (q, x) of each incoming direction q that does not stream (instead of f*_q̄, which only
+//! that rule reads), in the odd step in the same slot, which the wall side never writes.
+//! Populations leaving into a wall, a solid or across an open edge are not pushed. Solid
+//! cells are not updated: their kept populations stay in their own slots, A[q][x], in both
+//! phases, and no fluid cell reads or writes them.
+//!
+//! ## What the array holds between steps
+//!
+//! - [`Phase::Local`] (after an odd step, and after initialisation): A[q][x] is the
+//!   pre-collision (pulled) population f_q of cell x;
+//! - [`Phase::Swapped`] (after an even step): the pulled f_q of a fluid cell is
+//!   A[q̄][x − c_q] where direction q streams, and A[q][x] where a rule makes it.
+//!
+//! The phase follows the step counter's parity (even counts are [`Phase::Local`]), so a
+//! checkpoint's step count names its phase; [`crate::lattice::LatticeState`] records it too.
+//!
+//! ## Threads
+//!
+//! The even step is local: blocks of rows in parallel. In the odd step, row j writes rows
+//! j − 1 … j + 1. Each block's inner rows go first, in parallel (they touch only the block's
+//! rows); then the two rows on each side of every seam between blocks (rows k − 2 … k + 1),
+//! in parallel; last the seam of the periodic wrap, rows ny − 1 and 0. No `unsafe` is needed:
+//! each pass splits the planes into disjoint row ranges.
+
+mod read;
+mod row;
+#[cfg(test)]
+mod tests;
+
+pub(crate) use read::{apply_mask_change, from_post_collision, moments_row, pulled};
+pub(crate) use row::{RowInput, row_body};
+
+use crate::collision::CollisionOperator;
+use crate::dispatch::{self, Level};
+use crate::kernel::planes_mut;
+use rayon::prelude::*;
+use std::ops::Range;
+
+/// Below this many cells a step runs on the calling thread (as the two-lattice kernel).
+const SERIAL_CELLS: usize = 16 * 1024;
+
+/// The phase of the in-place array between two steps (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Phase {
+    /// Every cell's pulled populations in its own slots.
+    Local,
+    /// The post-collision populations stored reversed, after an even step.
+    Swapped,
+}
+
+impl Phase {
+    /// The phase of the array after `step` steps from initialisation.
+    pub(crate) fn after(step: u64) -> Phase {
+        if step.is_multiple_of(2) {
+            Phase::Local
+        } else {
+            Phase::Swapped
+        }
+    }
+}
+
+/// Mutable rows `first_row ..` of the nine planes (each a whole number of rows of `nx` cells).
+pub(crate) struct Rows<'a> {
+    pub planes: [&'a mut [f64]; 9],
+    first_row: usize,
+    nx: usize,
+}
+
+impl<'a> Rows<'a> {
+    /// All rows of the nine planes.
+    pub(crate) fn whole(planes: [&'a mut [f64]; 9], nx: usize) -> Self {
+        Rows {
+            planes,
+            first_row: 0,
+            nx,
+        }
+    }
+
+    /// The index in each plane of the start of lattice row `j`.
+    #[inline(always)]
+    pub(crate) fn offset(&self, j: usize) -> usize {
+        (j - self.first_row) * self.nx
+    }
+
+    /// The index in each plane of flat lattice cell `cell`.
+    #[inline(always)]
+    pub(crate) fn index(&self, cell: usize) -> usize {
+        cell - self.first_row * self.nx
+    }
+}
+
+/// Splits the nine planes into the views of the sorted, disjoint row ranges `ranges`.
+fn split_rows<'a>(planes: [&'a mut [f64]; 9], ranges: &[Range<usize>], nx: usize) -> Vec<Rows<'a>> {
+    let mut per_plane = planes.map(|mut rest: &'a mut [f64]| {
+        let mut at = 0;
+        let mut parts = Vec::with_capacity(ranges.len());
+        for r in ranges {
+            let tail = std::mem::take(&mut rest)
+                .split_at_mut((r.start - at) * nx)
+                .1;
+            let (mid, tail) = tail.split_at_mut((r.end - r.start) * nx);
+            parts.push(mid);
+            rest = tail;
+            at = r.end;
+        }
+        parts.into_iter()
+    });
+    ranges
+        .iter()
+        .map(|r| Rows {
+            planes: std::array::from_fn(|p| per_plane[p].next().expect("one part per range")),
+            first_row: r.start,
+            nx,
+        })
+        .collect()
+}
+
+/// One in-place step of the array `buf` (`f[q * n + cell]`): the even step from
+/// [`Phase::Local`] when `odd` is false, the odd step from [`Phase::Swapped`] when it is true.
+pub(crate) fn step<O: CollisionOperator>(op: O, input: RowInput<'_>, buf: &mut [f64], odd: bool) {
+    let forced = input.g != [0.0, 0.0];
+    match (input.field.is_some(), forced, odd) {
+        (true, _, false) => step_with::<O, true, true, false>(op, input, buf),
+        (true, _, true) => step_with::<O, true, true, true>(op, input, buf),
+        (false, true, false) => step_with::<O, true, false, false>(op, input, buf),
+        (false, true, true) => step_with::<O, true, false, true>(op, input, buf),
+        (false, false, false) => step_with::<O, false, false, false>(op, input, buf),
+        (false, false, true) => step_with::<O, false, false, true>(op, input, buf),
+    }
+}
+
+fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
+    op: O,
+    input: RowInput<'_>,
+    buf: &mut [f64],
+) {
+    let (nx, ny) = (input.links.nx, input.links.ny);
+    let n = nx * ny;
+    // Picked on the calling thread; the tasks below run on others.
+    let level = Level::current();
+    let rows_per_block = (ny / (8 * rayon::current_num_threads())).max(4);
+    let run = |rows: &mut Rows<'_>, js: &mut dyn Iterator<Item = usize>| {
+        let mut scratch = row::field_scratch::<FIELD>();
+        for j in js {
+            dispatch::inplace_row::<O, FORCED, FIELD, ODD>(
+                level,
+                op,
+                &input,
+                rows,
+                j,
+                &mut scratch,
+            );
+        }
+    };
+    if n < SERIAL_CELLS || ny < 2 * rows_per_block {
+        run(&mut Rows::whole(planes_mut(buf, n), nx), &mut (0..ny));
+        return;
+    }
+    let nblocks = ny / rows_per_block;
+    let blocks: Vec<Range<usize>> = (0..nblocks)
+        .map(|b| {
+            b * rows_per_block..if b + 1 == nblocks {
+                ny
+            } else {
+                (b + 1) * rows_per_block
+            }
+        })
+        .collect();
+    let views = split_rows(planes_mut(buf, n), &blocks, nx);
+    if !ODD {
+        views
+            .into_par_iter()
+            .zip(blocks.par_iter())
+            .for_each(|(mut rows, r)| run(&mut rows, &mut r.clone()));
+        return;
+    }
+    // The inner rows of each block: row j touches rows j − 1 … j + 1, all in the block.
+    views
+        .into_par_iter()
+        .zip(blocks.par_iter())
+        .for_each(|(mut rows, r)| run(&mut rows, &mut (r.start + 1..r.end - 1)));
+    // The two rows on each side of every inner seam k (blocks hold at least four rows, so the
+    // ranges k − 2 … k + 1 are disjoint).
+    let seams: Vec<Range<usize>> = blocks[1..]
+        .iter()
+        .map(|r| r.start - 2..r.start + 2)
+        .collect();
+    split_rows(planes_mut(buf, n), &seams, nx)
+        .into_par_iter()
+        .zip(seams.par_iter())
+        .for_each(|(mut rows, r)| run(&mut rows, &mut (r.start + 1..r.end - 1)));
+    // The periodic wrap's seam.
+    run(
+        &mut Rows::whole(planes_mut(buf, n), nx),
+        &mut [ny - 1, 0].into_iter(),
+    );
+}
