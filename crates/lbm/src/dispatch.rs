@@ -209,13 +209,15 @@ pub(crate) fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: 
 #[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
 #[inline(never)]
 fn inplace_row_v3<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
+    level: Level,
     op: O,
     input: &inplace::RowInput<'_>,
     rows: &mut inplace::Rows<'_>,
     j: usize,
+    solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
-    inplace::row_body::<O, FORCED, FIELD, ODD>(op, input, rows, j, scratch);
+    inplace::row_body::<O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch);
 }
 
 #[inline(never)]
@@ -225,13 +227,15 @@ fn inplace_row_baseline<
     const FIELD: bool,
     const ODD: bool,
 >(
+    level: Level,
     op: O,
     input: &inplace::RowInput<'_>,
     rows: &mut inplace::Rows<'_>,
     j: usize,
+    solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
-    inplace::row_body::<O, FORCED, FIELD, ODD>(op, input, rows, j, scratch);
+    inplace::row_body::<O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch);
 }
 
 /// [`inplace::row_body`] at `level`.
@@ -247,14 +251,19 @@ pub(crate) fn inplace_row<
     input: &inplace::RowInput<'_>,
     rows: &mut inplace::Rows<'_>,
     j: usize,
+    solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
     match level.0 {
-        Isa::Baseline => inplace_row_baseline::<O, FORCED, FIELD, ODD>(op, input, rows, j, scratch),
+        Isa::Baseline => {
+            inplace_row_baseline::<O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch)
+        }
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
         // feature the wrapper enables on this CPU.
-        Isa::V3 => unsafe { inplace_row_v3::<O, FORCED, FIELD, ODD>(op, input, rows, j, scratch) },
+        Isa::V3 => unsafe {
+            inplace_row_v3::<O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch)
+        },
     }
 }
 

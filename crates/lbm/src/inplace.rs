@@ -63,7 +63,8 @@ pub(crate) use row::{RowInput, row_body};
 
 use crate::collision::CollisionOperator;
 use crate::dispatch::{self, Level};
-use crate::kernel::planes_mut;
+use crate::kernel::{Exchanged, SolidOut, planes_mut};
+use crate::solids::SolidCover;
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -97,16 +98,7 @@ pub(crate) struct Rows<'a> {
     nx: usize,
 }
 
-impl<'a> Rows<'a> {
-    /// All rows of the nine planes.
-    pub(crate) fn whole(planes: [&'a mut [f64]; 9], nx: usize) -> Self {
-        Rows {
-            planes,
-            first_row: 0,
-            nx,
-        }
-    }
-
+impl Rows<'_> {
     /// The index in each plane of the start of lattice row `j`.
     #[inline(always)]
     pub(crate) fn offset(&self, j: usize) -> usize {
@@ -148,44 +140,59 @@ fn split_rows<'a>(planes: [&'a mut [f64]; 9], ranges: &[Range<usize>], nx: usize
 
 /// One in-place step of the array `buf` (`f[q * n + cell]`): the even step from
 /// [`Phase::Local`] when `odd` is false, the odd step from [`Phase::Swapped`] when it is true.
-pub(crate) fn step<O: CollisionOperator>(op: O, input: RowInput<'_>, buf: &mut [f64], odd: bool) {
-    let forced = input.g != [0.0, 0.0];
-    match (input.field.is_some(), forced, odd) {
-        (true, _, false) => step_with::<O, true, true, false>(op, input, buf),
-        (true, _, true) => step_with::<O, true, true, true>(op, input, buf),
-        (false, true, false) => step_with::<O, true, false, false>(op, input, buf),
-        (false, true, true) => step_with::<O, true, false, true>(op, input, buf),
-        (false, false, false) => step_with::<O, false, false, false>(op, input, buf),
-        (false, false, true) => step_with::<O, false, false, true>(op, input, buf),
-    }
-}
-
-fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
+/// With `input.solids`, the momentum each (cell, body) pair exchanged goes into `exchanged`,
+/// as in the two-lattice step ([`crate::kernel::step`]).
+pub(crate) fn step<O: CollisionOperator>(
     op: O,
     input: RowInput<'_>,
     buf: &mut [f64],
+    odd: bool,
+    exchanged: Exchanged<'_>,
 ) {
-    let (nx, ny) = (input.links.nx, input.links.ny);
-    let n = nx * ny;
-    // Picked on the calling thread; the tasks below run on others.
-    let level = Level::current();
-    let rows_per_block = (ny / (8 * rayon::current_num_threads())).max(4);
-    let run = |rows: &mut Rows<'_>, js: &mut dyn Iterator<Item = usize>| {
-        let mut scratch = row::field_scratch::<FIELD>();
-        for j in js {
-            dispatch::inplace_row::<O, FORCED, FIELD, ODD>(
-                level,
-                op,
-                &input,
-                rows,
-                j,
-                &mut scratch,
-            );
-        }
-    };
-    if n < SERIAL_CELLS || ny < 2 * rows_per_block {
-        run(&mut Rows::whole(planes_mut(buf, n), nx), &mut (0..ny));
-        return;
+    let forced = input.g != [0.0, 0.0];
+    match (input.field.is_some(), forced, odd) {
+        (true, _, false) => step_with::<O, true, true, false>(op, input, buf, exchanged),
+        (true, _, true) => step_with::<O, true, true, true>(op, input, buf, exchanged),
+        (false, true, false) => step_with::<O, true, false, false>(op, input, buf, exchanged),
+        (false, true, true) => step_with::<O, true, false, true>(op, input, buf, exchanged),
+        (false, false, false) => step_with::<O, false, false, false>(op, input, buf, exchanged),
+        (false, false, true) => step_with::<O, false, false, true>(op, input, buf, exchanged),
+    }
+}
+
+/// The solid outputs of each row: its pairs' slots and its dense cells' (all empty without a
+/// cover).
+fn row_outs<'a>(
+    solids: Option<&SolidCover>,
+    (mut pairs, [mx, my]): Exchanged<'a>,
+    nx: usize,
+    ny: usize,
+) -> Vec<Option<SolidOut<'a>>> {
+    let (mut cx, mut cy) = (mx.chunks_mut(nx), my.chunks_mut(nx));
+    (0..ny)
+        .map(|j| {
+            let len = solids.map_or(0, |c| c.first_pair_of_row(j + 1) - c.first_pair_of_row(j));
+            let (head, rest) = std::mem::take(&mut pairs).split_at_mut(len);
+            pairs = rest;
+            Some(SolidOut {
+                pairs: head,
+                mx: cx.next().unwrap_or_default(),
+                my: cy.next().unwrap_or_default(),
+            })
+        })
+        .collect()
+}
+
+/// The passes of a step: each a list of tasks that may run in parallel, a task being the row
+/// range it may touch and the rows it steps (see the module docs).
+fn passes(
+    ny: usize,
+    rows_per_block: usize,
+    odd: bool,
+    serial: bool,
+) -> Vec<Vec<(Range<usize>, Vec<usize>)>> {
+    if serial || ny < 2 * rows_per_block {
+        return vec![vec![(0..ny, (0..ny).collect())]];
     }
     let nblocks = ny / rows_per_block;
     let blocks: Vec<Range<usize>> = (0..nblocks)
@@ -197,32 +204,71 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const 
             }
         })
         .collect();
-    let views = split_rows(planes_mut(buf, n), &blocks, nx);
-    if !ODD {
-        views
-            .into_par_iter()
-            .zip(blocks.par_iter())
-            .for_each(|(mut rows, r)| run(&mut rows, &mut r.clone()));
-        return;
+    if !odd {
+        return vec![
+            blocks
+                .into_iter()
+                .map(|r| (r.clone(), r.collect()))
+                .collect(),
+        ];
     }
-    // The inner rows of each block: row j touches rows j − 1 … j + 1, all in the block.
-    views
-        .into_par_iter()
-        .zip(blocks.par_iter())
-        .for_each(|(mut rows, r)| run(&mut rows, &mut (r.start + 1..r.end - 1)));
-    // The two rows on each side of every inner seam k (blocks hold at least four rows, so the
-    // ranges k − 2 … k + 1 are disjoint).
-    let seams: Vec<Range<usize>> = blocks[1..]
+    // Each block's inner rows; the rows k − 1 and k around each inner seam k (blocks hold
+    // at least four rows, so the ranges k − 2 … k + 1 are disjoint); the periodic wrap's seam.
+    let inner = blocks
         .iter()
-        .map(|r| r.start - 2..r.start + 2)
+        .map(|r| (r.clone(), (r.start + 1..r.end - 1).collect()))
         .collect();
-    split_rows(planes_mut(buf, n), &seams, nx)
-        .into_par_iter()
-        .zip(seams.par_iter())
-        .for_each(|(mut rows, r)| run(&mut rows, &mut (r.start + 1..r.end - 1)));
-    // The periodic wrap's seam.
-    run(
-        &mut Rows::whole(planes_mut(buf, n), nx),
-        &mut [ny - 1, 0].into_iter(),
-    );
+    let seams = blocks[1..]
+        .iter()
+        .map(|r| (r.start - 2..r.start + 2, vec![r.start - 1, r.start]))
+        .collect();
+    vec![inner, seams, vec![(0..ny, vec![ny - 1, 0])]]
+}
+
+fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
+    op: O,
+    input: RowInput<'_>,
+    buf: &mut [f64],
+    exchanged: Exchanged<'_>,
+) {
+    let (nx, ny) = (input.links.nx, input.links.ny);
+    let n = nx * ny;
+    // Picked on the calling thread; the tasks below run on others.
+    let level = Level::current();
+    let serial = n < SERIAL_CELLS;
+    let rows_per_block = (ny / (8 * rayon::current_num_threads())).max(4);
+    let mut outs = row_outs(input.solids, exchanged, nx, ny);
+    for pass in passes(ny, rows_per_block, ODD, serial) {
+        let ranges: Vec<Range<usize>> = pass.iter().map(|(r, _)| r.clone()).collect();
+        let tasks: Vec<_> = split_rows(planes_mut(buf, n), &ranges, nx)
+            .into_iter()
+            .zip(pass)
+            .map(|(view, (_, js))| {
+                let rows: Vec<_> = js
+                    .into_iter()
+                    .map(|j| (j, outs[j].take().expect("each row stepped once")))
+                    .collect();
+                (view, rows)
+            })
+            .collect();
+        let run = |(mut view, rows): (Rows<'_>, Vec<(usize, SolidOut<'_>)>)| {
+            let mut scratch = row::field_scratch::<FIELD>();
+            for (j, out) in rows {
+                dispatch::inplace_row::<O, FORCED, FIELD, ODD>(
+                    level,
+                    op,
+                    &input,
+                    &mut view,
+                    j,
+                    out,
+                    &mut scratch,
+                );
+            }
+        };
+        if tasks.len() > 1 {
+            tasks.into_par_iter().for_each(run);
+        } else {
+            tasks.into_iter().for_each(run);
+        }
+    }
 }

@@ -315,6 +315,7 @@ impl SolidCover {
     /// The dense cells of row `j` (see [`dense::dense_row_body`]), at `level`: `mx`, `my` are
     /// the row's slots of the received momentum.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub fn add_dense_row(
         &self,
         level: Level,
@@ -325,24 +326,44 @@ impl SolidCover {
         mx: &mut [f64],
         my: &mut [f64],
     ) {
-        let [lo, hi] = self.dense.extent[j].map(|v| v as usize);
+        let nx = d[0].len();
+        self.add_dense_cols(level, j, 0..nx, g, field, d, mx, my);
+    }
+
+    /// [`SolidCover::add_dense_row`] on the columns `cols` of row `j` alone: `d[q]` holds the
+    /// post-collision population q of those columns (`cols.len()` values, wherever the kernel
+    /// keeps them), `mx`, `my` the whole row's slots.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_dense_cols(
+        &self,
+        level: Level,
+        j: usize,
+        cols: std::ops::Range<usize>,
+        g: [f64; 2],
+        field: Option<(&[f64], &[f64])>,
+        d: &mut [&mut [f64]; 9],
+        mx: &mut [f64],
+        my: &mut [f64],
+    ) {
+        let [lo, hi] = self.dense.extent[j].map(|v| (v as usize).clamp(cols.start, cols.end));
         if lo >= hi {
             return;
         }
-        let nx = d[0].len();
-        let row = j * nx..(j + 1) * nx;
+        let nx = mx.len();
+        let row = j * nx + cols.start..(j + 1) * nx;
         let dn = &self.dense;
         let field = field.map(|(fx, fy)| (&fx[row.clone()], &fy[row.clone()]));
         dispatch::dense_row(
             level,
             d,
-            lo,
-            hi,
+            lo - cols.start,
+            hi - cols.start,
             g,
             field,
             [&dn.weight[row.clone()], &dn.vx[row.clone()], &dn.vy[row]],
-            mx,
-            my,
+            &mut mx[cols.start..],
+            &mut my[cols.start..],
         );
     }
 }

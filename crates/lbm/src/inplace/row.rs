@@ -5,6 +5,10 @@
 use super::Rows;
 use crate::boundary::rules::{Links, SOLID, STREAM, wrap};
 use crate::collision::CollisionOperator;
+use crate::dispatch::Level;
+use crate::kernel::SolidOut;
+use crate::solids::dense::dense_cell_values;
+use crate::solids::{SolidCover, add_solid_terms};
 use crate::stencil::{CX, CY, OPPOSITE};
 
 /// What a row needs besides the populations: the link rules and the forces.
@@ -15,7 +19,13 @@ pub(crate) struct RowInput<'a> {
     pub g: [f64; 2],
     /// Per-cell force density (fx, fy), when active.
     pub field: Option<(&'a [f64], &'a [f64])>,
+    /// Partially covered cells, when any ([`crate::solids`]).
+    pub solids: Option<&'a SolidCover>,
 }
+
+/// The solid pairs of one sparse covered cell: weights, body velocities, and the slots of the
+/// momentum each body receives.
+type Pairs<'p> = (&'p [f64], &'p [[f64; 2]], &'p mut [[f64; 2]]);
 
 /// Cells per chunk of the force-field path (two buffers of this many values), as in the
 /// two-lattice kernel.
@@ -84,8 +94,12 @@ fn cell<O: CollisionOperator, const FORCED: bool, const ODD: bool>(
     (i, j, code): (usize, usize, u32),
     fx: f64,
     fy: f64,
+    pairs: Option<Pairs<'_>>,
 ) {
     if code & SOLID != 0 {
+        if let Some((_, _, out)) = pairs {
+            out.fill([0.0; 2]);
+        }
         return;
     }
     let here = rows.offset(j) + i;
@@ -98,6 +112,9 @@ fn cell<O: CollisionOperator, const FORCED: bool, const ODD: bool>(
         }
     });
     op.collide::<FORCED>(&mut p, fx, fy);
+    if let Some((weight, velocity, out)) = pairs {
+        add_solid_terms(&mut p, fx, fy, weight, velocity, out);
+    }
     if ODD {
         // Push each population whose link streams; the rules' populations stay here.
         for q in 0..9 {
@@ -126,7 +143,11 @@ fn cell<O: CollisionOperator, const FORCED: bool, const ODD: bool>(
     }
 }
 
-/// Steps row j of `rows` in place: the even step unless `ODD`.
+/// Steps row j of `rows` in place: the even step unless `ODD`. With a cover, the sparse
+/// covered cells get their solid terms within their own step, before their link rules; the
+/// dense ones after the row's sweep, where the sweep left their post-collision populations.
+/// `solid` receives the momentum of the row's pairs and dense cells, as in the two-lattice
+/// kernel.
 ///
 /// The body of the two wrappers of [`crate::dispatch::inplace_row`], inlined into each.
 #[inline(always)]
@@ -136,10 +157,12 @@ pub(crate) fn row_body<
     const FIELD: bool,
     const ODD: bool,
 >(
+    level: Level,
     op: O,
     input: &RowInput<'_>,
     rows: &mut Rows<'_>,
     j: usize,
+    solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
     let links = input.links;
@@ -152,6 +175,13 @@ pub(crate) fn row_body<
         }
     };
     let fix = &links.fixups[links.row_start[j] as usize..links.row_start[j + 1] as usize];
+    // The sparse covered cells of the row (cell indices of the cover, ascending).
+    let sparse = match input.solids {
+        Some(c) => c.row_start[j] as usize..c.row_start[j + 1] as usize,
+        None => 0..0,
+    };
+    // The cells the sweep leaves out, ascending and once each: (column, code, sparse index).
+    let singles = merged(fix, input.solids, sparse, j * nx);
     // The vectorised range: the whole row in the even step; in the odd step the cells whose
     // neighbours lie in the row's own columns.
     let (lo, hi) = match (ODD, nx >= 3) {
@@ -168,17 +198,20 @@ pub(crate) fn row_body<
             (j, 0)
         }
     });
-    let mut sweep = |a: usize, b: usize| {
+    let starts = |rows: &Rows<'_>, a: usize| -> [usize; 9] {
+        std::array::from_fn(|p| {
+            (rows.offset(shift[p].0) as isize + a as isize + shift[p].1) as usize
+        })
+    };
+    let mut sweep = |rows: &mut Rows<'_>, a: usize, b: usize| {
         if a >= b {
             return;
         }
-        let starts: [usize; 9] = std::array::from_fn(|p| {
-            (rows.offset(shift[p].0) as isize + a as isize + shift[p].1) as usize
-        });
+        let st = starts(rows, a);
         let mut planes = rows.planes.iter_mut();
         let s: [&mut [f64]; 9] = std::array::from_fn(|p| {
             let plane = planes.next().expect("nine planes");
-            &mut plane[starts[p]..starts[p] + (b - a)]
+            &mut plane[st[p]..st[p] + (b - a)]
         });
         match input.field {
             Some((fx, fy)) if FIELD => {
@@ -201,28 +234,118 @@ pub(crate) fn row_body<
         }
     };
     let mut start = lo;
-    for &(c, _) in fix {
-        let i = c as usize - j * nx;
+    for &(i, _, _) in &singles {
         if i >= hi {
             break;
         }
         if i >= start {
-            sweep(start, i);
+            sweep(rows, start, i);
             start = i + 1;
         }
     }
-    sweep(start, hi);
+    sweep(rows, start, hi);
     // The cells outside the vectorised range that only stream (the odd step's ends).
     for i in (0..lo).chain(hi..nx) {
         let code = links.codes[j * nx + i];
-        if code == 0 {
+        let covered = singles.iter().any(|&(c, _, _)| c == i);
+        if code == 0 && !covered {
             let (fx, fy) = force_at(i);
-            cell::<O, FORCED, ODD>(op, links, rows, (i, j, 0), fx, fy);
+            cell::<O, FORCED, ODD>(op, links, rows, (i, j, 0), fx, fy, None);
         }
     }
-    for &(c, code) in fix {
-        let i = c as usize - j * nx;
+    let SolidOut { pairs, mx, my } = solid;
+    let first_pair = input.solids.map_or(0, |c| c.first_pair_of_row(j));
+    for &(i, code, k) in &singles {
         let (fx, fy) = force_at(i);
-        cell::<O, FORCED, ODD>(op, links, rows, (i, j, code), fx, fy);
+        let cell_pairs = match (input.solids, k) {
+            (Some(c), Some(k)) => {
+                let (p0, p1) = (c.pair_start[k] as usize, c.pair_start[k + 1] as usize);
+                Some((
+                    &c.weight[p0..p1],
+                    &c.velocity[p0..p1],
+                    &mut pairs[p0 - first_pair..p1 - first_pair],
+                ))
+            }
+            _ => None,
+        };
+        cell::<O, FORCED, ODD>(op, links, rows, (i, j, code), fx, fy, cell_pairs);
     }
+    // The dense cells: their post-collision populations are where the sweep put them, in the
+    // cell's own row (even) or pushed along each link (odd).
+    if let (Some(cover), false) = (input.solids, mx.is_empty()) {
+        let field = if FIELD { input.field } else { None };
+        let st = starts(rows, lo);
+        let mut planes = rows.planes.iter_mut();
+        let mut d: [&mut [f64]; 9] = std::array::from_fn(|p| {
+            let plane = planes.next().expect("nine planes");
+            &mut plane[st[p]..st[p] + (hi - lo)]
+        });
+        if !ODD {
+            // Plane q̄ holds post-collision q: put the slices in direction order.
+            d = reorder(d);
+        }
+        cover.add_dense_cols(level, j, lo..hi, input.g, field, &mut d, mx, my);
+        // The odd step's end columns, gathered from where their pushes went.
+        for i in (0..lo).chain(hi..nx) {
+            let [e0, e1] = cover.dense.extent[j].map(|v| v as usize);
+            let c = j * nx + i;
+            if i < e0 || i >= e1 {
+                continue;
+            }
+            let at: [usize; 9] =
+                std::array::from_fn(|q| rows.index(links.wrapped_source(i, j, OPPOSITE[q])));
+            let mut f: [f64; 9] = std::array::from_fn(|q| rows.planes[q][at[q]]);
+            let (fx, fy) = force_at(i);
+            let dn = &cover.dense;
+            [mx[i], my[i]] = dense_cell_values(&mut f, fx, fy, dn.weight[c], [dn.vx[c], dn.vy[c]]);
+            for q in 0..9 {
+                rows.planes[q][at[q]] = f[q];
+            }
+        }
+    }
+}
+
+/// The nine slices with slice p moved to place p̄.
+fn reorder(d: [&mut [f64]; 9]) -> [&mut [f64]; 9] {
+    let mut slots: [Option<&mut [f64]>; 9] = Default::default();
+    for (p, s) in d.into_iter().enumerate() {
+        slots[OPPOSITE[p]] = Some(s);
+    }
+    slots.map(|s| s.expect("each direction once"))
+}
+
+/// The row's fix-up cells and sparse covered cells (`sparse`, indices into the cover's cells),
+/// merged by column: (column, link code, the cover's index where covered). `row0` is the row's
+/// first flat cell.
+fn merged(
+    fix: &[(u32, u32)],
+    cover: Option<&SolidCover>,
+    sparse: std::ops::Range<usize>,
+    row0: usize,
+) -> Vec<(usize, u32, Option<usize>)> {
+    let mut out = Vec::with_capacity(fix.len() + sparse.len());
+    let mut f = fix.iter().peekable();
+    let mut k = sparse.start;
+    loop {
+        let next_fix = f.peek().map(|&&(c, _)| c as usize);
+        let next_cov = cover
+            .filter(|_| k < sparse.end)
+            .map(|c| c.cells[k] as usize);
+        match (next_fix, next_cov) {
+            (None, None) => break,
+            (Some(a), b) if b.is_none_or(|b| a < b) => {
+                out.push((a - row0, f.next().expect("peeked").1, None));
+            }
+            (a, Some(b)) => {
+                let code = match a {
+                    Some(a) if a == b => f.next().expect("peeked").1,
+                    _ => 0,
+                };
+                out.push((b - row0, code, Some(k)));
+                k += 1;
+            }
+            (Some(_), None) => unreachable!("covered by the first arm"),
+        }
+    }
+    out
 }

@@ -5,6 +5,7 @@
 use crate::lattice::{PopulationLayout, Streaming};
 use crate::{
     Collision, EdgeKind, Edges, InflowProfile, Lattice, LatticeConfig, LbmError, NonEquilibrium,
+    SolidEntry, SolidWeighting,
 };
 
 /// The scenes compared: every edge kind, a solid obstacle, uniform force and force field.
@@ -242,14 +243,88 @@ fn states_restore_in_place_and_from_two_lattices() {
     }
 }
 
+/// Covers the lattice in part: a run of one body's cells that crosses the periodic x edge
+/// (dense, up to the end columns), a band of shared cells, and cells next to the walls, the
+/// solid block and the open edges (sparse, under link rules).
+fn cover(l: &mut Lattice) {
+    let (nx, ny) = (l.nx(), l.ny());
+    let mut entries = Vec::new();
+    for j in 0..ny {
+        for i in 0..nx {
+            let cell = i + nx * j;
+            let a = ((i * 7 + j * 3) % 10) as f64 / 10.0;
+            let dense = j > ny / 2 && j < ny - 3 && (i < 4 || i + 4 > nx || i % 9 < 5);
+            let edge = j == 0 || j + 1 == ny || i == 0 || i + 1 == nx || j == ny / 3;
+            if dense || edge {
+                entries.push(SolidEntry {
+                    cell,
+                    body: 0,
+                    fraction: if i % 11 < 6 { 1.0 } else { a },
+                    velocity: [0.01, -0.004],
+                });
+            }
+            if (i + j) % 5 == 0 && (dense || edge) {
+                entries.push(SolidEntry {
+                    cell,
+                    body: 1,
+                    fraction: 0.0,
+                    velocity: [-0.006, 0.012],
+                });
+            }
+        }
+    }
+    let weighting = SolidWeighting::NobleTorczynski;
+    l.set_solid_cover(weighting, &mut entries).unwrap();
+}
+
+/// The bits of the momentum each pair and each dense cell received.
+fn exchange(l: &Lattice) -> Vec<u64> {
+    let mut out: Vec<u64> = l
+        .solid_exchange()
+        .flat_map(|e| {
+            [
+                e.cell as u64,
+                e.momentum[0].to_bits(),
+                e.momentum[1].to_bits(),
+            ]
+        })
+        .collect();
+    assert!(!out.is_empty());
+    let cells = l.solid_cells().unwrap();
+    for cell in 0..l.len() {
+        if let Some((body, b, m)) = cells.sole(cell) {
+            out.extend([u64::from(body), b.to_bits(), m[0].to_bits(), m[1].to_bits()]);
+        }
+    }
+    out
+}
+
 #[test]
-fn in_place_refuses_a_solid_cover_and_keeps_one_array() {
+fn a_solid_cover_steps_in_place_as_on_two_lattices() {
+    for size in [(27, 20), (160, 120)] {
+        for (name, edges) in scenes() {
+            for collision in [Collision::Bgk, Collision::trt(), Collision::mrt()] {
+                if size.0 > 27 && collision != Collision::mrt() {
+                    continue;
+                }
+                let what = format!("{name}, {}, covered, {size:?}", collision.name());
+                let mut two = lattice(size, edges, collision, Streaming::TwoLattice, true);
+                let mut one = lattice(size, edges, collision, Streaming::InPlace, true);
+                cover(&mut two);
+                cover(&mut one);
+                for s in 0..3 {
+                    compare(&what, &mut two, &mut one, 1 + s);
+                    assert!(exchange(&two) == exchange(&one), "{what}: exchange differs");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn in_place_keeps_one_array() {
     let config = LatticeConfig::new(8, 6, 0.6).with_streaming(Streaming::InPlace);
-    let mut l = Lattice::new(config).unwrap();
-    let err = l
-        .set_solid_cover(crate::SolidWeighting::NobleTorczynski, &mut [])
-        .unwrap_err();
-    assert!(err.to_string().contains("two-lattice"), "{err}");
+    let l = Lattice::new(config).unwrap();
     // One array of 9 values a cell: stepping needs no second one.
     assert_eq!(l.stored_populations().len(), 9 * 48);
     assert_eq!(l.population_bytes(), 9 * 48 * 8);

@@ -55,13 +55,6 @@ impl Lattice {
         overlap: Overlap,
         fill: &(dyn Fn(&mut SolidRows<'_>) + Sync),
     ) -> Result<(), LbmError> {
-        if self.in_place() {
-            return Err(LbmError::Unsupported {
-                what: "a solid cover (partially saturated cells)",
-                with: "with in-place streaming",
-                hint: "build the lattice with streaming = two-lattice",
-            });
-        }
         let mut cover = self.solids.take().unwrap_or_default();
         let result = cover.build(
             &self.links,

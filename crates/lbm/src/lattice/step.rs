@@ -61,18 +61,36 @@ impl Lattice {
     /// One in-place step ([`crate::inplace`]): the even or odd step of the AA pattern, by the
     /// phase the array is in.
     fn step_in_place(&mut self) {
+        // The exchange buffers are moved out of the cover for the step, as for two lattices.
+        let (mut exchanged, mut mx, mut my) = self
+            .solids
+            .as_mut()
+            .map(|c| {
+                (
+                    std::mem::take(&mut c.exchanged),
+                    std::mem::take(&mut c.dense.mx),
+                    std::mem::take(&mut c.dense.my),
+                )
+            })
+            .unwrap_or_default();
         let input = inplace::RowInput {
             links: &self.links,
             g: self.config.force,
             field: self
                 .force_field_active
                 .then_some((&self.force_x[..], &self.force_y[..])),
+            solids: self.solids.as_ref().filter(|c| !c.is_empty()),
         };
         let odd = self.phase() == Phase::Swapped;
+        let e = (&mut exchanged[..], [&mut mx[..], &mut my[..]]);
         match self.op {
-            Operator::Bgk(op) => inplace::step(op, input, &mut self.f, odd),
-            Operator::Trt(op) => inplace::step(op, input, &mut self.f, odd),
-            Operator::Mrt(op) => inplace::step(op, input, &mut self.f, odd),
+            Operator::Bgk(op) => inplace::step(op, input, &mut self.f, odd, e),
+            Operator::Trt(op) => inplace::step(op, input, &mut self.f, odd, e),
+            Operator::Mrt(op) => inplace::step(op, input, &mut self.f, odd, e),
+        }
+        if let Some(c) = &mut self.solids {
+            c.exchanged = exchanged;
+            (c.dense.mx, c.dense.my) = (mx, my);
         }
         self.step += 1;
     }

@@ -478,13 +478,31 @@ fn dense_cell(
     b: f64,
     us: [f64; 2],
 ) -> [f64; 2] {
-    let f0: [f64; 9] = std::array::from_fn(|q| dd[q][t]);
-    let mut f = f0;
+    let mut f: [f64; 9] = std::array::from_fn(|q| dd[q][t]);
+    let out = dense_cell_values(&mut f, fx, fy, b, us);
+    for q in 0..9 {
+        dd[q][t] = f[q];
+    }
+    out
+}
+
+/// The populations `f` of one dense cell after its solid term of weight `b` and body velocity
+/// `us` (unchanged where `b` is 0, by a select), and the momentum the body received: what
+/// [`dense_row_body`] does to each cell, for the in-place kernel's cells outside its sweep.
+#[inline(always)]
+pub(crate) fn dense_cell_values(
+    f: &mut [f64; 9],
+    fx: f64,
+    fy: f64,
+    b: f64,
+    us: [f64; 2],
+) -> [f64; 2] {
+    let f0 = *f;
     let mut out = [[0.0; 2]];
-    add_solid_terms(&mut f, fx, fy, &[b], &[us], &mut out);
+    add_solid_terms(f, fx, fy, &[b], &[us], &mut out);
     let covered = b != 0.0;
     for q in 0..9 {
-        dd[q][t] = if covered { f[q] } else { f0[q] };
+        f[q] = if covered { f[q] } else { f0[q] };
     }
     out[0]
 }
