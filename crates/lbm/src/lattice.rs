@@ -49,7 +49,7 @@ pub struct LatticeConfig {
     /// the density reported in solid cells. Default 1.
     #[serde(default = "one")]
     pub rho0: f64,
-    /// How each step streams the populations. Default: [`Streaming::TwoLattice`].
+    /// How each step streams the populations. Default: [`Streaming::InPlace`].
     #[serde(default)]
     pub streaming: Streaming,
 }
@@ -58,19 +58,20 @@ pub struct LatticeConfig {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Streaming {
-    /// Two arrays: each step pulls from one and writes the other. The yardstick kernel.
-    #[default]
+    /// Two arrays: each step pulls from one and writes the other. The yardstick kernel and the
+    /// test oracle.
     TwoLattice,
     /// One array, streamed in place by the AA pattern (Bailey et al. 2009): each cell update
     /// reads and writes nine values, against nine reads, nine writes and nine write-allocate
     /// reads, and the populations take half the memory. The same populations to the bit as
-    /// [`Streaming::TwoLattice`]. Not yet with partially covered cells
-    /// ([`Lattice::set_solid_cover`] refuses them).
+    /// [`Streaming::TwoLattice`], with every operator, force, boundary and solid cover.
+    #[default]
     InPlace,
 }
 
 impl LatticeConfig {
-    /// A periodic TRT lattice of nx × ny cells with relaxation time `tau` and no force.
+    /// A periodic TRT lattice of nx × ny cells with relaxation time `tau` and no force,
+    /// streamed in place.
     pub fn new(nx: usize, ny: usize, tau: f64) -> Self {
         Self {
             nx,
@@ -80,7 +81,7 @@ impl LatticeConfig {
             edges: Edges::periodic(),
             force: [0.0, 0.0],
             rho0: 1.0,
-            streaming: Streaming::TwoLattice,
+            streaming: Streaming::InPlace,
         }
     }
 

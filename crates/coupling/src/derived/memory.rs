@@ -2,7 +2,7 @@
 
 use super::grain_count;
 use crate::phases::grains::implicit_grains;
-use crate::scene::{GrainCoupling, KernelChoice, Scene};
+use crate::scene::{GrainCoupling, KernelChoice, Scene, Streaming};
 use std::mem::size_of;
 
 /// The buffers the build allocates (bytes), from the lattice, the fluid phase's buffers, the
@@ -135,7 +135,11 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
     // At most `scene::MAX_CELLS` cells in a valid scene, so the per-cell products below fit;
     // the counts that scale with bodies saturate.
     let n = nx.saturating_mul(ny);
-    m.populations_bytes = 2 * 9 * n * f64s;
+    let arrays = match s.lattice.as_ref().map(|l| l.streaming) {
+        Some(Streaming::TwoLattice) => 2,
+        _ => 1,
+    };
+    m.populations_bytes = arrays * 9 * n * f64s;
     m.force_field_bytes = 2 * n * f64s;
     m.solid_mask_bytes = n * size_of::<bool>();
     // Codes (u32 per cell), row starts (ny + 1), one (cell, code) fix-up per cell next to a

@@ -29,6 +29,7 @@ fn tube_like(lattice: bool) -> Scene {
             mrt_bulk_rate: 1.0,
             gravity_in_fluid: false,
             mach_limit: 0.3,
+            streaming: Default::default(),
         }),
         ibm: Ibm::default(),
         coupling: Coupling::default(),
@@ -83,11 +84,8 @@ fn memory_matches_the_buffers_the_build_allocates() {
     let fluid = sim.fluid().unwrap();
     let l = &fluid.lattice;
     let f64s = size_of::<f64>();
-    // Two population buffers of the stored size.
-    assert_eq!(
-        d.memory.populations_bytes,
-        2 * l.stored_populations().len() * f64s
-    );
+    // The population arrays the lattice holds (one, in place).
+    assert_eq!(d.memory.populations_bytes, l.population_bytes());
     let (fx, fy) = l.force_field();
     assert_eq!(d.memory.force_field_bytes, (fx.len() + fy.len()) * f64s);
     assert_eq!(d.memory.solid_mask_bytes, l.solid_mask().len());

@@ -1,6 +1,7 @@
 //! The optional sections of a scene, each with its keys' units and defaults.
 
 use super::defaults::*;
+pub use ebullition_lbm::Streaming;
 use serde::{Deserialize, Serialize};
 
 /// The collision operator.
@@ -46,6 +47,10 @@ pub struct LatticeSection {
     /// Largest Mach number the divergence guard accepts during a run. Default `0.3`.
     #[serde(default = "default_mach_limit")]
     pub mach_limit: f64,
+    /// How the fluid step streams: `"in-place"` (one population array, the AA pattern) or
+    /// `"two-lattice"` (the yardstick). The same results to the bit. Default `"in-place"`.
+    #[serde(default)]
+    pub streaming: Streaming,
 }
 
 /// The pore fluid.
@@ -394,6 +399,7 @@ impl LatticeSection {
             mrt_bulk_rate: one(),
             gravity_in_fluid: false,
             mach_limit: default_mach_limit(),
+            streaming: Streaming::InPlace,
         }
     }
 

@@ -50,6 +50,7 @@ pub fn lattice(h: f64, dt: f64, tau: f64) -> LatticeSection {
         mrt_bulk_rate: 1.0,
         gravity_in_fluid: false,
         mach_limit: 0.3,
+        streaming: Default::default(),
     }
 }
 

@@ -471,9 +471,11 @@ mod round_trip {
         fn lattice()(spacing in 1e-5f64..1e-3, dt in 1e-7f64..1e-3, tau in 0.50001f64..2.0,
                      collision in operator(), trt_magic in 0.01f64..1.0,
                      tau_minus_max in 0.6f64..100.0, mrt_bulk_rate in 0.1f64..1.9,
-                     gravity_in_fluid in any::<bool>(), mach_limit in 0.01f64..1.0) -> LatticeSection {
+                     gravity_in_fluid in any::<bool>(), mach_limit in 0.01f64..1.0,
+                     in_place in any::<bool>()) -> LatticeSection {
+            let streaming = if in_place { Streaming::InPlace } else { Streaming::TwoLattice };
             LatticeSection { spacing, dt, tau, collision, trt_magic, tau_minus_max, mrt_bulk_rate,
-                             gravity_in_fluid, mach_limit }
+                             gravity_in_fluid, mach_limit, streaming }
         }
     }
 

@@ -36,7 +36,8 @@ pub fn lattice_config(scene: &Scene, units: &SceneUnits) -> Option<LatticeConfig
         LatticeConfig::new(nx, ny, l.tau)
             .with_collision(collision)
             .with_edges(edges)
-            .with_force(force),
+            .with_force(force)
+            .with_streaming(l.streaming),
     )
 }
 
