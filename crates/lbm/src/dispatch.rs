@@ -267,6 +267,66 @@ pub(crate) fn inplace_row<
     }
 }
 
+// --- The in-place moments row ([`inplace::moments_row`]). ---
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn inplace_moments_row_v3<P: Planes>(
+    planes: &P,
+    links: &Links,
+    phase: inplace::Phase,
+    g: [f64; 2],
+    field: Option<(&[f64], &[f64])>,
+    j: usize,
+    r: &mut [f64],
+    a: &mut [f64],
+    b: &mut [f64],
+) {
+    inplace::moments_row(planes, links, phase, g, field, j, r, a, b);
+}
+
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn inplace_moments_row_baseline<P: Planes>(
+    planes: &P,
+    links: &Links,
+    phase: inplace::Phase,
+    g: [f64; 2],
+    field: Option<(&[f64], &[f64])>,
+    j: usize,
+    r: &mut [f64],
+    a: &mut [f64],
+    b: &mut [f64],
+) {
+    inplace::moments_row(planes, links, phase, g, field, j, r, a, b);
+}
+
+/// [`inplace::moments_row`] at `level`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn inplace_moments_row<P: Planes>(
+    level: Level,
+    planes: &P,
+    links: &Links,
+    phase: inplace::Phase,
+    g: [f64; 2],
+    field: Option<(&[f64], &[f64])>,
+    j: usize,
+    r: &mut [f64],
+    a: &mut [f64],
+    b: &mut [f64],
+) {
+    match level.0 {
+        Isa::Baseline => inplace_moments_row_baseline(planes, links, phase, g, field, j, r, a, b),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
+        // feature the wrapper enables on this CPU.
+        Isa::V3 => unsafe { inplace_moments_row_v3(planes, links, phase, g, field, j, r, a, b) },
+    }
+}
+
 // --- The moments row ([`kernel::moments_row_body`]). ---
 
 #[cfg(target_arch = "x86_64")]

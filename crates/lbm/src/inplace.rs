@@ -58,12 +58,12 @@ mod row;
 #[cfg(test)]
 mod tests;
 
-pub(crate) use read::{apply_mask_change, from_post_collision, moments_row, pulled};
+pub(crate) use read::{apply_mask_change, into_in_place, moments_row, pulled};
 pub(crate) use row::{RowInput, row_body};
 
 use crate::collision::CollisionOperator;
 use crate::dispatch::{self, Level};
-use crate::kernel::{Exchanged, SolidOut, planes_mut};
+use crate::kernel::{Exchanged, MomentsOut, Planes, SolidOut, planes_mut};
 use crate::solids::SolidCover;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -112,6 +112,18 @@ impl Rows<'_> {
     }
 }
 
+impl Planes for Rows<'_> {
+    #[inline(always)]
+    fn row(&self, q: usize, j: usize) -> &[f64] {
+        let start = self.offset(j);
+        &self.planes[q][start..start + self.nx]
+    }
+    #[inline(always)]
+    fn get(&self, q: usize, cell: usize) -> f64 {
+        self.planes[q][self.index(cell)]
+    }
+}
+
 /// Splits the nine planes into the views of the sorted, disjoint row ranges `ranges`.
 fn split_rows<'a>(planes: [&'a mut [f64]; 9], ranges: &[Range<usize>], nx: usize) -> Vec<Rows<'a>> {
     let mut per_plane = planes.map(|mut rest: &'a mut [f64]| {
@@ -142,21 +154,28 @@ fn split_rows<'a>(planes: [&'a mut [f64]; 9], ranges: &[Range<usize>], nx: usize
 /// [`Phase::Local`] when `odd` is false, the odd step from [`Phase::Swapped`] when it is true.
 /// With `input.solids`, the momentum each (cell, body) pair exchanged goes into `exchanged`,
 /// as in the two-lattice step ([`crate::kernel::step`]).
+///
+/// With `moments`, each task also fills the moments of the populations it has just written,
+/// one row behind the step, while they are in cache: row m once rows m − 1 … m + 1 are
+/// stepped, for the rows whose neighbours the same task steps. The other rows are returned,
+/// for the caller to fill from the array once the step is done.
 pub(crate) fn step<O: CollisionOperator>(
     op: O,
     input: RowInput<'_>,
     buf: &mut [f64],
     odd: bool,
     exchanged: Exchanged<'_>,
-) {
+    moments: Option<MomentsOut<'_>>,
+) -> Vec<usize> {
     let forced = input.g != [0.0, 0.0];
+    let (e, m) = (exchanged, moments);
     match (input.field.is_some(), forced, odd) {
-        (true, _, false) => step_with::<O, true, true, false>(op, input, buf, exchanged),
-        (true, _, true) => step_with::<O, true, true, true>(op, input, buf, exchanged),
-        (false, true, false) => step_with::<O, true, false, false>(op, input, buf, exchanged),
-        (false, true, true) => step_with::<O, true, false, true>(op, input, buf, exchanged),
-        (false, false, false) => step_with::<O, false, false, false>(op, input, buf, exchanged),
-        (false, false, true) => step_with::<O, false, false, true>(op, input, buf, exchanged),
+        (true, _, false) => step_with::<O, true, true, false>(op, input, buf, e, m),
+        (true, _, true) => step_with::<O, true, true, true>(op, input, buf, e, m),
+        (false, true, false) => step_with::<O, true, false, false>(op, input, buf, e, m),
+        (false, true, true) => step_with::<O, true, false, true>(op, input, buf, e, m),
+        (false, false, false) => step_with::<O, false, false, false>(op, input, buf, e, m),
+        (false, false, true) => step_with::<O, false, false, true>(op, input, buf, e, m),
     }
 }
 
@@ -225,12 +244,16 @@ fn passes(
     vec![inner, seams, vec![(0..ny, vec![ny - 1, 0])]]
 }
 
+/// One row's moment outputs: ρ, u_x, u_y.
+type MomentRow<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64]);
+
 fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
     op: O,
     input: RowInput<'_>,
     buf: &mut [f64],
     exchanged: Exchanged<'_>,
-) {
+    moments: Option<MomentsOut<'_>>,
+) -> Vec<usize> {
     let (nx, ny) = (input.links.nx, input.links.ny);
     let n = nx * ny;
     // Picked on the calling thread; the tasks below run on others.
@@ -238,21 +261,44 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const 
     let serial = n < SERIAL_CELLS;
     let rows_per_block = (ny / (8 * rayon::current_num_threads())).max(4);
     let mut outs = row_outs(input.solids, exchanged, nx, ny);
-    for pass in passes(ny, rows_per_block, ODD, serial) {
+    let g_moments = moments.as_ref().map_or([0.0; 2], |m| m.g);
+    let mut moment_rows: Vec<Option<MomentRow<'_>>> = match moments {
+        Some(m) => m
+            .rho
+            .chunks_mut(nx)
+            .zip(m.ux.chunks_mut(nx))
+            .zip(m.uy.chunks_mut(nx))
+            .map(|((r, a), b)| Some((r, a, b)))
+            .collect(),
+        None => Vec::new(),
+    };
+    let after = if ODD { Phase::Local } else { Phase::Swapped };
+    for (k, pass) in passes(ny, rows_per_block, ODD, serial)
+        .into_iter()
+        .enumerate()
+    {
         let ranges: Vec<Range<usize>> = pass.iter().map(|(r, _)| r.clone()).collect();
         let tasks: Vec<_> = split_rows(planes_mut(buf, n), &ranges, nx)
             .into_iter()
             .zip(pass)
             .map(|(view, (_, js))| {
+                // The first pass's tasks step runs of rows: the moments of the inner ones.
+                let ms: Vec<(usize, MomentRow<'_>)> = match (k, js.first(), js.last()) {
+                    (0, Some(&a), Some(&b)) if !moment_rows.is_empty() => (a + 1..b)
+                        .filter_map(|m| moment_rows[m].take().map(|o| (m, o)))
+                        .collect(),
+                    _ => Vec::new(),
+                };
                 let rows: Vec<_> = js
                     .into_iter()
                     .map(|j| (j, outs[j].take().expect("each row stepped once")))
                     .collect();
-                (view, rows)
+                (view, rows, ms)
             })
             .collect();
-        let run = |(mut view, rows): (Rows<'_>, Vec<(usize, SolidOut<'_>)>)| {
+        let run = |(mut view, rows, ms): (Rows<'_>, Vec<(usize, SolidOut<'_>)>, Vec<_>)| {
             let mut scratch = row::field_scratch::<FIELD>();
+            let mut ms = ms.into_iter().peekable();
             for (j, out) in rows {
                 dispatch::inplace_row::<O, FORCED, FIELD, ODD>(
                     level,
@@ -263,6 +309,12 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const 
                     out,
                     &mut scratch,
                 );
+                while let Some((m, (r, a, b))) = ms.next_if(|(m, _)| m + 1 == j) {
+                    let links = input.links;
+                    dispatch::inplace_moments_row(
+                        level, &view, links, after, g_moments, None, m, r, a, b,
+                    );
+                }
             }
         };
         if tasks.len() > 1 {
@@ -271,4 +323,9 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const 
             tasks.into_iter().for_each(run);
         }
     }
+    moment_rows
+        .iter()
+        .enumerate()
+        .filter_map(|(j, m)| m.is_some().then_some(j))
+        .collect()
 }

@@ -12,7 +12,7 @@
 use crate::boundary::rules::{Links, SOLID, wrap};
 use crate::collision::CollisionOperator;
 use crate::dispatch::{self, Level};
-use crate::inplace::{self, Phase};
+use crate::inplace::Phase;
 use crate::solids::SolidCover;
 use crate::stencil::{CX, CY};
 use rayon::prelude::*;
@@ -486,15 +486,16 @@ pub(crate) fn macroscopic_row(
     b: &mut [f64],
 ) {
     let links = input.links;
-    if let Some(phase) = input.in_place {
-        inplace::moments_row(input.src, links, phase, input.g, input.field, j, r, a, b);
-        return;
-    }
     let planes = Global {
         src: input.src,
         nx: links.nx,
         n: links.nx * links.ny,
     };
+    if let Some(phase) = input.in_place {
+        let (g, field) = (input.g, input.field);
+        dispatch::inplace_moments_row(level, &planes, links, phase, g, field, j, r, a, b);
+        return;
+    }
     dispatch::moments_row(level, &planes, links, input.g, input.field, j, r, a, b);
 }
 

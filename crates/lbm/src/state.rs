@@ -124,11 +124,8 @@ impl Lattice {
                 });
             }
             if state.populations.len() == self.f.len() {
-                state.populations = inplace::from_post_collision(
-                    &state.populations,
-                    &self.links,
-                    Phase::after(state.step),
-                );
+                let phase = Phase::after(state.step);
+                inplace::into_in_place(&mut state.populations, &self.links, phase);
             }
         }
         for (name, got) in [

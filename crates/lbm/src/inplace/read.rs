@@ -4,7 +4,7 @@
 
 use super::Phase;
 use crate::boundary::rules::{Links, SOLID, STREAM, wrap};
-use crate::kernel::sums;
+use crate::kernel::{Planes, sums};
 use crate::stencil::{CX, CY, OPPOSITE};
 
 /// The rule code of incoming direction q in a cell's code.
@@ -16,28 +16,37 @@ fn rule(code: u32, q: usize) -> u32 {
 /// The pre-collision populations of cell (i, j) (a solid cell: its kept populations) from the
 /// in-place array `a` in `phase`: bit for bit what the two-lattice kernel pulls.
 #[inline]
-pub(crate) fn pulled(a: &[f64], links: &Links, phase: Phase, i: usize, j: usize) -> [f64; 9] {
-    let n = links.nx * links.ny;
+pub(crate) fn pulled<P: Planes>(
+    a: &P,
+    links: &Links,
+    phase: Phase,
+    i: usize,
+    j: usize,
+) -> [f64; 9] {
     let cell = i + links.nx * j;
     let code = links.codes[cell];
     if code & SOLID != 0 || phase == Phase::Local {
-        return std::array::from_fn(|q| a[q * n + cell]);
+        return std::array::from_fn(|q| a.get(q, cell));
     }
     std::array::from_fn(|q| {
         if rule(code, q) == STREAM {
-            a[OPPOSITE[q] * n + links.wrapped_source(i, j, q)]
+            a.get(OPPOSITE[q], links.wrapped_source(i, j, q))
         } else {
-            a[q * n + cell]
+            a.get(q, cell)
         }
     })
 }
 
-/// ρ, u_x, u_y of row j (each of length nx) from the in-place array, with the half-force shift
-/// u = (Σ f c + F/2)/ρ (F = `g` plus `field`); solid cells get (ρ₀, 0, 0). The same sums in the
-/// same order as the two-lattice moments, so the same bits.
+/// ρ, u_x, u_y of row j (each of length nx) from the in-place array (any [`Planes`] that
+/// hold rows j − 1 … j + 1), with the half-force shift u = (Σ f c + F/2)/ρ (F = `g` plus
+/// `field`); solid cells get (ρ₀, 0, 0). The same sums in the same order as the two-lattice
+/// moments, so the same bits.
+///
+/// The body of the two wrappers of [`crate::dispatch::inplace_moments_row`], inlined into each.
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn moments_row(
-    a: &[f64],
+pub(crate) fn moments_row<P: Planes>(
+    a: &P,
     links: &Links,
     phase: Phase,
     [gx, gy]: [f64; 2],
@@ -48,7 +57,6 @@ pub(crate) fn moments_row(
     ub: &mut [f64],
 ) {
     let (nx, ny) = (links.nx, links.ny);
-    let n = nx * ny;
     let field = field.map(|(fx, fy)| (&fx[j * nx..(j + 1) * nx], &fy[j * nx..(j + 1) * nx]));
     let write = |x: usize, f: &[f64; 9], r: &mut [f64], ua: &mut [f64], ub: &mut [f64]| {
         let (rho, jx, jy) = sums(f);
@@ -64,7 +72,7 @@ pub(crate) fn moments_row(
     };
     match phase {
         Phase::Local => {
-            let s: [&[f64]; 9] = std::array::from_fn(|q| &a[q * n + j * nx..q * n + (j + 1) * nx]);
+            let s: [&[f64]; 9] = std::array::from_fn(|q| a.row(q, j));
             for x in 0..nx {
                 write(x, &std::array::from_fn(|q| s[q][x]), r, ua, ub);
             }
@@ -73,9 +81,8 @@ pub(crate) fn moments_row(
             if nx >= 3 {
                 // Interior cells: f_q from plane q̄, row j − c_y, column x − c_x.
                 let s: [&[f64]; 9] = std::array::from_fn(|q| {
-                    let start = OPPOSITE[q] * n + wrap(j, CY[q], ny) * nx + 1;
-                    let start = (start as isize - CX[q] as isize) as usize;
-                    &a[start..start + nx - 2]
+                    let start = (1 - CX[q] as isize) as usize;
+                    &a.row(OPPOSITE[q], wrap(j, CY[q], ny))[start..start + nx - 2]
                 });
                 for x in 0..nx - 2 {
                     write(x + 1, &std::array::from_fn(|q| s[q][x]), r, ua, ub);
@@ -98,43 +105,63 @@ pub(crate) fn moments_row(
     }
 }
 
-/// The in-place array in `phase` that steps on as the two-lattice kernel would from its
-/// post-collision buffer `b` (`f[q * n + cell]`, solid cells holding their kept values).
-pub(crate) fn from_post_collision(b: &[f64], links: &Links, phase: Phase) -> Vec<f64> {
+/// Turns the two-lattice kernel's post-collision buffer `b` (`f[q * n + cell]`, solid cells
+/// holding their kept values) into the in-place array in `phase` that steps on to the same
+/// bits, in place: with three saved rows beside it, not a second array (the memory bound of
+/// `check` counts one).
+pub(crate) fn into_in_place(b: &mut [f64], links: &Links, phase: Phase) {
     let (nx, ny) = (links.nx, links.ny);
     let n = nx * ny;
-    let mut a = vec![0.0; 9 * n];
+    let row_copy = |b: &[f64], j: usize| -> Vec<f64> {
+        (0..9)
+            .flat_map(|q| b[q * n + j * nx..q * n + (j + 1) * nx].to_vec())
+            .collect()
+    };
+    // The original rows: row 0 (the last row's upper neighbour), the previous and this one.
+    let first = row_copy(b, 0);
+    let mut prev = row_copy(b, ny - 1);
     for j in 0..ny {
-        for i in 0..nx {
-            let cell = i + nx * j;
-            let code = links.codes[cell];
-            if code & SOLID != 0 {
+        let cur = row_copy(b, j);
+        {
+            // B[q][cell] of the original buffer, wherever it is kept now.
+            let get = |b: &[f64], q: usize, cell: usize| -> f64 {
+                let (r, i) = (cell / nx, cell % nx);
+                let saved = if r == j {
+                    &cur
+                } else if r + 1 == j || (j == 0 && r + 1 == ny) {
+                    &prev
+                } else if r == 0 {
+                    &first
+                } else {
+                    return b[q * n + cell];
+                };
+                saved[q * nx + i]
+            };
+            for i in 0..nx {
+                let cell = i + nx * j;
+                let code = links.codes[cell];
+                if code & SOLID != 0 {
+                    continue;
+                }
+                let out: [f64; 9] = match phase {
+                    Phase::Local => links.pulled_with(|q, c| get(b, q, c), i, j, code),
+                    // What an even step writes, with b's populations as its post-collision
+                    // ones, in direction order of the slots.
+                    Phase::Swapped => std::array::from_fn(|o| {
+                        let q = OPPOSITE[o];
+                        match rule(code, o) {
+                            STREAM => cur[q * nx + i],
+                            r => links.rule_value(r, o, i, j, |k| cur[k * nx + i]),
+                        }
+                    }),
+                };
                 for q in 0..9 {
-                    a[q * n + cell] = b[q * n + cell];
-                }
-                continue;
-            }
-            match phase {
-                Phase::Local => {
-                    let f = links.pulled(b, i, j, code);
-                    for q in 0..9 {
-                        a[q * n + cell] = f[q];
-                    }
-                }
-                // What an even step writes, with b's populations as its post-collision ones.
-                Phase::Swapped => {
-                    for q in 0..9 {
-                        let o = OPPOSITE[q];
-                        a[o * n + cell] = match rule(code, o) {
-                            STREAM => b[q * n + cell],
-                            r => links.rule_value(r, o, i, j, |k| b[k * n + cell]),
-                        };
-                    }
+                    b[q * n + cell] = out[q];
                 }
             }
         }
+        prev = cur;
     }
-    a
 }
 
 /// Updates the in-place array `a` in `phase` for a new solid mask: `old` and `new` are the link

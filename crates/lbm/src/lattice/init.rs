@@ -104,7 +104,8 @@ impl Lattice {
         }
         self.step = 0;
         if self.in_place() {
-            self.f = inplace::from_post_collision(&f, &self.links, self.phase());
+            inplace::into_in_place(&mut f, &self.links, self.phase());
+            self.f = f;
         } else {
             self.f = f;
             self.f_next.copy_from_slice(&self.f);

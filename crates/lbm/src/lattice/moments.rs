@@ -13,7 +13,12 @@ impl Lattice {
     /// sees). For a solid cell: its kept populations.
     pub fn populations(&self, i: usize, j: usize) -> [f64; 9] {
         if self.in_place() {
-            return inplace::pulled(&self.f, &self.links, self.phase(), i, j);
+            let planes = kernel::Global {
+                src: &self.f,
+                nx: self.nx(),
+                n: self.len(),
+            };
+            return inplace::pulled(&planes, &self.links, self.phase(), i, j);
         }
         let cell = self.cell(i, j);
         let code = self.links.codes[cell];

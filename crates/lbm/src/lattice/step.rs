@@ -17,8 +17,7 @@ impl Lattice {
     /// the kernel left for the caller (the seams of its row blocks; none without `moments`).
     fn collide_and_stream(&mut self, moments: Option<kernel::MomentsOut<'_>>) -> Vec<usize> {
         if self.in_place() {
-            self.step_in_place();
-            return Vec::new();
+            return self.step_in_place(moments);
         }
         // The exchange buffer is moved out of the cover for the step (the kernel reads the
         // cover and writes the buffer).
@@ -59,8 +58,8 @@ impl Lattice {
     }
 
     /// One in-place step ([`crate::inplace`]): the even or odd step of the AA pattern, by the
-    /// phase the array is in.
-    fn step_in_place(&mut self) {
+    /// phase the array is in; with `moments`, as [`crate::inplace::step`].
+    fn step_in_place(&mut self, moments: Option<kernel::MomentsOut<'_>>) -> Vec<usize> {
         // The exchange buffers are moved out of the cover for the step, as for two lattices.
         let (mut exchanged, mut mx, mut my) = self
             .solids
@@ -83,16 +82,18 @@ impl Lattice {
         };
         let odd = self.phase() == Phase::Swapped;
         let e = (&mut exchanged[..], [&mut mx[..], &mut my[..]]);
-        match self.op {
-            Operator::Bgk(op) => inplace::step(op, input, &mut self.f, odd, e),
-            Operator::Trt(op) => inplace::step(op, input, &mut self.f, odd, e),
-            Operator::Mrt(op) => inplace::step(op, input, &mut self.f, odd, e),
-        }
+        let f = &mut self.f;
+        let left = match self.op {
+            Operator::Bgk(op) => inplace::step(op, input, f, odd, e, moments),
+            Operator::Trt(op) => inplace::step(op, input, f, odd, e, moments),
+            Operator::Mrt(op) => inplace::step(op, input, f, odd, e, moments),
+        };
         if let Some(c) = &mut self.solids {
             c.exchanged = exchanged;
             (c.dense.mx, c.dense.my) = (mx, my);
         }
         self.step += 1;
+        left
     }
 
     /// [`Lattice::step`], then ρ, u_x, u_y of the new populations in `rho`, `ux`, `uy` (every
@@ -118,17 +119,6 @@ impl Lattice {
         let [gx, gy] = self.config.force;
         // G + 0, as `macroscopic` forms G + f with f = 0.
         let g = [gx + 0.0, gy + 0.0];
-        if self.in_place() {
-            // The in-place step has no fused moments yet: a separate pass over every row.
-            self.step_in_place();
-            let input = StepInput {
-                field: None,
-                g,
-                ..self.step_input()
-            };
-            moments_of_rows(&input, self.nx(), &vec![true; self.ny()], rho, ux, uy);
-            return;
-        }
         let left = self.collide_and_stream(Some(kernel::MomentsOut {
             rho: &mut *rho,
             ux: &mut *ux,
@@ -142,12 +132,9 @@ impl Lattice {
             wanted[j] = true;
         }
         let input = StepInput {
-            src: &self.f,
-            links: &self.links,
-            g,
             field: None,
-            solids: None,
-            in_place: None,
+            g,
+            ..self.step_input()
         };
         moments_of_rows(&input, nx, &wanted, rho, ux, uy);
     }

@@ -1,6 +1,6 @@
 use super::*;
 use crate::stencil::{CX, CY};
-use crate::{Collision, Edges, Lattice, LatticeConfig};
+use crate::{Collision, Edges, Lattice, LatticeConfig, Streaming};
 
 const OPERATORS: [fn() -> Collision; 3] = [|| Collision::Bgk, Collision::trt, Collision::mrt];
 const WEIGHTINGS: [SolidWeighting; 2] = [SolidWeighting::Fraction, SolidWeighting::NobleTorczynski];
@@ -379,7 +379,10 @@ fn every_covered_cell_gets_the_cell_by_cell_solid_term_to_the_bit() {
                 let config = LatticeConfig::new(nx, ny, 0.51)
                     .with_collision(op())
                     .with_edges(Edges::channel_x())
-                    .with_force([2e-6, -1e-6]);
+                    .with_force([2e-6, -1e-6])
+                    // The post-collision buffer is read below; the in-place kernel gives the
+                    // same bits (crate::inplace's tests).
+                    .with_streaming(Streaming::TwoLattice);
                 let mut l = Lattice::new(config).unwrap();
                 l.initialise_uniform(1.001, [0.01, -0.004]);
                 let (fx, fy) = l.force_field_mut();
