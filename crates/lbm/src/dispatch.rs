@@ -208,20 +208,8 @@ pub(crate) fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
 #[inline(never)]
-fn inplace_row_v3<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
-    level: Level,
-    op: O,
-    input: &inplace::RowInput<'_>,
-    rows: &mut inplace::Rows<'_>,
-    j: usize,
-    solid: SolidOut<'_>,
-    scratch: &mut [f64],
-) {
-    inplace::row_body::<O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch);
-}
-
-#[inline(never)]
-fn inplace_row_baseline<
+fn inplace_row_v3<
+    S: inplace::Slot,
     O: CollisionOperator,
     const FORCED: bool,
     const FIELD: bool,
@@ -230,17 +218,37 @@ fn inplace_row_baseline<
     level: Level,
     op: O,
     input: &inplace::RowInput<'_>,
-    rows: &mut inplace::Rows<'_>,
+    rows: &mut inplace::Rows<'_, S>,
     j: usize,
     solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
-    inplace::row_body::<O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch);
+    inplace::row_body::<S, O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch);
+}
+
+#[inline(never)]
+fn inplace_row_baseline<
+    S: inplace::Slot,
+    O: CollisionOperator,
+    const FORCED: bool,
+    const FIELD: bool,
+    const ODD: bool,
+>(
+    level: Level,
+    op: O,
+    input: &inplace::RowInput<'_>,
+    rows: &mut inplace::Rows<'_, S>,
+    j: usize,
+    solid: SolidOut<'_>,
+    scratch: &mut [f64],
+) {
+    inplace::row_body::<S, O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch);
 }
 
 /// [`inplace::row_body`] at `level`.
 #[inline(always)]
 pub(crate) fn inplace_row<
+    S: inplace::Slot,
     O: CollisionOperator,
     const FORCED: bool,
     const FIELD: bool,
@@ -249,20 +257,20 @@ pub(crate) fn inplace_row<
     level: Level,
     op: O,
     input: &inplace::RowInput<'_>,
-    rows: &mut inplace::Rows<'_>,
+    rows: &mut inplace::Rows<'_, S>,
     j: usize,
     solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
     match level.0 {
-        Isa::Baseline => {
-            inplace_row_baseline::<O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch)
-        }
+        Isa::Baseline => inplace_row_baseline::<S, O, FORCED, FIELD, ODD>(
+            level, op, input, rows, j, solid, scratch,
+        ),
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
         // feature the wrapper enables on this CPU.
         Isa::V3 => unsafe {
-            inplace_row_v3::<O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch)
+            inplace_row_v3::<S, O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch)
         },
     }
 }
@@ -273,8 +281,8 @@ pub(crate) fn inplace_row<
 #[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
-fn inplace_moments_row_v3<P: Planes>(
-    planes: &P,
+fn inplace_moments_row_v3<S: inplace::Slot>(
+    planes: &impl inplace::Slots<S>,
     links: &Links,
     phase: inplace::Phase,
     g: [f64; 2],
@@ -289,8 +297,8 @@ fn inplace_moments_row_v3<P: Planes>(
 
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
-fn inplace_moments_row_baseline<P: Planes>(
-    planes: &P,
+fn inplace_moments_row_baseline<S: inplace::Slot>(
+    planes: &impl inplace::Slots<S>,
     links: &Links,
     phase: inplace::Phase,
     g: [f64; 2],
@@ -306,9 +314,9 @@ fn inplace_moments_row_baseline<P: Planes>(
 /// [`inplace::moments_row`] at `level`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn inplace_moments_row<P: Planes>(
+pub(crate) fn inplace_moments_row<S: inplace::Slot>(
     level: Level,
-    planes: &P,
+    planes: &impl inplace::Slots<S>,
     links: &Links,
     phase: inplace::Phase,
     g: [f64; 2],

@@ -58,12 +58,12 @@ mod row;
 #[cfg(test)]
 mod tests;
 
-pub(crate) use read::{apply_mask_change, into_in_place, moments_row, pulled};
+pub(crate) use read::{apply_mask_change, into_in_place, moments_row, pulled, shift};
 pub(crate) use row::{RowInput, row_body};
 
 use crate::collision::CollisionOperator;
 use crate::dispatch::{self, Level};
-use crate::kernel::{Exchanged, MomentsOut, Planes, SolidOut, planes_mut};
+use crate::kernel::{Exchanged, MomentsOut, SolidOut};
 use crate::solids::SolidCover;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -91,14 +91,93 @@ impl Phase {
     }
 }
 
+/// How the in-place array stores a population: `f64` as it is, or `f32` shifted by the
+/// direction's lattice weight, f − w_q (FluidX3D's storage): a population near rest is then
+/// stored as its small deviation, with f32's relative precision on that deviation.
+pub(crate) trait Slot: Copy + Send + Sync + 'static {
+    /// The population of a direction of weight `w` that this slot holds.
+    fn load(self, w: f64) -> f64;
+    /// The slot that holds population `v` of a direction of weight `w`.
+    fn store(v: f64, w: f64) -> Self;
+    /// The slices as `f64` slices where the slots are `f64` (the solid cover's sweep runs on
+    /// them in place), or as they are.
+    fn as_f64(s: [&mut [Self]; 9]) -> Wide<'_, Self>;
+}
+
+/// Nine slices of slots, seen as `f64` where they are ([`Slot::as_f64`]).
+pub(crate) enum Wide<'a, S> {
+    /// The slots are `f64`.
+    F64([&'a mut [f64]; 9]),
+    /// Narrower slots.
+    Narrow([&'a mut [S]; 9]),
+}
+
+impl Slot for f64 {
+    #[inline(always)]
+    fn load(self, _w: f64) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn store(v: f64, _w: f64) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn as_f64(s: [&mut [f64]; 9]) -> Wide<'_, f64> {
+        Wide::F64(s)
+    }
+}
+
+impl Slot for f32 {
+    #[inline(always)]
+    fn load(self, w: f64) -> f64 {
+        f64::from(self) + w
+    }
+    #[inline(always)]
+    fn store(v: f64, w: f64) -> Self {
+        (v - w) as f32
+    }
+    #[inline(always)]
+    fn as_f64(s: [&mut [f32]; 9]) -> Wide<'_, f32> {
+        Wide::Narrow(s)
+    }
+}
+
+/// Read access to the in-place array's slots, row by row: the whole array ([`Whole`]) or the
+/// rows of one task ([`Rows`]).
+pub(crate) trait Slots<S: Slot> {
+    /// Row `j` (nx slots) of plane `q`.
+    fn row(&self, q: usize, j: usize) -> &[S];
+    /// The slot of plane `q` at flat cell `cell`.
+    fn get(&self, q: usize, cell: usize) -> S;
+}
+
+/// The whole in-place array `a[q * n + cell]`.
+pub(crate) struct Whole<'a, S> {
+    pub a: &'a [S],
+    pub nx: usize,
+    pub n: usize,
+}
+
+impl<S: Slot> Slots<S> for Whole<'_, S> {
+    #[inline(always)]
+    fn row(&self, q: usize, j: usize) -> &[S] {
+        let start = q * self.n + j * self.nx;
+        &self.a[start..start + self.nx]
+    }
+    #[inline(always)]
+    fn get(&self, q: usize, cell: usize) -> S {
+        self.a[q * self.n + cell]
+    }
+}
+
 /// Mutable rows `first_row ..` of the nine planes (each a whole number of rows of `nx` cells).
-pub(crate) struct Rows<'a> {
-    pub planes: [&'a mut [f64]; 9],
+pub(crate) struct Rows<'a, S = f64> {
+    pub planes: [&'a mut [S]; 9],
     first_row: usize,
     nx: usize,
 }
 
-impl Rows<'_> {
+impl<S> Rows<'_, S> {
     /// The index in each plane of the start of lattice row `j`.
     #[inline(always)]
     pub(crate) fn offset(&self, j: usize) -> usize {
@@ -112,21 +191,31 @@ impl Rows<'_> {
     }
 }
 
-impl Planes for Rows<'_> {
+impl<S: Slot> Slots<S> for Rows<'_, S> {
     #[inline(always)]
-    fn row(&self, q: usize, j: usize) -> &[f64] {
+    fn row(&self, q: usize, j: usize) -> &[S] {
         let start = self.offset(j);
         &self.planes[q][start..start + self.nx]
     }
     #[inline(always)]
-    fn get(&self, q: usize, cell: usize) -> f64 {
+    fn get(&self, q: usize, cell: usize) -> S {
         self.planes[q][self.index(cell)]
     }
 }
 
+/// Splits a population array into its nine direction planes.
+fn planes_of<S>(buf: &mut [S], n: usize) -> [&mut [S]; 9] {
+    let mut it = buf.chunks_exact_mut(n);
+    std::array::from_fn(|_| it.next().expect("a population array holds nine planes"))
+}
+
 /// Splits the nine planes into the views of the sorted, disjoint row ranges `ranges`.
-fn split_rows<'a>(planes: [&'a mut [f64]; 9], ranges: &[Range<usize>], nx: usize) -> Vec<Rows<'a>> {
-    let mut per_plane = planes.map(|mut rest: &'a mut [f64]| {
+fn split_rows<'a, S>(
+    planes: [&'a mut [S]; 9],
+    ranges: &[Range<usize>],
+    nx: usize,
+) -> Vec<Rows<'a, S>> {
+    let mut per_plane = planes.map(|mut rest: &'a mut [S]| {
         let mut at = 0;
         let mut parts = Vec::with_capacity(ranges.len());
         for r in ranges {
@@ -159,10 +248,10 @@ fn split_rows<'a>(planes: [&'a mut [f64]; 9], ranges: &[Range<usize>], nx: usize
 /// one row behind the step, while they are in cache: row m once rows m − 1 … m + 1 are
 /// stepped, for the rows whose neighbours the same task steps. The other rows are returned,
 /// for the caller to fill from the array once the step is done.
-pub(crate) fn step<O: CollisionOperator>(
+pub(crate) fn step<S: Slot, O: CollisionOperator>(
     op: O,
     input: RowInput<'_>,
-    buf: &mut [f64],
+    buf: &mut [S],
     odd: bool,
     exchanged: Exchanged<'_>,
     moments: Option<MomentsOut<'_>>,
@@ -170,12 +259,12 @@ pub(crate) fn step<O: CollisionOperator>(
     let forced = input.g != [0.0, 0.0];
     let (e, m) = (exchanged, moments);
     match (input.field.is_some(), forced, odd) {
-        (true, _, false) => step_with::<O, true, true, false>(op, input, buf, e, m),
-        (true, _, true) => step_with::<O, true, true, true>(op, input, buf, e, m),
-        (false, true, false) => step_with::<O, true, false, false>(op, input, buf, e, m),
-        (false, true, true) => step_with::<O, true, false, true>(op, input, buf, e, m),
-        (false, false, false) => step_with::<O, false, false, false>(op, input, buf, e, m),
-        (false, false, true) => step_with::<O, false, false, true>(op, input, buf, e, m),
+        (true, _, false) => step_with::<S, O, true, true, false>(op, input, buf, e, m),
+        (true, _, true) => step_with::<S, O, true, true, true>(op, input, buf, e, m),
+        (false, true, false) => step_with::<S, O, true, false, false>(op, input, buf, e, m),
+        (false, true, true) => step_with::<S, O, true, false, true>(op, input, buf, e, m),
+        (false, false, false) => step_with::<S, O, false, false, false>(op, input, buf, e, m),
+        (false, false, true) => step_with::<S, O, false, false, true>(op, input, buf, e, m),
     }
 }
 
@@ -247,10 +336,16 @@ fn passes(
 /// One row's moment outputs: ρ, u_x, u_y.
 type MomentRow<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64]);
 
-fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
+fn step_with<
+    S: Slot,
+    O: CollisionOperator,
+    const FORCED: bool,
+    const FIELD: bool,
+    const ODD: bool,
+>(
     op: O,
     input: RowInput<'_>,
-    buf: &mut [f64],
+    buf: &mut [S],
     exchanged: Exchanged<'_>,
     moments: Option<MomentsOut<'_>>,
 ) -> Vec<usize> {
@@ -278,7 +373,7 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const 
         .enumerate()
     {
         let ranges: Vec<Range<usize>> = pass.iter().map(|(r, _)| r.clone()).collect();
-        let tasks: Vec<_> = split_rows(planes_mut(buf, n), &ranges, nx)
+        let tasks: Vec<_> = split_rows(planes_of(buf, n), &ranges, nx)
             .into_iter()
             .zip(pass)
             .map(|(view, (_, js))| {
@@ -296,11 +391,11 @@ fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const 
                 (view, rows, ms)
             })
             .collect();
-        let run = |(mut view, rows, ms): (Rows<'_>, Vec<(usize, SolidOut<'_>)>, Vec<_>)| {
+        let run = |(mut view, rows, ms): (Rows<'_, S>, Vec<(usize, SolidOut<'_>)>, Vec<_>)| {
             let mut scratch = row::field_scratch::<FIELD>();
             let mut ms = ms.into_iter().peekable();
             for (j, out) in rows {
-                dispatch::inplace_row::<O, FORCED, FIELD, ODD>(
+                dispatch::inplace_row::<S, O, FORCED, FIELD, ODD>(
                     level,
                     op,
                     &input,

@@ -12,7 +12,7 @@
 use crate::boundary::rules::{Links, SOLID, wrap};
 use crate::collision::CollisionOperator;
 use crate::dispatch::{self, Level};
-use crate::inplace::Phase;
+use crate::inplace::{Phase, Whole};
 use crate::solids::SolidCover;
 use crate::stencil::{CX, CY};
 use rayon::prelude::*;
@@ -40,6 +40,9 @@ pub(crate) struct StepInput<'a> {
     /// `src` is the in-place array in this phase ([`crate::inplace`]), not a post-collision
     /// buffer. The readers ([`macroscopic_row`]) take it; the two-lattice step does not.
     pub in_place: Option<Phase>,
+    /// In place with f32 storage ([`crate::lattice::Storage::F32`]): the array, and `src` is
+    /// empty.
+    pub src32: &'a [f32],
 }
 
 /// What the solid terms of one row write (empty slices without a cover): the momentum of the
@@ -486,17 +489,52 @@ pub(crate) fn macroscopic_row(
     b: &mut [f64],
 ) {
     let links = input.links;
+    if let Some(phase) = input.in_place {
+        let (g, field) = (input.g, input.field);
+        if input.src32.is_empty() {
+            dispatch::inplace_moments_row(
+                level,
+                &whole(input.src, links),
+                links,
+                phase,
+                g,
+                field,
+                j,
+                r,
+                a,
+                b,
+            );
+        } else {
+            dispatch::inplace_moments_row(
+                level,
+                &whole(input.src32, links),
+                links,
+                phase,
+                g,
+                field,
+                j,
+                r,
+                a,
+                b,
+            );
+        }
+        return;
+    }
     let planes = Global {
         src: input.src,
         nx: links.nx,
         n: links.nx * links.ny,
     };
-    if let Some(phase) = input.in_place {
-        let (g, field) = (input.g, input.field);
-        dispatch::inplace_moments_row(level, &planes, links, phase, g, field, j, r, a, b);
-        return;
-    }
     dispatch::moments_row(level, &planes, links, input.g, input.field, j, r, a, b);
+}
+
+/// The whole in-place array `a` of a lattice with these links.
+pub(crate) fn whole<'a, S>(a: &'a [S], links: &Links) -> Whole<'a, S> {
+    Whole {
+        a,
+        nx: links.nx,
+        n: links.nx * links.ny,
+    }
 }
 
 /// ρ, Σ f c_x and Σ f c_y of one cell's nine populations, summed in the order every moment

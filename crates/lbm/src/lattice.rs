@@ -52,6 +52,23 @@ pub struct LatticeConfig {
     /// How each step streams the populations. Default: [`Streaming::InPlace`].
     #[serde(default)]
     pub streaming: Streaming,
+    /// How the populations are stored. Default: [`Storage::F64`].
+    #[serde(default)]
+    pub storage: Storage,
+}
+
+/// How the populations are stored between steps. Every step collides in f64.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Storage {
+    /// f64.
+    #[default]
+    F64,
+    /// f32, each population shifted by its lattice weight (f − w_q is stored), so that the
+    /// deviation from rest keeps f32's relative precision: half the memory and traffic of
+    /// f64. With [`Streaming::InPlace`] only. The error it costs is measured in the
+    /// validation guide (`lbm/` cases, storage f32).
+    F32,
 }
 
 /// How a step streams the populations: between two arrays, or in place in one.
@@ -82,7 +99,14 @@ impl LatticeConfig {
             force: [0.0, 0.0],
             rho0: 1.0,
             streaming: Streaming::InPlace,
+            storage: Storage::F64,
         }
+    }
+
+    /// The same with this storage of the populations.
+    pub fn with_storage(mut self, storage: Storage) -> Self {
+        self.storage = storage;
+        self
     }
 
     /// The same with this way of streaming.
@@ -144,6 +168,8 @@ pub struct Lattice {
     f: Vec<f64>,
     /// The other buffer (empty in place).
     f_next: Vec<f64>,
+    /// The in-place array with f32 storage ([`Storage::F32`]; `f` is then empty).
+    f32: Vec<f32>,
     force_x: Vec<f64>,
     force_y: Vec<f64>,
     force_field_active: bool,
@@ -175,6 +201,13 @@ impl Lattice {
                 hint: "the reference density must be finite and > 0 (1 is usual)",
             });
         }
+        if config.storage == Storage::F32 && config.streaming == Streaming::TwoLattice {
+            return Err(LbmError::Unsupported {
+                what: "f32 storage",
+                with: "with two-lattice streaming",
+                hint: "use streaming = in-place, or f64 storage",
+            });
+        }
         let op = match config.collision {
             Collision::Bgk => Operator::Bgk(Bgk::new(relaxation.tau_plus)),
             Collision::Trt { .. } => {
@@ -198,6 +231,7 @@ impl Lattice {
                 Streaming::TwoLattice => vec![0.0; 9 * n],
                 Streaming::InPlace => Vec::new(),
             },
+            f32: Vec::new(),
             force_x: vec![0.0; n],
             force_y: vec![0.0; n],
             force_field_active: false,
@@ -310,7 +344,11 @@ impl Lattice {
         );
         if let Some(old) = old_links {
             let phase = self.phase();
-            inplace::apply_mask_change(&mut self.f, &old, &self.links, phase, &rest);
+            if self.narrow() {
+                inplace::apply_mask_change(&mut self.f32, &old, &self.links, phase, &rest);
+            } else {
+                inplace::apply_mask_change(&mut self.f, &old, &self.links, phase, &rest);
+            }
         }
         Ok(())
     }
@@ -318,6 +356,11 @@ impl Lattice {
     /// Whether the lattice streams in place ([`Streaming::InPlace`]).
     pub(crate) fn in_place(&self) -> bool {
         self.config.streaming == Streaming::InPlace
+    }
+
+    /// Whether the populations are stored as f32 ([`Storage::F32`]).
+    pub(crate) fn narrow(&self) -> bool {
+        self.config.storage == Storage::F32
     }
 
     /// The phase of the in-place array ([`crate::inplace`]); meaningless for two lattices.
@@ -363,9 +406,11 @@ impl Lattice {
         self.force_field_active
     }
 
-    /// Bytes the population arrays take: two arrays of 9 values a cell, or one in place.
+    /// Bytes the population arrays take: two arrays of 9 values a cell, or one in place (of
+    /// f32 with [`Storage::F32`]).
     pub fn population_bytes(&self) -> usize {
         (self.f.len() + self.f_next.len()) * std::mem::size_of::<f64>()
+            + self.f32.len() * std::mem::size_of::<f32>()
     }
 
     /// Number of steps taken since construction.

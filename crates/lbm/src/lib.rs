@@ -81,7 +81,7 @@ pub use collision::{Collision, CollisionOperator, Relaxation};
 pub use dispatch::cpu_level;
 pub use error::{LbmError, Quantity};
 pub use lattice::{
-    Guard, Lattice, LatticeConfig, NonEquilibrium, PopulationLayout, SoleSpan, SolidCells,
+    Guard, Lattice, LatticeConfig, NonEquilibrium, PopulationLayout, SoleSpan, SolidCells, Storage,
     Streaming,
 };
 pub use solids::{Overlap, SolidEntry, SolidExchange, SolidRows, SolidWeighting};

@@ -11,6 +11,7 @@
 use super::Lattice;
 use crate::error::LbmError;
 use crate::inplace::{self, Phase};
+use crate::lattice::Storage;
 use serde::{Deserialize, Serialize};
 
 /// What a [`LatticeState`]'s populations are: which kernel wrote them, and for the in-place
@@ -35,6 +36,9 @@ pub struct LatticeState {
     pub populations: Vec<f64>,
     /// What they are ([`Lattice::population_layout`]).
     pub layout: PopulationLayout,
+    /// How the lattice stored them: with [`Storage::F32`] the populations are the stored f32
+    /// values (f − w_q), widened exactly.
+    pub storage: Storage,
     /// Steps taken ([`Lattice::step_count`]).
     pub step: u64,
     /// Whether the per-cell force field is active ([`Lattice::force_field_active`]).
@@ -51,7 +55,15 @@ impl Lattice {
     /// [`Lattice::populations`] gives the pulled, pre-collision view of one cell instead.
     /// With in-place streaming: the one array, in the layout [`Lattice::population_layout`]
     /// names.
+    ///
+    /// # Panics
+    /// With f32 storage ([`Storage::F32`]): there is no f64 array; [`Lattice::state`] holds
+    /// the stored values, widened.
     pub fn stored_populations(&self) -> &[f64] {
+        assert!(
+            !self.narrow(),
+            "stored_populations: the lattice stores f32; read Lattice::state instead"
+        );
         &self.f
     }
 
@@ -67,13 +79,15 @@ impl Lattice {
     /// Restores the stored populations (as [`Lattice::stored_populations`] returned them) and
     /// the step counter, e.g. from a checkpoint. With in-place streaming they are taken in the
     /// layout of `step` (see [`Lattice::population_layout`]). Fails, changing nothing, unless
-    /// there are 9 · nx · ny values, all finite.
+    /// there are 9 · nx · ny values, all finite. With f32 storage they are the stored f32
+    /// values, widened, as [`Lattice::state`] gives them, and are narrowed back.
     pub fn restore_populations(&mut self, populations: &[f64], step: u64) -> Result<(), LbmError> {
-        if populations.len() != self.f.len() {
+        let expected = 9 * self.len();
+        if populations.len() != expected {
             return Err(LbmError::FieldLength {
                 name: "stored populations (9 per cell)",
                 got: populations.len(),
-                expected: self.f.len(),
+                expected,
             });
         }
         if let Some(k) = populations.iter().position(|v| !v.is_finite()) {
@@ -86,7 +100,11 @@ impl Lattice {
                 value: populations[k],
             });
         }
-        self.f.copy_from_slice(populations);
+        if self.narrow() {
+            self.f32 = populations.iter().map(|&v| v as f32).collect();
+        } else {
+            self.f.copy_from_slice(populations);
+        }
         self.step = step;
         Ok(())
     }
@@ -94,8 +112,13 @@ impl Lattice {
     /// The state a checkpoint keeps (a copy; see [`LatticeState`]).
     pub fn state(&self) -> LatticeState {
         LatticeState {
-            populations: self.f.clone(),
+            populations: if self.narrow() {
+                self.f32.iter().map(|&v| f64::from(v)).collect()
+            } else {
+                self.f.clone()
+            },
             layout: self.population_layout(),
+            storage: self.config.storage,
             step: self.step,
             force_field_active: self.force_field_active,
             force_x: self.force_x.clone(),
@@ -114,6 +137,15 @@ impl Lattice {
             (true, Phase::Local) => PopulationLayout::InPlaceLocal,
             (true, Phase::Swapped) => PopulationLayout::InPlaceSwapped,
         };
+        let converts = state.layout == PopulationLayout::PostCollision && expected != state.layout;
+        if state.storage != self.config.storage && !converts {
+            return Err(LbmError::Unsupported {
+                what: "restoring these populations",
+                with: "on this lattice",
+                hint: "the state was stored in another precision: resume with the storage that \
+                       wrote it",
+            });
+        }
         if state.layout != expected {
             if state.layout != PopulationLayout::PostCollision {
                 return Err(LbmError::Unsupported {
@@ -123,9 +155,12 @@ impl Lattice {
                            and the state's step count: resume with the streaming that wrote it",
                 });
             }
-            if state.populations.len() == self.f.len() {
+            if state.populations.len() == 9 * self.len() {
                 let phase = Phase::after(state.step);
                 inplace::into_in_place(&mut state.populations, &self.links, phase);
+                if self.narrow() {
+                    inplace::shift(&mut state.populations, self.len());
+                }
             }
         }
         for (name, got) in [

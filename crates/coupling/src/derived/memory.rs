@@ -2,7 +2,7 @@
 
 use super::grain_count;
 use crate::phases::grains::implicit_grains;
-use crate::scene::{GrainCoupling, KernelChoice, Scene, Streaming};
+use crate::scene::{GrainCoupling, KernelChoice, Scene, Storage, Streaming};
 use std::mem::size_of;
 
 /// The buffers the build allocates (bytes), from the lattice, the fluid phase's buffers, the
@@ -135,11 +135,14 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
     // At most `scene::MAX_CELLS` cells in a valid scene, so the per-cell products below fit;
     // the counts that scale with bodies saturate.
     let n = nx.saturating_mul(ny);
-    let arrays = match s.lattice.as_ref().map(|l| l.streaming) {
-        Some(Streaming::TwoLattice) => 2,
-        _ => 1,
+    // Two f64 arrays, one in place; f32 storage builds its start in f64 and narrows it, so
+    // an f64 and an f32 array live together then.
+    let per_value = match s.lattice.as_ref().map(|l| (l.streaming, l.storage)) {
+        Some((Streaming::TwoLattice, _)) => 2 * f64s,
+        Some((_, Storage::F32)) => f64s + size_of::<f32>(),
+        _ => f64s,
     };
-    m.populations_bytes = arrays * 9 * n * f64s;
+    m.populations_bytes = 9 * n * per_value;
     m.force_field_bytes = 2 * n * f64s;
     m.solid_mask_bytes = n * size_of::<bool>();
     // Codes (u32 per cell), row starts (ny + 1), one (cell, code) fix-up per cell next to a
@@ -198,8 +201,9 @@ pub(super) fn memory(s: &Scene, markers: usize) -> Memory {
 /// block's entry, the joined copy and the lattice's pair (cell, code, pair start, body,
 /// weight, velocity, exchange). A shared cell lies in the ring of cut cells of at least one
 /// of its disks unless two disks overlap by more than a cell, so the shared cells' pairs are
-/// at most twice the ring's cells: a disk of radius r cells crosses each of the ≤ 2r + 1 grid
-/// lines of either direction at most twice, so it cuts at most 4 (2r + 1) cells. The cells
+/// at most twice the ring's cells: a disk of radius r cells spans ⌊2r⌋ + 1 grid lines of
+/// either direction at most, and crosses each at most twice, so it cuts at most
+/// 4 (⌊2r⌋ + 1) cells. The cells
 /// under a link rule add at most one pair each (the fix-up cells of two walls: 2 nx). Per disk
 /// and row it reaches, its row entry.
 fn psm_cover_bytes(s: &Scene) -> usize {
@@ -208,8 +212,8 @@ fn psm_cover_bytes(s: &Scene) -> usize {
     let kappa = s.ibm.hydraulic_radius_factor;
     let disk = |r_m: f64| {
         let r = kappa * r_m / h;
-        let ring = 4.0 * (2.0 * r + 1.0);
-        let rows = 2.0 * r + 2.0;
+        let ring = 4.0 * ((2.0 * r).floor() + 1.0);
+        let rows = (2.0 * r).floor() + 2.0;
         (ring, rows)
     };
     let (mut ring, mut rows) = (0.0, 0.0);

@@ -30,6 +30,7 @@ fn tube_like(lattice: bool) -> Scene {
             gravity_in_fluid: false,
             mach_limit: 0.3,
             streaming: Default::default(),
+            storage: Default::default(),
         }),
         ibm: Ibm::default(),
         coupling: Coupling::default(),

@@ -1,7 +1,7 @@
 //! The optional sections of a scene, each with its keys' units and defaults.
 
 use super::defaults::*;
-pub use ebullition_lbm::Streaming;
+pub use ebullition_lbm::{Storage, Streaming};
 use serde::{Deserialize, Serialize};
 
 /// The collision operator.
@@ -51,6 +51,10 @@ pub struct LatticeSection {
     /// `"two-lattice"` (the yardstick). The same results to the bit. Default `"in-place"`.
     #[serde(default)]
     pub streaming: Streaming,
+    /// How the populations are stored: `"f64"`, or `"f32"` shifted by the lattice weights (half
+    /// the memory traffic; in place only). Default `"f64"`.
+    #[serde(default)]
+    pub storage: Storage,
 }
 
 /// The pore fluid.
@@ -400,6 +404,7 @@ impl LatticeSection {
             gravity_in_fluid: false,
             mach_limit: default_mach_limit(),
             streaming: Streaming::InPlace,
+            storage: Storage::F64,
         }
     }
 

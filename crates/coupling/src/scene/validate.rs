@@ -63,6 +63,14 @@ impl Scene {
                 return Err(("lattice.mrt_bulk_rate".into(), "must lie in (0, 2)".into()));
             }
             positive("lattice.mach_limit", l.mach_limit)?;
+            if l.storage == Storage::F32 && l.streaming == Streaming::TwoLattice {
+                return Err((
+                    "lattice.storage".into(),
+                    "\"f32\" needs lattice.streaming = \"in-place\" (the two-lattice kernel is \
+                     the f64 yardstick)"
+                        .into(),
+                ));
+            }
             let cells = (d.width / l.spacing).round() * (d.height / l.spacing).round();
             if cells > MAX_CELLS as f64 {
                 return Err((

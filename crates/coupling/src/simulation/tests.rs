@@ -20,6 +20,7 @@ fn scene(sand: bool) -> Scene {
         gravity_in_fluid: false,
         mach_limit: 0.3,
         streaming: Default::default(),
+        storage: Default::default(),
     };
     let bubble = |x: f64, y: f64, radius: f64, drive: DriveKind, v: f64| BubbleEntry {
         x,

@@ -51,6 +51,7 @@ pub fn lattice(h: f64, dt: f64, tau: f64) -> LatticeSection {
         gravity_in_fluid: false,
         mach_limit: 0.3,
         streaming: Default::default(),
+        storage: Default::default(),
     }
 }
 

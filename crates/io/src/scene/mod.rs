@@ -472,10 +472,11 @@ mod round_trip {
                      collision in operator(), trt_magic in 0.01f64..1.0,
                      tau_minus_max in 0.6f64..100.0, mrt_bulk_rate in 0.1f64..1.9,
                      gravity_in_fluid in any::<bool>(), mach_limit in 0.01f64..1.0,
-                     in_place in any::<bool>()) -> LatticeSection {
+                     in_place in any::<bool>(), narrow in any::<bool>()) -> LatticeSection {
             let streaming = if in_place { Streaming::InPlace } else { Streaming::TwoLattice };
+            let storage = if narrow && in_place { Storage::F32 } else { Storage::F64 };
             LatticeSection { spacing, dt, tau, collision, trt_magic, tau_minus_max, mrt_bulk_rate,
-                             gravity_in_fluid, mach_limit, streaming }
+                             gravity_in_fluid, mach_limit, streaming, storage }
         }
     }
 

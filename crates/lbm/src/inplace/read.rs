@@ -2,10 +2,10 @@
 //! from a post-collision buffer (a two-lattice checkpoint or an initial state), and the array
 //! after the solid mask changes.
 
-use super::Phase;
+use super::{Phase, Slot, Slots};
 use crate::boundary::rules::{Links, SOLID, STREAM, wrap};
-use crate::kernel::{Planes, sums};
-use crate::stencil::{CX, CY, OPPOSITE};
+use crate::kernel::sums;
+use crate::stencil::{CX, CY, OPPOSITE, W};
 
 /// The rule code of incoming direction q in a cell's code.
 #[inline(always)]
@@ -16,8 +16,8 @@ fn rule(code: u32, q: usize) -> u32 {
 /// The pre-collision populations of cell (i, j) (a solid cell: its kept populations) from the
 /// in-place array `a` in `phase`: bit for bit what the two-lattice kernel pulls.
 #[inline]
-pub(crate) fn pulled<P: Planes>(
-    a: &P,
+pub(crate) fn pulled<S: Slot>(
+    a: &impl Slots<S>,
     links: &Links,
     phase: Phase,
     i: usize,
@@ -26,18 +26,18 @@ pub(crate) fn pulled<P: Planes>(
     let cell = i + links.nx * j;
     let code = links.codes[cell];
     if code & SOLID != 0 || phase == Phase::Local {
-        return std::array::from_fn(|q| a.get(q, cell));
+        return std::array::from_fn(|q| a.get(q, cell).load(W[q]));
     }
     std::array::from_fn(|q| {
         if rule(code, q) == STREAM {
-            a.get(OPPOSITE[q], links.wrapped_source(i, j, q))
+            a.get(OPPOSITE[q], links.wrapped_source(i, j, q)).load(W[q])
         } else {
-            a.get(q, cell)
+            a.get(q, cell).load(W[q])
         }
     })
 }
 
-/// ρ, u_x, u_y of row j (each of length nx) from the in-place array (any [`Planes`] that
+/// ρ, u_x, u_y of row j (each of length nx) from the in-place array (any [`Slots`] that
 /// hold rows j − 1 … j + 1), with the half-force shift u = (Σ f c + F/2)/ρ (F = `g` plus
 /// `field`); solid cells get (ρ₀, 0, 0). The same sums in the same order as the two-lattice
 /// moments, so the same bits.
@@ -45,8 +45,8 @@ pub(crate) fn pulled<P: Planes>(
 /// The body of the two wrappers of [`crate::dispatch::inplace_moments_row`], inlined into each.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn moments_row<P: Planes>(
-    a: &P,
+pub(crate) fn moments_row<S: Slot>(
+    a: &impl Slots<S>,
     links: &Links,
     phase: Phase,
     [gx, gy]: [f64; 2],
@@ -72,20 +72,26 @@ pub(crate) fn moments_row<P: Planes>(
     };
     match phase {
         Phase::Local => {
-            let s: [&[f64]; 9] = std::array::from_fn(|q| a.row(q, j));
+            let s: [&[S]; 9] = std::array::from_fn(|q| a.row(q, j));
             for x in 0..nx {
-                write(x, &std::array::from_fn(|q| s[q][x]), r, ua, ub);
+                write(x, &std::array::from_fn(|q| s[q][x].load(W[q])), r, ua, ub);
             }
         }
         Phase::Swapped => {
             if nx >= 3 {
                 // Interior cells: f_q from plane q̄, row j − c_y, column x − c_x.
-                let s: [&[f64]; 9] = std::array::from_fn(|q| {
+                let s: [&[S]; 9] = std::array::from_fn(|q| {
                     let start = (1 - CX[q] as isize) as usize;
                     &a.row(OPPOSITE[q], wrap(j, CY[q], ny))[start..start + nx - 2]
                 });
                 for x in 0..nx - 2 {
-                    write(x + 1, &std::array::from_fn(|q| s[q][x]), r, ua, ub);
+                    write(
+                        x + 1,
+                        &std::array::from_fn(|q| s[q][x].load(W[q])),
+                        r,
+                        ua,
+                        ub,
+                    );
                 }
             }
             let ends: &[usize] = if nx == 1 { &[0] } else { &[0, nx - 1] };
@@ -164,12 +170,22 @@ pub(crate) fn into_in_place(b: &mut [f64], links: &Links, phase: Phase) {
     }
 }
 
+/// Shifts each population of the array `a` (`n` cells) by its direction's weight, f − w_q:
+/// what f32 storage keeps ([`Slot`] for `f32`).
+pub(crate) fn shift(a: &mut [f64], n: usize) {
+    for (q, plane) in a.chunks_exact_mut(n).enumerate() {
+        for v in plane {
+            *v -= W[q];
+        }
+    }
+}
+
 /// Updates the in-place array `a` in `phase` for a new solid mask: `old` and `new` are the link
 /// rules before and after. Newly solid cells get `rest`; the populations that a changed link
 /// now brings are taken from where the old links left them, so the array steps on as the
 /// two-lattice kernel does from its post-collision buffer under the same change.
-pub(crate) fn apply_mask_change(
-    a: &mut [f64],
+pub(crate) fn apply_mask_change<S: Slot>(
+    a: &mut [S],
     old: &Links,
     new: &Links,
     phase: Phase,
@@ -181,15 +197,16 @@ pub(crate) fn apply_mask_change(
     // The post-collision population q of cell y under the old links, in the Local phase: a
     // solid keeps it; a fluid cell pushed it to y + c_q if that link streamed, else (into a
     // solid, the only kind of link a mask changes) its bounce-back rule kept it in slot q̄.
-    let old_post = |a: &[f64], q: usize, y: usize| -> f64 {
+    let at = |a: &[S], q: usize, cell: usize| a[q * n + cell].load(W[q]);
+    let old_post = |a: &[S], q: usize, y: usize| -> f64 {
         if solid(old, y) {
-            return a[q * n + y];
+            return at(a, q, y);
         }
         let z = old.wrapped_source(y % nx, y / nx, OPPOSITE[q]);
         if !solid(old, z) && rule(old.codes[z], q) == STREAM {
-            a[q * n + z]
+            at(a, q, z)
         } else {
-            a[OPPOSITE[q] * n + y]
+            at(a, OPPOSITE[q], y)
         }
     };
     let mut writes: Vec<(usize, f64)> = Vec::new();
@@ -208,7 +225,7 @@ pub(crate) fn apply_mask_change(
                 // A BOUNCE link stores what a streaming one would: only a cell that turns
                 // fluid needs its slots, from its kept populations.
                 if was {
-                    let kept: [f64; 9] = std::array::from_fn(|q| a[q * n + cell]);
+                    let kept: [f64; 9] = std::array::from_fn(|q| at(a, q, cell));
                     for q in 0..9 {
                         let o = OPPOSITE[q];
                         let v = match rule(code, o) {
@@ -238,6 +255,6 @@ pub(crate) fn apply_mask_change(
         }
     }
     for (k, v) in writes {
-        a[k] = v;
+        a[k] = S::store(v, W[k / n]);
     }
 }

@@ -2,14 +2,14 @@
 //! sweep, then cell by cell the periodic ends and the cells next to walls, solids and open
 //! edges.
 
-use super::Rows;
+use super::{Rows, Slot, Wide};
 use crate::boundary::rules::{Links, SOLID, STREAM, wrap};
 use crate::collision::CollisionOperator;
 use crate::dispatch::Level;
 use crate::kernel::SolidOut;
 use crate::solids::dense::dense_cell_values;
 use crate::solids::{SolidCover, add_solid_terms};
-use crate::stencil::{CX, CY, OPPOSITE};
+use crate::stencil::{CX, CY, OPPOSITE, W};
 
 /// What a row needs besides the populations: the link rules and the forces.
 #[derive(Clone, Copy)]
@@ -49,9 +49,9 @@ fn rule(code: u32, q: usize) -> u32 {
 /// Collides a run of cells in place: `s[p]` is the slice of plane p the run reads and writes
 /// (all of one length); force `(bx, by)` per cell when `FIELD`, else `(gx, gy)`.
 #[inline(always)]
-fn span<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
+fn span<S: Slot, O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
     op: O,
-    s: [&mut [f64]; 9],
+    s: [&mut [S]; 9],
     bx: &[f64],
     by: &[f64],
     gx: f64,
@@ -65,7 +65,7 @@ fn span<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: 
         (bx, by)
     };
     for x in 0..m {
-        let v: [f64; 9] = std::array::from_fn(|p| s[p][x]);
+        let v: [f64; 9] = std::array::from_fn(|p| s[p][x].load(W[p]));
         // Even: f_q in slot q; odd: f_q in the slot of q̄ (the neighbour's reversed store).
         let mut f: [f64; 9] = if ODD {
             std::array::from_fn(|q| v[OPPOSITE[q]])
@@ -75,10 +75,11 @@ fn span<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: 
         let (fx, fy) = if FIELD { (bx[x], by[x]) } else { (gx, gy) };
         op.collide::<FORCED>(&mut f, fx, fy);
         for q in 0..9 {
+            // Opposite directions have one weight, so the slot's shift is W[q] either way.
             if ODD {
-                s[q][x] = f[q];
+                s[q][x] = S::store(f[q], W[q]);
             } else {
-                s[OPPOSITE[q]][x] = f[q];
+                s[OPPOSITE[q]][x] = S::store(f[q], W[q]);
             }
         }
     }
@@ -87,10 +88,10 @@ fn span<O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: 
 /// Steps one cell (i, j) with rule code `code` and force (fx, fy) (see the module docs of
 /// [`crate::inplace`]); solid cells are left alone.
 #[inline(always)]
-fn cell<O: CollisionOperator, const FORCED: bool, const ODD: bool>(
+fn cell<S: Slot, O: CollisionOperator, const FORCED: bool, const ODD: bool>(
     op: O,
     links: &Links,
-    rows: &mut Rows<'_>,
+    rows: &mut Rows<'_, S>,
     (i, j, code): (usize, usize, u32),
     fx: f64,
     fy: f64,
@@ -106,9 +107,9 @@ fn cell<O: CollisionOperator, const FORCED: bool, const ODD: bool>(
     let mut p: [f64; 9] = std::array::from_fn(|q| {
         if ODD && rule(code, q) == STREAM {
             let src = links.wrapped_source(i, j, q);
-            rows.planes[OPPOSITE[q]][rows.index(src)]
+            rows.planes[OPPOSITE[q]][rows.index(src)].load(W[q])
         } else {
-            rows.planes[q][here]
+            rows.planes[q][here].load(W[q])
         }
     });
     op.collide::<FORCED>(&mut p, fx, fy);
@@ -121,24 +122,25 @@ fn cell<O: CollisionOperator, const FORCED: bool, const ODD: bool>(
             let o = OPPOSITE[q];
             if rule(code, o) == STREAM {
                 let dst = rows.index(links.wrapped_source(i, j, o));
-                rows.planes[q][dst] = p[q];
+                rows.planes[q][dst] = S::store(p[q], W[q]);
             }
         }
         for q in 1..9 {
             let r = rule(code, q);
             if r != STREAM {
-                rows.planes[q][here] = links.rule_value(r, q, i, j, |k| p[k]);
+                rows.planes[q][here] = S::store(links.rule_value(r, q, i, j, |k| p[k]), W[q]);
             }
         }
     } else {
         for q in 0..9 {
             let o = OPPOSITE[q];
             let r = rule(code, o);
-            rows.planes[o][here] = if r == STREAM {
+            let v = if r == STREAM {
                 p[q]
             } else {
                 links.rule_value(r, o, i, j, |k| p[k])
             };
+            rows.planes[o][here] = S::store(v, W[o]);
         }
     }
 }
@@ -152,6 +154,7 @@ fn cell<O: CollisionOperator, const FORCED: bool, const ODD: bool>(
 /// The body of the two wrappers of [`crate::dispatch::inplace_row`], inlined into each.
 #[inline(always)]
 pub(crate) fn row_body<
+    S: Slot,
     O: CollisionOperator,
     const FORCED: bool,
     const FIELD: bool,
@@ -160,7 +163,7 @@ pub(crate) fn row_body<
     level: Level,
     op: O,
     input: &RowInput<'_>,
-    rows: &mut Rows<'_>,
+    rows: &mut Rows<'_, S>,
     j: usize,
     solid: SolidOut<'_>,
     scratch: &mut [f64],
@@ -198,18 +201,18 @@ pub(crate) fn row_body<
             (j, 0)
         }
     });
-    let starts = |rows: &Rows<'_>, a: usize| -> [usize; 9] {
+    let starts = |rows: &Rows<'_, S>, a: usize| -> [usize; 9] {
         std::array::from_fn(|p| {
             (rows.offset(shift[p].0) as isize + a as isize + shift[p].1) as usize
         })
     };
-    let mut sweep = |rows: &mut Rows<'_>, a: usize, b: usize| {
+    let mut sweep = |rows: &mut Rows<'_, S>, a: usize, b: usize| {
         if a >= b {
             return;
         }
         let st = starts(rows, a);
         let mut planes = rows.planes.iter_mut();
-        let s: [&mut [f64]; 9] = std::array::from_fn(|p| {
+        let s: [&mut [S]; 9] = std::array::from_fn(|p| {
             let plane = planes.next().expect("nine planes");
             &mut plane[st[p]..st[p] + (b - a)]
         });
@@ -226,11 +229,11 @@ pub(crate) fn row_body<
                         by[k] = gy + fyr[x0 + k];
                     }
                     let sc = s.each_mut().map(|v| &mut v[x0..x0 + len]);
-                    span::<O, FORCED, true, ODD>(op, sc, &bx[..len], &by[..len], 0.0, 0.0);
+                    span::<S, O, FORCED, true, ODD>(op, sc, &bx[..len], &by[..len], 0.0, 0.0);
                     x0 += len;
                 }
             }
-            _ => span::<O, FORCED, false, ODD>(op, s, &[], &[], gx, gy),
+            _ => span::<S, O, FORCED, false, ODD>(op, s, &[], &[], gx, gy),
         }
     };
     let mut start = lo;
@@ -250,7 +253,7 @@ pub(crate) fn row_body<
         let covered = singles.iter().any(|&(c, _, _)| c == i);
         if code == 0 && !covered {
             let (fx, fy) = force_at(i);
-            cell::<O, FORCED, ODD>(op, links, rows, (i, j, 0), fx, fy, None);
+            cell::<S, O, FORCED, ODD>(op, links, rows, (i, j, 0), fx, fy, None);
         }
     }
     let SolidOut { pairs, mx, my } = solid;
@@ -268,7 +271,7 @@ pub(crate) fn row_body<
             }
             _ => None,
         };
-        cell::<O, FORCED, ODD>(op, links, rows, (i, j, code), fx, fy, cell_pairs);
+        cell::<S, O, FORCED, ODD>(op, links, rows, (i, j, code), fx, fy, cell_pairs);
     }
     // The dense cells: their post-collision populations are where the sweep put them, in the
     // cell's own row (even) or pushed along each link (odd).
@@ -276,7 +279,7 @@ pub(crate) fn row_body<
         let field = if FIELD { input.field } else { None };
         let st = starts(rows, lo);
         let mut planes = rows.planes.iter_mut();
-        let mut d: [&mut [f64]; 9] = std::array::from_fn(|p| {
+        let mut d: [&mut [S]; 9] = std::array::from_fn(|p| {
             let plane = planes.next().expect("nine planes");
             &mut plane[st[p]..st[p] + (hi - lo)]
         });
@@ -284,7 +287,27 @@ pub(crate) fn row_body<
             // Plane q̄ holds post-collision q: put the slices in direction order.
             d = reorder(d);
         }
-        cover.add_dense_cols(level, j, lo..hi, input.g, field, &mut d, mx, my);
+        match S::as_f64(d) {
+            Wide::F64(mut d) => {
+                cover.add_dense_cols(level, j, lo..hi, input.g, field, &mut d, mx, my)
+            }
+            Wide::Narrow(d) => {
+                // Narrow slots: the sweep runs on a widened copy of the span.
+                let len = hi - lo;
+                let mut wide: Vec<f64> = (0..9)
+                    .flat_map(|q| d[q].iter().map(move |v| v.load(W[q])))
+                    .collect();
+                let mut it = wide.chunks_exact_mut(len.max(1));
+                let mut dw: [&mut [f64]; 9] =
+                    std::array::from_fn(|_| it.next().unwrap_or_default());
+                cover.add_dense_cols(level, j, lo..hi, input.g, field, &mut dw, mx, my);
+                for q in 0..9 {
+                    for (s, &v) in d[q].iter_mut().zip(dw[q].iter()) {
+                        *s = S::store(v, W[q]);
+                    }
+                }
+            }
+        }
         // The odd step's end columns, gathered from where their pushes went.
         for i in (0..lo).chain(hi..nx) {
             let [e0, e1] = cover.dense.extent[j].map(|v| v as usize);
@@ -294,20 +317,20 @@ pub(crate) fn row_body<
             }
             let at: [usize; 9] =
                 std::array::from_fn(|q| rows.index(links.wrapped_source(i, j, OPPOSITE[q])));
-            let mut f: [f64; 9] = std::array::from_fn(|q| rows.planes[q][at[q]]);
+            let mut f: [f64; 9] = std::array::from_fn(|q| rows.planes[q][at[q]].load(W[q]));
             let (fx, fy) = force_at(i);
             let dn = &cover.dense;
             [mx[i], my[i]] = dense_cell_values(&mut f, fx, fy, dn.weight[c], [dn.vx[c], dn.vy[c]]);
             for q in 0..9 {
-                rows.planes[q][at[q]] = f[q];
+                rows.planes[q][at[q]] = S::store(f[q], W[q]);
             }
         }
     }
 }
 
 /// The nine slices with slice p moved to place p̄.
-fn reorder(d: [&mut [f64]; 9]) -> [&mut [f64]; 9] {
-    let mut slots: [Option<&mut [f64]>; 9] = Default::default();
+fn reorder<S>(d: [&mut [S]; 9]) -> [&mut [S]; 9] {
+    let mut slots: [Option<&mut [S]>; 9] = Default::default();
     for (p, s) in d.into_iter().enumerate() {
         slots[OPPOSITE[p]] = Some(s);
     }

@@ -2,7 +2,7 @@
 //! to the bit, on every boundary kind, operator and force path, serially and in blocks of
 //! rows, across a change of the solid mask and a restore.
 
-use crate::lattice::{PopulationLayout, Streaming};
+use crate::lattice::{PopulationLayout, Storage, Streaming};
 use crate::{
     Collision, EdgeKind, Edges, InflowProfile, Lattice, LatticeConfig, LbmError, NonEquilibrium,
     SolidEntry, SolidWeighting,
@@ -328,4 +328,149 @@ fn in_place_keeps_one_array() {
     // One array of 9 values a cell: stepping needs no second one.
     assert_eq!(l.stored_populations().len(), 9 * 48);
     assert_eq!(l.population_bytes(), 9 * 48 * 8);
+}
+
+/// f32 storage against f64: ρ and u within the bound of f32 rounding. Each step rounds every
+/// stored deviation f − w_q to f32 (at most 2⁻²⁴ of it, relative), and a moment sums nine of
+/// them, so after `steps` steps ρ is off by at most steps · 9 · 2⁻²⁴ · max |f − w_q| (and u,
+/// divided by ρ ≈ 1, the same), if the errors only added up.
+#[test]
+fn f32_storage_stays_within_its_rounding_bound() {
+    for (name, edges) in scenes() {
+        for collision in [Collision::trt(), Collision::mrt()] {
+            let size = (40, 30);
+            let mut wide = lattice(size, edges, collision, Streaming::InPlace, true);
+            let mut narrow =
+                Lattice::new(wide.config().clone().with_storage(Storage::F32)).unwrap();
+            // The same mask, start and force field as `wide`.
+            narrow.set_solid_mask(wide.solid_mask()).unwrap();
+            let (fx, fy) = wide.force_field();
+            let (fx, fy) = (fx.to_vec(), fy.to_vec());
+            let (nfx, nfy) = narrow.force_field_mut();
+            nfx.copy_from_slice(&fx);
+            nfy.copy_from_slice(&fy);
+            let (r, a, b) = wide.fields();
+            narrow.initialise(&r, &a, &b, NonEquilibrium::None).unwrap();
+            wide.initialise(&r, &a, &b, NonEquilibrium::None).unwrap();
+            let mut deviation: f64 = 0.0;
+            for j in 0..wide.ny() {
+                for i in 0..wide.nx() {
+                    let f = wide.populations(i, j);
+                    for q in 0..9 {
+                        deviation = deviation.max((f[q] - crate::stencil::W[q]).abs());
+                    }
+                }
+            }
+            let steps = 60;
+            for _ in 0..steps {
+                wide.step();
+                narrow.step();
+            }
+            let bound = steps as f64 * 9.0 * 2f64.powi(-24) * 2.0 * deviation;
+            let (r64, u64x, u64y) = wide.fields();
+            let (r32, u32x, u32y) = narrow.fields();
+            let worst = |a: &[f64], b: &[f64]| {
+                a.iter()
+                    .zip(b)
+                    .map(|(x, y)| (x - y).abs())
+                    .fold(0.0, f64::max)
+            };
+            let (er, eu) = (
+                worst(&r64, &r32),
+                worst(&u64x, &u32x).max(worst(&u64y, &u32y)),
+            );
+            eprintln!(
+                "{name}, {}: f32 against f64 after {steps} steps: |Δρ| ≤ {er:.2e}, |Δu| ≤ {eu:.2e} (bound {bound:.2e})",
+                collision.name()
+            );
+            assert!(er > 0.0, "{name}: f32 storage gave f64's bits");
+            assert!(
+                er <= bound && eu <= bound,
+                "{name}: beyond the rounding bound"
+            );
+        }
+    }
+}
+
+#[test]
+fn f32_states_restore_and_two_lattices_refuse_f32() {
+    let edges = scenes()[3].1;
+    let size = (20, 16);
+    let config = |l: &Lattice| l.config().clone().with_storage(Storage::F32);
+    let base = lattice(size, edges, Collision::trt(), Streaming::InPlace, true);
+    let mut a = Lattice::new(config(&base)).unwrap();
+    let mut b = Lattice::new(config(&base)).unwrap();
+    for _ in 0..5 {
+        a.step();
+    }
+    b.restore_state(a.state()).unwrap();
+    for _ in 0..4 {
+        a.step();
+        b.step();
+    }
+    assert_eq!(a.state(), b.state());
+    assert_eq!(a.population_bytes(), 9 * 20 * 16 * 4);
+    // An f64 in-place state is refused by an f32 lattice, a two-lattice one converted.
+    let mut wide = lattice(size, edges, Collision::trt(), Streaming::InPlace, true);
+    wide.step();
+    assert!(b.restore_state(wide.state()).is_err());
+    let mut two = lattice(size, edges, Collision::trt(), Streaming::TwoLattice, true);
+    two.step();
+    b.restore_state(two.state()).unwrap();
+    assert_eq!(b.population_layout(), PopulationLayout::InPlaceSwapped);
+    let refused = Lattice::new(
+        LatticeConfig::new(8, 8, 0.6)
+            .with_streaming(Streaming::TwoLattice)
+            .with_storage(Storage::F32),
+    );
+    assert!(matches!(refused, Err(LbmError::Unsupported { .. })));
+}
+
+/// A covered lattice with f32 storage: the dense sweep runs on a widened copy of its span, and
+/// stays within f32's rounding of the f64 run (the bound of the test above), the momentum the
+/// bodies receive too.
+#[test]
+fn f32_storage_with_a_solid_cover_stays_near_f64() {
+    let edges = scenes()[3].1;
+    let size = (27, 20);
+    let mut wide = lattice(size, edges, Collision::trt(), Streaming::InPlace, false);
+    let mut narrow = Lattice::new(wide.config().clone().with_storage(Storage::F32)).unwrap();
+    narrow.set_solid_mask(wide.solid_mask()).unwrap();
+    let (r, a, b) = wide.fields();
+    for l in [&mut wide, &mut narrow] {
+        l.initialise(&r, &a, &b, NonEquilibrium::None).unwrap();
+        cover(l);
+    }
+    let steps = 21;
+    for _ in 0..steps {
+        wide.step();
+        narrow.step();
+    }
+    // |f − w_q| ≤ 0.05 here (|u| ≤ 0.02, |ρ − 1| ≤ 1e-3, the covered cells driven to |u_s| ≤
+    // 0.013), doubled as above.
+    let bound = steps as f64 * 9.0 * 2f64.powi(-24) * 2.0 * 0.05;
+    let worst = |x: &[f64], y: &[f64]| {
+        x.iter()
+            .zip(y)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max)
+    };
+    let (w, n) = (wide.fields(), narrow.fields());
+    let err = worst(&w.0, &n.0)
+        .max(worst(&w.1, &n.1))
+        .max(worst(&w.2, &n.2));
+    let m = |l: &Lattice| {
+        l.solid_exchange()
+            .flat_map(|e| e.momentum)
+            .collect::<Vec<f64>>()
+    };
+    let exchange = worst(&m(&wide), &m(&narrow));
+    assert!(
+        err > 0.0 && err <= bound,
+        "fields {err:e} against the bound {bound:e}"
+    );
+    assert!(
+        exchange <= bound,
+        "exchange {exchange:e} against the bound {bound:e}"
+    );
 }

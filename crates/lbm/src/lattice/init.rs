@@ -71,6 +71,8 @@ impl Lattice {
         let tau = self.relaxation.tau_plus;
         let rho0 = self.config.rho0;
         let mut f = std::mem::take(&mut self.f);
+        // f32 storage keeps no f64 array between initialisations.
+        f.resize(9 * n, 0.0);
         for j in 0..ny {
             for i in 0..nx {
                 let cell = i + nx * j;
@@ -103,7 +105,12 @@ impl Lattice {
             }
         }
         self.step = 0;
-        if self.in_place() {
+        if self.narrow() {
+            // Built in f64 and narrowed: the f32 array beside the f64 one for this moment.
+            inplace::into_in_place(&mut f, &self.links, self.phase());
+            inplace::shift(&mut f, n);
+            self.f32 = f.iter().map(|&v| v as f32).collect();
+        } else if self.in_place() {
             inplace::into_in_place(&mut f, &self.links, self.phase());
             self.f = f;
         } else {

@@ -13,12 +13,12 @@ impl Lattice {
     /// sees). For a solid cell: its kept populations.
     pub fn populations(&self, i: usize, j: usize) -> [f64; 9] {
         if self.in_place() {
-            let planes = kernel::Global {
-                src: &self.f,
-                nx: self.nx(),
-                n: self.len(),
+            let (links, phase) = (&self.links, self.phase());
+            return if self.narrow() {
+                inplace::pulled(&kernel::whole(&self.f32, links), links, phase, i, j)
+            } else {
+                inplace::pulled(&kernel::whole(&self.f, links), links, phase, i, j)
             };
-            return inplace::pulled(&planes, &self.links, self.phase(), i, j);
         }
         let cell = self.cell(i, j);
         let code = self.links.codes[cell];
@@ -142,6 +142,7 @@ impl Lattice {
                 .then_some((&self.force_x[..], &self.force_y[..])),
             solids: None,
             in_place: self.in_place().then(|| self.phase()),
+            src32: &self.f32,
         }
     }
 }

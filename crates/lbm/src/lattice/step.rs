@@ -2,7 +2,7 @@
 //! populations.
 
 use super::moments::moments_of_rows;
-use super::{Lattice, Operator};
+use super::{Lattice, Operator, Storage};
 use crate::inplace::{self, Phase};
 use crate::kernel::{self, StepInput};
 
@@ -41,6 +41,7 @@ impl Lattice {
                 .then_some((&self.force_x[..], &self.force_y[..])),
             solids: self.solids.as_ref().filter(|c| !c.is_empty()),
             in_place: None,
+            src32: &[],
         };
         let e = (&mut exchanged[..], [&mut mx[..], &mut my[..]]);
         let left = match self.op {
@@ -82,11 +83,14 @@ impl Lattice {
         };
         let odd = self.phase() == Phase::Swapped;
         let e = (&mut exchanged[..], [&mut mx[..], &mut my[..]]);
-        let f = &mut self.f;
-        let left = match self.op {
-            Operator::Bgk(op) => inplace::step(op, input, f, odd, e, moments),
-            Operator::Trt(op) => inplace::step(op, input, f, odd, e, moments),
-            Operator::Mrt(op) => inplace::step(op, input, f, odd, e, moments),
+        let m = moments;
+        let left = match (self.op, self.config.storage == Storage::F32) {
+            (Operator::Bgk(op), false) => inplace::step(op, input, &mut self.f, odd, e, m),
+            (Operator::Trt(op), false) => inplace::step(op, input, &mut self.f, odd, e, m),
+            (Operator::Mrt(op), false) => inplace::step(op, input, &mut self.f, odd, e, m),
+            (Operator::Bgk(op), true) => inplace::step(op, input, &mut self.f32, odd, e, m),
+            (Operator::Trt(op), true) => inplace::step(op, input, &mut self.f32, odd, e, m),
+            (Operator::Mrt(op), true) => inplace::step(op, input, &mut self.f32, odd, e, m),
         };
         if let Some(c) = &mut self.solids {
             c.exchanged = exchanged;

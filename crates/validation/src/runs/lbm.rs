@@ -4,7 +4,7 @@
 use ebullition_lbm::boundary::{EdgeKind, Edges, InflowProfile};
 use ebullition_lbm::collision::Collision;
 use ebullition_lbm::error::LbmError;
-use ebullition_lbm::lattice::{Guard, Lattice, LatticeConfig, NonEquilibrium};
+use ebullition_lbm::lattice::{Guard, Lattice, LatticeConfig, NonEquilibrium, Streaming};
 use std::f64::consts::PI;
 
 mod decay;
@@ -120,6 +120,12 @@ pub fn poiseuille(
         .with_collision(collision)
         .with_edges(Edges::channel_x())
         .with_force([g, 0.0]);
+    // The direct solve needs a step that maps the stored populations into the same layout:
+    // the two-lattice kernel's (in place, each step changes the layout; the bits are the same).
+    let config = match method {
+        SteadyMethod::Direct => config.with_streaming(Streaming::TwoLattice),
+        _ => config,
+    };
     let mut lattice = Lattice::new(config)?;
     let nu = lattice.nu_lattice();
     let steps = match method {
@@ -153,7 +159,9 @@ pub fn poiseuille(
 /// fixed point is not unique, is pinned by keeping Σ f* fixed (a bordered system). Returns the
 /// final residual max |Φ(f*) − f*|.
 ///
-/// Meant for lattices of at most a few hundred cells (the system is dense, 9n unknowns).
+/// Meant for lattices of at most a few hundred cells (the system is dense, 9n unknowns), on
+/// the two-lattice kernel ([`Streaming::TwoLattice`]), whose step maps its stored populations
+/// into the same layout.
 pub fn solve_stationary(lattice: &mut Lattice) -> Result<f64, LbmError> {
     let m = lattice.stored_populations().len();
     let step = lattice.step_count();

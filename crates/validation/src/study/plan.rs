@@ -1,6 +1,8 @@
 //! The plan of a study: its settings around the base point, the window and the sample times.
 
-use ebullition_io::scene::{self, IbmMethod, KernelChoice, Operator, Scene, presets};
+use ebullition_io::scene::{
+    self, IbmMethod, KernelChoice, Operator, Scene, Storage, Streaming, presets,
+};
 use std::f64::consts::PI;
 
 /// Which setting of the base point a study setting changes.
@@ -21,6 +23,8 @@ pub enum Axis {
     Collision,
     /// The delta kernel.
     Kernel,
+    /// The storage precision of the populations (f64 or f32).
+    Storage,
     /// Two settings changed together.
     Combo,
     /// The paper's own parameters (the paper preset as it is).
@@ -38,6 +42,7 @@ impl Axis {
             Axis::Ibm => "ibm",
             Axis::Collision => "collision",
             Axis::Kernel => "kernel",
+            Axis::Storage => "storage",
             Axis::Combo => "combo",
             Axis::Paper => "paper",
         }
@@ -283,6 +288,13 @@ pub fn standard_plan(
         let mut s = base.clone();
         s.ibm.kernel = k;
         push(format!("kernel={}", kernel_name(k)), Axis::Kernel, s);
+    }
+
+    // Storage precision: f32 (shifted by the lattice weights) against the base's f64.
+    if lat.storage == Storage::F64 && lat.streaming == Streaming::InPlace {
+        let mut s = base.clone();
+        s.lattice.as_mut().expect("a lattice").storage = Storage::F32;
+        push("storage=f32".into(), Axis::Storage, s);
     }
 
     // Two at a time: the finer markers with CG, and the finer markers with the wider kernel.

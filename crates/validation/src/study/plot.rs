@@ -48,7 +48,7 @@ pub struct StudyPlot {
 }
 
 /// The axes in colour order.
-const AXES: [Axis; 9] = [
+const AXES: [Axis; 10] = [
     Axis::Base,
     Axis::Tau,
     Axis::Spacing,
@@ -58,6 +58,7 @@ const AXES: [Axis; 9] = [
     Axis::Kernel,
     Axis::Combo,
     Axis::Paper,
+    Axis::Storage,
 ];
 
 /// The colour of an axis.

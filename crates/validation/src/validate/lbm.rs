@@ -3,7 +3,7 @@
 
 use super::{Case, Check, ErrorKind, Mode};
 use crate::runs::lbm::{self as scenarios, SteadyMethod, TaylorGreen};
-use ebullition_lbm::{Collision, NonEquilibrium};
+use ebullition_lbm::{Collision, NonEquilibrium, Storage};
 
 /// The `lbm/*` cases.
 pub(crate) fn cases() -> Vec<Case> {
@@ -57,6 +57,11 @@ pub(crate) fn cases() -> Vec<Case> {
             id: "lbm/extreme-tau-bgk",
             summary: "(report) Taylor–Green at τ = 0.50001, grid Reynolds 30, BGK: bounded or a typed divergence error",
             run: |m| extreme_tau(m, Collision::Bgk, true),
+        },
+        Case {
+            id: "lbm/storage-f32",
+            summary: "f32 storage (f − w_q): Taylor–Green at τ = 0.8 and 0.50001 within the f64 cases' bounds, and its distance from f64",
+            run: storage_f32,
         },
         Case {
             id: "lbm/shear-layer-bgk",
@@ -209,6 +214,7 @@ fn tg_settings(n: usize, tau: f64, u0: f64, collision: Collision) -> TaylorGreen
         fit_to: (0.6 * td).round() as u64,
         samples: 26,
         neq: NonEquilibrium::FromVelocityGradient,
+        storage: Storage::F64,
     }
 }
 
@@ -315,6 +321,7 @@ fn extreme_tau(mode: Mode, collision: Collision, report_only: bool) -> anyhow::R
         fit_to: steps,
         samples: 61,
         neq: NonEquilibrium::FromVelocityGradient,
+        storage: Storage::F64,
     };
     let r = scenarios::taylor_green(settings)?;
     let bounded = r.diverged.is_none() && r.max_speed_ratio < 1.5;
@@ -346,6 +353,72 @@ fn extreme_tau(mode: Mode, collision: Collision, report_only: bool) -> anyhow::R
         base(Check::holds("bounded", bounded)),
         base(Check::relative("decay_rate", r.rate, r.rate_exact, 0.02)),
     ])
+}
+
+/// The Taylor–Green cases of `lbm/taylor-green` and `lbm/extreme-tau-*` with f32 storage:
+/// each must meet the bound of its f64 case (the method's accuracy, which f32 rounding must
+/// not spend), and the distance of its rate from the f64 rate is reported. A stored
+/// deviation f − w_q is rounded to 2⁻²⁴ of itself per step; the rate error this adds is
+/// what the report shows.
+fn storage_f32(mode: Mode) -> anyhow::Result<Vec<Check>> {
+    let mut checks = Vec::new();
+    let (n, tau, u0) = (32, 0.8, 0.01);
+    let wide = scenarios::taylor_green(tg_settings(n, tau, u0, Collision::Bgk))?;
+    let narrow = scenarios::taylor_green(TaylorGreen {
+        storage: Storage::F32,
+        ..tg_settings(n, tau, u0, Collision::Bgk)
+    })?;
+    let base = |c: Check| c.param("operator", "bgk").param("n", n).param("tau", tau);
+    checks.push(base(Check::relative(
+        "decay_rate",
+        narrow.rate,
+        narrow.rate_exact,
+        5e-3,
+    )));
+    checks.push(base(Check::report(
+        "rate_change_from_f64",
+        (narrow.rate - wide.rate).abs() / wide.rate,
+        None,
+    )));
+    let (tau, steps) = (0.50001, mode.pick(30_000, 100_000));
+    let nu = (tau - 0.5) / 3.0;
+    for collision in [Collision::trt(), Collision::mrt()] {
+        let relax = collision.relaxation(tau)?;
+        let settings = |storage| TaylorGreen {
+            n,
+            tau,
+            collision,
+            u0: 30.0 * nu,
+            fit_from: (5.0 * relax.tau_minus).ceil() as u64,
+            fit_to: steps,
+            samples: 61,
+            neq: NonEquilibrium::FromVelocityGradient,
+            storage,
+        };
+        let wide = scenarios::taylor_green(settings(Storage::F64))?;
+        let narrow = scenarios::taylor_green(settings(Storage::F32))?;
+        let bounded = narrow.diverged.is_none() && narrow.max_speed_ratio < 1.5;
+        let base = |c: Check| {
+            c.param("operator", collision.name())
+                .param("n", n)
+                .param("tau", tau)
+                .param("grid_reynolds", 30)
+                .param("steps", steps)
+        };
+        checks.push(base(Check::holds("bounded", bounded)));
+        checks.push(base(Check::relative(
+            "decay_rate",
+            narrow.rate,
+            narrow.rate_exact,
+            0.02,
+        )));
+        checks.push(base(Check::report(
+            "rate_change_from_f64",
+            (narrow.rate - wide.rate).abs() / wide.rate,
+            None,
+        )));
+    }
+    Ok(checks)
 }
 
 fn shear_layer(mode: Mode, collision: Collision) -> anyhow::Result<Vec<Check>> {

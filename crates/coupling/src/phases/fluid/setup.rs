@@ -37,7 +37,8 @@ pub fn lattice_config(scene: &Scene, units: &SceneUnits) -> Option<LatticeConfig
             .with_collision(collision)
             .with_edges(edges)
             .with_force(force)
-            .with_streaming(l.streaming),
+            .with_streaming(l.streaming)
+            .with_storage(l.storage),
     )
 }
 

@@ -3,7 +3,7 @@
 
 use ebullition_lbm::collision::Collision;
 use ebullition_lbm::error::LbmError;
-use ebullition_lbm::lattice::{Guard, Lattice, LatticeConfig, NonEquilibrium};
+use ebullition_lbm::lattice::{Guard, Lattice, LatticeConfig, NonEquilibrium, Storage};
 use std::f64::consts::PI;
 
 /// Settings of a Taylor–Green vortex decay.
@@ -25,6 +25,8 @@ pub struct TaylorGreen {
     pub samples: usize,
     /// Initialise the non-equilibrium part from the velocity gradient.
     pub neq: NonEquilibrium,
+    /// How the populations are stored (in place).
+    pub storage: Storage,
 }
 
 impl TaylorGreen {
@@ -63,7 +65,10 @@ impl DecayResult {
 /// window. Divergence is reported, not raised.
 pub fn taylor_green(s: TaylorGreen) -> Result<DecayResult, LbmError> {
     let n = s.n;
-    let mut lattice = Lattice::new(LatticeConfig::new(n, n, s.tau).with_collision(s.collision))?;
+    let config = LatticeConfig::new(n, n, s.tau)
+        .with_collision(s.collision)
+        .with_storage(s.storage);
+    let mut lattice = Lattice::new(config)?;
     let k = 2.0 * PI / n as f64;
     let cells = n * n;
     let mut rho = vec![0.0; cells];
