@@ -19,6 +19,8 @@
 #
 # Usage: examples/dependent/compare.sh [ROUNDS]   (default 3)
 # Environment: THREADS (default 2, as the bench's quick mode), NX, NY (default 500), V3_BUILD,
+#              KERNEL (trt-f64, the default; trt-f64-inplace or trt-f32-inplace: the in-place
+#              kernel, the default of every scene, with f64 or f32 storage),
 #              COMPARE_DIR (work directory, kept between runs; default a fresh temporary one).
 set -euo pipefail
 
@@ -114,7 +116,7 @@ table() { # title, name of the associative array
     done
 }
 echo
-echo "lbm/trt-f64 ${nx}x${ny}, $threads thread(s), $rounds rounds, $(lscpu | sed -n 's/^Model name: *//p')"
+echo "lbm/${KERNEL:-trt-f64} ${nx}x${ny}, $threads thread(s), $rounds rounds, $(lscpu | sed -n 's/^Model name: *//p')"
 echo "level of the dispatched build: $("$plain" 8 8 1 1 | sed 's/.*level=\([^ ]*\).*/\1/')"
 table "wall time (the bench's figure)" wall
 table "CPU time of the process's threads (less sensitive to time-sharing)" cpu

@@ -12,7 +12,8 @@
 //! #     lattice: Some(LatticeSection {
 //! #         spacing: 2e-4, dt: 4e-5 * 0.01, tau: 0.53, collision: Operator::Trt,
 //! #         trt_magic: 0.1875, tau_minus_max: 10.0, mrt_bulk_rate: 1.0,
-//! #         gravity_in_fluid: false, mach_limit: 0.3,
+//! #         gravity_in_fluid: false, mach_limit: 0.3, streaming: Streaming::InPlace,
+//! #         storage: Storage::F64,
 //! #     }),
 //! #     ibm: Ibm::default(), coupling: Coupling::default(), dem: None, grain: vec![], packing: None, bonds: None,
 //! #     capillary: Capillary::default(),

@@ -19,7 +19,8 @@
 //!     lattice: Some(LatticeSection {
 //!         spacing: 1e-4, dt: 1e-3, tau: 0.53, collision: Operator::Trt,
 //!         trt_magic: 0.1875, tau_minus_max: 10.0, mrt_bulk_rate: 1.0,
-//!         gravity_in_fluid: false, mach_limit: 0.3,
+//!         gravity_in_fluid: false, mach_limit: 0.3, streaming: Streaming::InPlace,
+//!         storage: Storage::F64,
 //!     }),
 //!     ibm: Ibm::default(),
 //!     coupling: Coupling::default(),
