@@ -1,20 +1,30 @@
 use super::*;
 use crate::{
     Collision, EdgeKind, Edges, InflowProfile, Lattice, LatticeConfig, NonEquilibrium, SolidEntry,
-    SolidWeighting,
+    SolidWeighting, Storage, Streaming,
 };
 
 #[test]
 fn the_level_is_reported_and_the_override_lowers_it() {
     let name = cpu_level();
-    assert!(name == "x86-64-v3" || name == "baseline", "level {name:?}");
+    assert!(
+        ["x86-64-v4", "x86-64-v3", "baseline"].contains(&name),
+        "level {name:?}"
+    );
     #[cfg(target_arch = "x86_64")]
     if std::env::var_os("EBULLITION_CPU").is_none() {
-        assert_eq!(
-            name == "x86-64-v3",
-            has_v3(),
-            "level {name:?} against detection"
-        );
+        let expected = match (has_v3(), has_v4()) {
+            (true, true) => "x86-64-v4",
+            (true, false) => "x86-64-v3",
+            _ => "baseline",
+        };
+        assert_eq!(name, expected, "level {name:?} against detection");
+        with_v3(|| {
+            assert_eq!(
+                Level::current().name(),
+                if has_v3() { "x86-64-v3" } else { "baseline" }
+            )
+        });
     }
     #[cfg(not(target_arch = "x86_64"))]
     assert_eq!(name, "baseline");
@@ -32,7 +42,7 @@ fn the_level_is_reported_and_the_override_lowers_it() {
 /// Walls, a moving lid, an inflow and an outflow edge, a solid obstacle, a uniform force, a
 /// force field and partially covered cells (runs of single-body cells and shared cells): every
 /// path of the kernel.
-fn busy_lattice(nx: usize, ny: usize, collision: Collision) -> Lattice {
+fn busy_lattice(nx: usize, ny: usize, collision: Collision, kernel: Kernel) -> Lattice {
     let edges = Edges {
         left: EdgeKind::Velocity {
             profile: InflowProfile::Parabolic { u_max: 0.02 },
@@ -46,7 +56,9 @@ fn busy_lattice(nx: usize, ny: usize, collision: Collision) -> Lattice {
     let config = LatticeConfig::new(nx, ny, 0.53)
         .with_collision(collision)
         .with_edges(edges)
-        .with_force([2e-6, -1e-6]);
+        .with_force([2e-6, -1e-6])
+        .with_streaming(kernel.0)
+        .with_storage(kernel.1);
     let mut l = Lattice::new(config).unwrap();
     let n = nx * ny;
     let (mut rho, mut ux, mut uy) = (vec![1.0; n], vec![0.0; n], vec![0.0; n]);
@@ -102,8 +114,11 @@ fn busy_lattice(nx: usize, ny: usize, collision: Collision) -> Lattice {
 
 /// What a run leaves: the stored populations, the fused and the separate moments, the
 /// momentum each body received.
-fn run(nx: usize, ny: usize, collision: Collision, steps: usize) -> Vec<Vec<u64>> {
-    let mut l = busy_lattice(nx, ny, collision);
+/// A streaming and a storage.
+type Kernel = (Streaming, Storage);
+
+fn run(nx: usize, ny: usize, collision: Collision, kernel: Kernel, steps: usize) -> Vec<Vec<u64>> {
+    let mut l = busy_lattice(nx, ny, collision, kernel);
     let n = nx * ny;
     let (mut r, mut a, mut b) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     for s in 0..steps {
@@ -117,7 +132,7 @@ fn run(nx: usize, ny: usize, collision: Collision, steps: usize) -> Vec<Vec<u64>
     let exchange: Vec<f64> = l.solid_exchange().flat_map(|e| e.momentum).collect();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
     vec![
-        bits(l.stored_populations()),
+        bits(&l.state().populations),
         bits(&r),
         bits(&a),
         bits(&b),
@@ -129,34 +144,49 @@ fn run(nx: usize, ny: usize, collision: Collision, steps: usize) -> Vec<Vec<u64>
 }
 
 #[test]
-fn both_levels_give_the_same_bits() {
-    eprintln!("comparing {} with baseline", cpu_level());
+fn every_level_gives_the_same_bits() {
+    eprintln!("comparing {} with x86-64-v3 and the baseline", cpu_level());
+    let names = [
+        "populations",
+        "fused ρ",
+        "fused u_x",
+        "fused u_y",
+        "ρ",
+        "u_x",
+        "u_y",
+    ];
     // 40 × 30 runs serially; 160 × 120 in blocks of rows on the pool's threads (the level
     // picked on this thread must reach them).
     for (nx, ny) in [(40, 30), (160, 120)] {
         for collision in [Collision::Bgk, Collision::trt(), Collision::mrt()] {
-            let detected = run(nx, ny, collision, 9);
-            let baseline = with_baseline(|| run(nx, ny, collision, 9));
-            let names = [
-                "populations",
-                "fused ρ",
-                "fused u_x",
-                "fused u_y",
-                "ρ",
-                "u_x",
-                "u_y",
-            ];
-            for (k, (d, b)) in detected.iter().zip(&baseline).enumerate() {
-                let what = names.get(k).copied().unwrap_or("exchanged momentum");
-                assert!(!d.is_empty(), "{what}: nothing to compare");
-                let differ = d.iter().zip(b).filter(|(x, y)| x != y).count();
-                assert_eq!(
-                    differ,
-                    0,
-                    "{} {nx} × {ny}: {differ} values of {what} differ between {} and baseline",
-                    collision.name(),
-                    cpu_level()
-                );
+            for kernel in [
+                (Streaming::TwoLattice, Storage::F64),
+                (Streaming::InPlace, Storage::F64),
+                (Streaming::InPlace, Storage::F32),
+            ] {
+                let detected = run(nx, ny, collision, kernel, 9);
+                let lower = [
+                    (
+                        "baseline",
+                        with_baseline(|| run(nx, ny, collision, kernel, 9)),
+                    ),
+                    ("x86-64-v3", with_v3(|| run(nx, ny, collision, kernel, 9))),
+                ];
+                for (level, other) in lower {
+                    for (k, (d, b)) in detected.iter().zip(&other).enumerate() {
+                        let what = names.get(k).copied().unwrap_or("exchanged momentum");
+                        assert!(!d.is_empty(), "{what}: nothing to compare");
+                        let differ = d.iter().zip(b).filter(|(x, y)| x != y).count();
+                        assert_eq!(
+                            differ,
+                            0,
+                            "{} {kernel:?} {nx} × {ny}: {differ} values of {what} differ \
+                             between {} and {level}",
+                            collision.name(),
+                            cpu_level()
+                        );
+                    }
+                }
             }
         }
     }

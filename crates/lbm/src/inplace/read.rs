@@ -58,23 +58,13 @@ pub(crate) fn moments_row<S: Slot>(
 ) {
     let (nx, ny) = (links.nx, links.ny);
     let field = field.map(|(fx, fy)| (&fx[j * nx..(j + 1) * nx], &fy[j * nx..(j + 1) * nx]));
-    let write = |x: usize, f: &[f64; 9], r: &mut [f64], ua: &mut [f64], ub: &mut [f64]| {
-        let (rho, jx, jy) = sums(f);
-        let inv = 1.0 / rho;
-        r[x] = rho;
-        (ua[x], ub[x]) = match field {
-            Some((fx, fy)) => (
-                (jx + 0.5 * (gx + fx[x])) * inv,
-                (jy + 0.5 * (gy + fy[x])) * inv,
-            ),
-            None => ((jx + 0.5 * gx) * inv, (jy + 0.5 * gy) * inv),
-        };
-    };
+    let g = [gx, gy];
     match phase {
         Phase::Local => {
             let s: [&[S]; 9] = std::array::from_fn(|q| a.row(q, j));
             for x in 0..nx {
-                write(x, &std::array::from_fn(|q| s[q][x].load(W[q])), r, ua, ub);
+                let f = std::array::from_fn(|q| s[q][x].load(W[q]));
+                write_moments(x, &f, g, field, r, ua, ub);
             }
         }
         Phase::Swapped => {
@@ -85,18 +75,13 @@ pub(crate) fn moments_row<S: Slot>(
                     &a.row(OPPOSITE[q], wrap(j, CY[q], ny))[start..start + nx - 2]
                 });
                 for x in 0..nx - 2 {
-                    write(
-                        x + 1,
-                        &std::array::from_fn(|q| s[q][x].load(W[q])),
-                        r,
-                        ua,
-                        ub,
-                    );
+                    let f = std::array::from_fn(|q| s[q][x].load(W[q]));
+                    write_moments(x + 1, &f, g, field, r, ua, ub);
                 }
             }
             let ends: &[usize] = if nx == 1 { &[0] } else { &[0, nx - 1] };
             for &i in ends {
-                write(i, &pulled(a, links, phase, i, j), r, ua, ub);
+                write_moments(i, &pulled(a, links, phase, i, j), g, field, r, ua, ub);
             }
         }
     }
@@ -106,9 +91,33 @@ pub(crate) fn moments_row<S: Slot>(
         if code & SOLID != 0 {
             (r[i], ua[i], ub[i]) = (links.rho0, 0.0, 0.0);
         } else if phase == Phase::Swapped {
-            write(i, &pulled(a, links, phase, i, j), r, ua, ub);
+            write_moments(i, &pulled(a, links, phase, i, j), g, field, r, ua, ub);
         }
     }
+}
+
+/// ρ and u of cell `x` of a row from its pulled populations `f`, into `r`, `ua`, `ub` (a
+/// function, inlined into each instruction-set wrapper; see `row::sweep`).
+#[inline(always)]
+fn write_moments(
+    x: usize,
+    f: &[f64; 9],
+    [gx, gy]: [f64; 2],
+    field: Option<(&[f64], &[f64])>,
+    r: &mut [f64],
+    ua: &mut [f64],
+    ub: &mut [f64],
+) {
+    let (rho, jx, jy) = sums(f);
+    let inv = 1.0 / rho;
+    r[x] = rho;
+    (ua[x], ub[x]) = match field {
+        Some((fx, fy)) => (
+            (jx + 0.5 * (gx + fx[x])) * inv,
+            (jy + 0.5 * (gy + fy[x])) * inv,
+        ),
+        None => ((jx + 0.5 * gx) * inv, (jy + 0.5 * gy) * inv),
+    };
 }
 
 /// Turns the two-lattice kernel's post-collision buffer `b` (`f[q * n + cell]`, solid cells

@@ -145,6 +145,61 @@ fn cell<S: Slot, O: CollisionOperator, const FORCED: bool, const ODD: bool>(
     }
 }
 
+/// Where the run starting at column `a` begins in each plane, with the rows and column
+/// shifts `shift` of the planes.
+#[inline(always)]
+fn starts<S>(rows: &Rows<'_, S>, shift: &[(usize, isize); 9], a: usize) -> [usize; 9] {
+    std::array::from_fn(|p| (rows.offset(shift[p].0) as isize + a as isize + shift[p].1) as usize)
+}
+
+/// The vectorised sweep of the cells `cols` of row j, which only stream (a function, not a
+/// closure, so that it is compiled into each instruction-set wrapper of
+/// [`crate::dispatch::inplace_row`]: a closure's own code did not get the wrapper's
+/// features, and the dispatched kernel ran at the baseline's speed).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn sweep<S: Slot, O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
+    op: O,
+    input: &RowInput<'_>,
+    rows: &mut Rows<'_, S>,
+    j: usize,
+    shift: &[(usize, isize); 9],
+    cols: std::ops::Range<usize>,
+    scratch: &mut [f64],
+) {
+    let (a, b) = (cols.start, cols.end);
+    if a >= b {
+        return;
+    }
+    let nx = input.links.nx;
+    let [gx, gy] = input.g;
+    let st = starts(rows, shift, a);
+    let mut planes = rows.planes.iter_mut();
+    let s: [&mut [S]; 9] = std::array::from_fn(|p| {
+        let plane = planes.next().expect("nine planes");
+        &mut plane[st[p]..st[p] + (b - a)]
+    });
+    match input.field {
+        Some((fx, fy)) if FIELD => {
+            let (fxr, fyr) = (&fx[j * nx + a..j * nx + b], &fy[j * nx + a..j * nx + b]);
+            let (bx, by) = scratch.split_at_mut(CHUNK);
+            let mut s = s;
+            let mut x0 = 0;
+            while x0 < b - a {
+                let len = CHUNK.min(b - a - x0);
+                for k in 0..len {
+                    bx[k] = gx + fxr[x0 + k];
+                    by[k] = gy + fyr[x0 + k];
+                }
+                let sc = s.each_mut().map(|v| &mut v[x0..x0 + len]);
+                span::<S, O, FORCED, true, ODD>(op, sc, &bx[..len], &by[..len], 0.0, 0.0);
+                x0 += len;
+            }
+        }
+        _ => span::<S, O, FORCED, false, ODD>(op, s, &[], &[], gx, gy),
+    }
+}
+
 /// Steps row j of `rows` in place: the even step unless `ODD`. With a cover, the sparse
 /// covered cells get their solid terms within their own step, before their link rules; the
 /// dense ones after the row's sweep, where the sweep left their post-collision populations.
@@ -201,52 +256,17 @@ pub(crate) fn row_body<
             (j, 0)
         }
     });
-    let starts = |rows: &Rows<'_, S>, a: usize| -> [usize; 9] {
-        std::array::from_fn(|p| {
-            (rows.offset(shift[p].0) as isize + a as isize + shift[p].1) as usize
-        })
-    };
-    let mut sweep = |rows: &mut Rows<'_, S>, a: usize, b: usize| {
-        if a >= b {
-            return;
-        }
-        let st = starts(rows, a);
-        let mut planes = rows.planes.iter_mut();
-        let s: [&mut [S]; 9] = std::array::from_fn(|p| {
-            let plane = planes.next().expect("nine planes");
-            &mut plane[st[p]..st[p] + (b - a)]
-        });
-        match input.field {
-            Some((fx, fy)) if FIELD => {
-                let (fxr, fyr) = (&fx[j * nx + a..j * nx + b], &fy[j * nx + a..j * nx + b]);
-                let (bx, by) = scratch.split_at_mut(CHUNK);
-                let mut s = s;
-                let mut x0 = 0;
-                while x0 < b - a {
-                    let len = CHUNK.min(b - a - x0);
-                    for k in 0..len {
-                        bx[k] = gx + fxr[x0 + k];
-                        by[k] = gy + fyr[x0 + k];
-                    }
-                    let sc = s.each_mut().map(|v| &mut v[x0..x0 + len]);
-                    span::<S, O, FORCED, true, ODD>(op, sc, &bx[..len], &by[..len], 0.0, 0.0);
-                    x0 += len;
-                }
-            }
-            _ => span::<S, O, FORCED, false, ODD>(op, s, &[], &[], gx, gy),
-        }
-    };
     let mut start = lo;
     for &(i, _, _) in &singles {
         if i >= hi {
             break;
         }
         if i >= start {
-            sweep(rows, start, i);
+            sweep::<S, O, FORCED, FIELD, ODD>(op, input, rows, j, &shift, start..i, scratch);
             start = i + 1;
         }
     }
-    sweep(rows, start, hi);
+    sweep::<S, O, FORCED, FIELD, ODD>(op, input, rows, j, &shift, start..hi, scratch);
     // The cells outside the vectorised range that only stream (the odd step's ends).
     for i in (0..lo).chain(hi..nx) {
         let code = links.codes[j * nx + i];
@@ -277,7 +297,7 @@ pub(crate) fn row_body<
     // cell's own row (even) or pushed along each link (odd).
     if let (Some(cover), false) = (input.solids, mx.is_empty()) {
         let field = if FIELD { input.field } else { None };
-        let st = starts(rows, lo);
+        let st = starts(rows, &shift, lo);
         let mut planes = rows.planes.iter_mut();
         let mut d: [&mut [S]; 9] = std::array::from_fn(|p| {
             let plane = planes.next().expect("nine planes");

@@ -6,12 +6,15 @@
 //! (`over_two_lattice`). Each result names the instruction-set level the kernel ran at
 //! (`cpu_level`: `x86-64-v3` or `baseline`, see [`ebullition_lbm::cpu_level`]).
 //!
-//! `lbm/stream-triad` measures the memory bandwidth first (a[i] = b[i] + s c[i] over three
-//! arrays of 2²³ f64, 192 MiB, far beyond any cache; STREAM's count of 24 bytes per element).
-//! Each kernel record then carries `bytes_per_update` (what a cell update must move, STREAM's
-//! way: reads plus writes, no write-allocate: 144 for f64 with either streaming, 72 for f32)
-//! and `bandwidth_share`: that traffic at the measured speed over the triad's bandwidth, how
-//! close the kernel runs to the memory limit (near 1 on lattices that do not fit in cache).
+//! `lbm/stream-triad` measures the memory bandwidth first: a[i] = b[i] + s c[i] over three
+//! arrays of 2²³ f64 (192 MiB, far beyond any cache), the best of its passes as STREAM takes
+//! it. `gb_s` counts STREAM's 24 bytes an element; `gb_s_moved` 32, what the memory moves
+//! with the write-allocate read of a. Each kernel record then carries `bytes_per_update`, what
+//! a cell update moves the same way (two lattices: nine reads, nine writes and their nine
+//! write-allocate reads, 216 bytes; in place, where each write goes to a line just read, 144
+//! in f64 and 72 in f32), and `bandwidth_share`: that traffic at the measured speed over
+//! `gb_s_moved`, how close the kernel runs to the memory limit on lattices that do not fit in
+//! cache.
 
 use super::{Bench, Mode, median_seconds, with_threads};
 use ebullition_lbm::setup::benchmark_lattice_with;
@@ -29,8 +32,8 @@ pub(crate) fn benches() -> Vec<Bench> {
 /// Elements per array of the triad (2²³ f64, 64 MiB each).
 const TRIAD_LEN: usize = 1 << 23;
 
-/// STREAM's triad a = b + s c on `threads` threads: GB/s at 24 bytes per element, the median
-/// of `reps` passes.
+/// STREAM's triad a = b + s c on `threads` threads: GB/s at 24 bytes per element, from the
+/// best of `reps` passes.
 fn triad_gb_s(threads: usize, reps: usize) -> anyhow::Result<f64> {
     use rayon::prelude::*;
     with_threads(threads, || {
@@ -40,16 +43,19 @@ fn triad_gb_s(threads: usize, reps: usize) -> anyhow::Result<f64> {
             vec![2.0f64; TRIAD_LEN],
         );
         let chunk = TRIAD_LEN / (8 * threads.max(1));
-        let secs = median_seconds(reps, || {
+        let mut secs = f64::INFINITY;
+        for _ in 0..reps.max(1) {
+            let t = std::time::Instant::now();
             a.par_chunks_mut(chunk)
                 .zip(b.par_chunks(chunk))
                 .zip(c.par_chunks(chunk))
                 .for_each(|((a, b), c)| {
-                    for k in 0..a.len() {
-                        a[k] = b[k] + 3.0 * c[k];
+                    for ((a, &b), &c) in a.iter_mut().zip(b).zip(c) {
+                        *a = b + 3.0 * c;
                     }
                 });
-        });
+            secs = secs.min(t.elapsed().as_secs_f64());
+        }
         // Keep the result alive.
         anyhow::ensure!(
             a[TRIAD_LEN / 2] == 7.0,
@@ -77,6 +83,7 @@ fn trt_f64(mode: Mode) -> anyhow::Result<Vec<Value>> {
             "threads": t,
             "elements": TRIAD_LEN,
             "gb_s": (gb_s * 10.0).round() / 10.0,
+            "gb_s_moved": (gb_s * 32.0 / 24.0 * 10.0).round() / 10.0,
         }));
     }
     for &(nx, ny) in sizes {
@@ -104,11 +111,12 @@ fn trt_f64(mode: Mode) -> anyhow::Result<Vec<Value>> {
                     });
                     Ok((nx * ny * steps) as f64 / secs / 1e6)
                 })??;
-                let bytes = match storage {
-                    Storage::F32 => 72,
+                let bytes = match (streaming, storage) {
+                    (Streaming::TwoLattice, _) => 216,
+                    (_, Storage::F32) => 72,
                     _ => 144,
                 };
-                let share = bytes as f64 * mlups * 1e6 / (gb_s * 1e9);
+                let share = bytes as f64 * mlups * 1e6 / (gb_s * 32.0 / 24.0 * 1e9);
                 let mut record = json!({
                     "name": name,
                     "nx": nx,
