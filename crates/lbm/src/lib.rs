@@ -43,10 +43,17 @@
 //!
 //! ## CPU features
 //!
-//! The fluid kernel's hot loops are compiled twice, for the x86-64-v3 level (AVX2, FMA) and for
-//! the build's baseline, and the level is picked at run time: a crate that depends on this one
-//! gets the wide code without `-C target-cpu=native`. [`cpu_level`] reports the level in use;
-//! `EBULLITION_CPU=baseline` forces the baseline. Both give the same results to the bit.
+//! The fluid kernel's hot loops are compiled three times, for the x86-64-v4 level (AVX-512), the
+//! x86-64-v3 level (AVX2, FMA) and the build's baseline, and the level is picked at run time: a
+//! crate that depends on this one gets the wide code without `-C target-cpu=native`.
+//! [`cpu_level`] reports the level in use; `EBULLITION_CPU=baseline` or `x86-64-v3` lowers it.
+//! Every level gives the same results to the bit.
+//!
+//! ## Streaming and storage
+//!
+//! [`Streaming::InPlace`] (the default) streams on one population array by the AA pattern;
+//! [`Streaming::TwoLattice`] is the yardstick, with the same results to the bit.
+//! [`Storage::F32`] stores the populations in f32, shifted by their lattice weights.
 //!
 //! ## Modules
 //!
