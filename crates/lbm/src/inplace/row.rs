@@ -239,7 +239,7 @@ pub(crate) fn row_body<
         None => 0..0,
     };
     // The cells the sweep leaves out, ascending and once each: (column, code, sparse index).
-    let singles = merged(fix, input.solids, sparse, j * nx);
+    let singles = Merged::new(fix, input.solids, sparse.clone(), j * nx);
     // The vectorised range: the whole row in the even step; in the odd step the cells whose
     // neighbours lie in the row's own columns.
     let (lo, hi) = match (ODD, nx >= 3) {
@@ -257,7 +257,7 @@ pub(crate) fn row_body<
         }
     });
     let mut start = lo;
-    for &(i, _, _) in &singles {
+    for (i, _, _) in singles.clone() {
         if i >= hi {
             break;
         }
@@ -270,7 +270,13 @@ pub(crate) fn row_body<
     // The cells outside the vectorised range that only stream (the odd step's ends).
     for i in (0..lo).chain(hi..nx) {
         let code = links.codes[j * nx + i];
-        let covered = singles.iter().any(|&(c, _, _)| c == i);
+        // The ends are a row's first and last cells: covered if the sparse list starts or ends
+        // there.
+        let covered = input.solids.is_some_and(|c| {
+            !sparse.is_empty()
+                && (c.cells[sparse.start] as usize == j * nx + i
+                    || c.cells[sparse.end - 1] as usize == j * nx + i)
+        });
         if code == 0 && !covered {
             let (fx, fy) = force_at(i);
             cell::<S, O, FORCED, ODD>(op, links, rows, (i, j, 0), fx, fy, None);
@@ -278,7 +284,7 @@ pub(crate) fn row_body<
     }
     let SolidOut { pairs, mx, my } = solid;
     let first_pair = input.solids.map_or(0, |c| c.first_pair_of_row(j));
-    for &(i, code, k) in &singles {
+    for (i, code, k) in singles {
         let (fx, fy) = force_at(i);
         let cell_pairs = match (input.solids, k) {
             (Some(c), Some(k)) => {
@@ -359,36 +365,57 @@ fn reorder<S>(d: [&mut [S]; 9]) -> [&mut [S]; 9] {
 
 /// The row's fix-up cells and sparse covered cells (`sparse`, indices into the cover's cells),
 /// merged by column: (column, link code, the cover's index where covered). `row0` is the row's
-/// first flat cell.
-fn merged(
-    fix: &[(u32, u32)],
-    cover: Option<&SolidCover>,
-    sparse: std::ops::Range<usize>,
+/// first flat cell. An iterator, so that a row allocates nothing.
+#[derive(Clone)]
+struct Merged<'a> {
+    fix: std::iter::Peekable<std::slice::Iter<'a, (u32, u32)>>,
+    cover: Option<&'a SolidCover>,
+    k: usize,
+    end: usize,
     row0: usize,
-) -> Vec<(usize, u32, Option<usize>)> {
-    let mut out = Vec::with_capacity(fix.len() + sparse.len());
-    let mut f = fix.iter().peekable();
-    let mut k = sparse.start;
-    loop {
-        let next_fix = f.peek().map(|&&(c, _)| c as usize);
-        let next_cov = cover
-            .filter(|_| k < sparse.end)
-            .map(|c| c.cells[k] as usize);
+}
+
+impl<'a> Merged<'a> {
+    fn new(
+        fix: &'a [(u32, u32)],
+        cover: Option<&'a SolidCover>,
+        sparse: std::ops::Range<usize>,
+        row0: usize,
+    ) -> Self {
+        Merged {
+            fix: fix.iter().peekable(),
+            cover,
+            k: sparse.start,
+            end: sparse.end,
+            row0,
+        }
+    }
+}
+
+impl Iterator for Merged<'_> {
+    type Item = (usize, u32, Option<usize>);
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<Self::Item> {
+        let next_fix = self.fix.peek().map(|&&(c, _)| c as usize);
+        let next_cov = self
+            .cover
+            .filter(|_| self.k < self.end)
+            .map(|c| c.cells[self.k] as usize);
         match (next_fix, next_cov) {
-            (None, None) => break,
+            (None, None) => None,
             (Some(a), b) if b.is_none_or(|b| a < b) => {
-                out.push((a - row0, f.next().expect("peeked").1, None));
+                Some((a - self.row0, self.fix.next().expect("peeked").1, None))
             }
             (a, Some(b)) => {
                 let code = match a {
-                    Some(a) if a == b => f.next().expect("peeked").1,
+                    Some(a) if a == b => self.fix.next().expect("peeked").1,
                     _ => 0,
                 };
-                out.push((b - row0, code, Some(k)));
-                k += 1;
+                self.k += 1;
+                Some((b - self.row0, code, Some(self.k - 1)))
             }
             (Some(_), None) => unreachable!("covered by the first arm"),
         }
     }
-    out
 }
