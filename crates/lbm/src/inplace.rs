@@ -63,7 +63,7 @@ pub(crate) use row::{RowInput, row_body};
 
 use crate::collision::CollisionOperator;
 use crate::dispatch::{self, Level};
-use crate::kernel::{Exchanged, MomentsOut, SolidOut};
+use crate::kernel::{self, Exchanged, MomentsOut, SolidOut};
 use crate::solids::SolidCover;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -392,7 +392,7 @@ fn step_with<
             })
             .collect();
         let run = |(mut view, rows, ms): (Rows<'_, S>, Vec<(usize, SolidOut<'_>)>, Vec<_>)| {
-            let mut scratch = row::field_scratch::<FIELD>();
+            let mut scratch = kernel::field_scratch::<FIELD>();
             let mut ms = ms.into_iter().peekable();
             for (j, out) in rows {
                 dispatch::inplace_row::<S, O, FORCED, FIELD, ODD>(

@@ -283,12 +283,12 @@ fn row_solid_out<'e>(
 type Block<'a> = ([&'a mut [f64]; 9], &'a mut [[f64; 2]], [&'a mut [f64]; 2]);
 
 /// Cells per chunk of the force-field path (two buffers of this many values).
-const CHUNK: usize = 512;
+pub(crate) const CHUNK: usize = 512;
 
 /// The force-field path's two chunk buffers (`2 × CHUNK` values, empty without a field), made
 /// once per block of rows: zeroed per row, as stack arrays, they cost two 4 kB `memset`s a row,
 /// a third of the instructions of a step on 150 × 300 cells (callgrind).
-fn field_scratch<const FIELD: bool>() -> Vec<f64> {
+pub(crate) fn field_scratch<const FIELD: bool>() -> Vec<f64> {
     if FIELD {
         vec![0.0; 2 * CHUNK]
     } else {

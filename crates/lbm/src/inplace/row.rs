@@ -6,7 +6,7 @@ use super::{Rows, Slot, Wide};
 use crate::boundary::rules::{Links, SOLID, STREAM, wrap};
 use crate::collision::CollisionOperator;
 use crate::dispatch::Level;
-use crate::kernel::SolidOut;
+use crate::kernel::{CHUNK, SolidOut};
 use crate::solids::dense::dense_cell_values;
 use crate::solids::{SolidCover, add_solid_terms};
 use crate::stencil::{CX, CY, OPPOSITE, W};
@@ -26,19 +26,6 @@ pub(crate) struct RowInput<'a> {
 /// The solid pairs of one sparse covered cell: weights, body velocities, and the slots of the
 /// momentum each body receives.
 type Pairs<'p> = (&'p [f64], &'p [[f64; 2]], &'p mut [[f64; 2]]);
-
-/// Cells per chunk of the force-field path (two buffers of this many values), as in the
-/// two-lattice kernel.
-const CHUNK: usize = 512;
-
-/// The force-field path's chunk buffers (empty without a field), made once per block of rows.
-pub(crate) fn field_scratch<const FIELD: bool>() -> Vec<f64> {
-    if FIELD {
-        vec![0.0; 2 * CHUNK]
-    } else {
-        Vec::new()
-    }
-}
 
 /// The rule code of incoming direction q in a cell's code.
 #[inline(always)]

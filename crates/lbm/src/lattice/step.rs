@@ -12,15 +12,12 @@ impl Lattice {
         self.collide_and_stream(None);
     }
 
-    /// The fused step into the other buffer, then the swap; with `moments`, the kernel's
-    /// moments of the new populations (see [`Lattice::step_with_moments`]). Returns the rows
-    /// the kernel left for the caller (the seams of its row blocks; none without `moments`).
+    /// The fused step, by the lattice's streaming; with `moments`, the kernel's moments of the
+    /// new populations (see [`Lattice::step_with_moments`]). Returns the rows the kernel left
+    /// for the caller (the seams of its row blocks; none without `moments`).
     fn collide_and_stream(&mut self, moments: Option<kernel::MomentsOut<'_>>) -> Vec<usize> {
-        if self.in_place() {
-            return self.step_in_place(moments);
-        }
-        // The exchange buffer is moved out of the cover for the step (the kernel reads the
-        // cover and writes the buffer).
+        // The exchange buffers are moved out of the cover for the step (the kernel reads the
+        // cover and writes the buffers).
         let (mut exchanged, mut mx, mut my) = self
             .solids
             .as_mut()
@@ -32,6 +29,26 @@ impl Lattice {
                 )
             })
             .unwrap_or_default();
+        let e = (&mut exchanged[..], [&mut mx[..], &mut my[..]]);
+        let left = if self.in_place() {
+            self.step_in_place(moments, e)
+        } else {
+            self.step_two_lattice(moments, e)
+        };
+        if let Some(c) = &mut self.solids {
+            c.exchanged = exchanged;
+            (c.dense.mx, c.dense.my) = (mx, my);
+        }
+        self.step += 1;
+        left
+    }
+
+    /// The two-lattice step into the other buffer, then the swap.
+    fn step_two_lattice(
+        &mut self,
+        moments: Option<kernel::MomentsOut<'_>>,
+        e: kernel::Exchanged<'_>,
+    ) -> Vec<usize> {
         let input = StepInput {
             src: &self.f,
             links: &self.links,
@@ -43,36 +60,22 @@ impl Lattice {
             in_place: None,
             src32: &[],
         };
-        let e = (&mut exchanged[..], [&mut mx[..], &mut my[..]]);
         let left = match self.op {
             Operator::Bgk(op) => kernel::step(op, input, &mut self.f_next, moments, e),
             Operator::Trt(op) => kernel::step(op, input, &mut self.f_next, moments, e),
             Operator::Mrt(op) => kernel::step(op, input, &mut self.f_next, moments, e),
         };
-        if let Some(c) = &mut self.solids {
-            c.exchanged = exchanged;
-            (c.dense.mx, c.dense.my) = (mx, my);
-        }
         std::mem::swap(&mut self.f, &mut self.f_next);
-        self.step += 1;
         left
     }
 
     /// One in-place step ([`crate::inplace`]): the even or odd step of the AA pattern, by the
     /// phase the array is in; with `moments`, as [`crate::inplace::step`].
-    fn step_in_place(&mut self, moments: Option<kernel::MomentsOut<'_>>) -> Vec<usize> {
-        // The exchange buffers are moved out of the cover for the step, as for two lattices.
-        let (mut exchanged, mut mx, mut my) = self
-            .solids
-            .as_mut()
-            .map(|c| {
-                (
-                    std::mem::take(&mut c.exchanged),
-                    std::mem::take(&mut c.dense.mx),
-                    std::mem::take(&mut c.dense.my),
-                )
-            })
-            .unwrap_or_default();
+    fn step_in_place(
+        &mut self,
+        m: Option<kernel::MomentsOut<'_>>,
+        e: kernel::Exchanged<'_>,
+    ) -> Vec<usize> {
         let input = inplace::RowInput {
             links: &self.links,
             g: self.config.force,
@@ -82,22 +85,14 @@ impl Lattice {
             solids: self.solids.as_ref().filter(|c| !c.is_empty()),
         };
         let odd = self.phase() == Phase::Swapped;
-        let e = (&mut exchanged[..], [&mut mx[..], &mut my[..]]);
-        let m = moments;
-        let left = match (self.op, self.config.storage == Storage::F32) {
+        match (self.op, self.config.storage == Storage::F32) {
             (Operator::Bgk(op), false) => inplace::step(op, input, &mut self.f, odd, e, m),
             (Operator::Trt(op), false) => inplace::step(op, input, &mut self.f, odd, e, m),
             (Operator::Mrt(op), false) => inplace::step(op, input, &mut self.f, odd, e, m),
             (Operator::Bgk(op), true) => inplace::step(op, input, &mut self.f32, odd, e, m),
             (Operator::Trt(op), true) => inplace::step(op, input, &mut self.f32, odd, e, m),
             (Operator::Mrt(op), true) => inplace::step(op, input, &mut self.f32, odd, e, m),
-        };
-        if let Some(c) = &mut self.solids {
-            c.exchanged = exchanged;
-            (c.dense.mx, c.dense.my) = (mx, my);
         }
-        self.step += 1;
-        left
     }
 
     /// [`Lattice::step`], then ρ, u_x, u_y of the new populations in `rho`, `ux`, `uy` (every
