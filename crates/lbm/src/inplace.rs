@@ -49,9 +49,15 @@
 //!
 //! The even step is local: blocks of rows in parallel. In the odd step, row j writes rows
 //! j − 1 … j + 1. Each block's inner rows go first, in parallel (they touch only the block's
-//! rows); then the two rows on each side of every seam between blocks (rows k − 2 … k + 1),
-//! in parallel; last the seam of the periodic wrap, rows ny − 1 and 0. No `unsafe` is needed:
-//! each pass splits the planes into disjoint row ranges.
+//! rows); then the row on each side of every seam k between blocks (rows k − 1 and k, which
+//! touch rows k − 2 … k + 1), in parallel; last the seam of the periodic wrap, rows ny − 1 and
+//! 0. No `unsafe` is needed: each pass splits the planes into disjoint row ranges. With
+//! moments asked for, the first pass's tasks fill them one row behind the step.
+//!
+//! ## Storage
+//!
+//! The array's element is a [`Slot`]: `f64`, or `f32` holding f − w_q; each step loads and
+//! stores through it and collides in f64.
 
 mod read;
 mod row;
