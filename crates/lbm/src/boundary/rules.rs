@@ -116,7 +116,7 @@ impl Links {
         let mut f = [0.0; 9];
         f[0] = get(0, cell);
         for q in 1..9 {
-            let rule = (code >> (3 * q)) & 7;
+            let rule = rule(code, q);
             f[q] = match rule {
                 STREAM => get(q, self.wrapped_source(i, j, q)),
                 _ => self.rule_value(rule, q, i, j, |p| get(p, cell)),
@@ -174,7 +174,7 @@ impl Links {
         let cell = i + self.nx * j;
         dst[cell] = f[0];
         for q in 1..9 {
-            let rule = (code >> (3 * q)) & 7;
+            let rule = rule(code, q);
             let o = OPPOSITE[q];
             match rule {
                 STREAM => dst[q * n + self.wrapped_source(i, j, q)] = f[q],
@@ -213,6 +213,12 @@ fn own_velocity(get: impl Fn(usize) -> f64) -> (f64, f64) {
         jy += v * f64::from(CY[q]);
     }
     (jx / rho, jy / rho)
+}
+
+/// The rule code of incoming direction q in a cell's code.
+#[inline(always)]
+pub(crate) fn rule(code: u32, q: usize) -> u32 {
+    (code >> (3 * q)) & 7
 }
 
 /// (i − c) mod len for c ∈ {−1, 0, 1}.

@@ -3,15 +3,9 @@
 //! after the solid mask changes.
 
 use super::{Phase, Slot, Slots};
-use crate::boundary::rules::{Links, SOLID, STREAM, wrap};
+use crate::boundary::rules::{Links, SOLID, STREAM, rule, wrap};
 use crate::kernel::sums;
 use crate::stencil::{CX, CY, OPPOSITE, W};
-
-/// The rule code of incoming direction q in a cell's code.
-#[inline(always)]
-fn rule(code: u32, q: usize) -> u32 {
-    (code >> (3 * q)) & 7
-}
 
 /// The pre-collision populations of cell (i, j) (a solid cell: its kept populations) from the
 /// in-place array `a` in `phase`: bit for bit what the two-lattice kernel pulls.

@@ -3,7 +3,7 @@
 //! edges.
 
 use super::{Rows, Slot, Wide};
-use crate::boundary::rules::{Links, SOLID, STREAM, wrap};
+use crate::boundary::rules::{Links, SOLID, STREAM, rule, wrap};
 use crate::collision::CollisionOperator;
 use crate::dispatch::Level;
 use crate::kernel::{CHUNK, SolidOut};
@@ -26,12 +26,6 @@ pub(crate) struct RowInput<'a> {
 /// The solid pairs of one sparse covered cell: weights, body velocities, and the slots of the
 /// momentum each body receives.
 type Pairs<'p> = (&'p [f64], &'p [[f64; 2]], &'p mut [[f64; 2]]);
-
-/// The rule code of incoming direction q in a cell's code.
-#[inline(always)]
-fn rule(code: u32, q: usize) -> u32 {
-    (code >> (3 * q)) & 7
-}
 
 /// Collides a run of cells in place: `s[p]` is the slice of plane p the run reads and writes
 /// (all of one length); force `(bx, by)` per cell when `FIELD`, else `(gx, gy)`.
