@@ -21,10 +21,15 @@
 //! cells) then goes through a `match` on it, inside the parallel tasks (rayon's closures do not
 //! inherit target features, so the dispatch cannot happen outside them).
 //!
-//! Every level runs the same source with the same operations in the same order; Rust contracts
-//! no `a * b + c` into an FMA unless the code asks for it (`mul_add`, which the collision's
-//! `fma` helper uses only when the *build* targets FMA, the same choice on every level), so the
-//! levels give the same populations to the bit (a test checks it).
+//! Every level runs the same source with the same operations in the same order. Rust contracts
+//! no `a * b + c` into an FMA unless the code asks for it (`mul_add`): the v3 and v4 wrappers
+//! collide through [`crate::collision::relax::Fused`], whose BGK and TRT multiply-adds always
+//! fuse, and the baseline wrappers as [`crate::CollisionOperator::collide`] does, fused only
+//! where the build targets FMA. So a `-C target-cpu=native` build gives the same bits at every
+//! level, and a portable build gives the native build's bits at its v3 and v4 levels and
+//! differs from them in the last bits at its baseline level (a test checks both). The fused
+//! code is what a portable build needed to run the compute-bound in-place kernel at the native
+//! build's speed.
 //!
 //! The hot loops must be functions, not closures, to get a wrapper's features: a closure's
 //! body is compiled on its own, at the build's level (the in-place sweep as a closure ran the
@@ -52,7 +57,7 @@
 #![allow(unsafe_code)]
 
 use crate::boundary::rules::Links;
-use crate::collision::CollisionOperator;
+use crate::collision::relax::Relax;
 use crate::inplace;
 use crate::kernel::{self, Planes, SolidOut, StepInput};
 use crate::solids::{self, SolidCover};
@@ -212,7 +217,9 @@ fn with_cap<T>(cap: Isa, f: impl FnOnce() -> T) -> T {
 /// other architectures).
 ///
 /// The level is detected once per process; `EBULLITION_CPU=baseline` or `x86-64-v3` in the
-/// environment lowers it. Every level gives the same results to the bit.
+/// environment lowers it. The v3 and v4 levels give the same results to the bit; the baseline
+/// gives them too in a build that targets FMA, and differs in the last bits (the collision's
+/// multiply-adds, unfused) in one that does not.
 pub fn cpu_level() -> &'static str {
     Level(*DETECTED).name()
 }
@@ -222,7 +229,7 @@ pub fn cpu_level() -> &'static str {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
 #[inline(never)]
-fn row_kernel_v3<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+fn row_kernel_v3<O: Relax, const FORCED: bool, const FIELD: bool>(
     level: Level,
     op: O,
     input: &StepInput<'_>,
@@ -231,11 +238,19 @@ fn row_kernel_v3<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
-    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, solid, scratch);
+    kernel::row_kernel_body::<O::Fused, FORCED, FIELD>(
+        level,
+        op.fused(),
+        input,
+        j,
+        d,
+        solid,
+        scratch,
+    );
 }
 
 #[inline(never)]
-fn row_kernel_baseline<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+fn row_kernel_baseline<O: Relax, const FORCED: bool, const FIELD: bool>(
     level: Level,
     op: O,
     input: &StepInput<'_>,
@@ -249,7 +264,7 @@ fn row_kernel_baseline<O: CollisionOperator, const FORCED: bool, const FIELD: bo
 
 /// [`kernel::row_kernel_body`] at `level`.
 #[inline(always)]
-pub(crate) fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+pub(crate) fn row_kernel<O: Relax, const FORCED: bool, const FIELD: bool>(
     level: Level,
     op: O,
     input: &StepInput<'_>,
@@ -284,7 +299,7 @@ pub(crate) fn row_kernel<O: CollisionOperator, const FORCED: bool, const FIELD: 
 #[inline(never)]
 fn inplace_row_v3<
     S: inplace::Slot,
-    O: CollisionOperator,
+    O: Relax,
     const FORCED: bool,
     const FIELD: bool,
     const ODD: bool,
@@ -297,13 +312,21 @@ fn inplace_row_v3<
     solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
-    inplace::row_body::<S, O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch);
+    inplace::row_body::<S, O::Fused, FORCED, FIELD, ODD>(
+        level,
+        op.fused(),
+        input,
+        rows,
+        j,
+        solid,
+        scratch,
+    );
 }
 
 #[inline(never)]
 fn inplace_row_baseline<
     S: inplace::Slot,
-    O: CollisionOperator,
+    O: Relax,
     const FORCED: bool,
     const FIELD: bool,
     const ODD: bool,
@@ -323,7 +346,7 @@ fn inplace_row_baseline<
 #[inline(always)]
 pub(crate) fn inplace_row<
     S: inplace::Slot,
-    O: CollisionOperator,
+    O: Relax,
     const FORCED: bool,
     const FIELD: bool,
     const ODD: bool,

@@ -56,8 +56,10 @@
 //!
 //! ## Storage
 //!
-//! The array's element is a [`Slot`]: `f64`, or `f32` holding f − w_q; each step loads and
-//! stores through it and collides in f64.
+//! The array's element is a [`Slot`]: `f64`, or `f32` holding f − w_q. The vectorised sweep
+//! collides in the slot's own arithmetic ([`Slot::collide`]: BGK and TRT in f32 on the
+//! deviations, MRT widened to f64); the cells it leaves out load through the slot, collide in
+//! f64 and store back.
 
 mod read;
 mod row;
@@ -67,7 +69,7 @@ mod tests;
 pub(crate) use read::{apply_mask_change, into_in_place, moments_row, pulled, shift};
 pub(crate) use row::{RowInput, row_body};
 
-use crate::collision::CollisionOperator;
+use crate::collision::relax::Relax;
 use crate::dispatch::{self, Level};
 use crate::kernel::{self, Exchanged, MomentsOut, SolidOut};
 use crate::solids::SolidCover;
@@ -108,6 +110,11 @@ pub(crate) trait Slot: Copy + Send + Sync + 'static {
     /// The slices as `f64` slices where the slots are `f64` (the solid cover's sweep runs on
     /// them in place), or as they are.
     fn as_f64(s: [&mut [Self]; 9]) -> Wide<'_, Self>;
+    /// Collides one cell's slots, in direction order, in the slots' own arithmetic: f64 with
+    /// [`Relax::relax`], f32 on the deviations with [`Relax::relax_shifted_f32`]. The vectorised sweep's cells go through
+    /// here; the cells it leaves out (walls, open edges, covered cells) collide in f64 on the
+    /// loaded populations.
+    fn collide<O: Relax, const FORCED: bool>(op: O, f: &mut [Self; 9], fx: f64, fy: f64);
 }
 
 /// Nine slices of slots, seen as `f64` where they are ([`Slot::as_f64`]).
@@ -131,6 +138,10 @@ impl Slot for f64 {
     fn as_f64(s: [&mut [f64]; 9]) -> Wide<'_, f64> {
         Wide::F64(s)
     }
+    #[inline(always)]
+    fn collide<O: Relax, const FORCED: bool>(op: O, f: &mut [f64; 9], fx: f64, fy: f64) {
+        op.relax::<FORCED>(f, fx, fy);
+    }
 }
 
 impl Slot for f32 {
@@ -145,6 +156,10 @@ impl Slot for f32 {
     #[inline(always)]
     fn as_f64(s: [&mut [f32]; 9]) -> Wide<'_, f32> {
         Wide::Narrow(s)
+    }
+    #[inline(always)]
+    fn collide<O: Relax, const FORCED: bool>(op: O, g: &mut [f32; 9], fx: f64, fy: f64) {
+        op.relax_shifted_f32::<FORCED>(g, fx, fy);
     }
 }
 
@@ -254,7 +269,7 @@ fn split_rows<'a, S>(
 /// one row behind the step, while they are in cache: row m once rows m − 1 … m + 1 are
 /// stepped, for the rows whose neighbours the same task steps. The other rows are returned,
 /// for the caller to fill from the array once the step is done.
-pub(crate) fn step<S: Slot, O: CollisionOperator>(
+pub(crate) fn step<S: Slot, O: Relax>(
     op: O,
     input: RowInput<'_>,
     buf: &mut [S],
@@ -342,13 +357,7 @@ fn passes(
 /// One row's moment outputs: ρ, u_x, u_y.
 type MomentRow<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64]);
 
-fn step_with<
-    S: Slot,
-    O: CollisionOperator,
-    const FORCED: bool,
-    const FIELD: bool,
-    const ODD: bool,
->(
+fn step_with<S: Slot, O: Relax, const FORCED: bool, const FIELD: bool, const ODD: bool>(
     op: O,
     input: RowInput<'_>,
     buf: &mut [S],

@@ -10,7 +10,7 @@
 //! does not depend on the number of threads.
 
 use crate::boundary::rules::{Links, SOLID, wrap};
-use crate::collision::CollisionOperator;
+use crate::collision::relax::Relax;
 use crate::dispatch::{self, Level};
 use crate::inplace::Phase;
 
@@ -78,7 +78,7 @@ pub(crate) struct MomentsOut<'a> {
 /// (read back from their post-collision populations), and the momentum each (cell, body) pair
 /// exchanged goes into `exchanged`: one value per sparse pair, and one per cell of the dense
 /// cover (`[mx, my]`, each `nx * ny` values, or empty without a cover).
-pub(crate) fn step<O: CollisionOperator>(
+pub(crate) fn step<O: Relax>(
     op: O,
     input: StepInput<'_>,
     dst: &mut [f64],
@@ -120,7 +120,7 @@ fn exchange_blocks<'a>(
         .collect()
 }
 
-fn step_with<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+fn step_with<O: Relax, const FORCED: bool, const FIELD: bool>(
     op: O,
     input: StepInput<'_>,
     dst: &mut [f64],
@@ -302,7 +302,7 @@ pub(crate) fn field_scratch<const FIELD: bool>() -> Vec<f64> {
 /// Collides a span of cells: sources `s`, destinations `d` (all of one length), force
 /// `(bx, by)` per cell when `FIELD`, else the uniform `(gx, gy)`.
 #[inline(always)]
-fn span<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+fn span<O: Relax, const FORCED: bool, const FIELD: bool>(
     op: O,
     s: [&[f64]; 9],
     d: [&mut [f64]; 9],
@@ -322,7 +322,7 @@ fn span<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
     for x in 0..m {
         let mut f: [f64; 9] = std::array::from_fn(|q| s[q][x]);
         let (fx, fy) = if FIELD { (bx[x], by[x]) } else { (gx, gy) };
-        op.collide::<FORCED>(&mut f, fx, fy);
+        op.relax::<FORCED>(&mut f, fx, fy);
         for q in 0..9 {
             d[q][x] = f[q];
         }
@@ -338,7 +338,7 @@ fn span<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
 /// force field and the moments took ≈ 10 % longer (one thread, thread CPU time, 500 × 500,
 /// MRT: 2.4–2.6 ms against 2.7–2.9), the same arithmetic either way.
 #[inline(always)]
-pub(crate) fn row_kernel_body<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+pub(crate) fn row_kernel_body<O: Relax, const FORCED: bool, const FIELD: bool>(
     level: Level,
     op: O,
     input: &StepInput<'_>,
@@ -398,7 +398,7 @@ pub(crate) fn row_kernel_body<O: CollisionOperator, const FORCED: bool, const FI
     for &i in ends {
         let mut f: [f64; 9] = std::array::from_fn(|q| src[base[q] + wrap(i, CX[q], nx)]);
         let (fx, fy) = force_at(i);
-        op.collide::<FORCED>(&mut f, fx, fy);
+        op.relax::<FORCED>(&mut f, fx, fy);
         for q in 0..9 {
             d[q][i] = f[q];
         }
@@ -416,7 +416,7 @@ pub(crate) fn row_kernel_body<O: CollisionOperator, const FORCED: bool, const FI
         }
         let mut f = links.pulled(src, i, j, code);
         let (fx, fy) = force_at(i);
-        op.collide::<FORCED>(&mut f, fx, fy);
+        op.relax::<FORCED>(&mut f, fx, fy);
         for q in 0..9 {
             d[q][i] = f[q];
         }

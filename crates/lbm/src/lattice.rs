@@ -57,7 +57,7 @@ pub struct LatticeConfig {
     pub storage: Storage,
 }
 
-/// How the populations are stored between steps. Every step collides in f64.
+/// How the populations are stored between steps, and so in which precision the step collides.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Storage {
@@ -66,8 +66,10 @@ pub enum Storage {
     F64,
     /// f32, each population shifted by its lattice weight (f − w_q is stored), so that the
     /// deviation from rest keeps f32's relative precision: half the memory and traffic of
-    /// f64. With [`Streaming::InPlace`] only. The error it costs is measured in the
-    /// validation guide (`lbm/` cases, storage f32).
+    /// f64. BGK and TRT collide the bulk of the lattice in f32 on those deviations (twice the
+    /// cells a vector); MRT, and the cells next to walls, open edges and covered cells, collide
+    /// in f64. With [`Streaming::InPlace`] only. The error it costs is measured in the
+    /// validation guide (`lbm/storage-f32`).
     F32,
 }
 

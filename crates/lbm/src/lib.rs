@@ -47,13 +47,16 @@
 //! x86-64-v3 level (AVX2, FMA) and the build's baseline, and the level is picked at run time: a
 //! crate that depends on this one gets the wide code without `-C target-cpu=native`.
 //! [`cpu_level`] reports the level in use; `EBULLITION_CPU=baseline` or `x86-64-v3` lowers it.
-//! Every level gives the same results to the bit.
+//! The v3 and v4 levels fuse the collision's multiply-adds, as a native build does at every
+//! level: the levels agree to the bit in a native build, and a portable build's baseline level
+//! differs from its v3 and v4 ones in the last bits.
 //!
 //! ## Streaming and storage
 //!
 //! [`Streaming::InPlace`] (the default) streams on one population array by the AA pattern;
 //! [`Streaming::TwoLattice`] is the yardstick, with the same results to the bit.
-//! [`Storage::F32`] stores the populations in f32, shifted by their lattice weights.
+//! [`Storage::F32`] stores the populations in f32, shifted by their lattice weights, and
+//! collides BGK and TRT in f32 on those deviations.
 //!
 //! ## Modules
 //!

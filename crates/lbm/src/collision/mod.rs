@@ -13,11 +13,14 @@
 //! Every operator applies Guo forcing ([`crate::forcing::guo`]) with the velocity
 //! ρu = Σ f c + F/2, and conserves mass and (without force) momentum exactly.
 //!
-//! The hot loop is generic over [`CollisionOperator`]; [`Collision`] is the configuration enum
-//! that picks a monomorphised kernel.
+//! The hot loop is generic over the operators (through the crate's `relax` module, which adds
+//! their f32 form and the instruction-set level's choice of fused multiply-adds to
+//! [`CollisionOperator`]); [`Collision`] is the configuration enum that picks a monomorphised
+//! kernel.
 
 pub mod bgk;
 pub mod mrt;
+pub(crate) mod relax;
 pub mod trt;
 
 pub use bgk::Bgk;
@@ -25,7 +28,7 @@ pub use mrt::Mrt;
 pub use trt::Trt;
 
 use crate::error::{LbmError, finite, tau_ok};
-use crate::stencil::{CX, CY};
+use crate::stencil::{CX, CY, W};
 use serde::{Deserialize, Serialize};
 
 /// Default TRT magic parameter Λ = (τ⁺ − ½)(τ⁻ − ½): 3/16 makes half-way bounce-back exact for
@@ -216,25 +219,49 @@ pub(crate) fn close_mass(f: &mut [f64; 9], rho: f64) {
     f[0] = rho - (((f[1] + f[3]) + (f[2] + f[4])) + ((f[5] + f[7]) + (f[6] + f[8])));
 }
 
-/// a·b + c, fused where the build targets FMA (one rounding, and faster); plain otherwise, so a
-/// portable build does not call the slow software `fma`.
+/// Whether this build targets FMA: a·b + c then fuses at every level of the run-time dispatch
+/// (the baseline's code is compiled for the host too), as it does at the dispatch's v3 and v4
+/// levels of any build ([`relax::Fused`]).
+pub(crate) const BUILD_FMA: bool = cfg!(target_feature = "fma");
+
+/// a·b + c, fused (one rounding, and faster where the code is compiled for FMA) when `FUSED`,
+/// plain otherwise, so that code compiled without FMA does not call the slow software `fma`.
 ///
-/// The choice is made at compile time (`cfg!`), for the whole build: the x86-64-v3 code of the
-/// run-time dispatch ([`crate::cpu_level`]) makes the same one as the baseline code of the same
-/// build, so the two levels give the same bits. A portable build therefore does not fuse even on
-/// a CPU with FMA, and its results differ in the last bits from those of a
-/// `-C target-cpu=native` build on such a CPU.
+/// [`CollisionOperator::collide`] fuses where the build targets FMA ([`BUILD_FMA`]); the fluid
+/// kernel's x86-64-v3 and v4 code fuses in every build, its baseline code as `collide` does
+/// ([`relax`]). So a portable build's baseline level differs in the last bits from its v3 and
+/// v4 levels, which give the bits of a `-C target-cpu=native` build on the same CPU.
 #[inline(always)]
-pub(crate) fn fma(a: f64, b: f64, c: f64) -> f64 {
-    if cfg!(target_feature = "fma") {
-        a.mul_add(b, c)
-    } else {
-        a * b + c
-    }
+pub(crate) fn fma<const FUSED: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FUSED { a.mul_add(b, c) } else { a * b + c }
 }
+
+/// The f32 twin of [`close_mass`] on deviations g_q = f_q − w_q: sets g_0 so that the nine
+/// deviations sum to `drho` = ρ − 1 in one sum (Σ w_q = 1).
+#[inline(always)]
+pub(crate) fn close_mass_shifted(g: &mut [f32; 9], drho: f32) {
+    g[0] = drho - (((g[1] + g[3]) + (g[2] + g[4])) + ((g[5] + g[7]) + (g[6] + g[8])));
+}
+
+/// The axis and diagonal lattice weights in f32, w_1 and w_5 (rounded: they scale only the even
+/// parts, whose rounding conserves what the mass closure and the odd parts conserve).
+pub(crate) const W32: [f32; 2] = [W[1] as f32, W[5] as f32];
+
+/// 3 w_1 and 3 w_5 in f32, chosen so that 2 (3 w_1) + 4 (3 w_5) = 1 exactly: 3 w_5 is 1/12
+/// rounded and its last bit cleared, 3 w_1 = ½ − 2 (3 w_5), exact in f32. The odd part of the
+/// equilibrium, 3 w (c·j), then carries exactly the momentum j. With the rounded 3 w_q instead
+/// (sum 1 + 6e-8), every collision scaled the momentum by 1 + 6e-8 ω⁻: at τ − ½ = 1e-5 a growth
+/// of 1 % of the viscous decay rate.
+pub(crate) const W3_32: [f32; 2] = {
+    let w5 = f32::from_bits((1.0f32 / 12.0).to_bits() & !1);
+    [0.5 - 2.0 * w5, w5]
+};
 
 /// c_q·v for D2Q9 direction q.
 #[inline(always)]
 pub(crate) fn dot(q: usize, vx: f64, vy: f64) -> f64 {
     f64::from(CX[q]) * vx + f64::from(CY[q]) * vy
 }
+
+#[cfg(test)]
+mod tests;

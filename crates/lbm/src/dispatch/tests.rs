@@ -144,7 +144,7 @@ fn run(nx: usize, ny: usize, collision: Collision, kernel: Kernel, steps: usize)
 }
 
 #[test]
-fn every_level_gives_the_same_bits() {
+fn every_level_gives_the_same_bits_or_differs_by_fused_roundings() {
     eprintln!("comparing {} with x86-64-v3 and the baseline", cpu_level());
     let names = [
         "populations",
@@ -173,10 +173,29 @@ fn every_level_gives_the_same_bits() {
                     ("x86-64-v3", with_v3(|| run(nx, ny, collision, kernel, 9))),
                 ];
                 for (level, other) in lower {
+                    // A build that does not target FMA fuses at v3 and v4 only (the BGK and TRT
+                    // collisions' multiply-adds, `collision::relax`): there its baseline may
+                    // differ in the last bits, a few roundings a step. After 9 steps of values
+                    // of order 1, 1e-12 holds that with a margin of ten.
+                    let exact = crate::collision::BUILD_FMA
+                        || level != "baseline"
+                        || cpu_level() == "baseline"
+                        || matches!(collision, Collision::Mrt { .. });
                     for (k, (d, b)) in detected.iter().zip(&other).enumerate() {
                         let what = names.get(k).copied().unwrap_or("exchanged momentum");
                         assert!(!d.is_empty(), "{what}: nothing to compare");
-                        let differ = d.iter().zip(b).filter(|(x, y)| x != y).count();
+                        let differ = d
+                            .iter()
+                            .zip(b)
+                            .filter(|&(&x, &y)| {
+                                let (x, y) = (f64::from_bits(x), f64::from_bits(y));
+                                if exact {
+                                    x.to_bits() != y.to_bits()
+                                } else {
+                                    (x - y).abs() > 1e-12 * x.abs().max(1.0)
+                                }
+                            })
+                            .count();
                         assert_eq!(
                             differ,
                             0,

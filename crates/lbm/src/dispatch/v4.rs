@@ -5,7 +5,7 @@
 
 use super::{DenseRow, Level};
 use crate::boundary::rules::Links;
-use crate::collision::CollisionOperator;
+use crate::collision::relax::Relax;
 use crate::inplace;
 use crate::kernel::{self, Planes, SolidOut, StepInput};
 use crate::solids::{self, SolidCover};
@@ -14,7 +14,7 @@ use crate::solids::{self, SolidCover};
     enable = "avx512f,avx512bw,avx512cd,avx512dq,avx512vl,avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe"
 )]
 #[inline(never)]
-pub(super) fn row_kernel_v4<O: CollisionOperator, const FORCED: bool, const FIELD: bool>(
+pub(super) fn row_kernel_v4<O: Relax, const FORCED: bool, const FIELD: bool>(
     level: Level,
     op: O,
     input: &StepInput<'_>,
@@ -23,7 +23,15 @@ pub(super) fn row_kernel_v4<O: CollisionOperator, const FORCED: bool, const FIEL
     solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
-    kernel::row_kernel_body::<O, FORCED, FIELD>(level, op, input, j, d, solid, scratch);
+    kernel::row_kernel_body::<O::Fused, FORCED, FIELD>(
+        level,
+        op.fused(),
+        input,
+        j,
+        d,
+        solid,
+        scratch,
+    );
 }
 
 #[target_feature(
@@ -32,7 +40,7 @@ pub(super) fn row_kernel_v4<O: CollisionOperator, const FORCED: bool, const FIEL
 #[inline(never)]
 pub(super) fn inplace_row_v4<
     S: inplace::Slot,
-    O: CollisionOperator,
+    O: Relax,
     const FORCED: bool,
     const FIELD: bool,
     const ODD: bool,
@@ -45,7 +53,15 @@ pub(super) fn inplace_row_v4<
     solid: SolidOut<'_>,
     scratch: &mut [f64],
 ) {
-    inplace::row_body::<S, O, FORCED, FIELD, ODD>(level, op, input, rows, j, solid, scratch);
+    inplace::row_body::<S, O::Fused, FORCED, FIELD, ODD>(
+        level,
+        op.fused(),
+        input,
+        rows,
+        j,
+        solid,
+        scratch,
+    );
 }
 
 #[target_feature(

@@ -4,7 +4,7 @@
 
 use super::{Rows, Slot, Wide};
 use crate::boundary::rules::{Links, SOLID, STREAM, rule, wrap};
-use crate::collision::CollisionOperator;
+use crate::collision::relax::Relax;
 use crate::dispatch::Level;
 use crate::kernel::{CHUNK, SolidOut};
 use crate::solids::dense::dense_cell_values;
@@ -30,7 +30,7 @@ type Pairs<'p> = (&'p [f64], &'p [[f64; 2]], &'p mut [[f64; 2]]);
 /// Collides a run of cells in place: `s[p]` is the slice of plane p the run reads and writes
 /// (all of one length); force `(bx, by)` per cell when `FIELD`, else `(gx, gy)`.
 #[inline(always)]
-fn span<S: Slot, O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
+fn span<S: Slot, O: Relax, const FORCED: bool, const FIELD: bool, const ODD: bool>(
     op: O,
     s: [&mut [S]; 9],
     bx: &[f64],
@@ -46,21 +46,20 @@ fn span<S: Slot, O: CollisionOperator, const FORCED: bool, const FIELD: bool, co
         (bx, by)
     };
     for x in 0..m {
-        let v: [f64; 9] = std::array::from_fn(|p| s[p][x].load(W[p]));
+        let v: [S; 9] = std::array::from_fn(|p| s[p][x]);
         // Even: f_q in slot q; odd: f_q in the slot of q̄ (the neighbour's reversed store).
-        let mut f: [f64; 9] = if ODD {
+        let mut f: [S; 9] = if ODD {
             std::array::from_fn(|q| v[OPPOSITE[q]])
         } else {
             v
         };
         let (fx, fy) = if FIELD { (bx[x], by[x]) } else { (gx, gy) };
-        op.collide::<FORCED>(&mut f, fx, fy);
+        S::collide::<O, FORCED>(op, &mut f, fx, fy);
         for q in 0..9 {
-            // Opposite directions have one weight, so the slot's shift is W[q] either way.
             if ODD {
-                s[q][x] = S::store(f[q], W[q]);
+                s[q][x] = f[q];
             } else {
-                s[OPPOSITE[q]][x] = S::store(f[q], W[q]);
+                s[OPPOSITE[q]][x] = f[q];
             }
         }
     }
@@ -69,7 +68,7 @@ fn span<S: Slot, O: CollisionOperator, const FORCED: bool, const FIELD: bool, co
 /// Steps one cell (i, j) with rule code `code` and force (fx, fy) (see the module docs of
 /// [`crate::inplace`]); solid cells are left alone.
 #[inline(always)]
-fn cell<S: Slot, O: CollisionOperator, const FORCED: bool, const ODD: bool>(
+fn cell<S: Slot, O: Relax, const FORCED: bool, const ODD: bool>(
     op: O,
     links: &Links,
     rows: &mut Rows<'_, S>,
@@ -93,7 +92,7 @@ fn cell<S: Slot, O: CollisionOperator, const FORCED: bool, const ODD: bool>(
             rows.planes[q][here].load(W[q])
         }
     });
-    op.collide::<FORCED>(&mut p, fx, fy);
+    op.relax::<FORCED>(&mut p, fx, fy);
     if let Some((weight, velocity, out)) = pairs {
         add_solid_terms(&mut p, fx, fy, weight, velocity, out);
     }
@@ -139,7 +138,7 @@ fn starts<S>(rows: &Rows<'_, S>, shift: &[(usize, isize); 9], a: usize) -> [usiz
 /// features, and the dispatched kernel ran at the baseline's speed).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn sweep<S: Slot, O: CollisionOperator, const FORCED: bool, const FIELD: bool, const ODD: bool>(
+fn sweep<S: Slot, O: Relax, const FORCED: bool, const FIELD: bool, const ODD: bool>(
     op: O,
     input: &RowInput<'_>,
     rows: &mut Rows<'_, S>,
@@ -191,7 +190,7 @@ fn sweep<S: Slot, O: CollisionOperator, const FORCED: bool, const FIELD: bool, c
 #[inline(always)]
 pub(crate) fn row_body<
     S: Slot,
-    O: CollisionOperator,
+    O: Relax,
     const FORCED: bool,
     const FIELD: bool,
     const ODD: bool,

@@ -331,13 +331,16 @@ fn in_place_keeps_one_array() {
 }
 
 /// f32 storage against f64: ρ and u within the bound of f32 rounding. Each step rounds every
-/// stored deviation f − w_q to f32 (at most 2⁻²⁴ of it, relative), and a moment sums nine of
-/// them, so after `steps` steps ρ is off by at most steps · 9 · 2⁻²⁴ · max |f − w_q| (and u,
-/// divided by ρ ≈ 1, the same), if the errors only added up.
+/// stored deviation g = f − w_q to f32 (at most 2⁻²⁴ of the largest |g|, D), and BGK and TRT
+/// collide the sweep's cells in f32 on the deviations: about eight roundings per value, of
+/// terms no larger than D (the pair sums and ω⁺ σ/2 reach 2D, the rest less), so at most
+/// 2⁻²⁴ · 8 · 2 D more. A moment sums nine values, so after `steps` steps ρ is off by at most
+/// steps · 9 · 2⁻²⁴ · (1 + 16) · D (and u, divided by ρ ≈ 1, the same), if the errors only
+/// added up. MRT collides in f64 (the trait's default) and meets the storage's part alone.
 #[test]
 fn f32_storage_stays_within_its_rounding_bound() {
     for (name, edges) in scenes() {
-        for collision in [Collision::trt(), Collision::mrt()] {
+        for collision in [Collision::Bgk, Collision::trt(), Collision::mrt()] {
             let size = (40, 30);
             let mut wide = lattice(size, edges, collision, Streaming::InPlace, true);
             let mut narrow =
@@ -366,7 +369,12 @@ fn f32_storage_stays_within_its_rounding_bound() {
                 wide.step();
                 narrow.step();
             }
-            let bound = steps as f64 * 9.0 * 2f64.powi(-24) * 2.0 * deviation;
+            let roundings = if matches!(collision, Collision::Mrt { .. }) {
+                1.0
+            } else {
+                1.0 + 16.0
+            };
+            let bound = steps as f64 * 9.0 * 2f64.powi(-24) * roundings * deviation;
             let (r64, u64x, u64y) = wide.fields();
             let (r32, u32x, u32y) = narrow.fields();
             let worst = |a: &[f64], b: &[f64]| {
