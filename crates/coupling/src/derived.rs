@@ -114,6 +114,9 @@ pub struct Derived {
 
     /// Solid area fraction of the packing in its region (bubbles excluded).
     pub packing_area_fraction: Option<f64>,
+    /// The packing's skeleton against the lattice fluid's bulk modulus ρ c_s² (with a lattice,
+    /// a packing and a `[dem]` section).
+    pub skeleton: Option<Skeleton>,
 
     /// The DEM's step (only with grains and a `[dem]` section).
     pub dem: Option<DemStep>,
@@ -308,6 +311,7 @@ pub fn derived(scene: &Scene) -> Derived {
         sound_speed_m_s: None,
         bond_stress_over_fluid_pressure: None,
         packing_area_fraction: packing_area_fraction(s),
+        skeleton: None,
         dem: dem_step(s),
         contact_period: contact::contact_period(s),
         dem_particle_steps: 0.0,
@@ -346,6 +350,9 @@ pub fn derived(scene: &Scene) -> Derived {
             d.hydrostatic_density_contrast = Some(g * height / (CS_LATTICE * CS_LATTICE));
         }
         d.cell_updates = (nx * ny) as f64 * steps as f64;
+        // ρ c_s², c_s = (h/Δt)/√3, as `bond_stress` takes it.
+        let c_s = units.speed_si(1.0) / 3f64.sqrt();
+        d.skeleton = skeleton::skeleton(s, s.fluid.density * c_s * c_s);
         immersed_boundary(s, &units, &mut d);
         bond_stress(s, &units, &mut d);
     }
@@ -573,10 +580,12 @@ fn capillary(s: &Scene, d: &mut Derived) {
 
 mod contact;
 mod memory;
+mod skeleton;
 
 pub use contact::ContactPeriod;
 pub use memory::Memory;
 use memory::memory;
+pub use skeleton::{COORDINATION, Skeleton, WATER_BULK_MODULUS_PA};
 
 #[cfg(test)]
 mod tests;

@@ -5,7 +5,7 @@
 //! `mach-high`, `marker-spacing`, `grain-underresolved`, `light-body`, `dem-substeps`,
 //! `dem-unstable`, `overlap`, `outside-domain`, `pore-sealed`, `capillary-negligible`,
 //! `hydrostatic-compressibility`, `packing-infeasible`, `fluid-softer-than-bonds`,
-//! `contact-period-unresolved`,
+//! `fluid-softer-than-skeleton`, `contact-period-unresolved`,
 //! `odd-rates-loose`, `outflow-not-hydrostatic`, `step-slow`, `memory-exceeds` ([`resources`]), `build-failed`, `diverges-early`,
 //! `trial-short` ([`trial`]).
 //!
@@ -13,6 +13,7 @@
 //! build: [`resources::memory_finding`] against the machine's limits, and the [`trial`], which
 //! builds the scene as `run` would and steps it.
 
+mod fluid;
 pub mod resources;
 pub mod trial;
 
@@ -110,13 +111,7 @@ pub const DERIVED_KEYS: &[&str] = &[
     "estimated_wall_s",
 ];
 
-/// The largest bond stress over the lattice fluid's pressure scale that `check` accepts without
-/// `fluid-softer-than-bonds`. The fluid carries only part of what the bonds carry: over the
-/// silt runs of docs/scenarios.md its density swung ±0.9 % at a ratio of 0.14 (`silt-bed`'s
-/// bed with 5 N bonds), ±7 % at 0.56 (silt-fast's packing, 0.05 N, τ = 0.6), ±25 % at 2.8
-/// (`silt-fast`) and ±40 % at 14 (0.05 N, τ = 1), the last three with their paths refilled or
-/// the packing lifted.
-pub const BOND_STRESS_LIMIT: f64 = 0.25;
+pub use fluid::{BOND_STRESS_LIMIT, SKEMPTON_B_LIMIT};
 
 /// Fluid steps per period of the stiffest contact or bond mode (with the added mass) below
 /// which `check` warns `contact-period-unresolved`. Measured on `sand-fast` (immersed
@@ -266,6 +261,7 @@ impl Checker<'_> {
             self.check_ibm();
             self.check_grain_coupling();
             self.check_bond_stress();
+            self.check_skeleton();
             self.check_contact_period();
         }
         self.check_bodies();
@@ -396,29 +392,6 @@ impl Checker<'_> {
                 (d - kappa * (g[i].radius + g[j].radius)) / h < needed_h
             })
         })
-    }
-
-    /// Judges the stress a bond carries before it fails against the lattice fluid's pressure
-    /// scale ρ c_s² = ρ (h/Δt)²/3. The lattice fluid is weakly compressible: a pressure
-    /// difference Δp changes its density by Δp/(ρ c_s²). Water holds a pushed, pore-sealed
-    /// packing in place (lifting it would need a vacuum under it), so its bonds fail first; a
-    /// lattice fluid whose pressure scale is below the bonds' stress thins instead, and a driven
-    /// bubble lifts the whole bonded packing as a piston (docs/scenarios.md, Silt).
-    fn check_bond_stress(&mut self) {
-        let d = &self.d;
-        let (Some(stress), Some(pressure), Some(c_s), Some(ratio)) = (
-            d.bond_stress_pa,
-            d.fluid_pressure_pa,
-            d.sound_speed_m_s,
-            d.bond_stress_over_fluid_pressure,
-        ) else {
-            return;
-        };
-        let dt = d.dt_s;
-        self.put("bond_stress_over_fluid_pressure", ratio);
-        if ratio > BOND_STRESS_LIMIT {
-            self.find(Severity::Warning, "fluid-softer-than-bonds", format!("a bond carries up to {stress:.3e} Pa (strength over its width 2 R_min b), {ratio:.3} × the lattice fluid's pressure scale ρ c_s² = {pressure:.3e} Pa (c_s = h/(√3 Δt) = {c_s:.3} m/s): a pressure difference of that size changes this fluid's density by {:.0} %, so where water would hold a pushed packing in place and let its bonds fail, this fluid gives way and a driven bubble lifts the bonded packing as a piston; lower lattice.dt below {:.3e} s (τ closer to ½ at this h)", 100.0 * ratio, dt * (ratio / BOND_STRESS_LIMIT).sqrt().recip()));
-        }
     }
 
     fn check_contact_period(&mut self) {

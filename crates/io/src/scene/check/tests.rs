@@ -312,3 +312,62 @@ fn contact_periods_count_the_added_mass_and_name_a_step_that_resolves_them() {
     // Without moving grains there is no period: null, as every derived key is when absent.
     assert!(report("tube").derived["fluid_steps_per_contact_period"].is_null());
 }
+
+#[test]
+fn a_fluid_softer_than_the_skeleton_is_found_and_the_named_step_passes() {
+    // sand-fast: 527 grains of 1.5–2.5 mm in 0.1 × 0.1 m, φ = 527 π (a² + ab + b²)/3 over the
+    // area less the bubble; k_n = 5e7 N/m over b = 1 m; ρ c_s² = 1000 (h/Δt)²/3.
+    let r = report("sand-fast");
+    let (a, b) = (1.5e-3f64, 2.5e-3f64);
+    let solid = 527.0 * PI * (a * a + a * b + b * b) / 3.0;
+    let phi = solid / (0.1 * 0.1 - PI * 1.5e-3 * 1.5e-3);
+    let modulus = 4.0 * phi * 5.0e7 / (2.0 * PI);
+    let fluid = 1000.0 * (2.0e-4f64 / 2.6667e-5).powi(2) / 3.0;
+    let skempton = 1.0 / (1.0 + (1.0 - phi) * modulus / fluid);
+    let got = r.derived["skempton_b"].as_f64().unwrap();
+    assert!(
+        (got / skempton - 1.0).abs() < 1e-9,
+        "{got} against {skempton}"
+    );
+    assert!((r.derived["skeleton_modulus_pa"].as_f64().unwrap() / modulus - 1.0).abs() < 1e-9);
+    let f = r
+        .findings
+        .iter()
+        .find(|f| f.code == "fluid-softer-than-skeleton")
+        .expect("fluid-softer-than-skeleton");
+    assert_eq!(f.severity, Severity::Warning);
+    // The step it names reaches the limit (and no further than round-off).
+    let dt: f64 = f
+        .message
+        .split("lower lattice.dt to ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .expect("a step in the message");
+    let p = presets::find("sand-fast").unwrap();
+    let mut s = scene::parse(p.toml, p.name).unwrap();
+    let l = s.lattice.as_mut().unwrap();
+    l.tau = 0.5 + (l.tau - 0.5) * dt / l.dt;
+    l.dt = dt * (1.0 - 1e-3);
+    let passed = check(&s, BUILT_IN_THROUGHPUT, "built-in");
+    assert!(
+        !passed.has("fluid-softer-than-skeleton"),
+        "{:#?}",
+        passed.findings
+    );
+    let b_passed = passed.derived["skempton_b"].as_f64().unwrap();
+    assert!(
+        (SKEMPTON_B_LIMIT..SKEMPTON_B_LIMIT + 1e-2).contains(&b_passed),
+        "{b_passed}"
+    );
+    // The paper's sand (Δt/200) passes; water would give B ≈ 1; a scene without a packing has
+    // no skeleton.
+    let sand = report("sand");
+    assert!(
+        !sand.has("fluid-softer-than-skeleton"),
+        "{:#?}",
+        sand.findings
+    );
+    assert!(sand.derived["skempton_b_water"].as_f64().unwrap() > 0.99);
+    assert!(report("tube").derived.get("skempton_b").is_none());
+}
