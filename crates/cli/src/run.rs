@@ -291,6 +291,16 @@ fn run_scene(
     };
     // The checkpoint's bytes (the size of the lattice's populations) are no longer needed.
     drop(start);
+    if let Some(s) = sim.settled() {
+        eprintln!(
+            "settled the packing dry in {} DEM steps ({:.4} s of settling; its top sank {:.3} mm; fastest grain {:.2e} m/s, below {:.2e}); steps and time count from here",
+            s.steps,
+            s.time_s,
+            1e3 * s.top_drop_m,
+            s.final_speed_m_s,
+            s.rest_speed_m_s
+        );
+    }
     eprintln!(
         "{}: {} in {:.1} s; writing to {}",
         scene.name,

@@ -121,6 +121,7 @@ pub use bodies::{InternalFluidTerm, LoadFilter};
 pub use derived::{Derived, derived};
 pub use divergence::{Place, SimulationError};
 pub use ebullition_dem::BreakMode;
+pub use phases::settle::SettleReport;
 pub use readout::{
     BreakageRecord, BubbleRecord, Composition, FluidFields, GrainRecord, Half, RigidDiskRecord,
 };

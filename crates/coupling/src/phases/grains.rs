@@ -2,8 +2,9 @@
 //! bonds between initially close grains, contact walls at the domain's wall edges), and what
 //! the coupling holds for it over a fluid step.
 
+use super::settle::{SettleReport, settle_packing};
 use crate::divergence::SimulationError;
-use crate::scene::{BondLaw as SceneBondLaw, EdgePair, Scene};
+use crate::scene::{BondLaw as SceneBondLaw, EdgePair, Scene, Settle};
 use ebullition_dem::packing::{Obstacle, PackingSpec, PackingTarget, generate};
 use ebullition_dem::{
     Bond, BondCreation, BondLaw, ContactLaw, Dem, DemConfig, Domain, GravityBuoyancy, Loads,
@@ -66,6 +67,8 @@ pub struct GrainPhase {
     /// Whether the grains are on partially saturated cells (`[coupling] grains = "psm"`; the
     /// simulation's `SolidBodies`) rather than on the immersed boundary.
     pub on_cells: bool,
+    /// What the packing's settling did before the run (`packing.settle = "dry"`).
+    pub settled: Option<SettleReport>,
 }
 
 /// The grains of a scene: the explicit ones first, then the packing (which keeps the explicit
@@ -244,6 +247,8 @@ pub struct GrainDraft {
     pub virtual_mass: bool,
     /// 2/ω_max of grain–grain, grain–wall contacts and bonds (s).
     pub critical_s: f64,
+    /// What the packing's settling did (`packing.settle = "dry"`), before the bonds were made.
+    pub settled: Option<SettleReport>,
 }
 
 impl GrainDraft {
@@ -253,6 +258,10 @@ impl GrainDraft {
             return Ok(None);
         }
         let mut particles = grain_particles(scene)?;
+        let settled = match scene.packing.as_ref().map(|p| p.settle) {
+            Some(Settle::Dry) => Some(settle_packing(scene, &mut particles, scene.grain.len())?),
+            _ => None,
+        };
         let config = dem_config(scene).ok_or_else(|| SimulationError::Scene {
             key: "dem".into(),
             message: "is required when the scene has grains".into(),
@@ -298,6 +307,7 @@ impl GrainDraft {
             config,
             virtual_mass,
             critical_s,
+            settled,
         }))
     }
 
@@ -317,6 +327,7 @@ impl GrainDraft {
             walls,
             mut config,
             virtual_mass,
+            settled,
             ..
         } = self;
         config.time_step = TimeStep::Fixed { dt_s: dt_sub };
@@ -325,6 +336,10 @@ impl GrainDraft {
         let initial_lower = particles.position.iter().map(|p| p.y < half).collect();
         let creation = if bonds.is_empty() {
             BondCreation::None
+        } else if settled.is_some() {
+            // Bonded where the settled grains rest on each other: the bonds keep the contacts'
+            // compression, so the bed keeps carrying its weight.
+            BondCreation::ExplicitUnderLoad { pairs: bonds }
         } else {
             BondCreation::Explicit { pairs: bonds }
         };
@@ -359,6 +374,7 @@ impl GrainDraft {
             response_mass: vec![[[0.0; 3]; 3]; n],
             implicit_carry: Loads::new(n),
             on_cells: false,
+            settled,
         })
     }
 }

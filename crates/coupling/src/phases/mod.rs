@@ -5,6 +5,7 @@
 pub mod bubbles;
 pub mod fluid;
 pub mod grains;
+pub mod settle;
 pub mod solid;
 
 pub use bubbles::BubblePhase;

@@ -289,6 +289,30 @@ pub struct Packing {
     /// Gap kept between grains and around bubbles, as a fraction of the radius. Default `0.01`.
     #[serde(default = "default_gap")]
     pub gap: f64,
+    /// How the generated packing is settled before the run. Default `"none"`.
+    #[serde(default, skip_serializing_if = "Settle::is_none")]
+    pub settle: Settle,
+}
+
+/// How a generated packing is settled before the run (`packing.settle`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Settle {
+    /// The generated packing as it is: every grain a gap apart, none touching.
+    #[default]
+    None,
+    /// Settled dry under the grains' buoyant weight (ρ_s − ρ_f) V g, with global damping and
+    /// the bubbles and explicit grains held fixed, until the fastest grain is below
+    /// 1e-3 of √(g' R_min) (g' the buoyancy-reduced gravity); bonds are then made
+    /// between the grains that touch. The run's steps and time count from the settled state.
+    Dry,
+}
+
+impl Settle {
+    /// Whether this is [`Settle::None`].
+    pub fn is_none(&self) -> bool {
+        *self == Settle::None
+    }
 }
 
 /// How a bond behaves past its tensile strength.

@@ -194,6 +194,12 @@ impl Simulation {
         self.dt_s
     }
 
+    /// What the packing's settling did before the run (`packing.settle = "dry"`; `None`
+    /// without it, and after a resume from a checkpoint, which holds the settled state).
+    pub fn settled(&self) -> Option<&crate::SettleReport> {
+        self.grains.as_ref().and_then(|g| g.settled.as_ref())
+    }
+
     /// Fluid steps taken.
     pub fn step_count(&self) -> u64 {
         self.step

@@ -80,6 +80,7 @@ fn scene(sand: bool) -> Scene {
             radius_max: 2.5e-3,
             region: None,
             gap: 0.01,
+            settle: Default::default(),
         });
         s.bubble = vec![bubble(
             0.5 * w * h,

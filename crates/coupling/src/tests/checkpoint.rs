@@ -455,6 +455,7 @@ fn states_stay_within_the_state_limit() {
         radius_max: 5e-4,
         region: None,
         gap: 0.01,
+        settle: Default::default(),
     });
     dense.bonds = sand_fast(80.0, 12).bonds;
     dense.run.dt = Some(2e-5);

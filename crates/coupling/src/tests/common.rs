@@ -119,6 +119,7 @@ pub fn sand_fast(cells: f64, count: u32) -> Scene {
         radius_max: 2.5e-3,
         region: None,
         gap: 0.01,
+        settle: Default::default(),
     });
     s.bonds = Some(Bonds {
         gap_tolerance: 0.02,
@@ -159,6 +160,7 @@ pub fn silt_fast(cells_x: f64, count: u32) -> Scene {
         radius_max: 25e-6,
         region: None,
         gap: 0.01,
+        settle: Default::default(),
     });
     s.bonds = Some(Bonds {
         gap_tolerance: 0.02,

@@ -6,4 +6,5 @@ mod checkpoint;
 mod common;
 mod properties;
 mod psm;
+mod settle;
 mod simulation;

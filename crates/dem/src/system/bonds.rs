@@ -29,7 +29,9 @@ pub(super) struct Bonds {
 impl Bonds {
     /// The bonds `creation` asks for (checked: a bond law is needed, indices in range, no
     /// bond of a particle with itself, a gap tolerance in [0, R_max]), each starting unloaded
-    /// at its current distance and relative rotation. `r_max` is the largest radius (m).
+    /// at its current distance and relative rotation (an overlapped pair of
+    /// [`BondCreation::ExplicitUnderLoad`] at its contact's compression). `r_max` is the
+    /// largest radius (m).
     ///
     /// The vectors are allocated at their final length (the gap search counts before it
     /// collects), and the breakage record has room for every bond (each breaks at most once),
@@ -45,7 +47,9 @@ impl Bonds {
         let n = particles.len();
         let mut pairs: Vec<(usize, usize)> = match creation {
             BondCreation::None => Vec::new(),
-            BondCreation::Explicit { pairs } => pairs.clone(),
+            BondCreation::Explicit { pairs } | BondCreation::ExplicitUnderLoad { pairs } => {
+                pairs.clone()
+            }
             BondCreation::GapTolerance { gap_m } => {
                 let gap_m = *gap_m;
                 // See `BondCreation::GapTolerance` for why the limit is the largest radius.
@@ -102,14 +106,20 @@ impl Bonds {
         pairs.sort_unstable();
         pairs.dedup();
         let mut bond_list = Vec::with_capacity(pairs.len());
+        let under_load = matches!(creation, BondCreation::ExplicitUnderLoad { .. });
         for &(i, j) in &pairs {
             let dist = periodic
                 .image(particles.position[j] - particles.position[i])
                 .length();
+            let rest = if under_load {
+                dist.max(particles.radius[i] + particles.radius[j])
+            } else {
+                dist
+            };
             bond_list.push(Bond::new(
                 i,
                 j,
-                dist,
+                rest,
                 particles.angle[j] - particles.angle[i],
             ));
         }

@@ -137,6 +137,16 @@ pub enum BondCreation {
         /// Particle index pairs.
         pairs: Vec<(usize, usize)>,
     },
+    /// Bond exactly these pairs, as [`BondCreation::Explicit`], but a pair that overlaps keeps
+    /// the compression its contact carried: its bond's rest distance is R_i + R_j, not the
+    /// centre distance, as a cement bridge formed under load does. A packing settled under its
+    /// weight and then bonded so keeps carrying that weight; bonded at their distances, its
+    /// overlapped pairs would start unloaded and the packing would drop onto its bonds.
+    /// Pairs with a gap start unloaded at their distance.
+    ExplicitUnderLoad {
+        /// Particle index pairs.
+        pairs: Vec<(usize, usize)>,
+    },
 }
 
 /// Checks a global damping rate (1/s): finite and not negative.

@@ -211,6 +211,7 @@ fn settling_bed(dt: f64) -> Scene {
         radius_max: 1e-3,
         region: Some([0.0, 0.0, 0.02, 0.01]),
         gap: 0.01,
+        settle: Default::default(),
     });
     s
 }
