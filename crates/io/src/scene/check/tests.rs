@@ -3,6 +3,26 @@
 use super::*;
 use crate::scene::{self, presets};
 
+/// The Δt a finding's message names ("lower lattice.dt to … s").
+fn named_step(f: &Finding) -> f64 {
+    f.message
+        .split("lower lattice.dt to ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .expect("a step in the message")
+}
+
+/// Preset `name` at fluid step `dt`, its viscosity kept (τ − ½ scaled with Δt).
+fn at_step(name: &str, dt: f64) -> Scene {
+    let p = presets::find(name).unwrap();
+    let mut s = scene::parse(p.toml, p.name).unwrap();
+    let l = s.lattice.as_mut().unwrap();
+    l.tau = 0.5 + (l.tau - 0.5) * dt / l.dt;
+    l.dt = dt;
+    s
+}
+
 fn report(name: &str) -> Report {
     let p = presets::find(name).unwrap();
     check(
@@ -290,20 +310,9 @@ fn contact_periods_count_the_added_mass_and_name_a_step_that_resolves_them() {
         .expect("contact-period-unresolved");
     assert_eq!(f.severity, Severity::Warning);
     // The step it names resolves the period, and the paper's own sand (Δt/200) is resolved.
-    let dt: f64 = f
-        .message
-        .split("lower lattice.dt to ")
-        .nth(1)
-        .and_then(|t| t.split(' ').next())
-        .and_then(|t| t.parse().ok())
-        .expect("a step in the message");
+    let dt = named_step(f);
     assert!(period / dt >= CONTACT_PERIOD_STEPS * (1.0 - 1e-3), "{dt}");
-    let p = presets::find("sand-fast").unwrap();
-    let mut s = scene::parse(p.toml, p.name).unwrap();
-    let l = s.lattice.as_mut().unwrap();
-    l.tau = 0.5 + (l.tau - 0.5) * dt / l.dt;
-    l.dt = dt;
-    let resolved = check(&s, BUILT_IN_THROUGHPUT, "built-in");
+    let resolved = check(&at_step("sand-fast", dt), BUILT_IN_THROUGHPUT, "built-in");
     assert!(
         !resolved.has("contact-period-unresolved"),
         "{:#?}",
@@ -338,19 +347,12 @@ fn a_fluid_softer_than_the_skeleton_is_found_and_the_named_step_passes() {
         .expect("fluid-softer-than-skeleton");
     assert_eq!(f.severity, Severity::Warning);
     // The step it names reaches the limit (and no further than round-off).
-    let dt: f64 = f
-        .message
-        .split("lower lattice.dt to ")
-        .nth(1)
-        .and_then(|t| t.split(' ').next())
-        .and_then(|t| t.parse().ok())
-        .expect("a step in the message");
-    let p = presets::find("sand-fast").unwrap();
-    let mut s = scene::parse(p.toml, p.name).unwrap();
-    let l = s.lattice.as_mut().unwrap();
-    l.tau = 0.5 + (l.tau - 0.5) * dt / l.dt;
-    l.dt = dt * (1.0 - 1e-3);
-    let passed = check(&s, BUILT_IN_THROUGHPUT, "built-in");
+    let dt = named_step(f);
+    let passed = check(
+        &at_step("sand-fast", dt * (1.0 - 1e-3)),
+        BUILT_IN_THROUGHPUT,
+        "built-in",
+    );
     assert!(
         !passed.has("fluid-softer-than-skeleton"),
         "{:#?}",
