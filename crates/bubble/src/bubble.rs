@@ -347,6 +347,17 @@ impl Bubbles {
         &self.drive
     }
 
+    /// Replaces the drive of bubble `i` from the next step on (a drive that changes in time,
+    /// such as a ramp, is set before each step); its velocity is left as it is. Panics if `i`
+    /// is out of range or the drive is not finite.
+    pub fn set_drive(&mut self, i: usize, drive: Drive) {
+        assert!(
+            drive.is_finite(),
+            "bubble {i}: drive {drive:?} is not finite"
+        );
+        self.drive[i] = drive;
+    }
+
     /// The current volume V of bubble `i` (m³; per disk of thickness b in 2D): what the
     /// virtual-mass scheme's added mass C_V ρ_f V is made of.
     pub fn volume_of(&self, i: usize) -> f64 {

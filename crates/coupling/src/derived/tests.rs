@@ -46,6 +46,7 @@ fn tube_like(lattice: bool) -> Scene {
             density: 100.0,
             drive: DriveKind::VerticalVelocity,
             drive_value: 0.01,
+            drive_ramp: 0.0,
         }],
         run: Run {
             end_time: 1e-2,

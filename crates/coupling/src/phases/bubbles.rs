@@ -27,6 +27,8 @@ pub struct BubblePhase {
     /// Contact with the domain's wall edges (α k_n δ, with a fluid: at the kernel's reach and
     /// critically damped, see [`WallContact`]).
     pub walls: WallContact,
+    /// The ramped drives (`bubble.drive_ramp` > 0): bubble, kind, full value, ramp time (s).
+    pub ramps: Vec<(usize, DriveKind, f64, f64)>,
     /// Bubble–bubble contact (α k_n δ, no coalescence).
     pub pairs: BubblePairs,
     /// Bubble–grain contact α k_n δ and capillary force.
@@ -239,8 +241,23 @@ impl BubblePhase {
                 position: DVec2::new(b.x, b.y),
                 radius: b.radius,
                 density: b.density,
-                drive: drive(b.drive, b.drive_value),
+                // A ramped drive starts from 0 (and the bubble at rest).
+                drive: drive(
+                    b.drive,
+                    if b.drive_ramp > 0.0 {
+                        0.0
+                    } else {
+                        b.drive_value
+                    },
+                ),
             })
+            .collect();
+        let ramps = scene
+            .bubble
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.drive_ramp > 0.0)
+            .map(|(k, b)| (k, b.drive, b.drive_value, b.drive_ramp))
             .collect();
         let mut warnings = Vec::new();
         let bubbles = Bubbles::new(volume, &hydrostatic, &specs, &mut warnings)?;
@@ -302,6 +319,7 @@ impl BubblePhase {
             gravity: hydrostatic.gravity_buoyancy(volume),
             hydrostatic,
             walls,
+            ramps,
             pairs: BubblePairs::new(&law)?,
             interaction,
             dashpot: GrainDashpot {
@@ -324,6 +342,15 @@ impl BubblePhase {
             implicit_marker: Loads::new(n),
             bubbles,
         }))
+    }
+
+    /// Sets the ramped drives for the step that ends at `t_s` (s): `drive_value` times
+    /// min(1, t/`drive_ramp`).
+    pub fn ramp_drives(&mut self, t_s: f64) {
+        for &(k, kind, value, ramp) in &self.ramps {
+            let f = (t_s / ramp).min(1.0);
+            self.bubbles.set_drive(k, drive(kind, value * f));
+        }
     }
 
     /// The lightest bubble's effective mass (kg): gas mass plus C_V ρ_f V.

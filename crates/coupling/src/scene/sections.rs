@@ -386,6 +386,11 @@ pub struct BubbleEntry {
     /// Value of the drive: m/s for velocities, m/s² for an acceleration. Default `0`.
     #[serde(default)]
     pub drive_value: f64,
+    /// Time over which a `vertical-velocity` or `acceleration` drive rises linearly from 0 to
+    /// `drive_value` (s); the bubble then starts at rest. Default `0`: the full value from the
+    /// first step (a velocity drive starts the bubble at `drive_value`).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub drive_ramp: f64,
 }
 
 /// Bubble–grain interaction.
@@ -481,6 +486,7 @@ impl BubbleEntry {
             density: default_bubble_density(),
             drive: DriveKind::None,
             drive_value: 0.0,
+            drive_ramp: 0.0,
         }
     }
 

@@ -259,6 +259,18 @@ impl Scene {
             positive(&format!("bubble[{k}].radius"), b.radius)?;
             positive(&format!("bubble[{k}].density"), b.density)?;
             finite(&format!("bubble[{k}].drive_value"), b.drive_value)?;
+            non_negative(&format!("bubble[{k}].drive_ramp"), b.drive_ramp)?;
+            if b.drive_ramp > 0.0
+                && !matches!(
+                    b.drive,
+                    DriveKind::VerticalVelocity | DriveKind::Acceleration
+                )
+            {
+                return Err((
+                    format!("bubble[{k}].drive_ramp"),
+                    "ramps only a \"vertical-velocity\" or \"acceleration\" drive".into(),
+                ));
+            }
         }
         positive("run.end_time", self.run.end_time)?;
         let steps = self.run.end_time / self.dt();

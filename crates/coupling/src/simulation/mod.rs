@@ -251,6 +251,10 @@ impl Simulation {
         let whole = Lap::start(on);
         let step = self.step + 1;
         let time_s = self.time_s();
+        if let Some(b) = &mut self.bubbles {
+            // The time at the end of this step, as `time_s` will report it.
+            b.ramp_drives(step as f64 * self.dt_s);
+        }
         let (periodic, extent) = (self.periodic, DVec2::new(self.width, self.height));
         if let Some(fluid) = &mut self.fluid {
             let lap = Lap::start(on);

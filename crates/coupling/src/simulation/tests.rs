@@ -29,6 +29,7 @@ fn scene(sand: bool) -> Scene {
         density: 100.0,
         drive,
         drive_value: v,
+        drive_ramp: 0.0,
     };
     let mut s = Scene {
         name: "fused-moments".into(),

@@ -78,6 +78,7 @@ pub fn bubble(x: f64, y: f64, radius: f64) -> BubbleEntry {
         density: 100.0,
         drive: DriveKind::None,
         drive_value: 0.0,
+        drive_ramp: 0.0,
     }
 }
 

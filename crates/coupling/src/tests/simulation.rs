@@ -482,3 +482,49 @@ fn grains_take_their_own_density_velocity_and_fixing() {
     );
     assert!((p.angular_velocity[1] - 3.0).abs() < 1e-12);
 }
+
+/// `bubble.drive_ramp`: a held vertical velocity rises linearly from rest to `drive_value`
+/// over the ramp, exactly as min(1, t/ramp) at the end of each step, and a run checkpointed
+/// mid-ramp continues bit for bit.
+#[test]
+fn a_ramped_drive_rises_from_rest_and_resumes_bit_for_bit() {
+    let mut s = tube_fast(0.3);
+    let dt = s.dt();
+    let ramp = 20.0 * dt;
+    for b in &mut s.bubble {
+        b.drive = DriveKind::VerticalVelocity;
+        b.drive_value = 0.05;
+        b.drive_ramp = ramp;
+    }
+    let mut sim = Simulation::from_scene(&s).unwrap();
+    assert_eq!(sim.bubbles().unwrap().bubbles.velocities()[0].y, 0.0);
+    for n in 1..=30u32 {
+        sim.step().unwrap();
+        let vy = sim.bubbles().unwrap().bubbles.velocities()[0].y;
+        let expected = 0.05 * (sim.time_s() / ramp).min(1.0);
+        assert_eq!(vy, expected, "step {n}");
+    }
+    // A checkpoint at step 10 of the 20-step ramp.
+    let mut first = Simulation::from_scene(&s).unwrap();
+    for _ in 0..10 {
+        first.step().unwrap();
+    }
+    let bytes = crate::checkpoint::Checkpoint::encode(&first, "scene text");
+    let saved = crate::checkpoint::Checkpoint::decode(&bytes, "memory").unwrap();
+    let mut resumed = saved.restore(&s).unwrap();
+    for _ in 0..20 {
+        first.step().unwrap();
+        resumed.step().unwrap();
+    }
+    let (a, b) = (
+        &first.bubbles().unwrap().bubbles,
+        &resumed.bubbles().unwrap().bubbles,
+    );
+    assert_eq!(a.positions(), b.positions());
+    assert_eq!(a.velocities(), b.velocities());
+    // Only the held drives ramp.
+    let mut free = tube_fast(0.3);
+    free.bubble[0].drive_ramp = 1e-3;
+    let e = Simulation::from_scene(&free).unwrap_err().to_string();
+    assert!(e.contains("bubble[0].drive_ramp"), "{e}");
+}

@@ -483,7 +483,7 @@ mod round_trip {
     prop_compose! {
         fn bubble()(x in 0.0f64..1.0, y in 0.0f64..1.0, radius in 1e-5f64..1e-2,
                     density in 0.1f64..500.0, drive in drive(), drive_value in -1.0f64..1.0) -> BubbleEntry {
-            BubbleEntry { x, y, radius, density, drive, drive_value }
+            BubbleEntry { x, y, radius, density, drive, drive_value, drive_ramp: 0.0 }
         }
     }
 
