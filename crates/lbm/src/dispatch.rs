@@ -60,11 +60,13 @@ use crate::boundary::rules::Links;
 use crate::collision::relax::Relax;
 use crate::inplace;
 use crate::kernel::{self, Planes, SolidOut, StepInput};
-use crate::solids::{self, SolidCover};
 use std::cell::Cell;
 
+mod cover;
 #[cfg(target_arch = "x86_64")]
 mod v4;
+use cover::DenseRow;
+pub(crate) use cover::{add_row, dense_row};
 use std::sync::LazyLock;
 
 /// An instruction-set level the kernel has code for.
@@ -501,120 +503,6 @@ pub(crate) fn moments_row<P: Planes>(
         // SAFETY: `level` holds `Isa::V4`, which only `detect` builds, after it has seen every
         // feature the wrapper enables on this CPU.
         Isa::V4 => unsafe { v4::moments_row_v4(planes, links, g, field, j, r, a, b) },
-    }
-}
-
-// --- The partially saturated cells of a row ([`solids`]). ---
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
-#[inline(never)]
-fn add_row_v3(
-    cover: &SolidCover,
-    links: &Links,
-    j: usize,
-    force_at: impl Fn(usize) -> (f64, f64),
-    d: &mut [&mut [f64]; 9],
-    exchanged: &mut [[f64; 2]],
-) {
-    cover.add_row_body(links, j, force_at, d, exchanged);
-}
-
-#[inline(never)]
-fn add_row_baseline(
-    cover: &SolidCover,
-    links: &Links,
-    j: usize,
-    force_at: impl Fn(usize) -> (f64, f64),
-    d: &mut [&mut [f64]; 9],
-    exchanged: &mut [[f64; 2]],
-) {
-    cover.add_row_body(links, j, force_at, d, exchanged);
-}
-
-/// [`SolidCover::add_row_body`] at `level`.
-#[inline(always)]
-pub(crate) fn add_row(
-    level: Level,
-    cover: &SolidCover,
-    links: &Links,
-    j: usize,
-    force_at: impl Fn(usize) -> (f64, f64),
-    d: &mut [&mut [f64]; 9],
-    exchanged: &mut [[f64; 2]],
-) {
-    match level.0 {
-        Isa::Baseline => add_row_baseline(cover, links, j, force_at, d, exchanged),
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
-        // feature the wrapper enables on this CPU.
-        Isa::V3 => unsafe { add_row_v3(cover, links, j, force_at, d, exchanged) },
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: `level` holds `Isa::V4`, which only `detect` builds, after it has seen every
-        // feature the wrapper enables on this CPU.
-        Isa::V4 => unsafe { v4::add_row_v4(cover, links, j, force_at, d, exchanged) },
-    }
-}
-
-/// The row's dense cover: weight, u_s,x, u_s,y (nx values each).
-type DenseRow<'a> = [&'a [f64]; 3];
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,bmi1,bmi2,f16c,fma,lzcnt,movbe")]
-#[inline(never)]
-#[allow(clippy::too_many_arguments)]
-fn dense_row_v3(
-    d: &mut [&mut [f64]; 9],
-    lo: usize,
-    hi: usize,
-    g: [f64; 2],
-    field: Option<(&[f64], &[f64])>,
-    [w, vx, vy]: DenseRow<'_>,
-    mx: &mut [f64],
-    my: &mut [f64],
-) {
-    solids::dense::dense_row_body(d, lo, hi, g, field, w, vx, vy, mx, my);
-}
-
-#[inline(never)]
-#[allow(clippy::too_many_arguments)]
-fn dense_row_baseline(
-    d: &mut [&mut [f64]; 9],
-    lo: usize,
-    hi: usize,
-    g: [f64; 2],
-    field: Option<(&[f64], &[f64])>,
-    [w, vx, vy]: DenseRow<'_>,
-    mx: &mut [f64],
-    my: &mut [f64],
-) {
-    solids::dense::dense_row_body(d, lo, hi, g, field, w, vx, vy, mx, my);
-}
-
-/// [`solids::dense::dense_row_body`] at `level`.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn dense_row(
-    level: Level,
-    d: &mut [&mut [f64]; 9],
-    lo: usize,
-    hi: usize,
-    g: [f64; 2],
-    field: Option<(&[f64], &[f64])>,
-    cover: DenseRow<'_>,
-    mx: &mut [f64],
-    my: &mut [f64],
-) {
-    match level.0 {
-        Isa::Baseline => dense_row_baseline(d, lo, hi, g, field, cover, mx, my),
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: `level` holds `Isa::V3`, which only `detect` builds, after it has seen every
-        // feature the wrapper enables on this CPU.
-        Isa::V3 => unsafe { dense_row_v3(d, lo, hi, g, field, cover, mx, my) },
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: `level` holds `Isa::V4`, which only `detect` builds, after it has seen every
-        // feature the wrapper enables on this CPU.
-        Isa::V4 => unsafe { v4::dense_row_v4(d, lo, hi, g, field, cover, mx, my) },
     }
 }
 
