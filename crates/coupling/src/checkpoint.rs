@@ -471,6 +471,11 @@ impl Checkpoint {
         }
         let mut sim = Simulation::from_scene(scene)
             .map_err(|e| mismatch(format!("its scene does not build: {e}")))?;
+        // The build settled a `packing.settle` packing again (deterministically: the bonds
+        // match the checkpoint's); the state below replaces it, and the run did not settle now.
+        if let Some(g) = sim.grains.as_mut() {
+            g.settled = None;
+        }
         if let Some(message) = self.sizes.differences(&Sizes::of(&sim)) {
             return Err(mismatch(message));
         }

@@ -123,8 +123,8 @@ pub fn settle_packing(
     );
     let dt = system.dt_s();
     let max_steps = (MAX_SETTLE_TIME_S / dt).ceil() as u64;
-    // Judge the speed every few free-fall times of a grain's radius' worth of steps, after at
-    // least one: the released packing starts at rest.
+    // Judge the speed every √(R_min/g') (about the time a grain takes to fall its radius from
+    // rest), never before the first: the released packing starts at rest.
     let check_every = ((r_min / scale / dt).ceil() as u64).max(1);
     let mut steps = 0u64;
     let speed = |s: &Dem| {

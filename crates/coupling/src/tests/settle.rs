@@ -89,3 +89,31 @@ fn settling_needs_grains_that_sink() {
     let e = e.to_string();
     assert!(e.contains("packing.settle"), "{e}");
 }
+
+#[test]
+fn a_settled_run_resumes_bit_for_bit_without_settling_anew() {
+    let mut s = settled_scene();
+    s.bubble.clear();
+    let mut sim = crate::Simulation::from_scene(&s).unwrap();
+    assert!(sim.settled().is_some());
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
+    let bytes = crate::checkpoint::Checkpoint::encode(&sim, "scene text");
+    let saved = crate::checkpoint::Checkpoint::decode(&bytes, "memory").unwrap();
+    let mut resumed = saved.restore(&s).unwrap();
+    assert!(
+        resumed.settled().is_none(),
+        "a resumed run reports no settling"
+    );
+    for _ in 0..5 {
+        sim.step().unwrap();
+        resumed.step().unwrap();
+    }
+    let (a, b) = (
+        sim.grains().unwrap().dem.particles(),
+        resumed.grains().unwrap().dem.particles(),
+    );
+    assert_eq!(a.position, b.position);
+    assert_eq!(a.velocity, b.velocity);
+}
