@@ -46,6 +46,7 @@ pub const KEY_UNITS: &[(&str, &str)] = &[
     ("bubble.radius", "m"),
     ("bubble.density", "kg/m³"),
     ("bubble.drive_value", "m/s or m/s²"),
+    ("bubble.drive_ramp", "s"),
     ("run.end_time", "s"),
     ("run.output_interval", "steps"),
     ("run.snapshot_times", "s"),
