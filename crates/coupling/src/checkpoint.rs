@@ -18,7 +18,7 @@
 //! #     ibm: Ibm::default(), coupling: Coupling::default(), dem: None, grain: vec![], packing: None, bonds: None,
 //! #     capillary: Capillary::default(),
 //! #     bubble: vec![BubbleEntry { x: 0.002, y: 0.0015, radius: 5e-4, density: 100.0,
-//! #         drive: DriveKind::VerticalVelocity, drive_value: 0.01 }],
+//! #         drive: DriveKind::VerticalVelocity, drive_value: 0.01, drive_ramp: 0.0 }],
 //! #     run: Run { end_time: 1e-2, output_interval: 10, snapshot_times: vec![], dt: None },
 //! #     output: Default::default(),
 //! # };
