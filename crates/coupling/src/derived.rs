@@ -350,11 +350,13 @@ pub fn derived(scene: &Scene) -> Derived {
             d.hydrostatic_density_contrast = Some(g * height / (CS_LATTICE * CS_LATTICE));
         }
         d.cell_updates = (nx * ny) as f64 * steps as f64;
-        // ρ c_s², c_s = (h/Δt)/√3, as `bond_stress` takes it.
+        // c_s = CS_LATTICE h/Δt, as (h/Δt)/√3 (bit for bit what `check` has always printed),
+        // and the lattice fluid's pressure scale (its bulk modulus) ρ c_s².
         let c_s = units.speed_si(1.0) / 3f64.sqrt();
-        d.skeleton = skeleton::skeleton(s, s.fluid.density * c_s * c_s);
+        let fluid_pressure = s.fluid.density * c_s * c_s;
+        d.skeleton = skeleton::skeleton(s, fluid_pressure);
         immersed_boundary(s, &units, &mut d);
-        bond_stress(s, &units, &mut d);
+        bond_stress(s, c_s, fluid_pressure, &mut d);
     }
     capillary(s, &mut d);
     d.memory = memory(s, d.markers.unwrap_or(0));
@@ -438,8 +440,9 @@ fn marker_count(s: &Scene, units: &SceneUnits) -> usize {
 }
 
 /// The stress a bond carries before it fails against the lattice fluid's pressure scale
-/// ρ c_s² (see `ebullition check`'s `fluid-softer-than-bonds`).
-fn bond_stress(s: &Scene, units: &SceneUnits, d: &mut Derived) {
+/// `pressure` = ρ c_s² (sound speed `c_s`, m/s; see `ebullition check`'s
+/// `fluid-softer-than-bonds`).
+fn bond_stress(s: &Scene, c_s: f64, pressure: f64, d: &mut Derived) {
     let (r_min, r_max) = grain_radius_range(s);
     let Some(bonds) = s.bonds.as_ref().filter(|_| r_max > 0.0) else {
         return;
@@ -447,9 +450,6 @@ fn bond_stress(s: &Scene, units: &SceneUnits, d: &mut Derived) {
     // The dem crate's bond width, w = 2 min(R₁, R₂) (λ = 1), over the thickness b.
     let stress =
         bonds.tensile_strength.max(bonds.shear_strength) / (2.0 * r_min * s.domain.thickness);
-    // c_s = CS_LATTICE h/Δt, as (h/Δt)/√3 (bit for bit what `check` has always printed).
-    let c_s = units.speed_si(1.0) / 3f64.sqrt();
-    let pressure = s.fluid.density * c_s * c_s;
     d.bond_stress_pa = Some(stress);
     d.sound_speed_m_s = Some(c_s);
     d.fluid_pressure_pa = Some(pressure);

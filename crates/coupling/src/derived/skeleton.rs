@@ -31,6 +31,8 @@ pub struct Skeleton {
     pub modulus_pa: f64,
     /// The packing's porosity n = 1 − φ.
     pub porosity: f64,
+    /// The lattice fluid's bulk modulus ρ c_s² (Pa) it is weighed against.
+    pub fluid_modulus_pa: f64,
     /// Skempton's B with the lattice fluid, 1/(1 + n K_d/(ρ c_s²)).
     pub skempton_b: f64,
     /// Skempton's B with water (bulk modulus [`WATER_BULK_MODULUS_PA`]).
@@ -52,6 +54,7 @@ pub(super) fn skeleton(s: &Scene, fluid_modulus_pa: f64) -> Option<Skeleton> {
     Some(Skeleton {
         modulus_pa,
         porosity,
+        fluid_modulus_pa,
         skempton_b: b(fluid_modulus_pa),
         skempton_b_water: b(WATER_BULK_MODULUS_PA),
     })

@@ -127,6 +127,7 @@ pub fn settle_packing(
     // rest), never before the first: the released packing starts at rest.
     let check_every = ((r_min / scale / dt).ceil() as u64).max(1);
     let mut steps = 0u64;
+    let mut v;
     let speed = |s: &Dem| {
         let p = s.particles();
         (first..n)
@@ -140,7 +141,7 @@ pub fn settle_packing(
                 .map_err(|e| err(format!("the settling diverged: {e}")))?;
         }
         steps += check_every;
-        let v = speed(&system);
+        v = speed(&system);
         if v < rest_speed {
             break;
         }
@@ -159,7 +160,7 @@ pub fn settle_packing(
     Ok(SettleReport {
         steps,
         time_s: steps as f64 * dt,
-        final_speed_m_s: speed(&system),
+        final_speed_m_s: v,
         rest_speed_m_s: rest_speed,
         top_drop_m: top_before - top(particles),
     })

@@ -52,7 +52,7 @@ impl Checker<'_> {
         else {
             return;
         };
-        let fluid = sk.porosity * sk.modulus_pa * sk.skempton_b / (1.0 - sk.skempton_b);
+        let fluid = sk.fluid_modulus_pa;
         self.put("skeleton_modulus_pa", sk.modulus_pa);
         self.put("skempton_b", sk.skempton_b);
         self.put("skempton_b_water", sk.skempton_b_water);
