@@ -26,6 +26,7 @@ pub mod commands;
 pub mod progress;
 pub mod run;
 pub mod signals;
+pub mod stability;
 pub mod study;
 
 pub use ebullition_validation::Mode;
@@ -163,6 +164,25 @@ pub enum Command {
         #[arg(long, value_name = "N")]
         threads: Option<usize>,
     },
+    /// Map stable and unstable runs of a small coupled scene over τ − ½, a body's density and
+    /// the fluid steps per contact period, with each failure's cause.
+    Stability {
+        /// Three values per axis and fewer steps (seconds, not minutes).
+        #[arg(long)]
+        quick: bool,
+        /// Output folder (default `stability-map`, or `stability-map-2`, …).
+        #[arg(long, value_name = "DIR")]
+        out: Option<std::path::PathBuf>,
+        /// Steps per point (default 30 000; 600 with `--quick`), at least 1.
+        #[arg(long, value_name = "N")]
+        steps: Option<u64>,
+        /// Print the result as JSON on stdout instead of the Markdown tables.
+        #[arg(long)]
+        json: bool,
+        /// Worker threads, from 1 to 4 × the logical cores (default: all cores).
+        #[arg(long, value_name = "N")]
+        threads: Option<usize>,
+    },
 }
 
 /// What `ebullition scenes` does besides listing.
@@ -209,6 +229,19 @@ pub fn run(cli: Cli) -> i32 {
             scene,
             quick,
             out,
+            json,
+            threads,
+        }),
+        Command::Stability {
+            quick,
+            out,
+            steps,
+            json,
+            threads,
+        } => stability::command(&stability::StabilityOptions {
+            quick,
+            out,
+            steps,
             json,
             threads,
         }),

@@ -33,7 +33,7 @@ pub fn command(opts: &StudyOptions) -> i32 {
             return 2;
         }
     };
-    let dir = match prepare_folder(opts.out.as_deref(), &plan.scene_name) {
+    let dir = match prepare_folder(opts.out.as_deref(), "study", &plan.scene_name) {
         Ok(d) => d,
         Err((e, code)) => {
             eprintln!("error: {e}");
@@ -105,10 +105,14 @@ pub fn command(opts: &StudyOptions) -> i32 {
     }
 }
 
-/// Creates the output folder (the given one, or `study-NAME`, `study-NAME-2`, …, NAME made
+/// Creates the output folder (the given one, or `PREFIX-NAME`, `PREFIX-NAME-2`, …, NAME made
 /// safe by [`crate::args::folder_name`]); exit code 2 when it is a file, 1 when it cannot be
 /// created.
-fn prepare_folder(out: Option<&Path>, name: &str) -> Result<PathBuf, (String, i32)> {
+pub(crate) fn prepare_folder(
+    out: Option<&Path>,
+    prefix: &str,
+    name: &str,
+) -> Result<PathBuf, (String, i32)> {
     let stem = crate::args::folder_name(
         Path::new(name)
             .file_stem()
@@ -120,9 +124,9 @@ fn prepare_folder(out: Option<&Path>, name: &str) -> Result<PathBuf, (String, i3
         None => (1..)
             .map(|k| {
                 if k == 1 {
-                    PathBuf::from(format!("study-{stem}"))
+                    PathBuf::from(format!("{prefix}-{stem}"))
                 } else {
-                    PathBuf::from(format!("study-{stem}-{k}"))
+                    PathBuf::from(format!("{prefix}-{stem}-{k}"))
                 }
             })
             .find(|p| !p.exists())

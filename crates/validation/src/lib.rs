@@ -6,7 +6,10 @@
 //!   tolerance, pass or fail;
 //! - [`bench`](mod@bench): the benchmark registry (`ebullition bench`): cell updates per
 //!   second, particle steps per second, the coupled step against the fluid step;
-//! - [`study`]: the speed–accuracy studies (`ebullition study SCENE`).
+//! - [`study`]: the speed–accuracy studies (`ebullition study SCENE`);
+//! - [`stability`]: the stability map (`ebullition stability`): a small coupled scene over
+//!   τ − ½, a body's density and the fluid steps per contact period, each point's outcome and
+//!   cause.
 //!
 //! `validate` and `bench` collect their cases from one registry each ([`validate::registry`],
 //! [`bench::registry`]); a new case is one entry in the module of the crate it measures.
@@ -20,6 +23,7 @@
 
 pub mod bench;
 pub mod runs;
+pub mod stability;
 pub mod study;
 pub mod validate;
 
