@@ -5,7 +5,7 @@
 //! `mach-high`, `marker-spacing`, `grain-underresolved`, `light-body`, `dem-substeps`,
 //! `dem-unstable`, `overlap`, `outside-domain`, `pore-sealed`, `capillary-negligible`,
 //! `hydrostatic-compressibility`, `packing-infeasible`, `fluid-softer-than-bonds`,
-//! `fluid-softer-than-skeleton`, `contact-period-unresolved`,
+//! `fluid-softer-than-skeleton`, `contact-period-unresolved`, `grid-reynolds-unstable`,
 //! `odd-rates-loose`, `outflow-not-hydrostatic`, `step-slow`, `memory-exceeds` ([`resources`]), `build-failed`, `diverges-early`,
 //! `trial-short` ([`trial`]).
 //!
@@ -15,6 +15,7 @@
 
 mod fluid;
 pub mod resources;
+mod stability;
 pub mod trial;
 
 use super::{GrainCoupling, Scene};
@@ -112,6 +113,7 @@ pub const DERIVED_KEYS: &[&str] = &[
 ];
 
 pub use fluid::{BOND_STRESS_LIMIT, SKEMPTON_B_LIMIT};
+pub use stability::{GRID_REYNOLDS_DIVERGED, GRID_REYNOLDS_STABLE, LIGHT_GRAIN_RATIO_RAN};
 
 /// Fluid steps per period of the stiffest contact or bond mode (with the added mass) below
 /// which `check` warns `contact-period-unresolved`. Measured on `sand-fast` (immersed
@@ -119,7 +121,11 @@ pub use fluid::{BOND_STRESS_LIMIT, SKEMPTON_B_LIMIT};
 /// and viscosity (docs/check.md): the bonds broken by 5 ms, before the bubble reaches the bed,
 /// were all 716 of them up to 15 steps a period, 374 and 150 at 61, 144 and 76 at 121, and 123
 /// and 76 at 242 (psm: 126 at 484): the steep fall ends at 121, the first that agrees with 242
-/// within its counting noise.
+/// within its counting noise. The stability map (docs/stability.md) places it as well: over
+/// 30 000 steps its bonded cluster lost 12–15 of its 15 bonds at every period of 70 steps or
+/// fewer, on either coupling; at 100 it lost 4 on partially saturated cells and 8 on the
+/// immersed boundary, at 150 and 200 none. The DEM's sub-cycling kept it from diverging even
+/// at 1 step a period.
 pub const CONTACT_PERIOD_STEPS: f64 = 120.0;
 
 /// Marker spacing (in lattice spacings) below which `marker-spacing` warns that markers are
@@ -231,7 +237,7 @@ impl Checker<'_> {
                     Severity::Warning,
                     "tau-near-half",
                     format!(
-                        "τ − ½ = {:.1e}: the lattice viscosity is {nu_lattice:.2e}; the run takes many small steps; BGK and TRT did not hold the paper's tube (they diverged at 0.031 and 0.030 s; TRT held the fluid-only cases), MRT held it (collision: {:?})",
+                        "τ − ½ = {:.1e}: the lattice viscosity is {nu_lattice:.2e}; the run takes many small steps; BGK and TRT did not hold the paper's tube (they diverged at 0.031 and 0.030 s; TRT held the fluid-only cases), MRT held it; on the stability map BGK and TRT diverged at τ − ½ ≤ 1e-2 and MRT held to 1e-5 (grid-reynolds-unstable, docs/stability.md) (collision: {:?})",
                         l.tau - 0.5,
                         l.collision
                     ),
@@ -258,8 +264,10 @@ impl Checker<'_> {
             if l.collision != super::Operator::Bgk && meet && tau_minus > 1.0 {
                 self.find(Severity::Warning, "odd-rates-loose", format!("τ⁻ = {tau_minus:.3} (Λ = {} at τ = {}, capped at lattice.tau_minus_max = {}): bodies in contact diverged on MRT at τ ≈ 0.51 with τ⁻ up to 10 and ran with 1, the value every preset uses; set lattice.tau_minus_max = 1", l.trt_magic, l.tau, l.tau_minus_max));
             }
+            self.check_grid_reynolds();
             self.check_ibm();
             self.check_grain_coupling();
+            self.check_light_grains();
             self.check_bond_stress();
             self.check_skeleton();
             self.check_contact_period();
@@ -410,7 +418,7 @@ impl Checker<'_> {
                     (t - 0.5) / factor
                 )
             });
-            self.find(Severity::Warning, "contact-period-unresolved", format!("the stiffest grain mode ({}, the fluid's added mass ρ_f π R² b on each body) has a period of {:.3e} s, {:.1} fluid steps, below {CONTACT_PERIOD_STEPS}: the coupling holds the fluid's load on the grains over each fluid step, and at this resolution that staircase pumps the contacts and bonds (sand-fast's bed broke 2.0–2.6× as many bonds before the bubble arrived at 61 steps a period as at 121 or more, and all of them at 15 or fewer, docs/check.md); lower lattice.dt to {dt:.3e} s or less ({factor:.1}× smaller{tau})", c.mode, c.period_s, c.fluid_steps));
+            self.find(Severity::Warning, "contact-period-unresolved", format!("the stiffest grain mode ({}, the fluid's added mass ρ_f π R² b on each body) has a period of {:.3e} s, {:.1} fluid steps, below {CONTACT_PERIOD_STEPS}: the coupling holds the fluid's load on the grains over each fluid step, and at this resolution that staircase pumps the contacts and bonds (sand-fast's bed broke 2.0–2.6× as many bonds before the bubble arrived at 61 steps a period as at 121 or more, and all of them at 15 or fewer, docs/check.md; on the stability map a bonded cluster lost most of its bonds at 70 or fewer and none at 150 or more, docs/stability.md); lower lattice.dt to {dt:.3e} s or less ({factor:.1}× smaller{tau})", c.mode, c.period_s, c.fluid_steps));
         }
     }
 

@@ -374,3 +374,58 @@ fn a_fluid_softer_than_the_skeleton_is_found_and_the_named_step_passes() {
     assert!(sand.derived["skempton_b_water"].as_f64().unwrap() > 0.99);
     assert!(report("tube").derived.get("skempton_b").is_none());
 }
+
+/// The stability map's limits: BGK and TRT past its grid Reynolds number warn and the τ the
+/// finding names passes; MRT does not warn; light grains on the immersed boundary warn.
+#[test]
+fn the_stability_maps_limits_are_found() {
+    let silt = report("silt");
+    let f = silt
+        .findings
+        .iter()
+        .find(|f| f.code == "grid-reynolds-unstable")
+        .expect("silt (TRT, grid Reynolds 3 565) warns");
+    assert_eq!(f.severity, Severity::Warning);
+    let tau_half: f64 = f
+        .message
+        .split("raise τ − ½ to ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .expect("a τ − ½ in the message");
+    let p = presets::find("silt").unwrap();
+    let mut s = scene::parse(p.toml, p.name).unwrap();
+    s.lattice.as_mut().unwrap().tau = 0.5 + tau_half * (1.0 + 1e-3);
+    let raised = check(&s, BUILT_IN_THROUGHPUT, "built-in");
+    assert!(
+        !raised.has("grid-reynolds-unstable"),
+        "{:#?}",
+        raised.findings
+    );
+    let re = raised.derived["grid_reynolds"].as_f64().unwrap();
+    assert!(
+        re <= GRID_REYNOLDS_STABLE && re > 0.99 * GRID_REYNOLDS_STABLE,
+        "{re}"
+    );
+    // The same silt on MRT does not warn; the presets on MRT do not.
+    s.lattice.as_mut().unwrap().tau = 0.50001;
+    s.lattice.as_mut().unwrap().collision = crate::scene::Operator::Mrt;
+    assert!(!check(&s, BUILT_IN_THROUGHPUT, "built-in").has("grid-reynolds-unstable"));
+    for name in ["tube", "sand", "tube-fast", "sand-fast"] {
+        assert!(!report(name).has("grid-reynolds-unstable"), "{name}");
+    }
+    // Grains on the immersed boundary at the fluid's density warn; quartz does not; on
+    // partially saturated cells the rule does not apply (the build refuses them).
+    let light = |name: &str, rho: f64| {
+        let p = presets::find(name).unwrap();
+        let mut s = scene::parse(p.toml, p.name).unwrap();
+        s.dem.as_mut().unwrap().density = rho;
+        check(&s, BUILT_IN_THROUGHPUT, "built-in")
+            .findings
+            .iter()
+            .any(|f| f.code == "light-body" && f.message.contains("grain"))
+    };
+    assert!(light("sand-fast", 1000.0));
+    assert!(!light("sand-fast", 2650.0));
+    assert!(!light("sand-psm", 1000.0));
+}
