@@ -179,7 +179,11 @@ fn a_tiny_study_writes_its_table_and_plot() {
     // Markdown: the header and one table row per setting.
     let md = std::fs::read_to_string(dir.join("study.md")).expect("study.md exists");
     let table: Vec<&str> = md.lines().filter(|l| l.starts_with('|')).collect();
-    assert_eq!(table.len(), plan.settings.len() + 2);
+    assert!(!result.observables.is_empty());
+    assert_eq!(
+        table.len(),
+        plan.settings.len() + 2 + result.observables.len() + 2
+    );
     assert!(table.iter().any(|l| l.contains("diverged (step")));
 
     // JSON parses, and the PNG decodes at the plot's size.
@@ -188,6 +192,32 @@ fn a_tiny_study_writes_its_table_and_plot() {
             .expect("study.json parses");
     assert_eq!(json["rows"].as_array().unwrap().len(), plan.settings.len());
     assert_eq!(json["rows"][4]["outcome"]["status"], "diverged");
+    // Each observable: its three levels (2h, h, h/2 = the reference) and the grid convergence
+    // of them, with the keys an interface promises even where they are null.
+    let rise = &json["observables"][0];
+    assert_eq!(rise["name"], "bubble 0 rise velocity");
+    let levels: Vec<f64> = rise["levels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let rise_of = |row: usize| json["rows"][row]["outcome"]["samples"]["rise_velocity"][0].as_f64();
+    assert_eq!(
+        levels.iter().map(|&v| Some(v)).collect::<Vec<_>>(),
+        vec![rise_of(1), rise_of(0), rise_of(2)]
+    );
+    for o in json["observables"].as_array().unwrap() {
+        for key in [
+            "observed_order",
+            "extrapolated",
+            "error_bar",
+            "convergence",
+            "value",
+        ] {
+            assert!(o.get(key).is_some(), "{key} in {o}");
+        }
+    }
     let decoder = png::Decoder::new(std::io::BufReader::new(
         std::fs::File::open(dir.join("study.png")).unwrap(),
     ));

@@ -418,7 +418,9 @@ pub(super) fn assemble(plan: &Plan, runs: Vec<Run>) -> StudyResult {
     for i in pareto_front(&points) {
         rows[i].pareto = true;
     }
+    let outcomes: Vec<&Outcome> = runs.iter().map(|r| &r.0).collect();
     StudyResult {
+        observables: super::observables::observables(plan, &outcomes),
         scene: plan.scene_name.clone(),
         description: plan.description.clone(),
         window_s: plan.window,

@@ -54,6 +54,11 @@
 //!   estimate extrapolates each scalar (x per time, F̄, F̃, φ and n per time) like the heights;
 //!   the grain field at each time is one quantity, every grain extrapolated with the order
 //!   observed from the RMS differences of the three levels' fields.
+//! - **Per observable** ([`observables`]): each scalar measure (a bubble's rise velocity,
+//!   height, radius and lateral drift, a driven bubble's mean and RMS force, the band's solid
+//!   fraction, the grains' RMS displacement and the broken bonds at each time) at the three h
+//!   levels, with its observed order, its Richardson-extrapolated value and Roache's grid
+//!   convergence index as its error bar, or, where the levels oscillate, their spread.
 //! - **Cost**: the wall time of building and stepping the run, on the threads given, and the
 //!   CPU time of all threads; `× cheaper than paper` is the paper setting's time over the
 //!   row's (from both).
@@ -70,6 +75,7 @@
 //! be used.
 
 mod errors;
+pub mod observables;
 mod plan;
 pub mod plot;
 pub mod report;
@@ -223,6 +229,9 @@ pub struct StudyResult {
     pub reference: String,
     /// The reference's estimated error, when the three h levels finished.
     pub reference_error: Option<ReferenceError>,
+    /// Each observable at the three h levels, with its observed order, extrapolated value and
+    /// error bar ([`observables`]); empty when the finest level did not finish.
+    pub observables: Vec<observables::Observable>,
     /// One row per setting, in plan order.
     pub rows: Vec<Row>,
 }

@@ -213,6 +213,7 @@ pub fn markdown(result: &StudyResult) -> String {
             );
         }
     }
+    observables_table(&mut out, result);
     if has_body_measures(result) {
         body_table(&mut out, result);
         return out;
@@ -337,4 +338,36 @@ pub fn write_all(dir: &Path, result: &StudyResult) -> Result<(), String> {
     super::plot::study_plot(result)
         .write_png(&dir.join("study.png"))
         .map_err(|e| format!("cannot write {}: {e}", dir.join("study.png").display()))
+}
+
+/// The observables at the three h levels: value, observed order, extrapolated value, error bar.
+fn observables_table(out: &mut String, result: &StudyResult) {
+    if result.observables.is_empty() {
+        return;
+    }
+    out.push_str(
+        "Each observable at the h levels 2h, h, h/2 (the reference): its order, its \
+         Richardson extrapolation and its error bar (Roache's GCI, F_s = 1.25; the spread where \
+         the levels oscillate or move apart):\n\n| observable | unit | 2h | h | h/2 | convergence | observed order \
+         | extrapolated | error bar |\n|---|---|---|---|---|---|---|---|---|\n",
+    );
+    let v = |x: Option<f64>| x.map_or("—".to_string(), |x| format_sig(x, 4));
+    for o in &result.observables {
+        let convergence = serde_json::to_value(o.convergence).expect("a convergence serialises");
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            o.name,
+            o.unit,
+            v(o.levels[0]),
+            v(o.levels[1]),
+            v(o.levels[2]),
+            convergence.as_str().unwrap_or_default(),
+            o.observed_order
+                .map_or("—".to_string(), |p| format_sig(p, 3)),
+            v(o.extrapolated),
+            v(o.error_bar)
+        );
+    }
+    out.push('\n');
 }
