@@ -247,6 +247,27 @@ fn the_tube_plans_vary_one_setting_around_the_fast_preset() {
         assert!(plan.settings.iter().any(|s| s.axis == Axis::Paper));
         let labels: Vec<&str> = plan.settings.iter().map(|s| s.label.as_str()).collect();
         assert!(labels.iter().all(|l| !l.contains(',')), "{labels:?}");
+        // τ at one Λ: the base's τ among them, τ⁻ = ½ + Λ/(τ − ½) never above its cap and at
+        // it for the smallest τ.
+        let fixed: Vec<_> = plan
+            .settings
+            .iter()
+            .filter(|s| s.axis == Axis::TauLambda)
+            .map(|s| s.scene.lattice.clone().unwrap())
+            .collect();
+        assert!(fixed.len() >= 3, "{labels:?}");
+        assert!(fixed.iter().any(|l| l.tau == study::TUBE_BASE_TAU));
+        let lambda = fixed[0].trt_magic;
+        for l in &fixed {
+            assert_eq!(l.trt_magic, lambda);
+            let tau_minus = 0.5 + lambda / (l.tau - 0.5);
+            assert!(tau_minus <= l.tau_minus_max * (1.0 + 1e-12), "{tau_minus}");
+        }
+        approx::assert_relative_eq!(
+            0.5 + lambda / (fixed[0].tau - 0.5),
+            fixed[0].tau_minus_max,
+            max_relative = 1e-12
+        );
         if !quick {
             for want in [
                 "tau=0.5001",

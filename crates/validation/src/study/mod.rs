@@ -11,7 +11,8 @@
 //!   the study was first run; tube-fast itself is its row `tau=0.502`); for a scene file the
 //!   base point is the file. Each other setting
 //!   changes one thing of the base point ([`Axis`]): τ (with Δt = (τ − ½) h²/(3ν) at fixed h
-//!   and ν; the values: [`tau_values`]), the lattice spacing h (×2 and ×½, the domain and the bodies kept in metres, Δt
+//!   and ν; the values: [`tau_values`]), τ again at one magic parameter Λ for all of them
+//!   ([`tau_lambda`]: along the first τ axis the cap on τ⁻ moves Λ with Δt), the lattice spacing h (×2 and ×½, the domain and the bodies kept in metres, Δt
 //!   following from τ, the marker spacing kept in lattice units), the marker count, the IBM
 //!   iterations (passes or CG to tolerance), the collision operator, the delta kernel; a few
 //!   [`Axis::Combo`] settings change two.
@@ -87,7 +88,7 @@ pub use errors::{
 };
 pub use plan::{
     Axis, Plan, Setting, TUBE_BASE_TAU, kernel_name, operator_name, plan_for, standard_plan,
-    tau_values, with_spacing, with_tau,
+    tau_lambda, tau_values, with_spacing, with_tau,
 };
 pub use runner::{
     StudyObserver, path_band, process_cpu_s, rms_distance, run_plan, run_plan_with, run_setting,

@@ -13,6 +13,9 @@ pub enum Axis {
     Base,
     /// The relaxation time τ (Δt follows at fixed h and ν).
     Tau,
+    /// τ as [`Axis::Tau`], at one magic parameter Λ for every τ of the axis ([`tau_lambda`]):
+    /// the odd rates no longer change with Δt.
+    TauLambda,
     /// The lattice spacing h (Δt follows at fixed τ and ν).
     Spacing,
     /// The number of markers per body.
@@ -37,6 +40,7 @@ impl Axis {
         match self {
             Axis::Base => "base",
             Axis::Tau => "tau",
+            Axis::TauLambda => "tau-lambda",
             Axis::Spacing => "h",
             Axis::Markers => "markers",
             Axis::Ibm => "ibm",
@@ -190,6 +194,16 @@ pub fn standard_plan(
         .filter(|&&t| (t - tau).abs() > 1e-12)
     {
         push(format!("tau={t}"), Axis::Tau, with_tau(&base, t));
+    }
+
+    // τ at fixed h, ν and Λ (TRT and MRT).
+    if let Some((lambda, taus)) = tau_lambda(&lat, quick) {
+        for t in taus {
+            let mut s = with_tau(&base, t);
+            s.lattice.as_mut().expect("a lattice").trt_magic = lambda;
+            let lambda = ebullition_io::output::plot::format_sig(lambda, 3);
+            push(format!("tau={t} lambda={lambda}"), Axis::TauLambda, s);
+        }
     }
 
     // h: 2h, (h = base), h/2 = the reference.
@@ -359,6 +373,27 @@ pub fn tau_values(base_tau: f64, quick: bool) -> &'static [f64] {
         (false, true) => &[0.6, 1.5],
         (false, false) => &[0.505, 0.51, 0.52, 0.6, 0.8, 1.5],
     }
+}
+
+/// The [`Axis::TauLambda`] settings of a TRT or MRT base lattice (`None` for BGK, which has no
+/// odd rates): its τ values ([`tau_values`] and the base's own τ, ascending) and one magic
+/// parameter Λ = (τ_min − ½)(τ⁻_max − ½), the largest that keeps τ⁻ = ½ + Λ/(τ − ½) at or under
+/// its cap `tau_minus_max` at every τ of the axis. Along [`Axis::Tau`] the cap holds τ⁻ at
+/// τ⁻_max and the effective Λ = (τ − ½)(τ⁻_max − ½) moves with τ (100× over the tube's axis);
+/// here it does not. What still changes with Δt at fixed h and ν: the Mach number and the
+/// compressibility error (the lattice velocity grows as τ − ½), and MRT's bulk-to-shear
+/// viscosity ratio (its energy and bulk rates are fixed in lattice units while ν_lattice =
+/// (τ − ½)/3).
+pub fn tau_lambda(lat: &scene::LatticeSection, quick: bool) -> Option<(f64, Vec<f64>)> {
+    if lat.collision == Operator::Bgk {
+        return None;
+    }
+    let mut taus: Vec<f64> = tau_values(lat.tau, quick).to_vec();
+    taus.push(lat.tau);
+    taus.sort_by(f64::total_cmp);
+    taus.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    let lambda = (taus[0] - 0.5) * (lat.tau_minus_max - 0.5);
+    Some((lambda, taus))
 }
 
 /// Sets the marker count (bubble-only scenes) or the equivalent spacing (scenes with grains).

@@ -48,7 +48,7 @@ pub struct StudyPlot {
 }
 
 /// The axes in colour order.
-const AXES: [Axis; 10] = [
+const AXES: [Axis; 11] = [
     Axis::Base,
     Axis::Tau,
     Axis::Spacing,
@@ -59,6 +59,7 @@ const AXES: [Axis; 10] = [
     Axis::Combo,
     Axis::Paper,
     Axis::Storage,
+    Axis::TauLambda,
 ];
 
 /// The colour of an axis.
