@@ -280,6 +280,27 @@ fn the_tube_plans_vary_one_setting_around_the_fast_preset() {
             }
         }
     }
+    // A scene with a packing runs its base point at SEEDS seeds, the base's and the next ones;
+    // the tube has no packing and no seed settings.
+    let sand = study::plan_for("sand", true).expect("the sand study plans");
+    let base_seed = sand.settings[0].scene.packing.as_ref().unwrap().seed;
+    let seeds: Vec<u64> = sand
+        .settings
+        .iter()
+        .filter(|s| s.axis == Axis::Seed)
+        .map(|s| s.scene.packing.as_ref().unwrap().seed)
+        .collect();
+    assert_eq!(
+        seeds,
+        (1..study::SEEDS).map(|k| base_seed + k).collect::<Vec<_>>()
+    );
+    for s in sand.settings.iter().filter(|s| s.axis == Axis::Seed) {
+        let mut same = s.scene.clone();
+        same.packing.as_mut().unwrap().seed = base_seed;
+        assert_eq!(format!("{same:?}"), format!("{:?}", sand.settings[0].scene));
+    }
+    let tube = study::plan_for("tube", true).unwrap();
+    assert!(tube.settings.iter().all(|s| s.axis != Axis::Seed));
     // The other paper scenes plan too; silt-fast (τ = 1) takes τ on both sides of its own and
     // none below 0.505 (0.5001 would be 1.5 million steps); a scene without bubbles is refused.
     assert!(study::plan_for("sand-fast", true).is_ok());

@@ -421,6 +421,7 @@ pub(super) fn assemble(plan: &Plan, runs: Vec<Run>) -> StudyResult {
     let outcomes: Vec<&Outcome> = runs.iter().map(|r| &r.0).collect();
     StudyResult {
         observables: super::observables::observables(plan, &outcomes),
+        seed_statistics: super::observables::seed_statistics(plan, &outcomes),
         scene: plan.scene_name.clone(),
         description: plan.description.clone(),
         window_s: plan.window,

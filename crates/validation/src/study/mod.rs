@@ -60,6 +60,9 @@
 //!   fraction, the grains' RMS displacement and the broken bonds at each time) at the three h
 //!   levels, with its observed order, its Richardson-extrapolated value and Roache's grid
 //!   convergence index as its error bar, or, where the levels oscillate, their spread.
+//! - **Over packing seeds** ([`observables::seed_statistics`]): a scene with a packing runs
+//!   its base point with [`SEEDS`] seeds ([`Axis::Seed`]: the base's and the next ones), and
+//!   each observable gets its mean over them and a 95 % confidence interval of that mean.
 //! - **Cost**: the wall time of building and stepping the run, on the threads given, and the
 //!   CPU time of all threads; `× cheaper than paper` is the paper setting's time over the
 //!   row's (from both).
@@ -87,7 +90,7 @@ pub use errors::{
     richardson, same_packing,
 };
 pub use plan::{
-    Axis, Plan, Setting, TUBE_BASE_TAU, kernel_name, operator_name, plan_for, standard_plan,
+    Axis, Plan, SEEDS, Setting, TUBE_BASE_TAU, kernel_name, operator_name, plan_for, standard_plan,
     tau_lambda, tau_values, with_spacing, with_tau,
 };
 pub use runner::{
@@ -233,6 +236,9 @@ pub struct StudyResult {
     /// Each observable at the three h levels, with its observed order, extrapolated value and
     /// error bar ([`observables`]); empty when the finest level did not finish.
     pub observables: Vec<observables::Observable>,
+    /// Each observable of the base point over its packing seeds: mean and 95 % confidence
+    /// interval ([`observables::seed_statistics`]); empty without a packing.
+    pub seed_statistics: Vec<observables::SeedStatistic>,
     /// One row per setting, in plan order.
     pub rows: Vec<Row>,
 }

@@ -202,6 +202,93 @@ pub fn observables(plan: &Plan, outcomes: &[&Outcome]) -> Vec<Observable> {
         .collect()
 }
 
+/// One observable over the packing seeds of the base point: its mean and a 95 % confidence
+/// interval of the mean, t₀.₉₇₅(n − 1) s/√n (Student's t, s the sample standard deviation).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SeedStatistic {
+    /// The observable's name, as in [`Observable::name`].
+    pub name: String,
+    /// Its unit.
+    pub unit: &'static str,
+    /// The seeds it was measured with, in plan order (the base's first).
+    pub seeds: Vec<u64>,
+    /// Its value at each seed.
+    pub values: Vec<f64>,
+    /// The mean over the seeds.
+    pub mean: f64,
+    /// The sample standard deviation over the seeds.
+    pub std: f64,
+    /// The half-width of the 95 % confidence interval of the mean.
+    pub ci95: f64,
+}
+
+/// Student's t at 0.975 for 1 … 10 degrees of freedom.
+const T_975: [f64; 10] = [
+    12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+];
+
+/// The mean and 95 % confidence interval of `values` (at least two).
+pub fn mean_ci95(values: &[f64]) -> Option<(f64, f64, f64)> {
+    let n = values.len();
+    if n < 2 {
+        return None;
+    }
+    let mean = values.iter().sum::<f64>() / n as f64;
+    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+    let std = var.sqrt();
+    let t = T_975.get(n - 2).copied().unwrap_or(1.96);
+    Some((mean, std, t * std / (n as f64).sqrt()))
+}
+
+/// Every observable of the base point over its packing seeds (the base and the [`Axis::Seed`]
+/// settings that finished); empty without seed settings. The grains' observables count only
+/// in the aggregate (the band's solid fraction, the RMS displacement, the broken bonds), which
+/// every packing has.
+///
+/// [`Axis::Seed`]: super::Axis::Seed
+pub fn seed_statistics(plan: &Plan, outcomes: &[&Outcome]) -> Vec<SeedStatistic> {
+    let runs: Vec<(u64, &Samples)> = plan
+        .settings
+        .iter()
+        .zip(outcomes)
+        .filter(|(s, _)| matches!(s.axis, super::Axis::Base | super::Axis::Seed))
+        .filter_map(|(s, o)| match o {
+            Outcome::Ok { samples } => Some((s.scene.packing.as_ref()?.seed, &**samples)),
+            _ => None,
+        })
+        .collect();
+    if runs.len() < 2 || !plan.settings.iter().any(|s| s.axis == super::Axis::Seed) {
+        return Vec::new();
+    }
+    let named: Vec<Vec<(String, &'static str, f64)>> =
+        runs.iter().map(|(_, s)| scalars(s, &plan.times)).collect();
+    named[0]
+        .iter()
+        .filter_map(|(name, unit, _)| {
+            let (seeds, values): (Vec<u64>, Vec<f64>) = runs
+                .iter()
+                .zip(&named)
+                .filter_map(|((seed, _), n)| {
+                    n.iter()
+                        .find(|(m, ..)| m == name)
+                        .map(|(.., v)| (*seed, *v))
+                        .filter(|(_, v)| v.is_finite())
+                })
+                .unzip();
+            let (mean, std, ci95) = mean_ci95(&values)?;
+            Some(SeedStatistic {
+                name: name.clone(),
+                unit,
+                seeds,
+                values,
+                mean,
+                std,
+                ci95,
+            })
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -234,6 +321,16 @@ mod tests {
         let same = grid_convergence(2.0, 1.0, 1.0);
         assert_eq!(same.convergence, Convergence::Converged);
         assert_eq!(same.error_bar, Some(0.0));
+    }
+
+    /// Five values: the mean, the sample standard deviation and t(4) = 2.776 of it over √5.
+    #[test]
+    fn the_confidence_interval_is_students() {
+        let (mean, std, ci) = mean_ci95(&[1.0, 2.0, 3.0, 4.0, 5.0]).unwrap();
+        assert_eq!(mean, 3.0);
+        assert!((std - 2.5f64.sqrt()).abs() < 1e-15);
+        assert!((ci - 2.776 * 2.5f64.sqrt() / 5f64.sqrt()).abs() < 1e-12);
+        assert!(mean_ci95(&[1.0]).is_none());
     }
 
     /// A first-order sequence (the tube's early acceleration, 0.1277, 0.1347, 0.1382 m/s at

@@ -28,6 +28,9 @@ pub enum Axis {
     Kernel,
     /// The storage precision of the populations (f64 or f32).
     Storage,
+    /// The base point with another packing seed ([`SEEDS`] in all): what the packing's chaos
+    /// alone moves.
+    Seed,
     /// Two settings changed together.
     Combo,
     /// The paper's own parameters (the paper preset as it is).
@@ -47,6 +50,7 @@ impl Axis {
             Axis::Collision => "collision",
             Axis::Kernel => "kernel",
             Axis::Storage => "storage",
+            Axis::Seed => "seed",
             Axis::Combo => "combo",
             Axis::Paper => "paper",
         }
@@ -83,6 +87,11 @@ pub struct Plan {
     /// Indices of the h levels (coarse 2h, middle h, fine h/2 = the reference), if present.
     pub levels: Option<[usize; 3]>,
 }
+
+/// The packing seeds a study with a packing runs its base point with: the base's own and
+/// `SEEDS − 1` more (the next ones), so that what depends on the packing's chaos has a mean and
+/// a confidence interval ([`super::observables::seed_statistics`]).
+pub const SEEDS: u64 = 5;
 
 /// The τ of the tube study's base point (tube-fast's before the study chose 0.502 for it).
 pub const TUBE_BASE_TAU: f64 = 0.505;
@@ -324,6 +333,15 @@ pub fn standard_plan(
         set_marker_count(&mut s, fine, circumference);
         s.ibm.kernel = KernelChoice::Peskin4;
         push(format!("markers={fine:.0}+peskin4"), Axis::Combo, s);
+    }
+
+    // The base point with other packings.
+    if let Some(seed) = base.packing.as_ref().map(|p| p.seed) {
+        for k in 1..SEEDS {
+            let mut s = base.clone();
+            s.packing.as_mut().expect("a packing").seed = seed + k;
+            push(format!("seed={}", seed + k), Axis::Seed, s);
+        }
     }
 
     if let Some(p) = paper {

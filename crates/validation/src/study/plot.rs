@@ -48,7 +48,7 @@ pub struct StudyPlot {
 }
 
 /// The axes in colour order.
-const AXES: [Axis; 11] = [
+const AXES: [Axis; 12] = [
     Axis::Base,
     Axis::Tau,
     Axis::Spacing,
@@ -60,6 +60,7 @@ const AXES: [Axis; 11] = [
     Axis::Paper,
     Axis::Storage,
     Axis::TauLambda,
+    Axis::Seed,
 ];
 
 /// The colour of an axis.

@@ -214,6 +214,7 @@ pub fn markdown(result: &StudyResult) -> String {
         }
     }
     observables_table(&mut out, result);
+    seeds_table(&mut out, result);
     if has_body_measures(result) {
         body_table(&mut out, result);
         return out;
@@ -367,6 +368,36 @@ fn observables_table(out: &mut String, result: &StudyResult) {
                 .map_or("—".to_string(), |p| format_sig(p, 3)),
             v(o.extrapolated),
             v(o.error_bar)
+        );
+    }
+    out.push('\n');
+}
+
+/// The base point's observables over its packing seeds: mean and 95 % confidence interval.
+fn seeds_table(out: &mut String, result: &StudyResult) {
+    let Some(first) = result.seed_statistics.first() else {
+        return;
+    };
+    let seeds: Vec<String> = first.seeds.iter().map(u64::to_string).collect();
+    let _ = write!(
+        out,
+        "The base point over {} packing seeds ({}): the mean and the half-width of its 95 % \
+         confidence interval (Student's t):\n\n| observable | unit | mean | ± 95 % | std | values |\n\
+         |---|---|---|---|---|---|\n",
+        seeds.len(),
+        seeds.join(", ")
+    );
+    for st in &result.seed_statistics {
+        let values: Vec<String> = st.values.iter().map(|v| format_sig(*v, 4)).collect();
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} |",
+            st.name,
+            st.unit,
+            format_sig(st.mean, 4),
+            format_sig(st.ci95, 3),
+            format_sig(st.std, 3),
+            values.join(", ")
         );
     }
     out.push('\n');
