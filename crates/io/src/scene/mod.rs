@@ -415,8 +415,9 @@ end_time = 0.1
 
     #[test]
     fn the_size_limit_holds_thousands_of_grains() {
+        // The largest preset, comments and all, is a small fraction of the limit.
         let largest = presets::PRESETS.iter().map(|p| p.toml.len()).max().unwrap();
-        assert!(largest < 4_000, "{largest}");
+        assert!(largest * 100 < MAX_SCENE_BYTES as usize, "{largest}");
         let by_hand = "[[grain]]\nx = 0.01234\ny = 0.00567\nradius = 0.00075\n\n".len();
         let base = parse(MINIMAL, "s").unwrap();
         let grain = Grain::new(0.1 / 3.0, 0.2 / 3.0, 1e-3 / 3.0);

@@ -429,3 +429,27 @@ fn the_stability_maps_limits_are_found() {
     assert!(!light("sand-fast", 2650.0));
     assert!(!light("sand-psm", 1000.0));
 }
+
+/// Every warning and error `check` raises on a preset is named, with its reason, on a
+/// `# check:` line of the preset's file: a preset that does not pass a rule says why.
+#[test]
+fn every_presets_findings_are_explained_in_its_file() {
+    for p in presets::PRESETS {
+        let r = report(p.name);
+        let explained: Vec<&str> = p
+            .toml
+            .lines()
+            .filter_map(|l| l.trim_start().strip_prefix("# check:"))
+            .collect();
+        for f in r.findings.iter().filter(|f| f.severity >= Severity::Warning) {
+            assert!(
+                explained.iter().any(|l| l
+                    .split(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
+                    .any(|w| w == f.code)),
+                "{}: `{}` is not explained on a `# check:` line",
+                p.name,
+                f.code
+            );
+        }
+    }
+}
