@@ -174,6 +174,9 @@ fn a_tiny_study_writes_its_table_and_plot() {
 
     // Richardson estimate of the reference's own error from the three levels.
     let re = result.reference_error.expect("the three h levels finish");
+    // The fluid's density swing is sampled: that of a weakly compressible run (under 5 %), not 0.
+    let swing = json_swing(&result);
+    assert!(swing > 0.0 && swing < 0.05, "{swing}");
     assert!(re.errors.max().is_finite() && re.quantities > 0);
 
     // Markdown: the header and one table row per setting.
@@ -349,7 +352,26 @@ fn body_samples(x: f64, f: (f64, f64), grains: [[f64; 2]; 2], phi: f64, broken: 
         solid_fraction: vec![phi],
         bonds0: 10,
         broken_bonds: vec![broken],
+        lid_arrival_s: vec![None],
+        max_density_deviation: 0.01,
     }
+}
+
+/// The observables of a setting name the lid arrival where the bubble arrived, and the fluid's
+/// largest density deviation.
+#[test]
+fn the_observables_include_the_lid_arrival_and_the_density_swing() {
+    let mut s = body_samples(0.5, (-1.0, 2.0), [[0.0, 0.1], [1.0, 0.1]], 0.45, 4.0);
+    let find = |s: &Samples, name: &str| {
+        study::observables::scalars(s, &[0.1])
+            .into_iter()
+            .find(|(n, ..)| n == name)
+            .map(|(.., v)| v)
+    };
+    assert_eq!(find(&s, "bubble 0 lid arrival"), None);
+    assert_eq!(find(&s, "largest |Δρ/ρ| of the fluid"), Some(0.01));
+    s.lid_arrival_s = vec![Some(0.39)];
+    assert_eq!(find(&s, "bubble 0 lid arrival"), Some(0.39));
 }
 
 #[test]
@@ -544,4 +566,13 @@ fn a_sand_box_has_the_same_grains_at_every_spacing_and_measures_them() {
         at("broken_bonds").parse::<f64>().unwrap(),
         samples[0].broken_bonds[2]
     );
+}
+
+/// The reference's largest |Δρ/ρ|.
+fn json_swing(result: &study::StudyResult) -> f64 {
+    let row = result.rows.iter().find(|r| r.reference).unwrap();
+    match &row.outcome {
+        study::Outcome::Ok { samples } => samples.max_density_deviation,
+        other => panic!("the reference did not finish: {other:?}"),
+    }
 }

@@ -169,6 +169,12 @@ pub struct Samples {
     /// Bonds broken by each time (a count; a number so that the extrapolated reference of the
     /// Richardson estimate can hold a fraction).
     pub broken_bonds: Vec<f64>,
+    /// The time (s) each bubble's top first came within one radius of the domain's top (the
+    /// lid), `None` if it did not within the window.
+    pub lid_arrival_s: Vec<Option<f64>>,
+    /// The largest |ρ/ρ_f − 1| of any fluid cell over the window, sampled every
+    /// [`DENSITY_SAMPLE_STEPS`] steps and at the end.
+    pub max_density_deviation: f64,
 }
 
 /// One setting's result.
@@ -242,6 +248,9 @@ pub struct StudyResult {
     /// One row per setting, in plan order.
     pub rows: Vec<Row>,
 }
+
+/// Steps between the fluid samples of [`Samples::max_density_deviation`].
+pub const DENSITY_SAMPLE_STEPS: u64 = 25;
 
 /// One run: its outcome, wall time and CPU time.
 type Run = (Outcome, f64, Option<f64>);

@@ -96,9 +96,10 @@ pub fn grid_convergence(coarse: f64, middle: f64, fine: f64) -> Observable {
 }
 
 /// The named scalars of one setting's samples: per bubble the rise velocity, the height and
-/// radius at the window's end and the lateral drift from the start; for a driven bubble the
-/// mean and RMS of its vertical hydrodynamic force; with grains the band's solid fraction and
-/// the grains' RMS displacement at each time; with bonds the broken bonds at each time.
+/// radius at the window's end, the lateral drift from the start and the lid arrival (where it
+/// arrived); for a driven bubble the mean and RMS of its vertical hydrodynamic force; with
+/// grains the band's solid fraction and the grains' RMS displacement at each time; with bonds
+/// the broken bonds at each time; and the fluid's largest |Δρ/ρ|.
 pub fn scalars(s: &Samples, times: &[f64]) -> Vec<(String, &'static str, f64)> {
     let mut v = Vec::new();
     let last = |xs: &[f64]| xs.last().copied().unwrap_or(f64::NAN);
@@ -126,6 +127,9 @@ pub fn scalars(s: &Samples, times: &[f64]) -> Vec<(String, &'static str, f64)> {
                 last(&s.height[b]),
             ));
         }
+        if let Some(Some(t)) = s.lid_arrival_s.get(b) {
+            v.push((format!("bubble {b} lid arrival"), "s", *t));
+        }
         v.push((
             format!("bubble {b} radius at the end"),
             "m",
@@ -151,6 +155,11 @@ pub fn scalars(s: &Samples, times: &[f64]) -> Vec<(String, &'static str, f64)> {
     for (k, n) in s.broken_bonds.iter().enumerate() {
         v.push((format!("broken bonds{}", at(k)), "1", *n));
     }
+    v.push((
+        "largest |Δρ/ρ| of the fluid".into(),
+        "1",
+        s.max_density_deviation,
+    ));
     v
 }
 

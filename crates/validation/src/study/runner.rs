@@ -116,6 +116,10 @@ pub fn run_setting(s: &Setting, plan: &Plan, mut tick: impl FnMut(f64)) -> (Outc
     let mut f2_int = vec![0.0; nb];
     let mut f_time = 0.0;
     let mut next = 0;
+    let lid = s.scene.domain.height;
+    let mut lid_arrival: Vec<Option<f64>> = vec![None; nb];
+    let mut max_density_deviation: f64 = 0.0;
+    let rho_f = s.scene.fluid.density;
     while sim.step_count() < end {
         if let Err(e) = sim.step() {
             let wall = t0.elapsed().as_secs_f64();
@@ -137,6 +141,20 @@ pub fn run_setting(s: &Setting, plan: &Plan, mut tick: impl FnMut(f64)) -> (Outc
             };
         }
         let t = sim.time_s();
+        if lid_arrival.iter().any(Option::is_none) {
+            for (b, r) in sim.bubble_records().iter().enumerate() {
+                if lid_arrival[b].is_none() && r.y + 2.0 * r.radius >= lid {
+                    lid_arrival[b] = Some(t);
+                }
+            }
+        }
+        if (sim.step_count().is_multiple_of(super::DENSITY_SAMPLE_STEPS) || sim.step_count() == end)
+            && let Some(f) = sim.fluid_fields()
+        {
+            for &rho in f.density.iter().filter(|r| **r > 0.0) {
+                max_density_deviation = max_density_deviation.max((rho / rho_f - 1.0).abs());
+            }
+        }
         if any_driven {
             // The force held over the step (prev_t, t], weighted by its overlap with the
             // interval.
@@ -264,6 +282,8 @@ pub fn run_setting(s: &Setting, plan: &Plan, mut tick: impl FnMut(f64)) -> (Outc
         },
         grains: if has_grains { grains } else { Vec::new() },
         grains0,
+        lid_arrival_s: lid_arrival,
+        max_density_deviation,
     };
     (
         Outcome::Ok {
