@@ -30,12 +30,18 @@ pub const GRID_REYNOLDS_DIVERGED: f64 = 4.8;
 pub const LIGHT_GRAIN_RATIO_RAN: f64 = 2.0;
 
 impl Checker<'_> {
-    /// BGK and TRT past the grid Reynolds number the map found them to hold.
+    /// BGK and TRT past the grid Reynolds number the map found them to hold, in a scene with
+    /// bodies that move (the map's divergences came where bodies pressed on each other; a
+    /// fluid-only flow is not what it measured).
     pub(super) fn check_grid_reynolds(&mut self) {
-        let (Some(l), Some(re)) = (&self.scene.lattice, self.d.grid_reynolds) else {
+        let s = self.scene;
+        let (Some(l), Some(re)) = (&s.lattice, self.d.grid_reynolds) else {
             return;
         };
-        if l.collision == Operator::Mrt || re <= GRID_REYNOLDS_STABLE {
+        let moving = !s.bubble.is_empty()
+            || s.packing.as_ref().is_some_and(|p| p.count > 0)
+            || s.grain.iter().any(|g| !g.fixed);
+        if !moving || l.collision == Operator::Mrt || re <= GRID_REYNOLDS_STABLE {
             return;
         }
         let tau_half = (l.tau - 0.5) * re / GRID_REYNOLDS_STABLE;

@@ -441,7 +441,11 @@ fn every_presets_findings_are_explained_in_its_file() {
             .lines()
             .filter_map(|l| l.trim_start().strip_prefix("# check:"))
             .collect();
-        for f in r.findings.iter().filter(|f| f.severity >= Severity::Warning) {
+        for f in r
+            .findings
+            .iter()
+            .filter(|f| f.severity >= Severity::Warning)
+        {
             assert!(
                 explained.iter().any(|l| l
                     .split(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
@@ -452,4 +456,51 @@ fn every_presets_findings_are_explained_in_its_file() {
             );
         }
     }
+}
+
+/// A channel past a fixed grain on BGK above the map's grid Reynolds number does not get
+/// `grid-reynolds-unstable` (the map measured bodies that move); the same grain free does.
+#[test]
+fn the_grid_reynolds_rule_needs_moving_bodies() {
+    let channel = |fixed: bool| {
+        let text = format!(
+            r#"
+name = "channel"
+[domain]
+width = 0.01
+height = 0.004
+thickness = 1.0
+x_edges = "flow"
+[domain.inflow]
+speed = 0.05
+[fluid]
+viscosity = 1.0e-6
+[lattice]
+spacing = 1.0e-4
+dt = 1.0e-4
+tau = 0.53
+collision = "bgk"
+[dem]
+normal_stiffness = 1.0e4
+tangential_stiffness = 2.5e3
+[[grain]]
+x = 0.003
+y = 0.002
+radius = 5.0e-4
+fixed = {fixed}
+[run]
+end_time = 0.01
+"#
+        );
+        check(
+            &scene::parse(&text, "channel").unwrap(),
+            BUILT_IN_THROUGHPUT,
+            "built-in",
+        )
+    };
+    let r = channel(true);
+    let re = r.derived["grid_reynolds"].as_f64().unwrap();
+    assert!(re > GRID_REYNOLDS_STABLE, "grid Reynolds {re}");
+    assert!(!r.has("grid-reynolds-unstable"), "{:#?}", r.findings);
+    assert!(channel(false).has("grid-reynolds-unstable"));
 }
