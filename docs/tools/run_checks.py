@@ -14,6 +14,10 @@ wrote: the grains at each snapshot (`grains_*.vtp`), the bubble every output int
 - the grains that start in the path band: their mean distance from the path's vertical;
 - for a packing confined to a bed (`packing.region`): the column along the whole path, the path
   band's width from its bottom to the bed's top, and the control column beside it;
+- with a bonds frame at step 0 (`bonds_00000000.vtp`): the bonds farther than two bubble
+  diameters from the bubble's whole path (their midpoints), how many of them broke (with the
+  counting noise √k), and how many bonds broke while the bubble was farther than that from
+  them (the settled-bed check of docs/scenarios.md);
 - where bonds broke (`bonds_broken.csv`, silt): the angle of each broken bond's position from
   the vertical through the bubble's centre when it broke (here interpolated in time between the
   rows of bubbles.csv) and through its start, + to the right, in 30° bins above the centre.
@@ -30,22 +34,85 @@ import glob
 import math
 import os
 import re
+import struct
 import sys
+import zlib
+
+
+def read_arrays(path):
+    """The data arrays of a `.vtp` file of `run`, by name (`points` for the points), as tuples:
+    the binary form `run` writes (appended raw data, UInt64 headers, zlib-compressed blocks or
+    uncompressed) or the ASCII form."""
+    raw = open(path, "rb").read()
+    end = raw.find(b"<AppendedData")
+    head = (raw if end < 0 else raw[:end]).decode()
+    out = {}
+    if end < 0:
+        for m in re.finditer(r"<DataArray([^>]*)>(.*?)</DataArray>", head, re.S):
+            name = re.search(r'Name="(\w+)"', m.group(1))
+            out[name.group(1) if name else "points"] = tuple(float(v) for v in m.group(2).split())
+        return out
+    base = raw.index(b"_", end) + 1
+    compressed = "vtkZLibDataCompressor" in head[:head.index("<PolyData")]
+    for m in re.finditer(r"<DataArray([^>]*?)/>", head):
+        attrs = m.group(1)
+        kind = re.search(r'type="(\w+)"', attrs).group(1)
+        name = re.search(r'Name="(\w+)"', attrs)
+        p = base + int(re.search(r'offset="(\d+)"', attrs).group(1))
+        if compressed:
+            blocks = struct.unpack("<Q", raw[p:p + 8])[0]
+            sizes = struct.unpack("<%dQ" % blocks, raw[p + 24:p + 24 + 8 * blocks])
+            p += 24 + 8 * blocks
+            data = b""
+            for size in sizes:
+                data += zlib.decompress(raw[p:p + size])
+                p += size
+        else:
+            size = struct.unpack("<Q", raw[p:p + 8])[0]
+            data = raw[p + 8:p + 8 + size]
+        fmt = {"Float64": "d", "Float32": "f", "Int64": "q", "Int32": "i", "UInt8": "B"}[kind]
+        out[name.group(1) if name else "points"] = struct.unpack(
+            "<%d%s" % (len(data) // struct.calcsize(fmt), fmt), data)
+    return out
 
 
 def read_vtp(path):
-    """(step, [(x, y, radius)]) of a grains_*.vtp or bubbles_*.vtp snapshot of `run` (ASCII)."""
-    text = open(path).read()
-
-    def array(name_pattern):
-        m = re.search(r"<DataArray[^>]*" + name_pattern + r"[^>]*>(.*?)</DataArray>", text, re.S)
-        return [float(v) for v in m.group(1).split()]
-
-    radius = array(r'Name="radius"')
-    points = array(r'NumberOfComponents="3"')
+    """(step, [(x, y, radius)]) of a grains_*.vtp or bubbles_*.vtp snapshot of `run`."""
+    a = read_arrays(path)
+    radius, points = a["radius"], a["points"]
     disks = [(points[3 * i], points[3 * i + 1], r) for i, r in enumerate(radius)]
     step = int(re.search(r"_(\d+)\.vtp$", path).group(1))
     return step, disks
+
+
+def far_bonds(out, rows, broken):
+    """The bonds farther than two bubble diameters from the bubble's whole path (their
+    midpoints, from the first bonds frame), how many of them broke, and how many bonds of all
+    broke while the bubble was farther than two diameters from them: (far, far broken, broken
+    while far, diameter); None without a bonds frame at step 0."""
+    frame = os.path.join(out, "bonds_00000000.vtp")
+    if not os.path.exists(frame):
+        return None
+    a = read_arrays(frame)
+    pts, con = a["points"], a["connectivity"]
+    mids = [((pts[3 * int(i)] + pts[3 * int(j)]) / 2, (pts[3 * int(i) + 1] + pts[3 * int(j) + 1]) / 2)
+            for i, j in zip(con[0::2], con[1::2])]
+    path = [(float(r["t"]), float(r["x"]), float(r["y"])) for r in rows]
+    diameter = 2.0 * float(rows[0]["radius"])
+
+    def from_path(x, y):
+        return min(math.hypot(x - px, y - py) for _, px, py in path)
+
+    def bubble_then(t):
+        _, px, py = min(path, key=lambda p: abs(p[0] - t))
+        return px, py
+
+    far = sum(1 for m in mids if from_path(*m) > 2.0 * diameter)
+    points = [(float(r["t"]), float(r["x"]), float(r["y"])) for r in broken]
+    far_broken = sum(1 for _, x, y in points if from_path(x, y) > 2.0 * diameter)
+    while_far = sum(1 for t, x, y in points
+                    if math.hypot(x - bubble_then(t)[0], y - bubble_then(t)[1]) > 2.0 * diameter)
+    return far, far_broken, while_far, diameter
 
 
 def disk_in_band(x, y, r, band, n=4000):
@@ -200,6 +267,14 @@ def main():
         if svg:
             broken_bonds_svg(svg, width, height, rows, broken)
             print(f"broken bonds drawn in {svg}")
+    b0_rows = [r for r in rows if r.get("id", "0") == "0"]
+    far = far_bonds(out, b0_rows, broken)
+    if far is not None:
+        n, k, while_far, d = far
+        noise = 100.0 * math.sqrt(k) / max(n, 1)
+        print(f"bonds farther than 2 bubble diameters (2 x {d*1e3:.2f} mm) from the whole path: {n}, "
+              f"{k} of them broken ({100.0 * k / max(n, 1):.1f} % +- {noise:.1f} %, counting noise); "
+              f"bonds broken while the bubble was farther than that from them: {while_far} of {len(broken)}")
     last = rows[-1]
     print(f"bubble: y {yb*1e3:.2f} -> {float(last['y'])*1e3:.2f} mm at t = {float(last['t']):.4f} s,"
           f" x {xb*1e3:.2f} -> {float(last['x'])*1e3:.2f} mm, radius {rb:.6e} -> {float(last['radius']):.6e} m")
