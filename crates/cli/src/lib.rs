@@ -173,7 +173,8 @@ pub enum Command {
         /// Output folder (default `stability-map`, or `stability-map-2`, …).
         #[arg(long, value_name = "DIR")]
         out: Option<std::path::PathBuf>,
-        /// Steps per point (default 30 000; 600 with `--quick`), at least 1.
+        /// Steps per point (default 30 000; 600 with `--quick`; the fixed-viscosity axis runs
+        /// each point to the same simulated time instead), at least 1.
         #[arg(long, value_name = "N")]
         steps: Option<u64>,
         /// Print the result as JSON on stdout instead of the Markdown tables.

@@ -20,11 +20,21 @@ fn the_run_checks_tool_reads_a_runs_binary_frames() {
     std::fs::write(&file, scene).unwrap();
     let out = dir.join("out");
     let run = Command::new(env!("CARGO_BIN_EXE_ebullition"))
-        .args(["run", &file.display().to_string(), "--threads", "1", "--out"])
+        .args([
+            "run",
+            &file.display().to_string(),
+            "--threads",
+            "1",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     assert!(out.join("bonds_00000000.vtp").exists());
     let tool = Command::new("python3")
         .arg(root.join("docs/tools/run_checks.py"))
@@ -33,7 +43,11 @@ fn the_run_checks_tool_reads_a_runs_binary_frames() {
         .output()
         .expect("python3 runs (the test command needs it for the Python tests too)");
     let text = String::from_utf8_lossy(&tool.stdout);
-    assert!(tool.status.success(), "{text}{}", String::from_utf8_lossy(&tool.stderr));
+    assert!(
+        tool.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&tool.stderr)
+    );
     // Nine grains start above the bubble; none of the 15 bonds breaks in 200 steps.
     assert!(text.contains("grains start in the band"), "{text}");
     let far = text

@@ -14,8 +14,9 @@ fn the_quick_map_writes_its_files_and_json() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let points = json["points"].as_array().unwrap();
-    // Three values on each of the 4 operator, 3 density and 2 contact rows.
-    assert_eq!(points.len(), 27);
+    // Three values on each of the 4 operator, 3 density and 2 contact rows, two on each of the
+    // 3 rows at fixed viscosity.
+    assert_eq!(points.len(), 33);
     for p in points {
         let verdict = p["verdict"].as_str().unwrap();
         assert!(
@@ -33,7 +34,7 @@ fn the_quick_map_writes_its_files_and_json() {
     assert!(points.iter().any(|p| p["row"] == "grains-psm"
         && p["value"].as_f64() == Some(0.001)
         && p["verdict"] == "refused"));
-    assert_eq!(json["limits"].as_array().unwrap().len(), 9);
+    assert_eq!(json["limits"].as_array().unwrap().len(), 12);
     for f in [
         "stability.csv",
         "stability.md",
@@ -44,6 +45,6 @@ fn the_quick_map_writes_its_files_and_json() {
         assert!(len > 100, "{f}: {len} bytes");
     }
     let csv = std::fs::read_to_string(out.join("stability.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 28);
+    assert_eq!(csv.lines().count(), 34);
     let _ = std::fs::remove_dir_all(&out);
 }

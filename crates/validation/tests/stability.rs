@@ -2,8 +2,7 @@
 //! scene: each is run on both sides, the full number of steps.
 
 use ebullition_io::scene::check::{
-    BUILT_IN_THROUGHPUT, CONTACT_PERIOD_STEPS, GRID_REYNOLDS_DIVERGED, GRID_REYNOLDS_STABLE,
-    LIGHT_GRAIN_RATIO_RAN, check,
+    CONTACT_PERIOD_STEPS, LIGHT_GRAIN_RATIO_RAN, TAU_HALF_DIVERGED, TAU_HALF_HELD,
 };
 use ebullition_validation::stability::{FULL_STEPS, MapAxis, MapPoint, Verdict, plan, run_point};
 
@@ -16,25 +15,34 @@ fn point(axis: MapAxis, row: &str, value: f64) -> MapPoint {
         .unwrap_or_else(|| panic!("no point {row} = {value}"))
 }
 
-fn grid_reynolds(p: &MapPoint) -> f64 {
-    check(&p.scene, BUILT_IN_THROUGHPUT, "built-in").derived["grid_reynolds"]
-        .as_f64()
-        .unwrap()
-}
-
 #[test]
-fn bgk_holds_to_the_grid_reynolds_number_check_accepts_and_diverges_past_it() {
-    let held = point(MapAxis::TauMinusHalf, "bgk", 3e-2);
-    let lost = point(MapAxis::TauMinusHalf, "bgk", 1e-2);
-    assert!((grid_reynolds(&held) / GRID_REYNOLDS_STABLE - 1.0).abs() < 0.01);
-    assert!((grid_reynolds(&lost) / GRID_REYNOLDS_DIVERGED - 1.0).abs() < 0.01);
-    let r = run_point(&held, FULL_STEPS);
+fn bgk_diverges_below_the_tau_check_accepts_at_one_step_and_at_one_viscosity() {
+    // At the base's Δt: held at 3e-2, diverged at 1e-2 (grid Reynolds 1.6 and 4.8).
+    let r = run_point(&point(MapAxis::TauMinusHalf, "bgk", 3e-2), FULL_STEPS);
     assert_eq!(r.verdict, Verdict::Stable, "{:?}", r.message);
-    let r = run_point(&lost, FULL_STEPS);
+    let r = run_point(
+        &point(MapAxis::TauMinusHalf, "bgk", TAU_HALF_DIVERGED),
+        FULL_STEPS,
+    );
     assert_eq!(r.verdict, Verdict::Diverged);
     assert!(r.cause.unwrap().starts_with("fluid"), "{:?}", r.cause);
+    // At one viscosity (the grid Reynolds number kept, the Mach number halved and doubled):
+    // diverged at 2.5e-3 (Δt/4), ran at the τ − ½ check accepts (2Δt).
+    let r = run_point(
+        &point(MapAxis::TauFixedViscosity, "bgk", 2.5e-3),
+        FULL_STEPS,
+    );
+    assert_eq!(r.verdict, Verdict::Diverged, "{r:?}");
+    let r = run_point(
+        &point(MapAxis::TauFixedViscosity, "bgk", TAU_HALF_HELD),
+        FULL_STEPS,
+    );
+    assert_ne!(r.verdict, Verdict::Diverged, "{:?}", r.message);
     // MRT holds where BGK did not.
-    let mrt = run_point(&point(MapAxis::TauMinusHalf, "mrt", 1e-2), FULL_STEPS);
+    let mrt = run_point(
+        &point(MapAxis::TauMinusHalf, "mrt", TAU_HALF_DIVERGED),
+        FULL_STEPS,
+    );
     assert_eq!(mrt.verdict, Verdict::Stable, "{:?}", mrt.message);
 }
 

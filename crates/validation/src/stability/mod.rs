@@ -5,6 +5,10 @@
 //! - [`MapAxis::TauMinusHalf`]: τ − ½ from 1e-5 to 0.5 at fixed h and Δt (the fluid's viscosity
 //!   follows, so the lattice velocities and the Mach number stay those of the base and the grid
 //!   Reynolds number u h/ν grows as τ → ½), for BGK, TRT (τ⁻ capped at 1 and at 10) and MRT;
+//! - [`MapAxis::TauFixedViscosity`]: τ − ½ from 2.5e-3 to 4e-2 at fixed h and viscosity (that of
+//!   τ − ½ = 1e-2 at the base's Δt), Δt ∝ τ − ½, for BGK, TRT (τ⁻ ≤ 1) and MRT: the grid Reynolds
+//!   number stays, the Mach number follows Δt; each point runs to the same simulated time as
+//!   the base, and its stiffnesses are scaled to keep the base's fluid steps per contact period;
 //! - [`MapAxis::DensityRatio`]: a body's density over the fluid's, 0.001 to 2.65, for the bubble
 //!   (immersed boundary, implicit added mass) and for the grains on either coupling;
 //! - [`MapAxis::ContactPeriod`]: fluid steps per period of the stiffest contact or bond mode
@@ -51,6 +55,8 @@ pub const SAMPLE_EVERY: u64 = 25;
 pub enum MapAxis {
     /// τ − ½ at fixed h and Δt.
     TauMinusHalf,
+    /// τ − ½ at fixed h and viscosity (Δt ∝ τ − ½).
+    TauFixedViscosity,
     /// A body's density over the fluid's.
     DensityRatio,
     /// Fluid steps per period of the stiffest contact or bond mode.
@@ -62,6 +68,7 @@ impl MapAxis {
     pub fn label(self) -> &'static str {
         match self {
             MapAxis::TauMinusHalf => "τ − ½ (fixed h, Δt)",
+            MapAxis::TauFixedViscosity => "τ − ½ (fixed h, ν; Δt ∝ τ − ½)",
             MapAxis::DensityRatio => "ρ_body / ρ_fluid",
             MapAxis::ContactPeriod => "fluid steps per contact period",
         }
@@ -79,6 +86,8 @@ pub struct MapPoint {
     pub value: f64,
     /// The scene it runs.
     pub scene: Scene,
+    /// Its steps over the plan's: 1, or the base's Δt over its own (the same simulated time).
+    pub steps_factor: f64,
 }
 
 /// The points of a map and how long each runs.
@@ -95,6 +104,10 @@ const TAU_FULL: [f64; 11] = [
     1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 0.5,
 ];
 const TAU_QUICK: [f64; 3] = [1e-5, 1e-3, 0.5];
+/// The τ − ½ values at fixed viscosity, and the τ − ½ whose viscosity at the base's Δt they keep.
+const FIXED_NU_FULL: [f64; 5] = [2.5e-3, 5e-3, 1e-2, 2e-2, 4e-2];
+const FIXED_NU_QUICK: [f64; 2] = [5e-3, 4e-2];
+const FIXED_NU_AT: f64 = 1e-2;
 /// The density ratios.
 const DENSITY_FULL: [f64; 11] = [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 0.6, 1.0, 1.5, 2.0, 2.65];
 const DENSITY_QUICK: [f64; 3] = [0.001, 0.1, 2.65];
@@ -113,10 +126,10 @@ pub fn base_scene() -> Scene {
 /// [`QUICK_STEPS`]).
 pub fn plan(quick: bool) -> MapPlan {
     let base = base_scene();
-    let (taus, densities, periods): (&[f64], &[f64], &[f64]) = if quick {
-        (&TAU_QUICK, &DENSITY_QUICK, &PERIOD_QUICK)
+    let (taus, fixed_nu, densities, periods): (&[f64], &[f64], &[f64], &[f64]) = if quick {
+        (&TAU_QUICK, &FIXED_NU_QUICK, &DENSITY_QUICK, &PERIOD_QUICK)
     } else {
-        (&TAU_FULL, &DENSITY_FULL, &PERIOD_FULL)
+        (&TAU_FULL, &FIXED_NU_FULL, &DENSITY_FULL, &PERIOD_FULL)
     };
     let mut points = Vec::new();
     let operators: [(&'static str, Operator, f64); 4] = [
@@ -132,6 +145,22 @@ pub fn plan(quick: bool) -> MapPlan {
                 row,
                 value: t,
                 scene: with_tau(&base, t, op, cap),
+                steps_factor: 1.0,
+            });
+        }
+    }
+    for (row, op, cap) in operators
+        .into_iter()
+        .filter(|(r, ..)| *r != "trt-tau-minus-10")
+    {
+        for &t in fixed_nu {
+            let (scene, steps_factor) = with_tau_fixed_nu(&base, t, op, cap);
+            points.push(MapPoint {
+                axis: MapAxis::TauFixedViscosity,
+                row,
+                value: t,
+                scene,
+                steps_factor,
             });
         }
     }
@@ -142,6 +171,7 @@ pub fn plan(quick: bool) -> MapPlan {
                 row,
                 value: r,
                 scene: with_density(&base, row, r),
+                steps_factor: 1.0,
             });
         }
     }
@@ -157,6 +187,7 @@ pub fn plan(quick: bool) -> MapPlan {
                 row,
                 value: n,
                 scene: s,
+                steps_factor: 1.0,
             });
         }
     }
@@ -176,6 +207,22 @@ fn with_tau(base: &Scene, t: f64, op: Operator, cap: f64) -> Scene {
     l.tau_minus_max = cap;
     s.fluid.viscosity = t * l.spacing * l.spacing / (3.0 * l.dt);
     s
+}
+
+/// The base at τ = ½ + `t` with `op` (τ⁻ capped at `cap`) at the viscosity of τ − ½ =
+/// [`FIXED_NU_AT`] at the base's Δt: Δt = `t` h²/(3ν), the stiffnesses scaled to keep the
+/// base's fluid steps per contact period; and the steps that reach the base's simulated time.
+fn with_tau_fixed_nu(base: &Scene, t: f64, op: Operator, cap: f64) -> (Scene, f64) {
+    let mut s = with_tau(base, FIXED_NU_AT, op, cap);
+    let l = s.lattice.as_mut().expect("the base has a lattice");
+    l.tau = 0.5 + t;
+    l.dt = t * l.spacing * l.spacing / (3.0 * s.fluid.viscosity);
+    let factor = base.dt() / l.dt;
+    let steps = derived(base)
+        .contact_period
+        .expect("the base has grains")
+        .fluid_steps;
+    (with_period(&s, steps), factor)
 }
 
 /// The base with the bubble (`row` = `bubble`) or every grain at `ratio` times the fluid's
@@ -291,8 +338,9 @@ pub fn cause(e: &SimulationError) -> &'static str {
     }
 }
 
-/// Runs one point `steps` steps.
+/// Runs one point `steps` steps (times its [`MapPoint::steps_factor`]).
 pub fn run_point(p: &MapPoint, steps: u64) -> PointResult {
+    let steps = (steps as f64 * p.steps_factor).round().max(1.0) as u64;
     let t0 = Instant::now();
     let period = derived(&p.scene).contact_period.map(|c| c.fluid_steps);
     let mut r = PointResult {

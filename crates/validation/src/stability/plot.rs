@@ -38,6 +38,7 @@ fn letter(p: &PointResult) -> &'static str {
 fn panels(map: &StabilityMap) -> Vec<(MapAxis, Vec<f64>, Vec<&'static str>)> {
     [
         MapAxis::TauMinusHalf,
+        MapAxis::TauFixedViscosity,
         MapAxis::DensityRatio,
         MapAxis::ContactPeriod,
     ]

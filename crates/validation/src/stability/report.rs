@@ -117,6 +117,7 @@ pub fn markdown(map: &StabilityMap) -> String {
     );
     for axis in [
         MapAxis::TauMinusHalf,
+        MapAxis::TauFixedViscosity,
         MapAxis::DensityRatio,
         MapAxis::ContactPeriod,
     ] {

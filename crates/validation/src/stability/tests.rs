@@ -1,4 +1,5 @@
 use super::*;
+use ebullition_io::scene::Scene;
 
 /// The base point runs its steps and keeps every bond: what makes `bonds-lost` a verdict on
 /// the setting, not on the scene.
@@ -9,6 +10,7 @@ fn the_base_point_runs_and_keeps_its_bonds() {
         row: "mrt",
         value: 3e-3,
         scene: base_scene(),
+        steps_factor: 1.0,
     };
     let r = run_point(&base, QUICK_STEPS);
     assert_eq!(r.verdict, Verdict::Stable, "{:?}", r.message);
@@ -24,15 +26,23 @@ fn the_base_point_runs_and_keeps_its_bonds() {
 fn the_points_change_one_thing() {
     let base = base_scene();
     let l0 = base.lattice.clone().unwrap();
+    let period = |s: &Scene| derived(s).contact_period.unwrap().fluid_steps;
     for p in plan(false).points {
         let l = p.scene.lattice.as_ref().unwrap();
+        let nu = (l.tau - 0.5) * l.spacing * l.spacing / (3.0 * l.dt);
+        assert!((p.scene.fluid.viscosity / nu - 1.0).abs() < 1e-9);
+        if p.axis == MapAxis::TauFixedViscosity {
+            // ν of τ − ½ = 1e-2 at the base's Δt; the same simulated time; the base's period.
+            assert!((nu / (1e-2 * l0.spacing * l0.spacing / (3.0 * l0.dt)) - 1.0).abs() < 1e-9);
+            assert!((l.tau - 0.5 - p.value).abs() < 1e-15);
+            assert!((p.steps_factor * l.dt / l0.dt - 1.0).abs() < 1e-12);
+            assert!((period(&p.scene) / period(&base) - 1.0).abs() < 1e-9);
+            continue;
+        }
+        assert_eq!(p.steps_factor, 1.0);
         assert_eq!((l.spacing, l.dt), (l0.spacing, l0.dt));
         match p.axis {
-            MapAxis::TauMinusHalf => {
-                assert!((l.tau - 0.5 - p.value).abs() < 1e-15);
-                let nu = (l.tau - 0.5) * l.spacing * l.spacing / (3.0 * l.dt);
-                assert!((p.scene.fluid.viscosity / nu - 1.0).abs() < 1e-9);
-            }
+            MapAxis::TauMinusHalf => assert!((l.tau - 0.5 - p.value).abs() < 1e-15),
             MapAxis::DensityRatio => {
                 let rho = if p.row == "bubble" {
                     p.scene.bubble[0].density
@@ -42,9 +52,10 @@ fn the_points_change_one_thing() {
                 assert!((rho / p.scene.fluid.density / p.value - 1.0).abs() < 1e-12);
             }
             MapAxis::ContactPeriod => {
-                let n = derived(&p.scene).contact_period.unwrap().fluid_steps;
+                let n = period(&p.scene);
                 assert!((n / p.value - 1.0).abs() < 1e-9, "{n} against {}", p.value);
             }
+            MapAxis::TauFixedViscosity => unreachable!(),
         }
     }
 }

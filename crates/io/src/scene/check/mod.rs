@@ -5,7 +5,7 @@
 //! `mach-high`, `marker-spacing`, `grain-underresolved`, `light-body`, `dem-substeps`,
 //! `dem-unstable`, `overlap`, `outside-domain`, `pore-sealed`, `capillary-negligible`,
 //! `hydrostatic-compressibility`, `packing-infeasible`, `fluid-softer-than-bonds`,
-//! `fluid-softer-than-skeleton`, `contact-period-unresolved`, `grid-reynolds-unstable`,
+//! `fluid-softer-than-skeleton`, `contact-period-unresolved`, `collision-unstable`,
 //! `odd-rates-loose`, `outflow-not-hydrostatic`, `step-slow`, `memory-exceeds` ([`resources`]), `build-failed`, `diverges-early`,
 //! `trial-short` ([`trial`]).
 //!
@@ -113,7 +113,7 @@ pub const DERIVED_KEYS: &[&str] = &[
 ];
 
 pub use fluid::{BOND_STRESS_LIMIT, SKEMPTON_B_LIMIT};
-pub use stability::{GRID_REYNOLDS_DIVERGED, GRID_REYNOLDS_STABLE, LIGHT_GRAIN_RATIO_RAN};
+pub use stability::{LIGHT_GRAIN_RATIO_RAN, TAU_HALF_DIVERGED, TAU_HALF_HELD};
 
 /// Fluid steps per period of the stiffest contact or bond mode (with the added mass) below
 /// which `check` warns `contact-period-unresolved`. Measured on `sand-fast` (immersed
@@ -237,7 +237,7 @@ impl Checker<'_> {
                     Severity::Warning,
                     "tau-near-half",
                     format!(
-                        "τ − ½ = {:.1e}: the lattice viscosity is {nu_lattice:.2e}; the run takes many small steps; BGK and TRT did not hold the paper's tube (they diverged at 0.031 and 0.030 s; TRT held the fluid-only cases), MRT held it; on the stability map BGK and TRT diverged at τ − ½ ≤ 1e-2 and MRT held to 1e-5 (grid-reynolds-unstable, docs/stability.md) (collision: {:?})",
+                        "τ − ½ = {:.1e}: the lattice viscosity is {nu_lattice:.2e}; the run takes many small steps; BGK and TRT did not hold the paper's tube (they diverged at 0.031 and 0.030 s; TRT held the fluid-only cases), MRT held it; on the stability map BGK and TRT diverged at τ − ½ ≤ 1e-2 and MRT held to 1e-5 (collision-unstable, docs/stability.md) (collision: {:?})",
                         l.tau - 0.5,
                         l.collision
                     ),
@@ -264,7 +264,7 @@ impl Checker<'_> {
             if l.collision != super::Operator::Bgk && meet && tau_minus > 1.0 {
                 self.find(Severity::Warning, "odd-rates-loose", format!("τ⁻ = {tau_minus:.3} (Λ = {} at τ = {}, capped at lattice.tau_minus_max = {}): bodies in contact diverged on MRT at τ ≈ 0.51 with τ⁻ up to 10 and ran with 1, the value every preset uses; set lattice.tau_minus_max = 1", l.trt_magic, l.tau, l.tau_minus_max));
             }
-            self.check_grid_reynolds();
+            self.check_collision();
             self.check_ibm();
             self.check_grain_coupling();
             self.check_light_grains();

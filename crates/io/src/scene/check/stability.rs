@@ -1,26 +1,25 @@
-//! The limits the stability map measured (`ebullition stability`, docs/stability.md): the grid
-//! Reynolds number BGK and TRT hold (`grid-reynolds-unstable`) and the lightest grains the
+//! The limits the stability map measured (`ebullition stability`, docs/stability.md): the τ − ½
+//! BGK and TRT hold with moving bodies (`collision-unstable`) and the lightest grains the
 //! immersed boundary holds (`light-body` for grains).
 
 use super::{Checker, GrainCoupling, Severity};
 use crate::scene::Operator;
 
-/// The largest grid Reynolds number (`check`'s `grid_reynolds`: the velocity scale times h
-/// over ν) at which BGK and TRT (τ⁻ ≤ 1) held the stability map's scene for its 30 000 steps
-/// (0.3 s). Along the map's τ axis (fixed h and Δt) both held at τ − ½ ≥ 3e-2, where this
-/// figure is 1.6, and diverged at τ − ½ ≤ 1e-2, where it is 4.8 and above: Mach 0.3 in the
+/// The largest τ − ½ at which BGK and TRT (τ⁻ ≤ 1) diverged on the stability map's scene
+/// (docs/stability.md), its bodies moving, over its 0.3 s. Along the map's τ axis at fixed h and
+/// Δt both diverged at every τ − ½ ≤ 1e-2 (grid Reynolds number 4.8 and above; Mach 0.3 in the
 /// fluid between the bubble and the floor, where the sinking cluster presses the bubble, from
-/// step 7 880 (τ − ½ = 1e-5) to 26 599 (1e-2). TRT with τ⁻ up to 10 held at 1e-2 and diverged
-/// at 3e-3. MRT (τ⁻ ≤ 1) held the same scene to τ − ½ = 1e-5 (grid Reynolds 4 785) at a largest
-/// Mach number of 0.068. The map has one velocity scale: the limit is read as a grid Reynolds
-/// number, the combination of τ and the lattice speed the two operators' stability depends on.
-/// Over 10 000 steps the same operators held down to 3e-4 (grid Reynolds 160); over 3 000 every
-/// point held: the limit is that of a run long enough to reach the scene's hardest event.
-pub const GRID_REYNOLDS_STABLE: f64 = 1.6;
+/// step 7 880 at 1e-5 to 26 599 at 1e-2) and held from 3e-2. Along its τ axis at fixed h and
+/// viscosity (Δt ∝ τ − ½, so the grid Reynolds number stays and the Mach number follows Δt) they
+/// diverged at 5e-3 and 1e-2 and ran from 2e-2: the limit follows τ − ½, not the grid Reynolds
+/// number. MRT (τ⁻ ≤ 1) held both axes, to τ − ½ = 1e-5. Over 10 000 steps BGK and TRT held
+/// down to 3e-4 and over 3 000 every point held: the limit is that of a run long enough to
+/// reach the scene's hardest event.
+pub const TAU_HALF_DIVERGED: f64 = 1e-2;
 
-/// The grid Reynolds number at which BGK and TRT first diverged on the map (see
-/// [`GRID_REYNOLDS_STABLE`]).
-pub const GRID_REYNOLDS_DIVERGED: f64 = 4.8;
+/// The smallest τ − ½ at which BGK and TRT ran the map's scene on both τ axes (see
+/// [`TAU_HALF_DIVERGED`]): `check` warns below it.
+pub const TAU_HALF_HELD: f64 = 2e-2;
 
 /// The lightest grain-to-fluid density ratio at which grains on the immersed boundary ran the
 /// stability map's scene its 30 000 steps: at 2.0 they ran but lost 12 of 15 bonds, at 2.65 9
@@ -30,27 +29,26 @@ pub const GRID_REYNOLDS_DIVERGED: f64 = 4.8;
 pub const LIGHT_GRAIN_RATIO_RAN: f64 = 2.0;
 
 impl Checker<'_> {
-    /// BGK and TRT past the grid Reynolds number the map found them to hold, in a scene with
-    /// bodies that move (the map's divergences came where bodies pressed on each other; a
-    /// fluid-only flow is not what it measured).
-    pub(super) fn check_grid_reynolds(&mut self) {
+    /// BGK and TRT below the τ − ½ the map found them to hold, in a scene with bodies that move
+    /// (the map's divergences came where bodies pressed on each other; a fluid-only flow is not
+    /// what it measured).
+    pub(super) fn check_collision(&mut self) {
         let s = self.scene;
-        let (Some(l), Some(re)) = (&s.lattice, self.d.grid_reynolds) else {
-            return;
-        };
+        let Some(l) = &s.lattice else { return };
         let moving = !s.bubble.is_empty()
             || s.packing.as_ref().is_some_and(|p| p.count > 0)
             || s.grain.iter().any(|g| !g.fixed);
-        if !moving || l.collision == Operator::Mrt || re <= GRID_REYNOLDS_STABLE {
+        let tau_half = l.tau - 0.5;
+        if !moving || l.collision == Operator::Mrt || tau_half >= TAU_HALF_HELD {
             return;
         }
-        let tau_half = (l.tau - 0.5) * re / GRID_REYNOLDS_STABLE;
         self.find(
             Severity::Warning,
-            "grid-reynolds-unstable",
+            "collision-unstable",
             format!(
-                "the grid Reynolds number is {re:.3} on {:?}: on the stability map BGK and TRT held to {GRID_REYNOLDS_STABLE} and diverged from {GRID_REYNOLDS_DIVERGED} on over 0.3 s (MRT held to 4 785; docs/stability.md); use collision = \"mrt\" (tau_minus_max = 1), or raise τ − ½ to {tau_half:.3e} at this h and Δt (a larger viscosity), or refine h",
-                l.collision
+                "τ − ½ = {tau_half:.3e} on {:?} with bodies that move: on the stability map BGK and TRT diverged at every τ − ½ ≤ {TAU_HALF_DIVERGED:e}, at one Δt and at one viscosity, and ran from {TAU_HALF_HELD:e}, where MRT (τ⁻ ≤ 1) held to 1e-5 (docs/stability.md); use collision = \"mrt\" with tau_minus_max = 1, or τ − ½ ≥ {TAU_HALF_HELD:e} (at this h and ν, Δt × {:.3})",
+                l.collision,
+                TAU_HALF_HELD / tau_half
             ),
         );
     }

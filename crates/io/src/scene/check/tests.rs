@@ -375,7 +375,7 @@ fn a_fluid_softer_than_the_skeleton_is_found_and_the_named_step_passes() {
     assert!(report("tube").derived.get("skempton_b").is_none());
 }
 
-/// The stability map's limits: BGK and TRT past its grid Reynolds number warn and the τ the
+/// The stability map's limits: BGK and TRT with moving bodies below its τ − ½ warn and the τ the
 /// finding names passes; MRT does not warn; light grains on the immersed boundary warn.
 #[test]
 fn the_stability_maps_limits_are_found() {
@@ -383,36 +383,33 @@ fn the_stability_maps_limits_are_found() {
     let f = silt
         .findings
         .iter()
-        .find(|f| f.code == "grid-reynolds-unstable")
-        .expect("silt (TRT, grid Reynolds 3 565) warns");
+        .find(|f| f.code == "collision-unstable")
+        .expect("silt (TRT at τ − ½ = 1e-5) warns");
     assert_eq!(f.severity, Severity::Warning);
-    let tau_half: f64 = f
-        .message
-        .split("raise τ − ½ to ")
-        .nth(1)
-        .and_then(|t| t.split(' ').next())
-        .and_then(|t| t.parse().ok())
-        .expect("a τ − ½ in the message");
+    assert!(
+        f.message.contains(&format!("τ − ½ ≥ {TAU_HALF_HELD:e}")),
+        "{}",
+        f.message
+    );
     let p = presets::find("silt").unwrap();
     let mut s = scene::parse(p.toml, p.name).unwrap();
-    s.lattice.as_mut().unwrap().tau = 0.5 + tau_half * (1.0 + 1e-3);
+    s.lattice.as_mut().unwrap().tau = 0.5 + TAU_HALF_HELD;
     let raised = check(&s, BUILT_IN_THROUGHPUT, "built-in");
-    assert!(
-        !raised.has("grid-reynolds-unstable"),
-        "{:#?}",
-        raised.findings
-    );
-    let re = raised.derived["grid_reynolds"].as_f64().unwrap();
-    assert!(
-        re <= GRID_REYNOLDS_STABLE && re > 0.99 * GRID_REYNOLDS_STABLE,
-        "{re}"
-    );
-    // The same silt on MRT does not warn; the presets on MRT do not.
-    s.lattice.as_mut().unwrap().tau = 0.50001;
+    assert!(!raised.has("collision-unstable"), "{:#?}", raised.findings);
+    s.lattice.as_mut().unwrap().tau = 0.5 + 0.999 * TAU_HALF_HELD;
+    assert!(check(&s, BUILT_IN_THROUGHPUT, "built-in").has("collision-unstable"));
+    // The same silt on MRT does not warn; the presets on MRT, or on TRT at τ = 1, do not.
     s.lattice.as_mut().unwrap().collision = crate::scene::Operator::Mrt;
-    assert!(!check(&s, BUILT_IN_THROUGHPUT, "built-in").has("grid-reynolds-unstable"));
-    for name in ["tube", "sand", "tube-fast", "sand-fast"] {
-        assert!(!report(name).has("grid-reynolds-unstable"), "{name}");
+    assert!(!check(&s, BUILT_IN_THROUGHPUT, "built-in").has("collision-unstable"));
+    for name in [
+        "tube",
+        "sand",
+        "tube-fast",
+        "sand-fast",
+        "silt-fast",
+        "silt-bed",
+    ] {
+        assert!(!report(name).has("collision-unstable"), "{name}");
     }
     // Grains on the immersed boundary at the fluid's density warn; quartz does not; on
     // partially saturated cells the rule does not apply (the build refuses them).
@@ -458,10 +455,10 @@ fn every_presets_findings_are_explained_in_its_file() {
     }
 }
 
-/// A channel past a fixed grain on BGK above the map's grid Reynolds number does not get
-/// `grid-reynolds-unstable` (the map measured bodies that move); the same grain free does.
+/// A channel past a fixed grain on BGK below the map's τ − ½ does not get `collision-unstable`
+/// (the map measured bodies that move); the same grain free does.
 #[test]
-fn the_grid_reynolds_rule_needs_moving_bodies() {
+fn the_collision_rule_needs_moving_bodies() {
     let channel = |fixed: bool| {
         let text = format!(
             r#"
@@ -477,8 +474,8 @@ speed = 0.05
 viscosity = 1.0e-6
 [lattice]
 spacing = 1.0e-4
-dt = 1.0e-4
-tau = 0.53
+dt = 3.3333333e-5
+tau = 0.51
 collision = "bgk"
 [dem]
 normal_stiffness = 1.0e4
@@ -499,8 +496,6 @@ end_time = 0.01
         )
     };
     let r = channel(true);
-    let re = r.derived["grid_reynolds"].as_f64().unwrap();
-    assert!(re > GRID_REYNOLDS_STABLE, "grid Reynolds {re}");
-    assert!(!r.has("grid-reynolds-unstable"), "{:#?}", r.findings);
-    assert!(channel(false).has("grid-reynolds-unstable"));
+    assert!(!r.has("collision-unstable"), "{:#?}", r.findings);
+    assert!(channel(false).has("collision-unstable"));
 }
