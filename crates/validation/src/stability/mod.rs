@@ -1,6 +1,7 @@
 //! The stability map (`ebullition stability`): one small coupled scene, a buoyant bubble
 //! meeting a sinking cluster of nine bonded grains ([`BASE_SCENE`]), run a fixed number of steps
-//! at every point of three axes, each point changing one thing of the base:
+//! (or to the same simulated time) at every point of four axes, each point changing one thing of
+//! the base:
 //!
 //! - [`MapAxis::TauMinusHalf`]: τ − ½ from 1e-5 to 0.5 at fixed h and Δt (the fluid's viscosity
 //!   follows, so the lattice velocities and the Mach number stay those of the base and the grid
