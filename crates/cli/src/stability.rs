@@ -28,24 +28,19 @@ pub fn command(opts: &StabilityOptions) -> i32 {
         eprintln!("error: {e}");
         return 2;
     }
-    let dir = match crate::study::prepare_folder(opts.out.as_deref(), "stability", "map") {
-        Ok(d) => d,
-        Err((e, code)) => {
-            eprintln!("error: {e}");
-            return code;
-        }
-    };
-    let (pool, threads) = match ebullition_validation::thread_pool(opts.threads) {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return 2;
-        }
-    };
     if let Err(e) = crate::args::steps(opts.steps) {
         eprintln!("error: {e}");
         return 2;
     }
+    let (dir, pool, threads) = match crate::study::folder_and_pool(
+        opts.out.as_deref(),
+        "stability",
+        "map",
+        opts.threads,
+    ) {
+        Ok(x) => x,
+        Err(code) => return code,
+    };
     let mut plan = stability::plan(opts.quick);
     plan.steps = opts.steps.unwrap_or(plan.steps);
     let n = plan.points.len();

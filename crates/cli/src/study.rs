@@ -33,20 +33,11 @@ pub fn command(opts: &StudyOptions) -> i32 {
             return 2;
         }
     };
-    let dir = match prepare_folder(opts.out.as_deref(), "study", &plan.scene_name) {
-        Ok(d) => d,
-        Err((e, code)) => {
-            eprintln!("error: {e}");
-            return code;
-        }
-    };
-    let (pool, threads) = match ebullition_validation::thread_pool(opts.threads) {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return 2;
-        }
-    };
+    let (dir, pool, threads) =
+        match folder_and_pool(opts.out.as_deref(), "study", &plan.scene_name, opts.threads) {
+            Ok(x) => x,
+            Err(code) => return code,
+        };
     eprintln!(
         "study of {}: {} settings to t = {} s on {threads} thread(s); writing to {}",
         plan.scene_name,
@@ -103,6 +94,26 @@ pub fn command(opts: &StudyOptions) -> i32 {
             1
         }
     }
+}
+
+/// The output folder ([`prepare_folder`]) and a pool of `threads` worker threads with its size;
+/// on failure the error is printed and the exit code returned (1 or 2 for the folder, 2 for
+/// the pool).
+pub(crate) fn folder_and_pool(
+    out: Option<&Path>,
+    prefix: &str,
+    name: &str,
+    threads: Option<usize>,
+) -> Result<(PathBuf, rayon::ThreadPool, usize), i32> {
+    let dir = prepare_folder(out, prefix, name).map_err(|(e, code)| {
+        eprintln!("error: {e}");
+        code
+    })?;
+    let (pool, threads) = ebullition_validation::thread_pool(threads).map_err(|e| {
+        eprintln!("error: {e}");
+        2
+    })?;
+    Ok((dir, pool, threads))
 }
 
 /// Creates the output folder (the given one, or `PREFIX-NAME`, `PREFIX-NAME-2`, …, NAME made

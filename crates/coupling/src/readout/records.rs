@@ -177,4 +177,13 @@ impl FluidFields {
             .map(|(a, b)| (a * a + b * b).sqrt())
             .collect()
     }
+
+    /// The largest |ρ/ρ_ref − 1| over the cells with a positive density (the walls' cells carry
+    /// none); 0 for none.
+    pub fn max_density_deviation(&self, rho_ref: f64) -> f64 {
+        self.density
+            .iter()
+            .filter(|r| **r > 0.0)
+            .fold(0.0, |m, &r| m.max((r / rho_ref - 1.0).abs()))
+    }
 }

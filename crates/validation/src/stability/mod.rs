@@ -383,10 +383,9 @@ pub fn run_point(p: &MapPoint, steps: u64) -> PointResult {
         if (n.is_multiple_of(SAMPLE_EVERY) || n == steps)
             && let Some(f) = sim.fluid_fields()
         {
+            r.max_density_deviation = r.max_density_deviation.max(f.max_density_deviation(rho_f));
             for ((&rho, &ux), &uy) in f.density.iter().zip(&f.ux).zip(&f.uy) {
                 if rho > 0.0 {
-                    r.max_density_deviation =
-                        r.max_density_deviation.max((rho / rho_f - 1.0).abs());
                     r.max_mach = r.max_mach.max(ux.hypot(uy) / c_s);
                 }
             }

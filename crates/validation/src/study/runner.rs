@@ -141,31 +141,30 @@ pub fn run_setting(s: &Setting, plan: &Plan, mut tick: impl FnMut(f64)) -> (Outc
             };
         }
         let t = sim.time_s();
-        if lid_arrival.iter().any(Option::is_none) {
-            for (b, r) in sim.bubble_records().iter().enumerate() {
+        // The bubbles' records, once a step where the lid or the force needs them.
+        let w = (t.min(f_hi) - prev_t.max(f_lo)).max(0.0);
+        let lid_pending = lid_arrival.iter().any(Option::is_none);
+        if lid_pending || (any_driven && w > 0.0) {
+            let records = sim.bubble_records();
+            for (b, r) in records.iter().enumerate() {
                 if lid_arrival[b].is_none() && r.y + 2.0 * r.radius >= lid {
                     lid_arrival[b] = Some(t);
                 }
+                // The force held over the step (prev_t, t], weighted by its overlap with the
+                // interval.
+                if any_driven && w > 0.0 {
+                    f_int[b] += w * r.fy_hydro;
+                    f2_int[b] += w * r.fy_hydro * r.fy_hydro;
+                }
+            }
+            if any_driven && w > 0.0 {
+                f_time += w;
             }
         }
         if (sim.step_count().is_multiple_of(super::DENSITY_SAMPLE_STEPS) || sim.step_count() == end)
             && let Some(f) = sim.fluid_fields()
         {
-            for &rho in f.density.iter().filter(|r| **r > 0.0) {
-                max_density_deviation = max_density_deviation.max((rho / rho_f - 1.0).abs());
-            }
-        }
-        if any_driven {
-            // The force held over the step (prev_t, t], weighted by its overlap with the
-            // interval.
-            let w = (t.min(f_hi) - prev_t.max(f_lo)).max(0.0);
-            if w > 0.0 {
-                for (b, r) in sim.bubble_records().iter().enumerate() {
-                    f_int[b] += w * r.fy_hydro;
-                    f2_int[b] += w * r.fy_hydro * r.fy_hydro;
-                }
-                f_time += w;
-            }
+            max_density_deviation = max_density_deviation.max(f.max_density_deviation(rho_f));
         }
         if next < nt && t + dt >= plan.times[next] {
             let cur = sim.bubble_records();

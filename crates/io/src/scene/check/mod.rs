@@ -256,8 +256,7 @@ impl Checker<'_> {
             }
             // Bodies that can move into contact: a packing, a grain that is not fixed, or a
             // bubble beside another body (fixed grains alone never meet anything).
-            let moving_grains =
-                s.packing.as_ref().is_some_and(|p| p.count > 0) || s.grain.iter().any(|g| !g.fixed);
+            let moving_grains = self.grains_move();
             let meet =
                 moving_grains || s.bubble.len() > 1 || (s.bubble.len() == 1 && s.has_grains());
             let tau_minus = (0.5 + l.trt_magic / (l.tau - 0.5)).min(l.tau_minus_max);
@@ -299,6 +298,12 @@ impl Checker<'_> {
         for key in DERIVED_KEYS {
             self.derived.entry(*key).or_insert(Value::Null);
         }
+    }
+
+    /// Whether the scene has grains that move: a packing, or an explicit grain not fixed.
+    fn grains_move(&self) -> bool {
+        let s = self.scene;
+        s.packing.as_ref().is_some_and(|p| p.count > 0) || s.grain.iter().any(|g| !g.fixed)
     }
 
     fn check_ibm(&mut self) {

@@ -35,9 +35,7 @@ impl Checker<'_> {
     pub(super) fn check_collision(&mut self) {
         let s = self.scene;
         let Some(l) = &s.lattice else { return };
-        let moving = !s.bubble.is_empty()
-            || s.packing.as_ref().is_some_and(|p| p.count > 0)
-            || s.grain.iter().any(|g| !g.fixed);
+        let moving = !s.bubble.is_empty() || self.grains_move();
         let tau_half = l.tau - 0.5;
         if !moving || l.collision == Operator::Mrt || tau_half >= TAU_HALF_HELD {
             return;
